@@ -1,0 +1,31 @@
+# Two commands on a fresh machine: `make demo` and `make test`.
+PYTHON ?= python3
+VENV := .venv
+PY := $(VENV)/bin/python
+PIP := $(VENV)/bin/pip
+
+.PHONY: venv demo test lint bench clean
+
+$(VENV)/.installed: pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	# Prefer the CPU build of torch that this machine keeps on disk; fall back to the registry.
+	$(PIP) install -q "torch==2.13.0" 2>/dev/null || $(PIP) install -q "torch>=2.4"
+	$(PIP) install -q -e ".[dev]"
+	touch $@
+
+venv: $(VENV)/.installed
+
+demo: venv
+	$(VENV)/bin/mrtanav demo
+
+test: venv
+	$(PY) -m pytest
+
+lint: venv
+	$(VENV)/bin/ruff check mrtanav tests benchmarks
+
+bench: venv
+	$(PY) benchmarks/sim_throughput.py
+
+clean:
+	rm -rf $(VENV) *.egg-info .pytest_cache

@@ -1,0 +1,39 @@
+"""mrtanav: end-to-end multi-robot task allocation and navigation with deep RL.
+
+Public entry points: :func:`make_vec_env` (batched torch env) and :func:`make_parallel_env`
+(PettingZoo ``ParallelEnv``).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+__version__ = "0.1.0"
+
+
+def make_vec_env(scenario: Any = "paper", num_envs: int = 1, device: Any = "cpu", seed: int | None = None,
+                 **overrides: Any):
+    """Batched MRTA env (B = ``num_envs`` worlds x N robots) on ``device``.
+
+    ``scenario`` is a bundled name (``paper``, ``paper-test``, ``stage2``, ``dynamic``,
+    ``random-N``), a YAML path, a dict or a :class:`~mrtanav.env.ScenarioConfig`; ``overrides``
+    are scenario keys such as ``lidar_noise_std=0.0`` or ``T_max=60``, plus ``auto_reset`` (default
+    True) and ``compile`` (default False: ``torch.compile`` the lidar cast).
+    """
+    from mrtanav.env import MRTAVecEnv, load_scenario
+
+    auto_reset = overrides.pop("auto_reset", True)
+    compile_ = overrides.pop("compile", False)
+    return MRTAVecEnv(load_scenario(scenario, **overrides), num_envs=num_envs, device=device, seed=seed,
+                      auto_reset=auto_reset, compile=compile_)
+
+
+def make_parallel_env(scenario: Any = "paper", seed: int | None = None, render_mode: str | None = None,
+                      **overrides: Any):
+    """PettingZoo ``ParallelEnv`` of one world (agents ``robot_0`` .. ``robot_{N-1}``)."""
+    from mrtanav.env.pettingzoo_env import MRTAParallelEnv
+
+    return MRTAParallelEnv(scenario, seed=seed, render_mode=render_mode, **overrides)
+
+
+__all__ = ["__version__", "make_parallel_env", "make_vec_env"]

@@ -1,0 +1,231 @@
+"""Typed scenario config: world, robots, lidar, goals, episode rules, reward and observation.
+
+A scenario is data (YAML under ``mrtanav/scenarios/`` or any path). :func:`load_scenario`
+resolves a bundled name (``paper``, ``paper-test``, ``stage2``, ``dynamic``, ``random-N``) or a
+path, applies flat overrides (``lidar_noise_std=0.0``, ``T_max=60``, ``n_robots=3``) and
+validates every key.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import re
+import typing
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from mrtanav.sim.config import GeometryConfig, LidarConfig, RobotConfig
+from mrtanav.utils.config import ConfigError, from_dict, spec, to_dict
+
+
+@dataclass(frozen=True)
+class TaskConfig:
+    """Episode rules (paper Sec. 3, Eq. 7-10; Table 2). Thresholds: goal reached when the
+    distance to a goal is < ``goal_radius``; wall/obstacle collision when the robot centre is
+    within ``wall_factor * R`` of a surface (Eq. 8); robot-robot when centres are <= ``robot_factor
+    * R`` apart (Eq. 9)."""
+
+    R: float = spec(0.2, range=(0.01, 2.0))
+    goal_radius: float = spec(0.2, range=(0.0, 5.0))
+    wall_factor: float = spec(1.1, range=(0.0, 10.0))
+    robot_factor: float = spec(2.0, range=(0.0, 10.0))
+    T_max: float = spec(120.0, range=(0.2, 1e6))
+    dt: float = spec(0.2, range=(0.001, 10.0), doc="control period (5 Hz)")
+    K: int = spec(17, range=(2, 1001), doc="classes per action head, Eq. 3-4")
+
+
+@dataclass(frozen=True)
+class RewardConfig:
+    """Reward constants, Eq. (5)-(13) and Table 2, plus the authors' code choices (seed-code-facts 6).
+
+    ``D`` normalises distances in r_d and r_o as the authors do (hypot(5, 5)/2 = 3.5355 m);
+    ``r_d_clip`` bounds the progress term (authors: +-10; null = no clip); ``d_oth_min`` floors the
+    distance inside log10 of r_o (Eq. 12 is -inf at 0); ``r_o_normalized`` false applies Eq. 12 to
+    metres as printed in the paper.
+    """
+
+    r_terminal: float = spec(15.0, range=(0.0, 1e6))
+    w_g: float = spec(200.0, range=(0.0, 1e6))
+    w_oth1: float = spec(3.5)
+    w_oth2: float = spec(3.409)
+    w_t: float = spec(-5.0)
+    D: float = spec(3.5355, range=(1e-6, 1e6))
+    r_d_clip: float | None = spec(10.0, range=(0.0, 1e9))
+    r_o_normalized: bool = spec(True)
+    d_oth_min: float = spec(0.01, range=(1e-9, 1e3))
+
+
+@dataclass(frozen=True)
+class ObservationConfig:
+    """Observation (Sec. 4.1.1): ``q`` stacked frames; normalisation as the authors' code
+    (distance / 3.5355, heading / pi, lidar / 3.5)."""
+
+    q: int = spec(5, range=(1, 100))
+    dist_norm: float = spec(3.5355, range=(1e-6, 1e6))
+    heading_norm: float = spec(math.pi, range=(1e-6, 1e6))
+    lidar_norm: float = spec(3.5, range=(1e-6, 1e6))
+
+
+@dataclass(frozen=True)
+class StartConfig:
+    """Robot start poses: ``fixed`` (``poses`` = [x, y, yaw] per robot) or ``random`` (redrawn every
+    episode with ``min_separation`` between robots and ``wall_clearance`` to every surface)."""
+
+    mode: str = spec("fixed", choices=("fixed", "random"))
+    poses: list[tuple[float, float, float]] = spec(default_factory=list)
+    min_separation: float = spec(0.6, range=(0.0, 10.0))
+    wall_clearance: float = spec(0.35, range=(0.0, 10.0))
+
+
+@dataclass(frozen=True)
+class GoalConfig:
+    """Goal schedule (Sec. 5.1). ``table``: goal k takes ``candidates[k][combos[c][k]]`` for a combo
+    c drawn uniformly (the authors' index pairs); ``fixed``: ``positions``; ``random``: N goals
+    anywhere free, ``min_separation`` apart, ``min_start_distance`` from every start. New goals
+    are drawn when every robot reached a unique goal or after ``E_g`` episodes."""
+
+    mode: str = spec("table", choices=("table", "fixed", "random"))
+    candidates: list[list[tuple[float, float]]] = spec(default_factory=list)
+    combos: list[list[int]] = spec(default_factory=list)
+    positions: list[tuple[float, float]] = spec(default_factory=list)
+    E_g: int = spec(50, range=(1, 10**9))
+    min_separation: float = spec(0.5, range=(0.0, 10.0))
+    min_start_distance: float = spec(0.5, range=(0.0, 10.0))
+    wall_clearance: float = spec(0.3, range=(0.0, 10.0))
+
+
+@dataclass(frozen=True)
+class ObstacleConfig:
+    """Random static cylinders, redrawn with the goals (``count`` = 0: none)."""
+
+    count: int = spec(0, range=(0, 64))
+    radius_min: float = spec(0.1, range=(0.01, 2.0))
+    radius_max: float = spec(0.2, range=(0.01, 2.0))
+    clearance: float = spec(0.35, range=(0.0, 10.0), doc="from starts and goals to the surface")
+
+
+@dataclass(frozen=True)
+class ScenarioConfig:
+    """One MRTA scenario: everything an environment needs, validated on load."""
+
+    name: str = spec("custom")
+    description: str = spec("")
+    n_robots: int = spec(2, range=(1, 16))
+    geometry: GeometryConfig = spec(default_factory=GeometryConfig)
+    robot: RobotConfig = spec(default_factory=RobotConfig)
+    lidar: LidarConfig = spec(default_factory=LidarConfig)
+    task: TaskConfig = spec(default_factory=TaskConfig)
+    reward: RewardConfig = spec(default_factory=RewardConfig)
+    observation: ObservationConfig = spec(default_factory=ObservationConfig)
+    starts: StartConfig = spec(default_factory=StartConfig)
+    goals: GoalConfig = spec(default_factory=GoalConfig)
+    obstacles: ObstacleConfig = spec(default_factory=ObstacleConfig)
+
+    def __post_init__(self) -> None:
+        n = self.n_robots
+        if self.starts.mode == "fixed" and len(self.starts.poses) != n:
+            raise ConfigError(f"starts.poses: {len(self.starts.poses)} poses given, n_robots is {n}")
+        g = self.goals
+        if g.mode == "table":
+            if len(g.candidates) != n:
+                raise ConfigError(f"goals.candidates: need one candidate list per goal ({n}), "
+                                  f"got {len(g.candidates)}")
+            if not g.combos:
+                raise ConfigError("goals.combos: mode 'table' needs at least one combo")
+            for i, c in enumerate(g.combos):
+                if len(c) != n or any(not 0 <= k < len(g.candidates[j]) for j, k in enumerate(c)):
+                    raise ConfigError(f"goals.combos[{i}]: {c} must hold {n} indices into the "
+                                      "candidate lists")
+        if g.mode == "fixed" and len(g.positions) != n:
+            raise ConfigError(f"goals.positions: {len(g.positions)} given, n_robots is {n}")
+        if self.obstacles.radius_min > self.obstacles.radius_max:
+            raise ConfigError("obstacles.radius_min must not exceed obstacles.radius_max")
+
+
+_SECTION_TYPES = {name: tp for name, tp in typing.get_type_hints(ScenarioConfig).items()
+                  if dataclasses.is_dataclass(tp)}
+_SECTIONS = set(_SECTION_TYPES)
+
+
+def scenario_names() -> list[str]:
+    """Bundled scenario names (``random`` is used as ``random-N``)."""
+    files = resources.files("mrtanav.scenarios")
+    return sorted(p.name[:-5] for p in files.iterdir() if p.name.endswith(".yaml"))
+
+
+def _read_yaml(name_or_path: str | Path) -> tuple[dict[str, Any], dict[str, Any]]:
+    text, extra = None, {}
+    path = Path(name_or_path)
+    if path.suffix in (".yaml", ".yml") or path.exists():
+        if not path.is_file():
+            raise ConfigError(f"scenario file {str(path)!r} does not exist")
+        text = path.read_text()
+    else:
+        name = str(name_or_path)
+        m = re.fullmatch(r"random-(\d+)", name)
+        if m:
+            name, extra = "random", {"n_robots": int(m.group(1))}
+        res = resources.files("mrtanav.scenarios") / f"{name}.yaml"
+        if not res.is_file():
+            raise ConfigError(f"unknown scenario {str(name_or_path)!r}; bundled: "
+                              f"{[n if n != 'random' else 'random-N' for n in scenario_names()]} "
+                              "or a path to a .yaml file")
+        text = res.read_text()
+    data = yaml.safe_load(text) or {}
+    if not isinstance(data, dict):
+        raise ConfigError(f"scenario {str(name_or_path)!r}: top level must be a mapping")
+    return data, extra
+
+
+def _field_names(section: str) -> set[str]:
+    return {f.name for f in dataclasses.fields(_SECTION_TYPES[section])}
+
+
+def apply_overrides(data: dict[str, Any], overrides: dict[str, Any]) -> dict[str, Any]:
+    """Apply flat overrides: a top-level key (``n_robots``), ``<section>_<key>``
+    (``lidar_noise_std``), or a key that exists in exactly one section (``T_max``, ``E_g``)."""
+    data = {k: (dict(v) if isinstance(v, dict) else v) for k, v in data.items()}
+    top = {f.name for f in dataclasses.fields(ScenarioConfig)}
+    for key, value in overrides.items():
+        if key in top and key not in _SECTIONS:
+            data[key] = value
+            continue
+        target = None
+        for sec in sorted(_SECTIONS, key=len, reverse=True):
+            if key.startswith(sec + "_") and key[len(sec) + 1:] in _field_names(sec):
+                target = (sec, key[len(sec) + 1:])
+                break
+        if target is None:
+            owners = [s for s in _SECTIONS if key in _field_names(s)]
+            if len(owners) == 1:
+                target = (owners[0], key)
+            elif len(owners) > 1:
+                raise ConfigError(f"override {key!r} is ambiguous: it exists in sections {sorted(owners)};"
+                                  f" write <section>_{key}")
+        if target is None:
+            raise ConfigError(f"unknown override {key!r}; use a top-level key {sorted(top - _SECTIONS)}, "
+                              f"<section>_<key> with sections {sorted(_SECTIONS)}, or a key unique to "
+                              "one section")
+        sec, k = target
+        data.setdefault(sec, {})
+        data[sec] = dict(data[sec])
+        data[sec][k] = value
+    return data
+
+
+def load_scenario(scenario: str | Path | ScenarioConfig | dict = "paper", **overrides: Any) -> ScenarioConfig:
+    """Load and validate a scenario by bundled name, YAML path, dict or config object."""
+    if isinstance(scenario, ScenarioConfig):
+        data: dict[str, Any] = to_dict(scenario)
+    elif isinstance(scenario, dict):
+        data = dict(scenario)
+    else:
+        data, extra = _read_yaml(scenario)
+        data.update(extra)
+    data = apply_overrides(data, overrides)
+    return from_dict(ScenarioConfig, data)

@@ -1,0 +1,150 @@
+"""Goal schedule and start poses (paper Sec. 5.1; seed-code-facts 1.4, 2.1-2.3).
+
+All draws are batched over the environments that need them and use the env's generator.
+"""
+
+from __future__ import annotations
+
+import torch
+
+from mrtanav.env.config import ScenarioConfig
+from mrtanav.utils.config import ConfigError
+
+_TRIES = 64  # candidate layouts drawn per environment and round of rejection sampling
+_ROUNDS = 200
+
+
+def _free_box(cfg: ScenarioConfig, clearance: float) -> tuple[float, float, float, float]:
+    a = cfg.geometry.arena
+    return a.xmin + clearance, a.xmax - clearance, a.ymin + clearance, a.ymax - clearance
+
+
+def _static_clear(cfg: ScenarioConfig, xy: torch.Tensor, clearance: float) -> torch.Tensor:
+    """True where points (..., 2) keep ``clearance`` from the configured boxes and circles."""
+    ok = torch.ones(xy.shape[:-1], dtype=torch.bool, device=xy.device)
+    for cx, cy, hx, hy in cfg.geometry.boxes:
+        q = (xy - xy.new_tensor([cx, cy])).abs() - xy.new_tensor([hx, hy])
+        ok &= q.clamp_min(0).norm(dim=-1) + q.max(-1).values.clamp_max(0) >= clearance
+    for cx, cy, r in cfg.geometry.circles:
+        ok &= (xy - xy.new_tensor([cx, cy])).norm(dim=-1) - r >= clearance
+    return ok
+
+
+def sample_points(cfg: ScenarioConfig, n_envs: int, n_points: int, clearance: float,
+                  min_sep: float, generator: torch.Generator, device: torch.device,
+                  avoid: torch.Tensor | None = None, avoid_dist: float = 0.0,
+                  avoid_circles: torch.Tensor | None = None) -> torch.Tensor:
+    """Rejection-sample ``n_points`` points per environment, ``min_sep`` apart, ``clearance`` from
+    the walls and static shapes, ``avoid_dist`` from points ``avoid`` (E, A, 2) and clear of circles
+    ``avoid_circles`` (E, C, 3) by ``clearance``. Batched: each round draws ``_TRIES`` layouts for
+    every environment still unresolved."""
+    x0, x1, y0, y1 = _free_box(cfg, clearance)
+    if x0 >= x1 or y0 >= y1:
+        raise ConfigError(f"clearance {clearance} leaves no free space in the arena")
+    out = torch.zeros(n_envs, n_points, 2, device=device)
+    todo = torch.ones(n_envs, dtype=torch.bool, device=device)
+    lo = torch.tensor([x0, y0], device=device)
+    span = torch.tensor([x1 - x0, y1 - y0], device=device)
+    eye = torch.eye(n_points, dtype=torch.bool, device=device)
+    for _ in range(_ROUNDS):
+        idx = todo.nonzero().squeeze(-1)
+        if idx.numel() == 0:
+            return out
+        e = idx.numel()
+        pts = lo + span * torch.rand(e, _TRIES, n_points, 2, generator=generator, device=device)
+        ok = _static_clear(cfg, pts, clearance).all(-1)
+        if n_points > 1:
+            d = (pts.unsqueeze(-2) - pts.unsqueeze(-3)).norm(dim=-1).masked_fill(eye, float("inf"))
+            ok &= (d >= min_sep).flatten(-2).all(-1)
+        if avoid is not None and avoid.shape[1] > 0:
+            da = (pts.unsqueeze(-2) - avoid[idx].unsqueeze(1).unsqueeze(1)).norm(dim=-1)
+            ok &= (da >= avoid_dist).flatten(-2).all(-1)
+        if avoid_circles is not None and avoid_circles.shape[1] > 0:
+            c = avoid_circles[idx].unsqueeze(1).unsqueeze(1)
+            dc = (pts.unsqueeze(-2) - c[..., :2]).norm(dim=-1) - c[..., 2]
+            ok &= (dc >= clearance).flatten(-2).all(-1)
+        found = ok.any(-1)
+        first = ok.float().argmax(-1)
+        chosen = pts[torch.arange(e, device=device), first]
+        sel = idx[found]
+        out[sel] = chosen[found]
+        todo[sel] = False
+    raise ConfigError(f"could not place {n_points} points with separation {min_sep} and clearance "
+                      f"{clearance} after {_ROUNDS * _TRIES} tries; relax the scenario's spacing")
+
+
+class GoalSchedule:
+    """Draws goals (and, for random scenarios, starts and obstacles) per environment.
+
+    Rule (Sec. 5.1, seed-code-facts 2.3): before an episode, new goals are drawn if the previous
+    episode ended with every robot on a unique goal, or if ``E_g`` episodes have been played with
+    the current goals. ``combo`` (B,) records the table row in use (-1 for other modes).
+    """
+
+    def __init__(self, cfg: ScenarioConfig, n_envs: int, device: torch.device):
+        self.cfg, self.B, self.device = cfg, n_envs, device
+        g = cfg.goals
+        self.combo = torch.full((n_envs,), -1, dtype=torch.long, device=device)
+        self.episodes_with_goals = torch.zeros(n_envs, dtype=torch.long, device=device)
+        self.goals = torch.zeros(n_envs, cfg.n_robots, 2, device=device)
+        if g.mode == "table":
+            # table[c, k] = position of goal k in combo c
+            cand = [torch.tensor(c, dtype=torch.float32, device=device) for c in g.candidates]
+            combos = torch.tensor(g.combos, dtype=torch.long, device=device)
+            self.table = torch.stack([cand[k][combos[:, k]] for k in range(cfg.n_robots)], 1)
+        n_obs = cfg.obstacles.count
+        self.obstacles = torch.zeros(n_envs, n_obs, 3, device=device)
+        s = cfg.starts
+        self.fixed_starts = (torch.tensor(s.poses, dtype=torch.float32, device=device)
+                             if s.mode == "fixed" else None)
+
+    def draw_goals(self, mask: torch.Tensor, generator: torch.Generator,
+                   starts: torch.Tensor | None) -> None:
+        """Draw new goals (and random obstacles) for environments ``mask`` (B,)."""
+        idx = mask.nonzero().squeeze(-1)
+        if idx.numel() == 0:
+            return
+        cfg, g, n = self.cfg, self.cfg.goals, self.cfg.n_robots
+        if cfg.obstacles.count > 0:
+            o = cfg.obstacles
+            centres = sample_points(cfg, idx.numel(), o.count, o.radius_max + 0.05, 2 * o.radius_max,
+                                    generator, self.device)
+            radii = o.radius_min + (o.radius_max - o.radius_min) * torch.rand(
+                idx.numel(), o.count, 1, generator=generator, device=self.device)
+            self.obstacles[idx] = torch.cat((centres, radii), -1)
+        if g.mode == "table":
+            c = torch.randint(0, self.table.shape[0], (idx.numel(),), generator=generator, device=self.device)
+            self.combo[idx] = c
+            self.goals[idx] = self.table[c]
+        elif g.mode == "fixed":
+            self.goals[idx] = torch.tensor(g.positions, dtype=torch.float32, device=self.device)
+        else:
+            avoid = None if starts is None or cfg.starts.mode == "random" else starts[idx, :, :2]
+            self.goals[idx] = sample_points(
+                cfg, idx.numel(), n, g.wall_clearance, g.min_separation, generator, self.device,
+                avoid=avoid, avoid_dist=g.min_start_distance,
+                avoid_circles=self.obstacles[idx] if cfg.obstacles.count else None)
+        self.episodes_with_goals[idx] = 0
+
+    def draw_starts(self, mask: torch.Tensor, generator: torch.Generator) -> torch.Tensor:
+        """Start poses (B, N, 3) for environments ``mask`` (rows of other envs are zeros)."""
+        out = torch.zeros(self.B, self.cfg.n_robots, 3, device=self.device)
+        idx = mask.nonzero().squeeze(-1)
+        if idx.numel() == 0:
+            return out
+        if self.fixed_starts is not None:
+            out[idx] = self.fixed_starts
+            return out
+        s, g = self.cfg.starts, self.cfg.goals
+        xy = sample_points(self.cfg, idx.numel(), self.cfg.n_robots, s.wall_clearance, s.min_separation,
+                           generator, self.device, avoid=self.goals[idx], avoid_dist=g.min_start_distance,
+                           avoid_circles=self.obstacles[idx] if self.cfg.obstacles.count else None)
+        yaw = (torch.rand(idx.numel(), self.cfg.n_robots, 1, generator=generator, device=self.device)
+               * 2 - 1) * torch.pi
+        out[idx] = torch.cat((xy, yaw), -1)
+        return out
+
+    def end_episodes(self, mask: torch.Tensor, all_unique: torch.Tensor) -> torch.Tensor:
+        """Count finished episodes ``mask`` (B,); return which envs need new goals (Sec. 5.1 rule)."""
+        self.episodes_with_goals = self.episodes_with_goals + mask.long()
+        return mask & (all_unique | (self.episodes_with_goals >= self.cfg.goals.E_g))

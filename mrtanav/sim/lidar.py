@@ -1,0 +1,94 @@
+"""LDS-01 lidar model: batched ray casting of B x N robots x R beams in one pass."""
+
+from __future__ import annotations
+
+import math
+
+import torch
+
+from mrtanav.sim.config import LidarConfig
+from mrtanav.sim.geometry import ray_arena, ray_boxes, ray_circles
+
+_POOL_MIN_BATCH = 1 << 16  # readings per scan from which the pool is used
+_POOL_FACTOR = 4  # pool size = 4 x readings per scan
+_POOL_REFRESH = 64  # scans between redraws of the pool
+
+
+class Lidar:
+    """360-beam scanner mounted ``offset`` m behind each robot's reference point.
+
+    Beam k points ``2 pi k / beams`` rad counter-clockwise from the heading. A reading is the hit
+    distance plus Gaussian noise (sigma ``noise_std``), clamped to ``[range_min, range_max]``; a
+    beam with no return within ``range_max`` reads exactly ``range_max`` (the authors replace
+    Gazebo's ``inf`` by 3.5).
+
+    Noise: drawing 737k fresh normals per step (1024 envs x 2 robots x 360 beams) costs more than
+    the whole ray cast on a CPU (torch's generator is single-threaded), so scans of >= 65,536
+    readings read their noise from a pool of 4x that many standard-normal samples at a random
+    offset per scan, and the pool is redrawn every 64 scans. Each reading is still N(0, sigma^2); readings of different steps are
+    independent whenever their windows do not overlap. Small batches draw fresh noise.
+    """
+
+    def __init__(self, cfg: LidarConfig, device: torch.device, dtype: torch.dtype = torch.float32):
+        self.cfg = cfg
+        angles = torch.arange(cfg.beams, device=device, dtype=torch.float64) * (2 * math.pi / cfg.beams)
+        self.cos_b = torch.cos(angles).to(dtype)
+        self.sin_b = torch.sin(angles).to(dtype)
+        self._pool: torch.Tensor | None = None
+        self._pool_age = 0
+
+    def origins(self, poses: torch.Tensor) -> torch.Tensor:
+        """Lidar centres (..., 2) of robots at ``poses`` (..., 3)."""
+        c, s = torch.cos(poses[..., 2]), torch.sin(poses[..., 2])
+        return torch.stack((poses[..., 0] - self.cfg.offset * c, poses[..., 1] - self.cfg.offset * s), -1)
+
+    def cast(self, poses: torch.Tensor, bounds: torch.Tensor | None, boxes: torch.Tensor | None,
+             circles: torch.Tensor | None) -> torch.Tensor:
+        """Exact (noise-free, unclipped) hit distances (B, N, R) from each robot's lidar.
+
+        ``boxes`` is (B or 1, M, 4); ``circles`` (B, N, M, 3) holds, per observing robot, every
+        circle it can see (static, moving and the other robots' housings); padding circles have
+        a NaN radius.
+        """
+        yaw = poses[..., 2:3]
+        cy, sy = torch.cos(yaw), torch.sin(yaw)
+        dx = cy * self.cos_b - sy * self.sin_b  # (B, N, R) = cos(yaw + beam angle)
+        dy = sy * self.cos_b + cy * self.sin_b
+        o = self.origins(poses)
+        ox, oy = o[..., 0:1], o[..., 1:2]
+        t = torch.full_like(dx, float("inf")) if bounds is None else ray_arena(ox, oy, dx, dy, bounds)
+        if boxes is not None and boxes.shape[-2] > 0:
+            t = torch.minimum(t, ray_boxes(ox, oy, dx, dy, boxes[:, None, None]))
+        if circles is not None and circles.shape[-2] > 0:
+            t = torch.minimum(t, ray_circles(ox, oy, dx, dy, circles))
+        return t
+
+    def _noise(self, shape: torch.Size, like: torch.Tensor, generator: torch.Generator | None) -> torch.Tensor:
+        n = math.prod(shape)
+        if n < _POOL_MIN_BATCH:
+            return torch.randn(shape, generator=generator, device=like.device, dtype=like.dtype)
+        if self._pool is None or self._pool_age >= _POOL_REFRESH or self._pool.numel() < _POOL_FACTOR * n:
+            size = max(_POOL_FACTOR * n, 0 if self._pool is None else self._pool.numel())
+            self._pool = torch.randn(size, generator=generator, device=like.device, dtype=like.dtype)
+            self._pool_age = 0
+        self._pool_age += 1
+        size = self._pool.numel()
+        start = int(torch.randint(0, size - n + 1, (1,), generator=generator, device=like.device))
+        return self._pool[start:start + n].view(shape)
+
+    def measure(self, hits: torch.Tensor, generator: torch.Generator | None) -> torch.Tensor:
+        """Turn exact hit distances into LDS-01 readings (noise, min/max range)."""
+        cfg = self.cfg
+        r = hits.clamp_max(cfg.range_max)
+        if cfg.noise_std > 0:
+            # noise only on real returns: the factor is 1 below range_max, 0 for "no return"
+            factor = ((cfg.range_max - hits) * 1e6).clamp(0.0, 1.0)
+            r = r + (cfg.noise_std * self._noise(hits.shape, hits, generator)) * factor
+        return r.clamp(cfg.range_min, cfg.range_max)
+
+    def state_dict(self) -> dict[str, torch.Tensor | int | None]:
+        """Noise-pool state, so that a resumed run draws the same noise."""
+        return {"pool": self._pool, "pool_age": self._pool_age}
+
+    def load_state_dict(self, state: dict) -> None:
+        self._pool, self._pool_age = state["pool"], int(state["pool_age"])

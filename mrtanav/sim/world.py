@@ -1,0 +1,207 @@
+"""Batched world state: B environments x N Turtlebot3 robots, static and moving obstacles.
+
+No Python loop over environments, robots or beams: every call works on whole tensors.
+"""
+
+from __future__ import annotations
+
+import torch
+
+from mrtanav.sim.config import GeometryConfig, LidarConfig, RobotConfig
+from mrtanav.sim.geometry import arena_distance, box_distance, circle_distance
+from mrtanav.sim.kinematics import rate_limit, unicycle_step
+from mrtanav.sim.lidar import Lidar
+
+
+class Simulator:
+    """Differential-drive robots in a fenced arena with boxes, circles and moving circles.
+
+    State (read-only from outside): ``poses`` (B, N, 3) x, y, yaw; ``velocity`` (B, N, 2) actual
+    (v, w); ``circles`` (B, Mc, 3) with ``circle_valid`` (B, Mc) (static circles may differ per
+    environment, e.g. random obstacles); ``mover_pos`` (B, Mm, 2).
+    """
+
+    def __init__(self, num_envs: int, n_robots: int, robot: RobotConfig, lidar: LidarConfig,
+                 geometry: GeometryConfig, device: torch.device | str = "cpu",
+                 dtype: torch.dtype = torch.float32, max_circles: int | None = None,
+                 compile: bool = False):
+        self.B, self.N = int(num_envs), int(n_robots)
+        self.robot, self.geometry = robot, geometry
+        self.device, self.dtype = torch.device(device), dtype
+        dev, B, N = self.device, self.B, self.N
+        a = geometry.arena
+        self.bounds = torch.tensor([a.xmin, a.xmax, a.ymin, a.ymax], device=dev, dtype=dtype)
+        self.boxes = torch.tensor(geometry.boxes, device=dev, dtype=dtype).reshape(1, -1, 4)
+        mc = max(len(geometry.circles), max_circles or 0)
+        self.circles = torch.zeros(B, mc, 3, device=dev, dtype=dtype)
+        self.circle_valid = torch.zeros(B, mc, device=dev, dtype=torch.bool)
+        if geometry.circles:
+            k = len(geometry.circles)
+            self.circles[:, :k] = torch.tensor(geometry.circles, device=dev, dtype=dtype)
+            self.circle_valid[:, :k] = True
+        self._init_movers()
+        self.lidar = Lidar(lidar, dev, dtype)
+        # torch.compile fuses the ~40 element-wise ops of a full scan into one loop (about 6x
+        # faster on a CPU); partial scans (auto-reset of a few envs) vary in size and stay eager.
+        self._cast_full = torch.compile(self.lidar.cast, dynamic=False) if compile else self.lidar.cast
+        self.poses = torch.zeros(B, N, 3, device=dev, dtype=dtype)
+        self.velocity = torch.zeros(B, N, 2, device=dev, dtype=dtype)
+        eye = torch.eye(N, device=dev, dtype=torch.bool)
+        self._eye = eye
+        # other_idx[i] = indices of the robots other than i, in index order: (N, N-1)
+        self.other_idx = torch.arange(N, device=dev).repeat(N, 1)[~eye].reshape(N, N - 1)
+
+    # ----------------------------------------------------------------- movers
+    def _init_movers(self) -> None:
+        movers, dev, dt, B = self.geometry.movers, self.device, self.dtype, self.B
+        m = len(movers)
+        self.mover_radius = torch.tensor([mv.radius for mv in movers], device=dev, dtype=dt)
+        self._mover_p0 = torch.tensor([mv.position if mv.mode == "bounce" else mv.waypoints[0]
+                                       for mv in movers], device=dev, dtype=dt).reshape(m, 2)
+        self._mover_v0 = torch.tensor([mv.velocity for mv in movers], device=dev, dtype=dt).reshape(m, 2)
+        self.mover_is_wp = torch.tensor([mv.mode == "waypoints" for mv in movers], device=dev)
+        self.mover_speed = torch.tensor([mv.speed for mv in movers], device=dev, dtype=dt)
+        p = max([len(mv.waypoints) for mv in movers] + [1])
+        wp = torch.zeros(m, p, 2, device=dev, dtype=dt)
+        nwp = torch.ones(m, device=dev, dtype=torch.long)
+        for i, mv in enumerate(movers):  # config-time loop over obstacles, not a hot path
+            if mv.waypoints:
+                wp[i, : len(mv.waypoints)] = torch.tensor(mv.waypoints, device=dev, dtype=dt)
+                nwp[i] = len(mv.waypoints)
+        self.mover_wp, self.mover_nwp = wp, nwp
+        self.mover_pos = self._mover_p0.expand(B, m, 2).clone()
+        self.mover_vel = self._mover_v0.expand(B, m, 2).clone()
+        self.mover_target = torch.ones(B, m, device=dev, dtype=torch.long) % nwp.clamp_min(1)
+
+    def _step_movers(self, dt: float) -> None:
+        if self.mover_pos.shape[1] == 0:
+            return
+        # waypoint loops: head for the current target at constant speed, advance when reached
+        tgt = self.mover_wp[torch.arange(self.mover_wp.shape[0], device=self.device), self.mover_target]
+        to = tgt - self.mover_pos
+        dist = to.norm(dim=-1, keepdim=True)
+        step = (self.mover_speed * dt).unsqueeze(-1)
+        wp_vel = to / dist.clamp_min(1e-9) * self.mover_speed.unsqueeze(-1)
+        arrive = (dist <= step).squeeze(-1) & self.mover_is_wp
+        wp_pos = torch.where(dist <= step, tgt, self.mover_pos + wp_vel * dt)
+        self.mover_target = torch.where(arrive, (self.mover_target + 1) % self.mover_nwp, self.mover_target)
+        # bouncing movers: constant velocity, reflected by the arena's inner faces
+        pos = self.mover_pos + self.mover_vel * dt
+        r = self.mover_radius.unsqueeze(-1)
+        lo = torch.stack((self.bounds[0], self.bounds[2])) + r
+        hi = torch.stack((self.bounds[1], self.bounds[3])) - r
+        vel = torch.where((pos < lo) & (self.mover_vel < 0) | (pos > hi) & (self.mover_vel > 0),
+                          -self.mover_vel, self.mover_vel)
+        pos = torch.minimum(torch.maximum(pos, lo), hi)
+        is_wp = self.mover_is_wp.unsqueeze(-1)
+        self.mover_pos = torch.where(is_wp, wp_pos, pos)
+        self.mover_vel = torch.where(is_wp, wp_vel, vel)
+
+    # ---------------------------------------------------------------- queries
+    def surface_distance(self, xy: torch.Tensor | None = None) -> torch.Tensor:
+        """Distance (B, N) from robot reference points to the nearest wall / obstacle surface."""
+        xy = self.poses[..., :2] if xy is None else xy
+        d = arena_distance(xy, self.bounds)
+        if self.boxes.shape[1] > 0:
+            d = torch.minimum(d, box_distance(xy, self.boxes.unsqueeze(1)).min(-1).values)
+        if self.circles.shape[1] > 0:
+            dc = circle_distance(xy, self.circles.unsqueeze(1))
+            dc = torch.where(self.circle_valid.unsqueeze(1), dc, torch.full_like(dc, float("inf")))
+            d = torch.minimum(d, dc.min(-1).values)
+        if self.mover_pos.shape[1] > 0:
+            mc = torch.cat((self.mover_pos, self.mover_radius.expand(self.B, -1).unsqueeze(-1)), -1)
+            d = torch.minimum(d, circle_distance(xy, mc.unsqueeze(1)).min(-1).values)
+        return d
+
+    def robot_distances(self, xy: torch.Tensor | None = None) -> torch.Tensor:
+        """Centre distances (B, N, N) between robots; ``inf`` on the diagonal."""
+        xy = self.poses[..., :2] if xy is None else xy
+        d = (xy.unsqueeze(2) - xy.unsqueeze(1)).norm(dim=-1)
+        return d.masked_fill(self._eye, float("inf"))
+
+    def scan_hits(self, env_idx: torch.Tensor | None = None) -> torch.Tensor:
+        """Exact lidar hit distances (B, N, R): walls, boxes, circles, movers and other robots.
+
+        With ``env_idx`` (E,) only those environments are scanned: (E, N, R).
+        """
+        cfg, N = self.lidar.cfg, self.N
+        sel = (lambda x: x) if env_idx is None else (lambda x: x[env_idx])
+        poses = sel(self.poses)
+        B = poses.shape[0]
+        parts = []
+        if self.circles.shape[1] > 0:
+            circles, valid = sel(self.circles), sel(self.circle_valid)
+            radius = torch.where(valid, circles[..., 2], torch.zeros_like(circles[..., 2]))
+            circ = torch.cat((circles[..., :2], radius.unsqueeze(-1)), -1)
+            parts.append(circ.unsqueeze(1).expand(B, N, -1, 3))
+        if self.mover_pos.shape[1] > 0:
+            mc = torch.cat((sel(self.mover_pos), self.mover_radius.expand(B, -1).unsqueeze(-1)), -1)
+            parts.append(mc.unsqueeze(1).expand(B, N, -1, 3))
+        if N > 1 and cfg.robot_scan_radius > 0:
+            yaw = poses[..., 2]
+            hx = poses[..., 0] - cfg.robot_scan_offset * torch.cos(yaw)
+            hy = poses[..., 1] - cfg.robot_scan_offset * torch.sin(yaw)
+            housing = torch.stack((hx, hy, torch.full_like(hx, cfg.robot_scan_radius)), -1)
+            parts.append(housing[:, self.other_idx])  # (B, N, N-1, 3): the others' LDS housings
+        circles = torch.cat(parts, dim=2) if parts else None
+        cast = self._cast_full if env_idx is None else self.lidar.cast
+        return cast(poses, self.bounds, self.boxes, circles)
+
+    def scan(self, generator: torch.Generator | None = None, env_idx: torch.Tensor | None = None
+             ) -> torch.Tensor:
+        """LDS-01 readings (B, N, R) in metres (noise and range limits applied); see
+        :meth:`scan_hits` for ``env_idx``."""
+        return self.lidar.measure(self.scan_hits(env_idx), generator)
+
+    # ------------------------------------------------------------------ state
+    def reset_envs(self, mask: torch.Tensor, poses: torch.Tensor) -> None:
+        """Put the robots of environments ``mask`` (B,) at ``poses`` (B, N, 3); zero their velocity
+        and restart their moving obstacles."""
+        m3 = mask.view(-1, 1, 1)
+        self.poses = torch.where(m3, poses.to(self.dtype), self.poses)
+        self.velocity = torch.where(m3, torch.zeros_like(self.velocity), self.velocity)
+        if self.mover_pos.shape[1] > 0:
+            self.mover_pos = torch.where(m3, self._mover_p0.expand_as(self.mover_pos), self.mover_pos)
+            self.mover_vel = torch.where(m3, self._mover_v0.expand_as(self.mover_vel), self.mover_vel)
+            self.mover_target = torch.where(mask.view(-1, 1), torch.ones_like(self.mover_target)
+                                            % self.mover_nwp, self.mover_target)
+
+    def set_circles(self, mask: torch.Tensor, circles: torch.Tensor, valid: torch.Tensor) -> None:
+        """Replace the static circles of environments ``mask`` (B,) by ``circles`` (B, Mc, 3)."""
+        self.circles = torch.where(mask.view(-1, 1, 1), circles.to(self.dtype), self.circles)
+        self.circle_valid = torch.where(mask.view(-1, 1), valid, self.circle_valid)
+
+    def step(self, v_cmd: torch.Tensor, w_cmd: torch.Tensor, dt: float,
+             frozen: torch.Tensor | None = None) -> None:
+        """Advance all environments by ``dt`` seconds under commands (B, N) in m/s and rad/s.
+
+        Commands are clipped to the robot's limits; ``frozen`` robots (B, N) get (0, 0). The period
+        is split into ``substeps`` so that no robot moves more than ``v_max dt / substeps`` between
+        contact checks (0.013 m by default, far below a 0.15 m wall). A sub-step that would push a
+        robot's body disc deeper into a surface or another robot's disc is not taken and that
+        robot's velocity drops to zero (robots stop on contact instead of passing through).
+        """
+        rc = self.robot
+        v_cmd = v_cmd.to(self.dtype).clamp(-rc.v_max, rc.v_max)
+        w_cmd = w_cmd.to(self.dtype).clamp(-rc.w_max, rc.w_max)
+        if frozen is not None:
+            v_cmd = v_cmd.masked_fill(frozen, 0.0)
+            w_cmd = w_cmd.masked_fill(frozen, 0.0)
+        h = dt / rc.substeps
+        body = rc.body_radius
+        for _ in range(rc.substeps):  # fixed small count; each iteration is batched over B x N
+            v = rate_limit(self.velocity[..., 0], v_cmd, rc.lin_acc_max, h)
+            w = rate_limit(self.velocity[..., 1], w_cmd, rc.ang_acc_max, h)
+            new = unicycle_step(self.poses, v, w, h)
+            blocked = torch.zeros_like(v, dtype=torch.bool)
+            if body > 0:
+                old_s, new_s = self.surface_distance(), self.surface_distance(new[..., :2])
+                blocked = (new_s < body) & (new_s < old_s)
+                if self.N > 1:
+                    old_r = self.robot_distances().min(-1).values
+                    new_r = self.robot_distances(new[..., :2]).min(-1).values
+                    blocked = blocked | ((new_r < 2 * body) & (new_r < old_r))
+            self.poses = torch.where(blocked.unsqueeze(-1), self.poses, new)
+            zero = torch.zeros_like(v)
+            self.velocity = torch.stack((torch.where(blocked, zero, v), torch.where(blocked, zero, w)), -1)
+            self._step_movers(h)

@@ -1,0 +1,1 @@
+"""Small shared helpers (config validation, atomic files); no simulation or RL code."""
