@@ -123,7 +123,7 @@ def from_dict(cls: type[T], data: Mapping[str, Any] | None, prefix: str = "") ->
     if unknown:
         where = f"{prefix}." if prefix else ""
         raise ConfigError(
-            f"unknown key {where}{unknown[0]!r}; allowed keys: {sorted(fields)}")
+            f"unknown key '{where}{unknown[0]}'; allowed keys: {sorted(fields)}")
     kwargs = {}
     for name, value in data.items():
         key = f"{prefix}.{name}" if prefix else name

@@ -1,0 +1,76 @@
+"""Command line: ``mrtanav demo`` (more commands arrive with the trainer and evaluation)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+
+import torch
+
+
+def _demo(args: argparse.Namespace) -> int:
+    import mrtanav
+    from mrtanav.env.episode import OUTCOME_NAMES
+    from mrtanav.env.rules import CATEGORY_NAMES
+    from mrtanav.policies import NearestGoalPolicy
+    from mrtanav.utils.perf import tune_malloc
+
+    tune_malloc()
+    torch.set_num_threads(max(1, torch.get_num_threads()))
+    env = mrtanav.make_vec_env(args.scenario, num_envs=args.envs, seed=args.seed)
+    policy = NearestGoalPolicy(env.K)
+    obs, _ = env.reset()
+    outcomes: dict[str, int] = {}
+    cats: dict[str, int] = {}
+    episodes, t0 = 0, time.perf_counter()
+    for _ in range(args.steps):
+        obs, _, _, _, info = env.step(policy.act(obs))
+        if "episode" in info:
+            ep = info["episode"]
+            episodes += len(ep["env"])
+            for o, c in zip(ep["outcome"].tolist(), ep["category"].tolist()):
+                outcomes[OUTCOME_NAMES[o]] = outcomes.get(OUTCOME_NAMES[o], 0) + 1
+                if c:
+                    cats[CATEGORY_NAMES[c]] = cats.get(CATEGORY_NAMES[c], 0) + 1
+    wall = time.perf_counter() - t0
+    sim_s = args.steps * env.dt * args.envs
+    print(f"scenario {args.scenario}: scripted nearest-goal controller, {args.envs} envs x {env.N} robots")
+    print(f"{args.steps * args.envs * env.N:,} robot-steps ({sim_s / 3600:.2f} simulated h) in {wall:.1f} s")
+    print(f"| episodes | {episodes} |")
+    for k in ("success", "collision", "timeout"):
+        print(f"| {k} | {100 * outcomes.get(k, 0) / max(episodes, 1):.1f}% |")
+    for k in ("A", "B", "C"):
+        print(f"| Category {k} | {100 * cats.get(k, 0) / max(episodes, 1):.1f}% |")
+    print("(this controller allocates nothing: Category B/C collisions are expected; the learned "
+          "policy arrives with the trainer)")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="mrtanav", description="Multi-robot task allocation and navigation")
+    sub = p.add_subparsers(dest="command", required=True)
+    d = sub.add_parser("demo", help="run a scripted controller on a scenario and print episode outcomes")
+    d.add_argument("--scenario", default="paper-test")
+    d.add_argument("--envs", type=int, default=64)
+    d.add_argument("--steps", type=int, default=1500)
+    d.add_argument("--seed", type=int, default=0)
+    d.set_defaults(func=_demo)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    for name in ("envs", "steps"):
+        if getattr(args, name, 1) < 1:
+            print(f"mrtanav: --{name} must be >= 1, got {getattr(args, name)}", file=sys.stderr)
+            return 2
+    try:
+        return args.func(args)
+    except (ValueError, KeyError) as err:
+        print(f"mrtanav: error: {err}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())
