@@ -10,8 +10,8 @@ import torch
 from mrtanav.env.config import ScenarioConfig
 from mrtanav.utils.config import ConfigError
 
-_TRIES = 64  # candidate layouts drawn per environment and round of rejection sampling
-_ROUNDS = 200
+_TRIES = 256  # candidates per point and environment
+_ROUNDS = 100
 
 
 def _free_box(cfg: ScenarioConfig, clearance: float) -> tuple[float, float, float, float]:
@@ -34,43 +34,44 @@ def sample_points(cfg: ScenarioConfig, n_envs: int, n_points: int, clearance: fl
                   min_sep: float, generator: torch.Generator, device: torch.device,
                   avoid: torch.Tensor | None = None, avoid_dist: float = 0.0,
                   avoid_circles: torch.Tensor | None = None) -> torch.Tensor:
-    """Rejection-sample ``n_points`` points per environment, ``min_sep`` apart, ``clearance`` from
-    the walls and static shapes, ``avoid_dist`` from points ``avoid`` (E, A, 2) and clear of circles
-    ``avoid_circles`` (E, C, 3) by ``clearance``. Batched: each round draws ``_TRIES`` layouts for
-    every environment still unresolved."""
+    """Place ``n_points`` points per environment, ``min_sep`` apart, ``clearance`` from the walls
+    and static shapes, ``avoid_dist`` from points ``avoid`` (E, A, 2) and ``clearance`` from the
+    surfaces of circles ``avoid_circles`` (E, C, 3).
+
+    Random sequential placement, batched over environments: point p draws ``_TRIES`` candidates
+    per environment and keeps the first valid one; an environment where no candidate fits starts
+    over (up to ``_ROUNDS`` times).
+    """
     x0, x1, y0, y1 = _free_box(cfg, clearance)
     if x0 >= x1 or y0 >= y1:
         raise ConfigError(f"clearance {clearance} leaves no free space in the arena")
-    out = torch.zeros(n_envs, n_points, 2, device=device)
-    todo = torch.ones(n_envs, dtype=torch.bool, device=device)
     lo = torch.tensor([x0, y0], device=device)
     span = torch.tensor([x1 - x0, y1 - y0], device=device)
-    eye = torch.eye(n_points, dtype=torch.bool, device=device)
+    out = torch.zeros(n_envs, n_points, 2, device=device)
+    todo = torch.arange(n_envs, device=device)
     for _ in range(_ROUNDS):
-        idx = todo.nonzero().squeeze(-1)
-        if idx.numel() == 0:
+        e = todo.numel()
+        if e == 0:
             return out
-        e = idx.numel()
-        pts = lo + span * torch.rand(e, _TRIES, n_points, 2, generator=generator, device=device)
-        ok = _static_clear(cfg, pts, clearance).all(-1)
-        if n_points > 1:
-            d = (pts.unsqueeze(-2) - pts.unsqueeze(-3)).norm(dim=-1).masked_fill(eye, float("inf"))
-            ok &= (d >= min_sep).flatten(-2).all(-1)
-        if avoid is not None and avoid.shape[1] > 0:
-            da = (pts.unsqueeze(-2) - avoid[idx].unsqueeze(1).unsqueeze(1)).norm(dim=-1)
-            ok &= (da >= avoid_dist).flatten(-2).all(-1)
-        if avoid_circles is not None and avoid_circles.shape[1] > 0:
-            c = avoid_circles[idx].unsqueeze(1).unsqueeze(1)
-            dc = (pts.unsqueeze(-2) - c[..., :2]).norm(dim=-1) - c[..., 2]
-            ok &= (dc >= clearance).flatten(-2).all(-1)
-        found = ok.any(-1)
-        first = ok.float().argmax(-1)
-        chosen = pts[torch.arange(e, device=device), first]
-        sel = idx[found]
-        out[sel] = chosen[found]
-        todo[sel] = False
+        placed = torch.zeros(e, 0, 2, device=device)
+        ok_env = torch.ones(e, dtype=torch.bool, device=device)
+        for _p in range(n_points):  # loop over the few points of a layout, batched over envs
+            cand = lo + span * torch.rand(e, _TRIES, 2, generator=generator, device=device)
+            ok = _static_clear(cfg, cand, clearance)
+            if placed.shape[1] > 0:
+                ok &= ((cand.unsqueeze(2) - placed.unsqueeze(1)).norm(dim=-1) >= min_sep).all(-1)
+            if avoid is not None and avoid.shape[1] > 0:
+                ok &= ((cand.unsqueeze(2) - avoid[todo].unsqueeze(1)).norm(dim=-1) >= avoid_dist).all(-1)
+            if avoid_circles is not None and avoid_circles.shape[1] > 0:
+                c = avoid_circles[todo].unsqueeze(1)
+                ok &= ((cand.unsqueeze(2) - c[..., :2]).norm(dim=-1) - c[..., 2] >= clearance).all(-1)
+            ok_env &= ok.any(-1)
+            first = ok.float().argmax(-1)
+            placed = torch.cat((placed, cand[torch.arange(e, device=device), first].unsqueeze(1)), 1)
+        out[todo[ok_env]] = placed[ok_env]
+        todo = todo[~ok_env]
     raise ConfigError(f"could not place {n_points} points with separation {min_sep} and clearance "
-                      f"{clearance} after {_ROUNDS * _TRIES} tries; relax the scenario's spacing")
+                      f"{clearance} in {_ROUNDS} attempts; relax the scenario's spacing")
 
 
 class GoalSchedule:
