@@ -33,11 +33,11 @@ class MRTAParallelEnv(ParallelEnv):
         self._trails: list[np.ndarray] = []
         self._scan: np.ndarray | None = None
 
-    @functools.lru_cache(maxsize=None)  # noqa: B019 - one space object per agent, as PettingZoo asks
+    @functools.cache  # noqa: B019 - one space object per agent, as PettingZoo asks
     def observation_space(self, agent: str) -> spaces.Space:
         return self.env.single_observation_space
 
-    @functools.lru_cache(maxsize=None)  # noqa: B019
+    @functools.cache  # noqa: B019
     def action_space(self, agent: str) -> spaces.Space:
         return self.env.single_action_space
 

@@ -8,7 +8,7 @@ import numpy as np
 import torch
 
 from mrtanav.env import observation as obs_mod
-from mrtanav.env.config import ScenarioConfig, load_scenario
+from mrtanav.env.config import ScenarioConfig
 from mrtanav.env.episode import COLLISION, SUCCESS, TIMEOUT, EpisodeTracker
 from mrtanav.env.goals import GoalSchedule
 from mrtanav.env.reward import collision_reward, other_robot_reward, progress_reward, time_reward

@@ -25,8 +25,9 @@ class Lidar:
     Noise: drawing 737k fresh normals per step (1024 envs x 2 robots x 360 beams) costs more than
     the whole ray cast on a CPU (torch's generator is single-threaded), so scans of >= 65,536
     readings read their noise from a pool of 4x that many standard-normal samples at a random
-    offset per scan, and the pool is redrawn every 64 scans. Each reading is still N(0, sigma^2); readings of different steps are
-    independent whenever their windows do not overlap. Small batches draw fresh noise.
+    offset per scan, and the pool is redrawn every 64 scans. Each reading is still N(0, sigma^2);
+    readings of different steps are independent whenever their windows do not overlap. Small
+    batches draw fresh noise.
     """
 
     def __init__(self, cfg: LidarConfig, device: torch.device, dtype: torch.dtype = torch.float32):

@@ -52,3 +52,21 @@ def test_frozen_robots_do_not_move():
     s = _sim()
     s.step(torch.tensor([[0.2]]), torch.tensor([[1.0]]), 0.2, frozen=torch.tensor([[True]]))
     assert s.poses[0, 0].tolist() == [0.0, 0.0, 0.0]
+
+
+def test_no_tunnelling_through_a_thin_wall_or_robot():
+    # a 0.15 m thick wall at x = 1 and full speed toward it for 10 s: the robot stops at its body
+    geo = GeometryConfig(boxes=[(1.0, 0.0, 0.075, 1.0)])
+    s = Simulator(1, 1, RobotConfig(), LidarConfig(noise_std=0.0), geo)
+    s.reset_envs(torch.tensor([True]), torch.zeros(1, 1, 3))
+    for _ in range(50):
+        s.step(torch.tensor([[0.26]]), torch.tensor([[0.0]]), 0.2)
+    x = s.poses[0, 0, 0].item()
+    assert 0.925 - 0.15 - 0.014 < x < 0.925 - 0.15 and s.velocity[0, 0, 0].item() == 0.0
+    # two robots driving into each other stop with their discs touching, never passing
+    s = Simulator(1, 2, RobotConfig(), LidarConfig(noise_std=0.0), GeometryConfig())
+    s.reset_envs(torch.tensor([True]), torch.tensor([[[-0.5, 0.0, 0.0], [0.5, 0.0, math.pi]]]))
+    for _ in range(50):
+        s.step(torch.full((1, 2), 0.26), torch.zeros(1, 2), 0.2)
+    gap = (s.poses[0, 1, 0] - s.poses[0, 0, 0]).item()
+    assert 0.3 - 1e-6 <= gap < 0.3 + 0.027  # stops before a 2 x 0.013 m sub-step would overlap

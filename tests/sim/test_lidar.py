@@ -87,3 +87,14 @@ def test_moving_obstacle_is_seen_and_moves():
     s.step(torch.zeros(1, 1), torch.zeros(1, 1), 0.2)
     assert s.mover_pos[0, 0, 0].item() == pytest.approx(1.1, abs=1e-5)
     assert s.scan()[0, 0, 0].item() == pytest.approx(1.064, abs=1e-5)
+
+
+def test_waypoint_mover_loops_and_bounce_reflects():
+    wp = MoverConfig(radius=0.1, mode="waypoints", waypoints=[(0.0, 0.0), (1.0, 0.0)], speed=0.5)
+    bo = MoverConfig(radius=0.1, mode="bounce", position=(1.6, 0.0), velocity=(0.5, 0.0))
+    s = _sim([[-1.0, -1.0, 0.0]], movers=[wp, bo])
+    for _ in range(20):  # 4 s at 0.5 m/s along a 1 m leg: out and back
+        s.step(torch.zeros(1, 1), torch.zeros(1, 1), 0.2)
+    assert s.mover_pos[0, 0].tolist() == pytest.approx([0.0, 0.0], abs=0.026)  # within one sub-step
+    assert s.mover_vel[0, 1, 0].item() < 0  # bounced off x = 1.85 - 0.1
+    assert s.mover_pos[0, 1, 0].item() <= 1.75 + 1e-6

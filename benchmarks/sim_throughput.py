@@ -1,0 +1,66 @@
+"""Simulator + env throughput: random actions on the paper scenario (prints JSON).
+
+    python benchmarks/sim_throughput.py [--envs 1 64 1024 4096] [--repeats 5] [--no-compile]
+
+For each batch size: warm-up steps, then ``repeats`` timed runs of ``steps`` env steps; reports the
+median env-steps/s and robot-steps/s, eager and with ``compile=True`` (torch.compile of the lidar
+cast), plus ns per robot-beam to show that the cost grows linearly with envs x robots x beams.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import statistics
+import time
+
+import torch
+
+import mrtanav
+from mrtanav.utils.perf import tune_malloc
+
+
+def measure(num_envs: int, compile_: bool, repeats: int, steps: int, seed: int = 0) -> dict:
+    env = mrtanav.make_vec_env("paper", num_envs=num_envs, seed=seed, compile=compile_)
+    env.reset()
+    g = torch.Generator().manual_seed(seed)
+    actions = [torch.randint(0, env.K, (num_envs, env.N, 2), generator=g) for _ in range(16)]
+    for i in range(10):
+        env.step(actions[i % 16])
+    rates = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        for i in range(steps):
+            env.step(actions[i % 16])
+        rates.append(steps / (time.perf_counter() - t0))
+    env_steps = statistics.median(rates)
+    robot_steps = env_steps * num_envs * env.N
+    return {"num_envs": num_envs, "compile": compile_, "env_steps_per_s": round(env_steps, 1),
+            "robot_steps_per_s": round(robot_steps),
+            "ns_per_robot_beam": round(1e9 / (robot_steps * env.cfg.lidar.beams), 3),
+            "runs_robot_steps_per_s": [round(r * num_envs * env.N) for r in rates]}
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--envs", type=int, nargs="+", default=[1, 64, 1024, 4096])
+    p.add_argument("--repeats", type=int, default=5)
+    p.add_argument("--no-compile", action="store_true")
+    args = p.parse_args()
+    torch.set_num_threads(os.cpu_count() or 1)
+    malloc_tuned = tune_malloc()
+    results = []
+    for compile_ in ([False] if args.no_compile else [False, True]):
+        for b in args.envs:
+            steps = max(20, min(400, 20000 // b))
+            results.append(measure(b, compile_, args.repeats, steps))
+    print(json.dumps({"benchmark": "sim_throughput", "scenario": "paper", "robots_per_env": 2,
+                      "torch": torch.__version__, "threads": torch.get_num_threads(),
+                      "cpu": platform.processor() or platform.machine(), "malloc_tuned": malloc_tuned,
+                      "repeats": args.repeats, "results": results}, indent=1))
+
+
+if __name__ == "__main__":
+    main()
