@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import torch
 
@@ -12,6 +13,15 @@ from mrtanav.sim.geometry import ray_arena, ray_boxes, ray_circles
 _POOL_MIN_BATCH = 1 << 16  # readings per scan from which the pool is used
 _POOL_FACTOR = 4  # pool size = 4 x readings per scan
 _POOL_REFRESH = 64  # scans between redraws of the pool
+
+
+def readings(hits: torch.Tensor, noise: torch.Tensor, std: float, range_min: float,
+             range_max: float) -> torch.Tensor:
+    """Readings from exact hits and standard-normal ``noise``: noise only on real returns (the
+    factor is 1 below ``range_max`` and 0 for "no return"), then clamped to the sensor's range."""
+    factor = ((range_max - hits) * 1e6).clamp(0.0, 1.0)
+    r = hits.clamp_max(range_max) + (std * noise) * factor
+    return r.clamp(range_min, range_max)
 
 
 class Lidar:
@@ -77,15 +87,14 @@ class Lidar:
         start = int(torch.randint(0, size - n + 1, (1,), generator=generator, device=like.device))
         return self._pool[start:start + n].view(shape)
 
-    def measure(self, hits: torch.Tensor, generator: torch.Generator | None) -> torch.Tensor:
-        """Turn exact hit distances into LDS-01 readings (noise, min/max range)."""
+    def measure(self, hits: torch.Tensor, generator: torch.Generator | None,
+                readings_fn: Callable | None = None) -> torch.Tensor:
+        """Turn exact hit distances into LDS-01 readings (noise, min/max range).
+
+        ``readings_fn`` replaces :func:`readings` (e.g. by a compiled copy)."""
         cfg = self.cfg
-        r = hits.clamp_max(cfg.range_max)
-        if cfg.noise_std > 0:
-            # noise only on real returns: the factor is 1 below range_max, 0 for "no return"
-            factor = ((cfg.range_max - hits) * 1e6).clamp(0.0, 1.0)
-            r = r + (cfg.noise_std * self._noise(hits.shape, hits, generator)) * factor
-        return r.clamp(cfg.range_min, cfg.range_max)
+        noise = self._noise(hits.shape, hits, generator) if cfg.noise_std > 0 else torch.zeros_like(hits)
+        return (readings_fn or readings)(hits, noise, cfg.noise_std, cfg.range_min, cfg.range_max)
 
     def state_dict(self) -> dict[str, torch.Tensor | int | None]:
         """Noise-pool state, so that a resumed run draws the same noise."""

@@ -10,7 +10,7 @@ import torch
 from mrtanav.sim.config import GeometryConfig, LidarConfig, RobotConfig
 from mrtanav.sim.geometry import arena_distance, box_distance, circle_distance
 from mrtanav.sim.kinematics import rate_limit, unicycle_step
-from mrtanav.sim.lidar import Lidar
+from mrtanav.sim.lidar import Lidar, readings
 
 
 class Simulator:
@@ -44,6 +44,7 @@ class Simulator:
         # torch.compile fuses the ~40 element-wise ops of a full scan into one loop (about 6x
         # faster on a CPU); partial scans (auto-reset of a few envs) vary in size and stay eager.
         self._cast_full = torch.compile(self.lidar.cast, dynamic=False) if compile else self.lidar.cast
+        self._readings_full = torch.compile(readings, dynamic=False) if compile else readings
         self.poses = torch.zeros(B, N, 3, device=dev, dtype=dtype)
         self.velocity = torch.zeros(B, N, 2, device=dev, dtype=dtype)
         eye = torch.eye(N, device=dev, dtype=torch.bool)
@@ -151,7 +152,8 @@ class Simulator:
              ) -> torch.Tensor:
         """LDS-01 readings (B, N, R) in metres (noise and range limits applied); see
         :meth:`scan_hits` for ``env_idx``."""
-        return self.lidar.measure(self.scan_hits(env_idx), generator)
+        fn = self._readings_full if env_idx is None else readings
+        return self.lidar.measure(self.scan_hits(env_idx), generator, fn)
 
     # ------------------------------------------------------------------ state
     def reset_envs(self, mask: torch.Tensor, poses: torch.Tensor) -> None:
@@ -189,19 +191,24 @@ class Simulator:
             w_cmd = w_cmd.masked_fill(frozen, 0.0)
         h = dt / rc.substeps
         body = rc.body_radius
+        old_s = self.surface_distance() if body > 0 else None
+        old_r = self.robot_distances().min(-1).values if body > 0 and self.N > 1 else None
         for _ in range(rc.substeps):  # fixed small count; each iteration is batched over B x N
             v = rate_limit(self.velocity[..., 0], v_cmd, rc.lin_acc_max, h)
             w = rate_limit(self.velocity[..., 1], w_cmd, rc.ang_acc_max, h)
             new = unicycle_step(self.poses, v, w, h)
             blocked = torch.zeros_like(v, dtype=torch.bool)
             if body > 0:
-                old_s, new_s = self.surface_distance(), self.surface_distance(new[..., :2])
+                new_s = self.surface_distance(new[..., :2])
                 blocked = (new_s < body) & (new_s < old_s)
-                if self.N > 1:
-                    old_r = self.robot_distances().min(-1).values
+                if old_r is not None:
                     new_r = self.robot_distances(new[..., :2]).min(-1).values
                     blocked = blocked | ((new_r < 2 * body) & (new_r < old_r))
             self.poses = torch.where(blocked.unsqueeze(-1), self.poses, new)
+            if body > 0:  # distances at the accepted poses seed the next sub-step's check
+                old_s = torch.where(blocked, old_s, new_s)
+                if old_r is not None:
+                    old_r = self.robot_distances().min(-1).values if bool(blocked.any()) else new_r
             zero = torch.zeros_like(v)
             self.velocity = torch.stack((torch.where(blocked, zero, v), torch.where(blocked, zero, w)), -1)
             self._step_movers(h)
