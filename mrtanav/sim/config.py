@@ -24,7 +24,7 @@ class RobotConfig:
     lin_acc_max: float | None = spec(None, range=(1e-6, None), doc="m/s^2; null = no limit")
     ang_acc_max: float | None = spec(None, range=(1e-6, None), doc="rad/s^2; null = no limit")
     body_radius: float = spec(0.15, range=(0.0, 1.0))
-    substeps: int = spec(4, range=(1, 1000), doc="physics sub-steps per control period")
+    substeps: int = spec(2, range=(1, 1000), doc="physics sub-steps per control period")
 
 
 @dataclass(frozen=True)

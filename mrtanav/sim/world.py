@@ -179,7 +179,8 @@ class Simulator:
 
         Commands are clipped to the robot's limits; ``frozen`` robots (B, N) get (0, 0). The period
         is split into ``substeps`` so that no robot moves more than ``v_max dt / substeps`` between
-        contact checks (0.013 m by default, far below a 0.15 m wall). A sub-step that would push a
+        contact checks (0.026 m by default, a sixth of a 0.15 m wall; two robots close at most
+        0.052 m per sub-step against 0.3 m of combined body). A sub-step that would push a
         robot's body disc deeper into a surface or another robot's disc is not taken and that
         robot's velocity drops to zero (robots stop on contact instead of passing through).
         """

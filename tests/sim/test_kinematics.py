@@ -41,7 +41,7 @@ def test_commands_are_clipped_to_waffle_limits():
 
 
 def test_acceleration_limit_ramps_velocity():
-    s = _sim(lin_acc_max=0.5, substeps=4)
+    s = _sim(lin_acc_max=0.5, substeps=4)  # explicit: the default is 2
     s.step(torch.tensor([[0.26]]), torch.tensor([[0.0]]), 0.2)
     # 4 sub-steps of 0.05 s at 0.5 m/s^2: v = 0.025, 0.05, 0.075, 0.1 -> x = 0.05 * 0.25
     assert s.velocity[0, 0, 0].item() == pytest.approx(0.1)
@@ -62,11 +62,11 @@ def test_no_tunnelling_through_a_thin_wall_or_robot():
     for _ in range(50):
         s.step(torch.tensor([[0.26]]), torch.tensor([[0.0]]), 0.2)
     x = s.poses[0, 0, 0].item()
-    assert 0.925 - 0.15 - 0.014 < x < 0.925 - 0.15 and s.velocity[0, 0, 0].item() == 0.0
+    assert 0.925 - 0.15 - 0.027 < x < 0.925 - 0.15 and s.velocity[0, 0, 0].item() == 0.0
     # two robots driving into each other stop with their discs touching, never passing
     s = Simulator(1, 2, RobotConfig(), LidarConfig(noise_std=0.0), GeometryConfig())
     s.reset_envs(torch.tensor([True]), torch.tensor([[[-0.5, 0.0, 0.0], [0.5, 0.0, math.pi]]]))
     for _ in range(50):
         s.step(torch.full((1, 2), 0.26), torch.zeros(1, 2), 0.2)
     gap = (s.poses[0, 1, 0] - s.poses[0, 0, 0]).item()
-    assert 0.3 - 1e-6 <= gap < 0.3 + 0.027  # stops before a 2 x 0.013 m sub-step would overlap
+    assert 0.3 - 1e-6 <= gap < 0.3 + 0.053  # stops before a 2 x 0.026 m sub-step would overlap

@@ -95,6 +95,6 @@ def test_waypoint_mover_loops_and_bounce_reflects():
     s = _sim([[-1.0, -1.0, 0.0]], movers=[wp, bo])
     for _ in range(20):  # 4 s at 0.5 m/s along a 1 m leg: out and back
         s.step(torch.zeros(1, 1), torch.zeros(1, 1), 0.2)
-    assert s.mover_pos[0, 0].tolist() == pytest.approx([0.0, 0.0], abs=0.026)  # within one sub-step
+    assert s.mover_pos[0, 0].tolist() == pytest.approx([0.0, 0.0], abs=0.051)  # within one sub-step
     assert s.mover_vel[0, 1, 0].item() < 0  # bounced off x = 1.85 - 0.1
     assert s.mover_pos[0, 1, 0].item() <= 1.75 + 1e-6
