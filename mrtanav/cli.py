@@ -6,8 +6,6 @@ import argparse
 import sys
 import time
 
-import torch
-
 
 def _demo(args: argparse.Namespace) -> int:
     import mrtanav
@@ -17,7 +15,6 @@ def _demo(args: argparse.Namespace) -> int:
     from mrtanav.utils.perf import tune_malloc
 
     tune_malloc()
-    torch.set_num_threads(max(1, torch.get_num_threads()))
     env = mrtanav.make_vec_env(args.scenario, num_envs=args.envs, seed=args.seed)
     policy = NearestGoalPolicy(env.K)
     obs, _ = env.reset()

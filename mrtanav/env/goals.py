@@ -8,6 +8,7 @@ from __future__ import annotations
 import torch
 
 from mrtanav.env.config import ScenarioConfig
+from mrtanav.sim.geometry import box_distance, circle_distance
 from mrtanav.utils.config import ConfigError
 
 _TRIES = 256  # candidates per point and environment
@@ -22,11 +23,10 @@ def _free_box(cfg: ScenarioConfig, clearance: float) -> tuple[float, float, floa
 def _static_clear(cfg: ScenarioConfig, xy: torch.Tensor, clearance: float) -> torch.Tensor:
     """True where points (..., 2) keep ``clearance`` from the configured boxes and circles."""
     ok = torch.ones(xy.shape[:-1], dtype=torch.bool, device=xy.device)
-    for cx, cy, hx, hy in cfg.geometry.boxes:
-        q = (xy - xy.new_tensor([cx, cy])).abs() - xy.new_tensor([hx, hy])
-        ok &= q.clamp_min(0).norm(dim=-1) + q.max(-1).values.clamp_max(0) >= clearance
-    for cx, cy, r in cfg.geometry.circles:
-        ok &= (xy - xy.new_tensor([cx, cy])).norm(dim=-1) - r >= clearance
+    if cfg.geometry.boxes:
+        ok &= (box_distance(xy, xy.new_tensor(cfg.geometry.boxes)) >= clearance).all(-1)
+    if cfg.geometry.circles:
+        ok &= (circle_distance(xy, xy.new_tensor(cfg.geometry.circles)) >= clearance).all(-1)
     return ok
 
 
@@ -63,8 +63,7 @@ def sample_points(cfg: ScenarioConfig, n_envs: int, n_points: int, clearance: fl
             if avoid is not None and avoid.shape[1] > 0:
                 ok &= ((cand.unsqueeze(2) - avoid[todo].unsqueeze(1)).norm(dim=-1) >= avoid_dist).all(-1)
             if avoid_circles is not None and avoid_circles.shape[1] > 0:
-                c = avoid_circles[todo].unsqueeze(1)
-                ok &= ((cand.unsqueeze(2) - c[..., :2]).norm(dim=-1) - c[..., 2] >= clearance).all(-1)
+                ok &= (circle_distance(cand, avoid_circles[todo].unsqueeze(1)) >= clearance).all(-1)
             ok_env &= ok.any(-1)
             first = ok.float().argmax(-1)
             placed = torch.cat((placed, cand[torch.arange(e, device=device), first].unsqueeze(1)), 1)

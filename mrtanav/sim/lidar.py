@@ -59,7 +59,7 @@ class Lidar:
 
         ``boxes`` is (B or 1, M, 4); ``circles`` (B, N, M, 3) holds, per observing robot, every
         circle it can see (static, moving and the other robots' housings); padding circles have
-        a NaN radius.
+        radius 0 and are never hit.
         """
         yaw = poses[..., 2:3]
         cy, sy = torch.cos(yaw), torch.sin(yaw)

@@ -208,8 +208,8 @@ class Simulator:
             self.poses = torch.where(blocked.unsqueeze(-1), self.poses, new)
             if body > 0:  # distances at the accepted poses seed the next sub-step's check
                 old_s = torch.where(blocked, old_s, new_s)
-                if old_r is not None:
-                    old_r = self.robot_distances().min(-1).values if bool(blocked.any()) else new_r
+                if old_r is not None:  # recomputed: a blocked robot changes its neighbours' distances
+                    old_r = self.robot_distances().min(-1).values
             zero = torch.zeros_like(v)
             self.velocity = torch.stack((torch.where(blocked, zero, v), torch.where(blocked, zero, w)), -1)
             self._step_movers(h)
