@@ -1,4 +1,4 @@
-"""Command line: ``mrtanav demo`` (more commands arrive with the trainer and evaluation)."""
+"""Command line: ``mrtanav train`` and ``mrtanav demo``."""
 
 from __future__ import annotations
 
@@ -22,7 +22,7 @@ def _demo(args: argparse.Namespace) -> int:
     cats: dict[str, int] = {}
     episodes, t0 = 0, time.perf_counter()
     for _ in range(args.steps):
-        obs, _, _, _, info = env.step(policy.act(obs))
+        obs, _, _, _, info = env.step(policy.act(obs).actions)
         if "episode" in info:
             ep = info["episode"]
             episodes += len(ep["env"])
@@ -44,6 +44,44 @@ def _demo(args: argparse.Namespace) -> int:
     return 0
 
 
+def _train(args: argparse.Namespace) -> int:
+    from mrtanav.train.run import train
+    from mrtanav.utils.perf import tune_malloc
+
+    tune_malloc()
+    try:
+        trainer = train(args.config, args.out, steps=args.steps, seed=args.seed, device=args.device,
+                        resume=args.resume, quiet=args.quiet)
+    except KeyboardInterrupt:
+        return 130
+    c = trainer.counters
+    print(f"trained {c.iteration} iterations, {c.robot_steps:,} robot-steps in {c.wall_time_s:.0f} s; "
+          f"checkpoint and policy in {args.out}")
+    return 0
+
+
+def _positive(name: str):
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be an integer, got {text!r}") from None
+        if value < 1:
+            raise argparse.ArgumentTypeError(f"{name} must be >= 1, got {value}")
+        return value
+    return parse
+
+
+def _seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--seed must be an integer, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"--seed must be >= 0, got {value}")
+    return value
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="mrtanav", description="Multi-robot task allocation and navigation")
     sub = p.add_subparsers(dest="command", required=True)
@@ -53,6 +91,16 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--steps", type=int, default=1500)
     d.add_argument("--seed", type=int, default=0)
     d.set_defaults(func=_demo)
+    t = sub.add_parser("train", help="train the paper's policy with PPO (Algorithm 1)")
+    t.add_argument("config", help="training config: a YAML path or a bundled name (paper, fast)")
+    t.add_argument("--out", required=True, help="run folder: checkpoint, policy, progress.csv, tb/")
+    t.add_argument("--steps", type=_positive("--steps"), default=None,
+                   help="robot-steps to train in total (default: the config's run.total_steps)")
+    t.add_argument("--seed", type=_seed, default=None, help="seed (default: the config's run.seed)")
+    t.add_argument("--device", choices=("cpu", "cuda", "auto"), default=None)
+    t.add_argument("--resume", action="store_true", help="continue the run in --out from its checkpoint")
+    t.add_argument("--quiet", action="store_true", help="no progress bar")
+    t.set_defaults(func=_train)
     return p
 
 

@@ -15,6 +15,7 @@ from mrtanav.env.reward import collision_reward, other_robot_reward, progress_re
 from mrtanav.env.rules import collisions, episode_category, reach_goals
 from mrtanav.env.spaces import action_space, observation_space
 from mrtanav.sim.world import Simulator
+from mrtanav.utils.state import generator_state, load_tensor_state, tensor_state
 
 
 def action_values(actions: torch.Tensor, K: int) -> torch.Tensor:
@@ -132,6 +133,12 @@ class MRTAVecEnv:
         scan = self.sim.scan(self.generator, env_idx=idx) / self.cfg.observation.lidar_norm
         obs_mod.reset_stack_(self.lidar_stack, idx, scan)
 
+    def observe(self) -> dict[str, torch.Tensor]:
+        """The current observation (what the last ``reset``/``step`` returned)."""
+        if not self._started:
+            raise RuntimeError("call reset() before observe()")
+        return self._obs()
+
     def _obs(self) -> dict[str, torch.Tensor]:
         t_norm = self.t.float() * self.dt / self.T_max
         return obs_mod.build_observation(self.goal_stack, self.lidar_stack, t_norm, self.prev_action,
@@ -227,6 +234,33 @@ class MRTAVecEnv:
             else:
                 self._pending_goals = self._pending_goals | new_goals
         return obs, reward, terminated, truncated, info
+
+    # -------------------------------------------------------------- snapshot
+    def state_dict(self) -> dict[str, torch.Tensor]:
+        """Everything that determines the next steps (world, goals, stacks, trackers, RNG), as
+        tensors, for exact resume of training. Restore with :meth:`load_state_dict`."""
+        if not self._started:
+            raise RuntimeError("call reset() before state_dict()")
+        state = {**tensor_state(self, "env"), **tensor_state(self.sim, "sim"),
+                 **tensor_state(self.schedule, "schedule"), **tensor_state(self.tracker, "tracker"),
+                 "rng.env": generator_state(self.generator)}
+        lidar = self.sim.lidar.state_dict()
+        state["lidar.pool_age"] = torch.tensor(int(lidar["pool_age"]))
+        if lidar["pool"] is not None:
+            state["lidar.pool"] = lidar["pool"].clone()
+        return state
+
+    def load_state_dict(self, state: dict[str, torch.Tensor]) -> None:
+        """Restore a :meth:`state_dict` taken from an env of the same scenario and size."""
+        if not self._started:
+            self.reset()  # creates the per-episode tensors so that names and shapes can be checked
+        for prefix, obj in (("env", self), ("sim", self.sim), ("schedule", self.schedule),
+                            ("tracker", self.tracker)):
+            load_tensor_state(obj, prefix, state)
+        self.generator.set_state(state["rng.env"].clone())
+        pool = state.get("lidar.pool")
+        self.sim.lidar.load_state_dict({"pool": None if pool is None else pool.to(self.device).clone(),
+                                        "pool_age": int(state["lidar.pool_age"])})
 
     def close(self) -> None:
         """Nothing to release (kept for the Gymnasium-style API)."""

@@ -4,9 +4,18 @@ from __future__ import annotations
 
 import torch
 
+from mrtanav.policies.base import Observation, PolicyOutput, batch_dims
+
+
+def value_to_index(c: torch.Tensor, K: int) -> torch.Tensor:
+    """Inverse of Eq. (3)-(4): value in [-1, 1] -> nearest class index in [0, K)."""
+    return ((c.clamp(-1, 1) + 1) * K / 2 - 0.5).round().long().clamp(0, K - 1)
+
 
 class RandomPolicy:
-    """Uniformly random class indices for both heads."""
+    """Uniformly random class indices for both heads (seeded; ignores ``deterministic``)."""
+
+    name = "random"
 
     def __init__(self, K: int = 17, seed: int | None = None, device: str | torch.device = "cpu"):
         self.K = K
@@ -14,9 +23,11 @@ class RandomPolicy:
         if seed is not None:
             self.generator.manual_seed(seed)
 
-    def act(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
-        b, n = obs["o_aux"].shape[:2]
-        return torch.randint(0, self.K, (b, n, 2), generator=self.generator, device=obs["o_aux"].device)
+    def act(self, obs: Observation, deterministic: bool = True) -> PolicyOutput:
+        b, n = batch_dims(obs)
+        dev = obs["o_aux"].device
+        actions = torch.randint(0, self.K, (b, n, 2), generator=self.generator, device=self.generator.device)
+        return PolicyOutput(actions=actions.to(dev))
 
 
 class NearestGoalPolicy:
@@ -26,17 +37,16 @@ class NearestGoalPolicy:
     pick the same goal) and avoids nothing.
     """
 
+    name = "nearest-goal"
+
     def __init__(self, K: int = 17, heading_norm: float = torch.pi, gain: float = 2.0):
         self.K, self.heading_norm, self.gain = K, heading_norm, gain
 
-    def _index(self, c: torch.Tensor) -> torch.Tensor:
-        """Inverse of Eq. (3)-(4): value in [-1, 1] -> nearest class index."""
-        return ((c.clamp(-1, 1) + 1) * self.K / 2 - 0.5).round().long().clamp(0, self.K - 1)
-
-    def act(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
+    def act(self, obs: Observation, deterministic: bool = True) -> PolicyOutput:
         frame = obs["o_e"][:, :, -1]  # (B, N, 2, G): newest distances and headings
         k = frame[:, :, 0].argmin(-1, keepdim=True)
         heading = torch.gather(frame[:, :, 1], -1, k).squeeze(-1) * self.heading_norm  # radians
         w = (self.gain * heading / torch.pi).clamp(-1, 1)
         v = torch.cos(heading).clamp_min(0.0) ** 4
-        return torch.stack((self._index(v), self._index(w)), -1)
+        actions = torch.stack((value_to_index(v, self.K), value_to_index(w, self.K)), -1)
+        return PolicyOutput(actions=actions)

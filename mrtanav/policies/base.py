@@ -1,0 +1,49 @@
+"""The one interface every controller implements, learned or scripted.
+
+A policy maps the environment's observation dict (tensors with leading dims (B, N), see
+:func:`mrtanav.env.observation.build_observation`) to class indices (B, N, 2) for the linear and
+angular heads (Eq. 3-4). Each robot acts on its own observation only (decentralized execution).
+Learned policies also return the log-probability of the chosen actions under the policy, the
+policy entropy and the value estimate; scripted ones leave those ``None``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
+
+import torch
+
+Observation = dict[str, torch.Tensor]
+
+
+@dataclass
+class PolicyOutput:
+    """What :meth:`Policy.act` returns; all tensors share the leading dims (B, N)."""
+
+    actions: torch.Tensor  # (B, N, 2) int64 class indices in [0, K)
+    log_prob: torch.Tensor | None = None  # (B, N) log pi(a | O) of the joint action (both heads)
+    entropy: torch.Tensor | None = None  # (B, N) entropy of the joint action distribution
+    value: torch.Tensor | None = None  # (B, N) V_phi(O)
+
+
+@runtime_checkable
+class Policy(Protocol):
+    """``act(obs, deterministic)``: ``deterministic=True`` is evaluation (argmax, Sec. 4.1.2),
+    ``False`` samples the categorical heads (training)."""
+
+    K: int
+    name: str
+
+    def act(self, obs: Observation, deterministic: bool = True) -> PolicyOutput: ...
+
+
+def batch_dims(obs: Observation) -> tuple[int, int]:
+    """(B, N) of an observation dict."""
+    b, n = obs["o_aux"].shape[:2]
+    return int(b), int(n)
+
+
+def flatten_obs(obs: Observation) -> Observation:
+    """Merge the (B, N) leading dims into one batch dim of B*N robot observations."""
+    return {k: v.reshape((-1,) + tuple(v.shape[2:])) for k, v in obs.items()}

@@ -1,0 +1,59 @@
+"""Save and load a learned policy (the network weights and what is needed to rebuild it).
+
+Training checkpoints (``mrtanav.train.checkpoint``) use the same ``model/`` tensors and
+``policy`` metadata, so :func:`load_policy` reads a policy file or a full checkpoint alike.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import torch
+
+from mrtanav.policies.actor_critic import ActorCriticPolicy
+from mrtanav.policies.networks import NetworkConfig, PaperActorCritic
+from mrtanav.utils.config import from_dict, to_dict
+from mrtanav.utils.tensorfile import TensorFileError, read_tensors, write_tensors
+
+POLICY_FORMAT = "mrtanav-policy-v1"
+CHECKPOINT_FORMAT = "mrtanav-checkpoint-v1"
+
+
+def policy_tensors(net: PaperActorCritic, weights: dict[str, torch.Tensor] | None = None
+                   ) -> tuple[dict[str, torch.Tensor], dict[str, str]]:
+    """``model/<param>`` tensors (``weights``, default the net's own) and the ``policy`` metadata
+    (dimensions and network config)."""
+    meta = {"n_robots": net.n_robots, "q": net.q, "beams": net.beams, "K": net.K, "network": to_dict(net.cfg)}
+    weights = net.state_dict() if weights is None else weights
+    return {f"model/{k}": v for k, v in weights.items()}, {"policy": json.dumps(meta)}
+
+
+def build_from(tensors: dict[str, torch.Tensor], meta: dict[str, str], path: Path | str,
+               device: str | torch.device = "cpu") -> PaperActorCritic:
+    try:
+        info = json.loads(meta["policy"])
+        net = PaperActorCritic(int(info["n_robots"]), int(info["q"]), int(info["beams"]), int(info["K"]),
+                               from_dict(NetworkConfig, info["network"], "network"))
+    except (KeyError, ValueError, TypeError) as err:
+        raise TensorFileError(f"{path}: policy description missing or invalid ({err})") from None
+    weights = {k[len("model/"):]: v for k, v in tensors.items() if k.startswith("model/")}
+    try:
+        net.load_state_dict(weights, strict=True)
+    except RuntimeError as err:
+        raise TensorFileError(f"{path}: weights do not fit the network ({err})") from None
+    return net.to(device)
+
+
+def save_policy(path: str | Path, net: PaperActorCritic, extra: dict[str, str] | None = None) -> None:
+    tensors, meta = policy_tensors(net)
+    write_tensors(path, tensors, {**meta, **(extra or {})}, POLICY_FORMAT)
+
+
+def load_policy(path: str | Path, device: str | torch.device = "cpu", seed: int = 0) -> ActorCriticPolicy:
+    """An :class:`ActorCriticPolicy` from a policy file or a training checkpoint."""
+    tensors, meta = read_tensors(path, (POLICY_FORMAT, CHECKPOINT_FORMAT))
+    net = build_from(tensors, meta, path, device)
+    gen = torch.Generator(device=device)
+    gen.manual_seed(seed)
+    return ActorCriticPolicy(net, gen)

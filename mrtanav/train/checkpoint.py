@@ -1,0 +1,93 @@
+"""Training checkpoints: one safetensors file with everything needed to continue exactly.
+
+Tensors: ``model/*`` (pi_theta and V_phi), ``optim/<i>/<key>`` (Adam moments and step counts),
+``env/*`` (the whole batched environment, see ``MRTAVecEnv.state_dict``) and ``rng/*`` (the
+sampling and shuffling generators). Metadata: the resolved training config (YAML), the counters
+and the optimizer's hyper-parameters (JSON). Written atomically; read back with a checksum, so a
+missing, truncated or corrupt checkpoint is refused (never a silent fresh start). Nothing is
+unpickled.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import torch
+import yaml
+
+from mrtanav.policies.io import CHECKPOINT_FORMAT, policy_tensors
+from mrtanav.policies.networks import PaperActorCritic
+from mrtanav.train.config import TrainConfig, load_train_config
+from mrtanav.utils.config import ConfigError, to_dict
+from mrtanav.utils.tensorfile import TensorFileError, read_tensors, write_tensors
+
+CHECKPOINT_NAME = "checkpoint.safetensors"
+
+
+@dataclass
+class Counters:
+    iteration: int = 0  # completed iterations
+    robot_steps: int = 0  # T x B x N per iteration, summed
+    samples: int = 0  # transitions that entered the loss (active robots)
+    wall_time_s: float = 0.0  # training wall time, summed over sessions
+
+
+def optimizer_tensors(sd: dict[str, Any]) -> tuple[dict[str, torch.Tensor], str]:
+    """Tensors and JSON param groups of an optimizer ``state_dict()``."""
+    tensors = {f"optim/{i}/{k}": v for i, st in sd["state"].items() for k, v in st.items()
+               if isinstance(v, torch.Tensor)}
+    return tensors, json.dumps(sd["param_groups"])
+
+
+def load_optimizer(opt: torch.optim.Optimizer, tensors: dict[str, torch.Tensor], groups_json: str) -> None:
+    """Restore from ``<i>/<key>`` tensors (the checkpoint's ``optim`` section) and JSON groups."""
+    state: dict[int, dict[str, torch.Tensor]] = {}
+    for key, value in tensors.items():
+        i, k = key.split("/", 1)
+        state.setdefault(int(i), {})[k] = value
+    n_params = sum(len(g["params"]) for g in opt.param_groups)
+    if state and len(state) != n_params:
+        raise ValueError(f"optimizer state covers {len(state)} parameters, the network has {n_params}")
+    groups = json.loads(groups_json)
+    for g in groups:
+        g["betas"] = tuple(g.get("betas", (0.9, 0.999)))
+    opt.load_state_dict({"state": state, "param_groups": groups})
+
+
+def save_checkpoint(path: str | Path, cfg: TrainConfig, net: PaperActorCritic, weights: dict[str, torch.Tensor],
+                    optim_state: dict[str, Any], env_state: dict[str, torch.Tensor], rng: dict[str, torch.Tensor],
+                    counters: Counters) -> None:
+    """Write ``weights`` (a state dict of ``net``'s architecture) and the rest of the state."""
+    model, policy_meta = policy_tensors(net, weights)
+    optim, groups = optimizer_tensors(optim_state)
+    tensors = {**model, **optim, **{f"env/{k}": v for k, v in env_state.items()},
+               **{f"rng/{k}": v for k, v in rng.items()}}
+    meta = {**policy_meta, "config": yaml.safe_dump(to_dict(cfg), sort_keys=False), "param_groups": groups,
+            "counters": json.dumps(vars(counters))}
+    write_tensors(path, tensors, meta, CHECKPOINT_FORMAT)
+
+
+@dataclass
+class Checkpoint:
+    cfg: TrainConfig
+    tensors: dict[str, torch.Tensor]
+    meta: dict[str, str]
+    counters: Counters
+
+    def section(self, prefix: str) -> dict[str, torch.Tensor]:
+        return {k[len(prefix) + 1:]: v for k, v in self.tensors.items() if k.startswith(prefix + "/")}
+
+
+def read_checkpoint(path: str | Path) -> Checkpoint:
+    """Read and verify a checkpoint; raises :class:`TensorFileError` with the reason."""
+    tensors, meta = read_tensors(path, CHECKPOINT_FORMAT)
+    try:
+        cfg = load_train_config(yaml.safe_load(meta["config"]))
+        counters = Counters(**json.loads(meta["counters"]))
+        json.loads(meta["param_groups"])
+    except (KeyError, TypeError, ValueError, ConfigError, yaml.YAMLError) as err:
+        raise TensorFileError(f"{path}: checkpoint metadata missing or invalid ({err})") from None
+    return Checkpoint(cfg, tensors, meta, counters)

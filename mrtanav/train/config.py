@@ -1,0 +1,119 @@
+"""Typed, validated training configuration (YAML under ``configs/``; bundled: ``paper``, ``fast``).
+
+Symbols follow the paper's Table 2: ``rollout_steps`` is T^th, ``lam`` is lambda, ``gamma``,
+``epochs`` E, ``clip_eps`` epsilon, ``c1``, ``c2`` and ``lr`` l_r. The environment constants of
+Table 2 (q, T_max, E_g, r_terminal, w_g, w_oth1, w_oth2, w_t, R) are scenario values, set in the
+``env.overrides`` mapping on top of a bundled or custom scenario.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from mrtanav.env.config import ScenarioConfig, load_scenario
+from mrtanav.policies.networks import NetworkConfig
+from mrtanav.utils.config import ConfigError, from_dict, spec, to_dict
+
+CONFIG_DIR = Path(__file__).resolve().parent.parent / "configs"
+
+
+@dataclass(frozen=True)
+class EnvConfig:
+    """Which scenario to train on, and how many environments run in parallel."""
+
+    scenario: str = spec("paper", doc="bundled scenario name or YAML path")
+    overrides: dict[str, Any] = spec(default_factory=dict, doc="flat scenario overrides (q, T_max, E_g, ...)")
+    num_envs: int = spec(10, range=(1, 1_000_000))
+    compile: bool = spec(False, doc="torch.compile the lidar ray cast (~30 s once; faster for many envs)")
+
+
+@dataclass(frozen=True)
+class PPOConfig:
+    """PPO, Algorithm 1 (Sec. 4.2, Table 2)."""
+
+    rollout_steps: int = spec(1100, range=(1, 1_000_000), doc="T^th: steps per env per iteration")
+    gamma: float = spec(0.98, range=(0.0, 1.0))
+    lam: float = spec(0.92, range=(0.0, 1.0), doc="GAE lambda")
+    epochs: int = spec(10, range=(1, 1000), doc="E")
+    clip_eps: float = spec(0.2, range=(0.0, 10.0), doc="epsilon of the clipped surrogate")
+    c1: float = spec(5.0, range=(0.0, 1e6), doc="value loss weight")
+    c2: float = spec(0.01, range=(0.0, 1e6), doc="entropy bonus weight")
+    lr: float = spec(5e-5, range=(0.0, 1.0), doc="Adam learning rate l_r")
+    lr_schedule: str = spec("constant", choices=("constant", "linear"), doc="linear: decay to lr_final")
+    lr_final: float = spec(0.0, range=(0.0, 1.0), doc="learning rate at the last iteration (linear)")
+    adam_eps: float = spec(1e-7, range=(0.0, 1.0), doc="Adam epsilon (authors' Keras default)")
+    minibatch_size: int = spec(256, range=(1, 10_000_000))
+    microbatch_size: int = spec(128, range=(1, 10_000_000),
+                                doc="compute chunk inside a minibatch (gradients accumulated; speed only)")
+    max_grad_norm: float | None = spec(None, range=(0.0, 1e9), doc="global gradient-norm clip; null = off")
+    reward_scale: float = spec(1.0, range=(1e-9, 1e9), doc="rewards are multiplied by this for learning")
+    bootstrap_truncated: bool = spec(True, doc="bootstrap V(final obs) at T_max time-outs")
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    """Budget, seed, device and bookkeeping."""
+
+    total_steps: int = spec(20_000_000, range=(1, 10**13), doc="robot-steps (samples) to collect")
+    seed: int = spec(0, range=(0, 2**63 - 1))
+    device: str = spec("cpu", choices=("cpu", "cuda", "auto"))
+    threads: int | None = spec(None, range=(1, 1024), doc="torch CPU threads; null = torch default")
+    checkpoint_every: int = spec(10, range=(1, 10**9), doc="iterations between checkpoints")
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    name: str = spec("custom")
+    description: str = spec("")
+    env: EnvConfig = field(default_factory=EnvConfig)
+    ppo: PPOConfig = field(default_factory=PPOConfig)
+    network: NetworkConfig = field(default_factory=NetworkConfig)
+    run: RunConfig = field(default_factory=RunConfig)
+
+    def scenario(self) -> ScenarioConfig:
+        """The validated scenario with ``env.overrides`` applied."""
+        try:
+            return load_scenario(self.env.scenario, **self.env.overrides)
+        except ConfigError as err:
+            raise ConfigError(f"env: {err}") from None
+        except FileNotFoundError as err:
+            raise ConfigError(f"env.scenario: {err}") from None
+
+    def with_run(self, **changes: Any) -> TrainConfig:
+        """A copy with ``run`` fields replaced (``None`` values are ignored), validated."""
+        run = {k: v for k, v in changes.items() if v is not None}
+        return from_dict(TrainConfig, {**to_dict(self), "run": {**to_dict(self.run), **run}})
+
+
+def config_names() -> list[str]:
+    return sorted(p.stem for p in CONFIG_DIR.glob("*.yaml"))
+
+
+def load_train_config(config: str | Path | dict | TrainConfig) -> TrainConfig:
+    """Load a training config by bundled name (``paper``, ``fast``), YAML path or dict; the
+    scenario and its overrides are validated too."""
+    if isinstance(config, TrainConfig):
+        cfg = config
+    else:
+        if isinstance(config, dict):
+            data = config
+        else:
+            path = Path(config)
+            if not path.suffix and (CONFIG_DIR / f"{config}.yaml").exists():
+                path = CONFIG_DIR / f"{config}.yaml"
+            if not path.exists():
+                raise ConfigError(f"training config {str(config)!r} is neither a file nor a bundled name; "
+                                  f"bundled: {config_names()}")
+            data = yaml.safe_load(path.read_text()) or {}
+            if not isinstance(data, dict):
+                raise ConfigError(f"{path}: expected a mapping at the top level")
+            data.setdefault("name", path.stem)
+        cfg = from_dict(TrainConfig, data)
+    cfg.scenario()  # validate the scenario and overrides now, not at the first step
+    if cfg.ppo.microbatch_size > cfg.ppo.minibatch_size:
+        cfg = replace(cfg, ppo=replace(cfg.ppo, microbatch_size=cfg.ppo.minibatch_size))
+    return cfg

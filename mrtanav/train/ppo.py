@@ -1,0 +1,145 @@
+"""PPO with a multi-robot system: the paper's Algorithm 1 (Sec. 4.2) on batched rollouts.
+
+Every robot in every environment contributes its own transitions to one shared set of weights
+(centralized learning); each robot acted on its own observation only (decentralized execution).
+Read top to bottom: advantages (GAE, line 9-10), the loss (lines 20-27), the update (lines 17-29).
+
+Deviations from Algorithm 1, each also in ``docs/fidelity.md``:
+
+* data are collected for a fixed ``rollout_steps`` per environment rather than episode by
+  episode; a trajectory cut by the end of the rollout is bootstrapped with V(next observation);
+* time-outs (t >= T_max) are bootstrapped with V(final observation) when
+  ``bootstrap_truncated`` is on; the authors' code (and lambda-return of Alg. 1 read literally)
+  treat them as terminal;
+* advantages are normalised per minibatch, as in the authors' code.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import torch
+
+from mrtanav.policies.actor_critic import ActorCriticPolicy
+from mrtanav.train.config import PPOConfig
+from mrtanav.train.rollout import RolloutBuffer
+
+
+def compute_gae(reward: torch.Tensor, value: torch.Tensor, active: torch.Tensor, done: torch.Tensor,
+                boot_value: torch.Tensor, last_value: torch.Tensor, gamma: float, lam: float
+                ) -> tuple[torch.Tensor, torch.Tensor]:
+    """GAE advantages A_t and returns R_t = A_t + V(O_t) (Alg. 1 lines 9-10), shapes (T, ...).
+
+    delta_t = r_t + gamma * V_next - V(O_t), with V_next = V(O_{t+1}) while the stream goes on,
+    ``boot_value[t]`` where it ended at t (V(final obs) for a time-out, 0 for a terminal state),
+    and ``last_value`` after the last step. A_t = delta_t + gamma * lam * A_{t+1} within a stream.
+    Inactive entries (a parked robot waiting) get A = 0 and break nothing: a stream always ends
+    (``done``) before its robot becomes inactive.
+    """
+    T = reward.shape[0]
+    adv = torch.zeros_like(reward)
+    next_adv = torch.zeros_like(last_value)
+    next_value = last_value
+    for t in range(T - 1, -1, -1):
+        ended = done[t]
+        v_next = torch.where(ended, boot_value[t], next_value)
+        delta = reward[t] + gamma * v_next - value[t]
+        a = (delta + gamma * lam * next_adv * (~ended)) * active[t]
+        adv[t] = a
+        next_adv, next_value = a, value[t]
+    return adv, (adv + value) * active
+
+
+@dataclass
+class LossParts:
+    loss: torch.Tensor
+    policy_loss: torch.Tensor
+    value_loss: torch.Tensor
+    entropy: torch.Tensor
+    approx_kl: torch.Tensor
+    clip_fraction: torch.Tensor
+
+
+def ppo_loss(log_prob: torch.Tensor, old_log_prob: torch.Tensor, advantage: torch.Tensor,
+             value: torch.Tensor, returns: torch.Tensor, entropy: torch.Tensor,
+             clip_eps: float, c1: float, c2: float) -> LossParts:
+    """L = -(L^clip - c1 L^v + c2 L^e) (Alg. 1 lines 20-27), means over the samples given.
+
+    ratio = pi_theta(a|O) / pi_theta_old(a|O) of the joint action; L^clip = mean(min(ratio A,
+    clip(ratio, 1 - eps, 1 + eps) A)); L^v = mean((R - V)^2); L^e = mean entropy.
+    """
+    log_ratio = log_prob - old_log_prob
+    ratio = log_ratio.exp()
+    surrogate = torch.min(ratio * advantage, ratio.clamp(1 - clip_eps, 1 + clip_eps) * advantage)
+    l_clip = surrogate.mean()
+    l_v = (returns - value).pow(2).mean()
+    l_e = entropy.mean()
+    loss = -(l_clip - c1 * l_v + c2 * l_e)
+    with torch.no_grad():
+        approx_kl = ((ratio - 1) - log_ratio).mean()  # unbiased KL(old || new) estimator
+        clip_fraction = ((ratio - 1).abs() > clip_eps).float().mean()
+    return LossParts(loss, -l_clip, l_v, l_e, approx_kl, clip_fraction)
+
+
+def explained_variance(pred: torch.Tensor, target: torch.Tensor) -> float:
+    var = target.var()
+    return float("nan") if var.item() == 0 else float(1 - (target - pred).var() / var)
+
+
+def ppo_update(policy: ActorCriticPolicy, optimizer: torch.optim.Optimizer, buf: RolloutBuffer,
+               advantage: torch.Tensor, returns: torch.Tensor, cfg: PPOConfig,
+               generator: torch.Generator) -> dict[str, float]:
+    """E epochs over shuffled minibatches of the active samples (Alg. 1 lines 17-29).
+
+    theta_old is the acting policy: its log-probabilities were stored during collection. Each
+    minibatch is split into ``microbatch_size`` chunks whose gradients are accumulated (the same
+    gradient as one pass; smaller chunks stay in cache and run faster on CPU).
+    """
+    valid = buf.active.flatten().nonzero().squeeze(-1)
+    n = valid.numel()
+    stats: dict[str, float | torch.Tensor] = {
+        k: 0.0 for k in ("policy_loss", "value_loss", "entropy", "approx_kl", "clip_fraction")}
+    if n == 0:
+        return {**stats, "explained_variance": float("nan"), "minibatches": 0}
+    flat = {k: v.flatten() for k, v in (("adv", advantage), ("ret", returns), ("logp", buf.log_prob))}
+    actions = buf.actions.view(-1, 2)
+    mbs = 0
+    params = [p for group in optimizer.param_groups for p in group["params"]]
+    for _ in range(cfg.epochs):
+        perm = valid[torch.randperm(n, generator=generator, device=generator.device).to(valid.device)]
+        for start in range(0, n, cfg.minibatch_size):
+            mb = perm[start:start + cfg.minibatch_size]
+            adv = flat["adv"][mb]
+            adv = (adv - adv.mean()) / (adv.std() + 1e-8) if mb.numel() > 1 else adv * 0.0
+            optimizer.zero_grad(set_to_none=True)
+            for lo in range(0, mb.numel(), cfg.microbatch_size):
+                idx = mb[lo:lo + cfg.microbatch_size]
+                log_prob, entropy, value = policy.evaluate(buf.flat_obs(idx), actions[idx])
+                parts = ppo_loss(log_prob, flat["logp"][idx], adv[lo:lo + cfg.microbatch_size], value,
+                                 flat["ret"][idx], entropy, cfg.clip_eps, cfg.c1, cfg.c2)
+                weight = idx.numel() / mb.numel()
+                (parts.loss * weight).backward()
+                for k in stats:
+                    stats[k] = stats[k] + getattr(parts, k).detach() * weight  # no device sync
+            if cfg.max_grad_norm is not None:
+                torch.nn.utils.clip_grad_norm_(params, cfg.max_grad_norm)
+            optimizer.step()
+            mbs += 1
+    out: dict[str, float] = {k: float(v) / mbs for k, v in stats.items()}
+    v_all = buf.value.flatten()[valid]
+    out["explained_variance"] = explained_variance(v_all, flat["ret"][valid])
+    out["minibatches"] = mbs
+    return out
+
+
+def learning_rate(cfg: PPOConfig, iteration: int, n_iterations: int) -> float:
+    """l_r for ``iteration`` (0-based): constant (paper) or linear from lr to lr_final."""
+    if cfg.lr_schedule == "constant" or n_iterations <= 1:
+        return cfg.lr
+    frac = min(1.0, iteration / max(1, n_iterations - 1))
+    return cfg.lr + (cfg.lr_final - cfg.lr) * frac
+
+
+def iterations_for(total_steps: int, robot_steps_per_iteration: int) -> int:
+    return max(1, math.ceil(total_steps / robot_steps_per_iteration))

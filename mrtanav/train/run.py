@@ -1,0 +1,103 @@
+"""A training session: fresh or resumed, with logs, periodic/final/Ctrl-C checkpoints."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import yaml
+
+from mrtanav.train.checkpoint import CHECKPOINT_NAME, read_checkpoint
+from mrtanav.train.config import TrainConfig, load_train_config
+from mrtanav.train.logger import TrainLogger
+from mrtanav.train.trainer import Snapshot, Trainer
+from mrtanav.utils.config import to_dict
+
+# run settings that may change when a run is resumed; everything else must match the checkpoint
+RESUMABLE = ("total_steps", "device", "threads", "checkpoint_every")
+
+
+class TrainError(ValueError):
+    """A training session cannot start (bad output folder, missing checkpoint, config mismatch)."""
+
+
+def _differences(a: dict, b: dict, prefix: str = "") -> list[str]:
+    out = []
+    for k in sorted(set(a) | set(b)):
+        key = f"{prefix}{k}"
+        if isinstance(a.get(k), dict) and isinstance(b.get(k), dict):
+            out += _differences(a[k], b[k], key + ".")
+        elif a.get(k) != b.get(k):
+            out.append(f"{key}: checkpoint {a.get(k)!r} vs given {b.get(k)!r}")
+    return out
+
+
+def prepare(config: str | Path | dict | TrainConfig, out: str | Path, steps: int | None = None,
+            seed: int | None = None, device: str | None = None, resume: bool = False):
+    """Resolve the config and the checkpoint to resume from (or refuse, with the reason)."""
+    out = Path(out)
+    ckpt_path = out / CHECKPOINT_NAME
+    given = load_train_config(config).with_run(total_steps=steps, seed=seed, device=device)
+    if not resume:
+        if ckpt_path.exists() or (out / "progress.csv").exists():
+            raise TrainError(f"{out} already holds a training run; pass --resume to continue it, "
+                             "or choose another --out")
+        return given, None
+    if not ckpt_path.exists():
+        raise TrainError(f"--resume: no checkpoint at {ckpt_path}; run without --resume to start a new run")
+    ckpt = read_checkpoint(ckpt_path)
+    a, b = to_dict(ckpt.cfg), to_dict(given)
+    for k in RESUMABLE:
+        a["run"].pop(k), b["run"].pop(k)
+    for k in ("name", "description"):
+        a.pop(k), b.pop(k)
+    diff = _differences(a, b)
+    if diff:
+        raise TrainError("--resume: the given config differs from the checkpoint's: " + "; ".join(diff[:6]))
+    cfg = ckpt.cfg.with_run(total_steps=steps if steps is not None else given.run.total_steps, device=device,
+                            threads=given.run.threads, checkpoint_every=given.run.checkpoint_every)
+    return cfg, ckpt
+
+
+def train(config: str | Path | dict | TrainConfig, out: str | Path, steps: int | None = None,
+          seed: int | None = None, device: str | None = None, resume: bool = False, quiet: bool = False,
+          tensorboard: bool = True) -> Trainer:
+    """Train until ``run.total_steps`` robot-steps; writes into ``out``:
+    ``checkpoint.safetensors`` (every ``checkpoint_every`` iterations, at the end and on Ctrl-C),
+    ``policy.safetensors`` (final weights), ``progress.csv``, ``tb/`` and ``config.yaml``."""
+    cfg, ckpt = prepare(config, out, steps, seed, device, resume)
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    tmp = out / ".config.yaml.tmp"
+    tmp.write_text(yaml.safe_dump(to_dict(cfg), sort_keys=False))
+    os.replace(tmp, out / "config.yaml")
+    trainer = Trainer(cfg)
+    if ckpt is not None:
+        trainer.restore(ckpt)
+    ckpt_path = out / CHECKPOINT_NAME
+    c = trainer.counters
+    logger = TrainLogger(out, trainer.n_iterations * trainer.robot_steps_per_iteration, c.iteration,
+                         c.robot_steps, quiet, yaml.safe_dump(to_dict(cfg), sort_keys=False), tensorboard)
+    saved_at = c.iteration
+    snap: Snapshot | None = None
+    try:
+        while trainer.counters.iteration < trainer.n_iterations:
+            row = trainer.train_iteration()
+            logger.log(row)
+            snap = trainer.snapshot()
+            it = trainer.counters.iteration
+            if it % cfg.run.checkpoint_every == 0 or it == trainer.n_iterations:
+                trainer.save(ckpt_path, snap)
+                saved_at = it
+    except KeyboardInterrupt:
+        if snap is not None and snap.counters.iteration > saved_at:
+            trainer.save(ckpt_path, snap)
+            saved_at = snap.counters.iteration
+        logger.message(f"interrupted: checkpoint of iteration {saved_at} in {ckpt_path}; continue with --resume")
+        raise
+    finally:
+        logger.close()
+    if saved_at < trainer.counters.iteration or not ckpt_path.exists():
+        trainer.save(ckpt_path)
+    trainer.save_policy(out / "policy.safetensors")
+    return trainer
