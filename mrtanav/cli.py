@@ -87,9 +87,9 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True)
     d = sub.add_parser("demo", help="run a scripted controller on a scenario and print episode outcomes")
     d.add_argument("--scenario", default="paper-test")
-    d.add_argument("--envs", type=int, default=64)
-    d.add_argument("--steps", type=int, default=1500)
-    d.add_argument("--seed", type=int, default=0)
+    d.add_argument("--envs", type=_positive("--envs"), default=64)
+    d.add_argument("--steps", type=_positive("--steps"), default=1500)
+    d.add_argument("--seed", type=_seed, default=0)
     d.set_defaults(func=_demo)
     t = sub.add_parser("train", help="train the paper's policy with PPO (Algorithm 1)")
     t.add_argument("config", help="training config: a YAML path or a bundled name (paper, fast)")
@@ -106,10 +106,6 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    for name in ("envs", "steps"):
-        if getattr(args, name, 1) < 1:
-            print(f"mrtanav: --{name} must be >= 1, got {getattr(args, name)}", file=sys.stderr)
-            return 2
     try:
         return args.func(args)
     except (ValueError, KeyError) as err:

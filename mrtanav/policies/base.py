@@ -46,4 +46,5 @@ def batch_dims(obs: Observation) -> tuple[int, int]:
 
 def flatten_obs(obs: Observation) -> Observation:
     """Merge the (B, N) leading dims into one batch dim of B*N robot observations."""
-    return {k: v.reshape((-1,) + tuple(v.shape[2:])) for k, v in obs.items()}
+    b, n = batch_dims(obs)
+    return {k: v.reshape((b * n,) + tuple(v.shape[2:])) for k, v in obs.items()}

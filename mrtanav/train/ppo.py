@@ -39,16 +39,16 @@ def compute_gae(reward: torch.Tensor, value: torch.Tensor, active: torch.Tensor,
     """
     T = reward.shape[0]
     adv = torch.zeros_like(reward)
-    next_adv = torch.zeros_like(last_value)
-    next_value = last_value
-    for t in range(T - 1, -1, -1):
+    zero = torch.zeros_like(last_value)
+    next_adv, next_value = zero, last_value
+    for t in range(T - 1, -1, -1):  # selections, not products: inactive entries may hold anything
         ended = done[t]
         v_next = torch.where(ended, boot_value[t], next_value)
         delta = reward[t] + gamma * v_next - value[t]
-        a = (delta + gamma * lam * next_adv * (~ended)) * active[t]
+        a = torch.where(active[t], delta + gamma * lam * torch.where(ended, zero, next_adv), zero)
         adv[t] = a
         next_adv, next_value = a, value[t]
-    return adv, (adv + value) * active
+    return adv, torch.where(active, adv + value, torch.zeros_like(adv))
 
 
 @dataclass

@@ -43,7 +43,8 @@ class RolloutBuffer:
 
     def flat_obs(self, idx: torch.Tensor) -> Observation:
         """Observations of flat sample indices ``idx`` into T*B*N."""
-        return {k: v.view((-1,) + tuple(v.shape[3:]))[idx] for k, v in self.obs.items()}
+        m = self.T * self.B * self.N
+        return {k: v.view((m,) + tuple(v.shape[3:]))[idx] for k, v in self.obs.items()}
 
 
 class EpisodeStats:

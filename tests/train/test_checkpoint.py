@@ -1,0 +1,122 @@
+"""Checkpoints: round trip, bit-exact resume, refusal of missing / truncated / corrupt files."""
+
+import pytest
+import torch
+
+from mrtanav.policies.io import load_policy
+from mrtanav.train.checkpoint import CHECKPOINT_NAME, read_checkpoint
+from mrtanav.train.config import load_train_config
+from mrtanav.train.run import TrainError, train
+from mrtanav.train.trainer import Trainer
+from mrtanav.utils.tensorfile import TensorFileError
+
+PER_IT = 8 * 3 * 2  # rollout_steps x envs x robots
+SMALL = {"env": {"scenario": "paper", "num_envs": 3},
+         "ppo": {"rollout_steps": 8, "epochs": 2, "minibatch_size": 16, "microbatch_size": 8, "lr": 1e-3,
+                 "lr_schedule": "linear"},
+         "run": {"total_steps": 5 * PER_IT, "checkpoint_every": 2, "seed": 3}}
+
+
+def _weights(path):
+    return load_policy(path).net.state_dict()
+
+
+def test_round_trip_restores_everything(tmp_path):
+    t1 = Trainer(load_train_config(SMALL))
+    t1.train_iteration()
+    t1.save(tmp_path / "c.safetensors")
+    ck = read_checkpoint(tmp_path / "c.safetensors")
+    assert ck.counters.iteration == 1 and ck.counters.robot_steps == PER_IT
+    assert ck.cfg == t1.cfg
+    t2 = Trainer(load_train_config(SMALL))
+    t2.restore(ck)
+    for k, v in t1.policy.net.state_dict().items():
+        assert torch.equal(v, t2.policy.net.state_dict()[k])
+    s1, s2 = t1.optimizer.state_dict()["state"], t2.optimizer.state_dict()["state"]
+    assert all(torch.equal(s1[i][k], s2[i][k]) for i in s1 for k in s1[i])
+    e1, e2 = t1.env.state_dict(), t2.env.state_dict()
+    assert all(torch.equal(e1[k], e2[k]) for k in e1)
+    assert all(torch.equal(t1.obs[k], t2.obs[k]) for k in t1.obs)
+
+
+CONSTANT = {**SMALL, "ppo": {**SMALL["ppo"], "lr_schedule": "constant"}}
+
+
+def test_resume_is_bit_identical(tmp_path):
+    """3 iterations + resume + 2 iterations == 5 uninterrupted iterations (CPU). The lr is constant
+    here: a linear schedule spans run.total_steps, so extending a run stretches it."""
+    train(CONSTANT, tmp_path / "full", quiet=True, tensorboard=False)
+    train(CONSTANT, tmp_path / "split", steps=3 * PER_IT, quiet=True, tensorboard=False)
+    assert read_checkpoint(tmp_path / "split" / CHECKPOINT_NAME).counters.iteration == 3
+    train(CONSTANT, tmp_path / "split", steps=5 * PER_IT, resume=True, quiet=True, tensorboard=False)
+    a, b = _weights(tmp_path / "full" / "policy.safetensors"), _weights(tmp_path / "split" / "policy.safetensors")
+    assert all(torch.equal(a[k], b[k]) for k in a)
+    rows_full = (tmp_path / "full" / "progress.csv").read_text().splitlines()
+    rows_split = (tmp_path / "split" / "progress.csv").read_text().splitlines()
+    assert len(rows_full) == len(rows_split) == 6
+    strip = lambda r: r.split(",")[4:23]  # noqa: E731  (everything except timings)
+    assert [strip(r) for r in rows_full] == [strip(r) for r in rows_split]
+
+
+@pytest.mark.parametrize("damage", ["truncate", "flip", "empty", "garbage"])
+def test_damaged_checkpoint_is_refused(tmp_path, damage):
+    t = Trainer(load_train_config(SMALL))
+    path = tmp_path / "c.safetensors"
+    t.save(path)
+    blob = bytearray(path.read_bytes())
+    if damage == "truncate":
+        blob = blob[: len(blob) // 2]
+    elif damage == "flip":
+        blob[-100] ^= 0xFF
+    elif damage == "empty":
+        blob = bytearray()
+    else:
+        blob = bytearray(b"\x80\x04pickle?" * 10)
+    path.write_bytes(bytes(blob))
+    with pytest.raises(TensorFileError, match="truncated|corrupt"):
+        read_checkpoint(path)
+
+
+def test_missing_and_wrong_kind(tmp_path):
+    with pytest.raises(TensorFileError, match="no such file"):
+        read_checkpoint(tmp_path / "nope.safetensors")
+    t = Trainer(load_train_config(SMALL))
+    t.save_policy(tmp_path / "p.safetensors")
+    with pytest.raises(TensorFileError, match="not a mrtanav-checkpoint-v1 file"):
+        read_checkpoint(tmp_path / "p.safetensors")
+
+
+def test_resume_refusals(tmp_path):
+    with pytest.raises(TrainError, match="no checkpoint at"):
+        train(SMALL, tmp_path / "a", resume=True, quiet=True, tensorboard=False)
+    train(SMALL, tmp_path / "b", steps=PER_IT, quiet=True, tensorboard=False)
+    with pytest.raises(TrainError, match="already holds a training run"):
+        train(SMALL, tmp_path / "b", quiet=True, tensorboard=False)
+    other = {**SMALL, "ppo": {**SMALL["ppo"], "lr": 5e-4}}
+    with pytest.raises(TrainError, match="ppo.lr: checkpoint 0.001 vs given 0.0005"):
+        train(other, tmp_path / "b", resume=True, quiet=True, tensorboard=False)
+    (tmp_path / "b" / CHECKPOINT_NAME).write_bytes(b"12345678")
+    with pytest.raises(TensorFileError):
+        train(SMALL, tmp_path / "b", resume=True, quiet=True, tensorboard=False)
+
+
+def test_interrupt_writes_the_last_finished_iteration(tmp_path, monkeypatch):
+    calls = {"n": 0}
+    original = Trainer.train_iteration
+
+    def flaky(self):
+        calls["n"] += 1
+        if calls["n"] == 4:
+            raise KeyboardInterrupt
+        return original(self)
+
+    monkeypatch.setattr(Trainer, "train_iteration", flaky)
+    with pytest.raises(KeyboardInterrupt):
+        train(SMALL, tmp_path / "r", quiet=True, tensorboard=False)
+    assert read_checkpoint(tmp_path / "r" / CHECKPOINT_NAME).counters.iteration == 3
+    monkeypatch.setattr(Trainer, "train_iteration", original)
+    # the interrupted run, resumed, ends where an uninterrupted one does (linear lr schedule)
+    train(SMALL, tmp_path / "r", resume=True, quiet=True, tensorboard=False)
+    train(SMALL, tmp_path / "full", quiet=True, tensorboard=False)
+    a, b = _weights(tmp_path / "full" / "policy.safetensors"), _weights(tmp_path / "r" / "policy.safetensors")
+    assert all(torch.equal(a[k], b[k]) for k in a)
