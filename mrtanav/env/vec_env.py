@@ -31,8 +31,9 @@ class MRTAVecEnv:
     (their entries are ignored) and get zero reward: ``info["active"]`` (B, N) marks the robots whose
     reward and action counted this step, ``info["robot_done"]`` (B, N) those whose own trajectory
     ended (parked, or the episode ended). Timeouts are reported as ``truncated``. When environments
-    finish, ``info["done_envs"]`` holds their indices, ``info["final_obs"]`` their last observation
-    and ``info["episode"]`` their summary (see :class:`EpisodeTracker`); they are reset at once
+    finish, ``info["done_envs"]`` holds their indices, ``info["final_obs"]`` their last observation,
+    ``info["final_poses"]`` the robots' last poses and ``info["episode"]`` their summary (see
+    :class:`EpisodeTracker`); they are reset at once
     (``auto_reset=False`` leaves them for an explicit ``reset()``). ``compile=True`` compiles the
     lidar ray cast with ``torch.compile`` (one-off cost of ~30 s; worth it for long runs).
     """
@@ -224,6 +225,7 @@ class MRTAVecEnv:
             outcome = torch.where(any_col, COLLISION, torch.where(all_parked, SUCCESS, TIMEOUT))
             info["done_envs"] = done_idx
             info["final_obs"] = {k: v[done_idx] for k, v in obs.items()}
+            info["final_poses"] = poses[done_idx].clone()
             info["episode"] = self.tracker.summary(
                 done_idx, outcome, episode_category(robot_cat), self.t, self.dt, self.parked_goal,
                 self.start_poses, sched.goals, sched.combo)

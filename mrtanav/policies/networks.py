@@ -9,14 +9,15 @@ Both networks have the same trunk with separate weights:
 * concat -> Linear(256); ReLU after every hidden layer;
 * pi_theta: two K-way heads (linear, angular) giving logits of the softmax; V_phi: Linear(1).
 
-For speed on CPU the two trunks are evaluated together: every trunk weight carries a leading
-dimension of 2 (index 0 = policy network theta, index 1 = value network phi) and is applied with
-batched matrix products. The convolutions are written as matrix products over strided windows
-(conv 1 by im2col, conv 2 by splitting its stride-2, width-3 kernel into the "pair" of inputs
-2j, 2j+1 and the next input 2j+2), which is the same arithmetic as ``nn.Conv1d`` (tested against
-``torch.nn.functional.conv1d``) without the layout changes that dominate small convolutions on
-CPU. The laser features are flattened position-major rather than channel-major; that is a fixed
-permutation of the Linear layer's input and changes nothing.
+The two trunks are evaluated together: every trunk weight carries a leading dimension of 2
+(index 0 = policy network theta, index 1 = value network phi) and is applied with batched matrix
+products (one kernel per layer for both networks, which matters most on a GPU). The
+convolutions are written as matrix products over strided windows (conv 1 by im2col, conv 2 by
+splitting its stride-2, width-3 kernel into the "pair" of inputs 2j, 2j+1 and the next input
+2j+2): the same arithmetic as ``nn.Conv1d`` (tested against ``torch.nn.functional.conv1d``). On a
+2-core CPU this measures about as fast as a straightforward ``nn.Conv1d`` version
+(``benchmarks/train_throughput.py``). The laser features are flattened position-major rather
+than channel-major; that is a fixed permutation of the Linear layer's input and changes nothing.
 
 Initialisation (authors' code): orthogonal with gain sqrt(2) for hidden layers, 0.01 for the
 policy heads, 1 for the value head; zero biases.

@@ -16,6 +16,7 @@ class RandomPolicy:
     """Uniformly random class indices for both heads (seeded; ignores ``deterministic``)."""
 
     name = "random"
+    n_goals_input = 1  # it sees no goal, so it allocates nothing: TAI = 0 (Eq. 14)
 
     def __init__(self, K: int = 17, seed: int | None = None, device: str | torch.device = "cpu"):
         self.K = K

@@ -1,0 +1,1 @@
+"""Evaluation: the paper's test protocol, metrics (TAI, collision categories) with CIs, figures, report."""

@@ -1,0 +1,121 @@
+"""The episode log an evaluation produces: one record per episode and robot, plus paths.
+
+Arrays are numpy (CPU), leading dimension E (episodes) or (E, N) (episodes x robots). The
+log is written as ``episodes.csv`` (one row per robot-episode) and ``trajectories.npz``
+(paths and per-step reward terms, plain arrays: no pickle).
+"""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from mrtanav.env.episode import OUTCOME_NAMES, REWARD_TERMS
+from mrtanav.env.rules import CATEGORY_NAMES
+
+EPISODE_FIELDS = ("env", "start_step", "length", "time_s", "outcome", "category", "combo")
+ROBOT_FIELDS = ("goal", "arrival_time_s", "distance_m", "robot_category")
+
+
+@dataclass
+class EpisodeLog:
+    """Finished episodes of one evaluation (see module doc)."""
+
+    n_robots: int
+    dt: float
+    env: np.ndarray  # (E,) environment index
+    start_step: np.ndarray  # (E,) global step at which the episode started
+    length: np.ndarray  # (E,) steps
+    time_s: np.ndarray  # (E,) simulated seconds
+    outcome: np.ndarray  # (E,) SUCCESS / COLLISION / TIMEOUT
+    category: np.ndarray  # (E,) episode collision category (0 none, 1 A, 2 B, 3 C)
+    combo: np.ndarray  # (E,) goal-table pair index (-1 for non-table goals)
+    start: np.ndarray  # (E, N, 3) start poses
+    goals: np.ndarray  # (E, N, 2) goal positions
+    goal: np.ndarray  # (E, N) index of the goal a robot parked on, -1 if none
+    arrival_time_s: np.ndarray  # (E, N) NaN if not reached
+    distance_m: np.ndarray  # (E, N) path length
+    robot_category: np.ndarray  # (E, N) the robot's own collision category
+    final: np.ndarray  # (E, N, 3) last poses (collision locations for robot_category > 0)
+    returns: np.ndarray  # (E, N, 4) episode sums of r_d, r_col, r_o, r_t
+    paths: list[np.ndarray] = field(default_factory=list)  # per episode (L + 1, N, 3), start first
+    terms: list[np.ndarray] = field(default_factory=list)  # per episode (L, N, 4) reward terms per step
+
+    @property
+    def n_episodes(self) -> int:
+        return int(self.outcome.shape[0])
+
+    @property
+    def reached(self) -> np.ndarray:
+        return self.goal >= 0
+
+    def reached_goal_xy(self) -> np.ndarray:
+        """(E, N, 2) position of the goal each robot parked on (NaN if none)."""
+        idx = np.clip(self.goal, 0, None)
+        xy = np.take_along_axis(self.goals, idx[..., None].repeat(2, -1), axis=1)
+        return np.where(self.reached[..., None], xy, np.nan)
+
+    def write_csv(self, path: str | Path) -> None:
+        path = Path(path)
+        tmp = path.with_name(f".{path.name}.tmp")
+        with open(tmp, "w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(("episode", *EPISODE_FIELDS, "robot", "start_x", "start_y", "start_yaw", "goal_x", "goal_y",
+                        *ROBOT_FIELDS, "final_x", "final_y", *(f"return_{k}" for k in REWARD_TERMS)))
+            for e in range(self.n_episodes):
+                head = [e, int(self.env[e]), int(self.start_step[e]), int(self.length[e]), f"{self.time_s[e]:.1f}",
+                        OUTCOME_NAMES[int(self.outcome[e])], CATEGORY_NAMES[int(self.category[e])],
+                        int(self.combo[e])]
+                for i in range(self.n_robots):
+                    arr = self.arrival_time_s[e, i]
+                    w.writerow(head + [i, *(f"{v:.4f}" for v in self.start[e, i]),
+                                       *(f"{v:.4f}" for v in self.goals[e, i]),
+                                       int(self.goal[e, i]), "" if np.isnan(arr) else f"{arr:.1f}",
+                                       f"{self.distance_m[e, i]:.4f}", CATEGORY_NAMES[int(self.robot_category[e, i])],
+                                       *(f"{v:.4f}" for v in self.final[e, i, :2]),
+                                       *(f"{v:.4f}" for v in self.returns[e, i])])
+        tmp.replace(path)
+
+    def write_trajectories(self, path: str | Path) -> None:
+        """Paths and reward terms, concatenated with offsets (``np.load`` needs no pickle)."""
+        lengths = np.array([len(t) for t in self.terms], dtype=np.int64)
+        path = Path(path)
+        tmp = path.with_name(f".{path.name}.tmp.npz")
+        np.savez_compressed(tmp, lengths=lengths,
+                            paths=np.concatenate(self.paths) if self.paths else np.zeros((0, self.n_robots, 3)),
+                            terms=np.concatenate(self.terms) if self.terms else np.zeros((0, self.n_robots, 4)))
+        tmp.replace(path)
+
+
+def read_episode_csv(path: str | Path) -> EpisodeLog:
+    """An :class:`EpisodeLog` (without paths) from ``episodes.csv``, e.g. for ``mrtanav compare``."""
+    from mrtanav.env.episode import OUTCOME_NAMES as ON
+
+    with open(path, newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    n = 1 + max((int(r["robot"]) for r in rows), default=0)
+    E = len(rows) // n
+    out_code = {v: k for k, v in ON.items()}
+    cat_code = {v: k for k, v in CATEGORY_NAMES.items()}
+
+    def per_ep(key, conv):
+        return np.array([conv(rows[e * n][key]) for e in range(E)])
+
+    def per_robot(keys, conv):
+        return np.array([[[conv(rows[e * n + i][k]) for k in keys] for i in range(n)] for e in range(E)]).reshape(
+            (E, n) + ((len(keys),) if len(keys) > 1 else ()))
+
+    num = lambda s: float(s) if s != "" else float("nan")  # noqa: E731
+    return EpisodeLog(
+        n_robots=n, dt=0.2, env=per_ep("env", int), start_step=per_ep("start_step", int),
+        length=per_ep("length", int), time_s=per_ep("time_s", float), outcome=per_ep("outcome", out_code.get),
+        category=per_ep("category", cat_code.get), combo=per_ep("combo", int),
+        start=per_robot(("start_x", "start_y", "start_yaw"), float), goals=per_robot(("goal_x", "goal_y"), float),
+        goal=per_robot(("goal",), int), arrival_time_s=per_robot(("arrival_time_s",), num),
+        distance_m=per_robot(("distance_m",), float), robot_category=per_robot(("robot_category",), cat_code.get),
+        final=np.concatenate([per_robot(("final_x", "final_y"), float), np.zeros((E, n, 1))], -1),
+        returns=per_robot(tuple(f"return_{k}" for k in REWARD_TERMS), float),
+    )

@@ -1,0 +1,199 @@
+"""The paper's figures (Fig. 4-11) from training logs and evaluation episode logs (matplotlib, PNG).
+
+Arena plots show [-2, 2]^2 with the fence; robot i has colour ``ROBOT_COLORS[i]``.
+"""
+
+from __future__ import annotations
+
+import csv
+from collections.abc import Sequence
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.colors import to_rgba  # noqa: E402
+
+from mrtanav.env.episode import COLLISION, REWARD_TERMS, SUCCESS  # noqa: E402
+from mrtanav.eval.log import EpisodeLog  # noqa: E402
+
+ROBOT_COLORS = ("tab:blue", "tab:red", "tab:green", "tab:orange", "tab:purple", "tab:brown", "tab:pink",
+                "tab:gray", "tab:olive", "tab:cyan")
+TERM_LABELS = {"r_d": "$r^d$", "r_col": "$r^{col}$", "r_o": "$r^o$", "r_t": "$r^t$"}
+BAR_METRICS = (("success_rate", "success rate", 100.0), ("collision_pct", "collisions %", 1.0),
+               ("category_b_pct", "Category B %", 1.0), ("timeout_pct", "timeouts %", 1.0),
+               ("extra_time_s", "extra time [s]", 1.0), ("extra_distance_m", "extra distance [m]", 1.0),
+               ("average_speed_ratio", "average speed / v_max", 1.0), ("tai", "TAI", 1.0))
+
+
+def _color(i: int) -> str:
+    return ROBOT_COLORS[i % len(ROBOT_COLORS)]
+
+
+def _save(fig: plt.Figure, path: str | Path) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.stem}.tmp.png")
+    fig.savefig(tmp, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    tmp.replace(path)
+    return path
+
+
+def _arena(ax: plt.Axes, title: str = "") -> None:
+    ax.add_patch(plt.Rectangle((-2, -2), 4, 4, fill=False, lw=2, ec="0.3"))
+    ax.add_patch(plt.Rectangle((-1.85, -1.85), 3.7, 3.7, fill=False, lw=0.6, ec="0.6", ls="--"))
+    ax.set_xlim(-2.1, 2.1)
+    ax.set_ylim(-2.1, 2.1)
+    ax.set_aspect("equal")
+    ax.set_xticks([-2, -1, 0, 1, 2])
+    ax.set_yticks([-2, -1, 0, 1, 2])
+    ax.tick_params(labelsize=7)
+    if title:
+        ax.set_title(title, fontsize=9)
+
+
+def _trajectory(ax: plt.Axes, log: EpisodeLog, e: int, mark_collision: bool) -> None:
+    path = log.paths[e]
+    L = len(path)
+    for i in range(log.n_robots):
+        alpha = np.linspace(0.15, 1.0, L)  # opacity grows with time
+        ax.scatter(path[:, i, 0], path[:, i, 1], s=5, c=[to_rgba(_color(i), a) for a in alpha], lw=0)
+        ax.plot(*log.start[e, i, :2], marker="s", ms=7, mfc="none", mec=_color(i), mew=1.5)
+        gx, gy = log.goals[e, i]
+        ax.add_patch(plt.Circle((gx, gy), 0.2, fill=False, ec="k", lw=0.8))
+        ax.text(gx, gy, str(i), fontsize=6, ha="center", va="center")
+        if mark_collision and log.robot_category[e, i] > 0:
+            ax.plot(*log.final[e, i, :2], marker="x", ms=10, mew=2.5, color=_color(i))
+
+
+def fig4_training_curve(progress_csv: str | Path | Sequence[str | Path], path: str | Path,
+                        labels: Sequence[str] | None = None) -> Path:
+    """Fig. 4: mean episode reward (over robots) against training wall time."""
+    files = [progress_csv] if isinstance(progress_csv, (str, Path)) else list(progress_csv)
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    for k, f in enumerate(files):
+        with open(f, newline="") as fh:
+            rows = [r for r in csv.DictReader(fh) if r.get("episode_reward")]
+        t = np.array([float(r["wall_time_s"]) for r in rows]) / 3600
+        y = np.array([float(r["episode_reward"]) for r in rows])
+        ax.plot(t, y, lw=0.8, alpha=0.35, color=_color(k))
+        if len(y) >= 5:
+            w = max(1, len(y) // 25)
+            ax.plot(t[w - 1:], np.convolve(y, np.ones(w) / w, mode="valid"), lw=1.8, color=_color(k),
+                    label=(labels[k] if labels else Path(f).parent.name))
+    ax.set_xlabel("training wall time [h]")
+    ax.set_ylabel("average episode reward per robot")
+    ax.grid(alpha=0.3)
+    if files:
+        ax.legend(fontsize=8)
+    return _save(fig, path)
+
+
+def fig5_metric_bars(results: Sequence[dict], path: str | Path) -> Path:
+    """Fig. 5: one bar group per metric, one bar per method, with 95% CI whiskers."""
+    fig, axes = plt.subplots(2, 4, figsize=(12, 5.5))
+    for ax, (key, label, scale) in zip(axes.flat, BAR_METRICS):
+        vals = [float(r.get(key, np.nan)) * scale for r in results]
+        cis = [r.get(f"{key}_ci95", [np.nan, np.nan]) for r in results]
+        lo = [max(0.0, v - c[0] * scale) if np.isfinite(v) else 0 for v, c in zip(vals, cis)]
+        hi = [max(0.0, c[1] * scale - v) if np.isfinite(v) else 0 for v, c in zip(vals, cis)]
+        x = np.arange(len(results))
+        ax.bar(x, np.nan_to_num(vals), yerr=[np.nan_to_num(lo), np.nan_to_num(hi)], capsize=3,
+               color=[_color(i) for i in range(len(results))])
+        ax.set_xticks(x, [r.get("method", "?") for r in results], rotation=30, ha="right", fontsize=7)
+        ax.set_title(label, fontsize=9)
+        ax.grid(axis="y", alpha=0.3)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def _episode_grid(log: EpisodeLog, which: np.ndarray, title: str, path: str | Path, mark: bool,
+                  max_episodes: int) -> Path:
+    idx = list(which[:max_episodes])
+    cols = min(3, max(1, len(idx)))
+    rows = max(1, -(-len(idx) // cols))
+    fig, axes = plt.subplots(rows, cols, figsize=(3.3 * cols, 3.3 * rows), squeeze=False)
+    for ax in axes.flat:
+        ax.set_visible(False)
+    for ax, e in zip(axes.flat, idx):
+        ax.set_visible(True)
+        _arena(ax, f"episode {e}: {log.time_s[e]:.1f} s")
+        _trajectory(ax, log, int(e), mark)
+    if not idx:
+        axes[0, 0].set_visible(True)
+        _arena(axes[0, 0], "no such episodes")
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def fig6_collision_trajectories(log: EpisodeLog, path: str | Path, max_episodes: int = 6) -> Path:
+    """Fig. 6: trajectories of episodes that ended in a collision (x marks where)."""
+    return _episode_grid(log, np.flatnonzero(log.outcome == COLLISION), "episodes ending in collisions", path,
+                         True, max_episodes)
+
+
+def fig8_success_trajectories(log: EpisodeLog, path: str | Path, max_episodes: int = 6) -> Path:
+    """Fig. 8: trajectories of successful episodes."""
+    return _episode_grid(log, np.flatnonzero(log.outcome == SUCCESS), "successful episodes", path, False,
+                         max_episodes)
+
+
+def fig7_collision_map(logs: dict[str, EpisodeLog], path: str | Path) -> Path:
+    """Fig. 7: where robots collided, one panel per method and robot."""
+    methods = list(logs)
+    n = max(log.n_robots for log in logs.values()) if logs else 1
+    fig, axes = plt.subplots(max(1, len(methods)), n, figsize=(3.2 * n, 3.2 * max(1, len(methods))), squeeze=False)
+    for r, m in enumerate(methods):
+        log = logs[m]
+        for i in range(n):
+            ax = axes[r, i]
+            _arena(ax, f"{m}: robot {i}")
+            if i < log.n_robots:
+                hit = log.robot_category[:, i] > 0
+                ax.scatter(log.final[hit, i, 0], log.final[hit, i, 1], marker="x", s=25, color=_color(i))
+                ax.text(-1.95, 1.8, f"{int(hit.sum())} collisions", fontsize=7)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def fig9_goal_distribution(log: EpisodeLog, path: str | Path) -> Path:
+    """Fig. 9: which goal positions each robot reached (marker area ~ count)."""
+    n = log.n_robots
+    fig, axes = plt.subplots(1, n, figsize=(3.4 * n, 3.4), squeeze=False)
+    xy = log.reached_goal_xy()
+    for i in range(n):
+        ax = axes[0, i]
+        pts = xy[:, i][log.reached[:, i]]
+        _arena(ax, f"robot {i}: {len(pts)} goals reached")
+        if len(pts):
+            uniq, counts = np.unique(np.round(pts, 3), axis=0, return_counts=True)
+            ax.scatter(uniq[:, 0], uniq[:, 1], s=15 + 200 * counts / counts.max(), color=_color(i), alpha=0.6)
+        ax.plot(*log.start[0, i, :2], marker="s", ms=7, mfc="none", mec=_color(i)) if log.n_episodes else None
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def fig_reward_terms(log: EpisodeLog, outcome: int, path: str | Path) -> Path:
+    """Fig. 10 (outcome SUCCESS) / Fig. 11 (COLLISION): per-robot reward terms over one episode."""
+    which = np.flatnonzero(log.outcome == outcome)
+    n = log.n_robots
+    fig, axes = plt.subplots(1, n, figsize=(4.2 * n, 3.2), squeeze=False)
+    for i in range(n):
+        ax = axes[0, i]
+        if len(which):
+            e = int(which[0])
+            terms = log.terms[e]
+            t = np.arange(1, len(terms) + 1)
+            for k, name in enumerate(REWARD_TERMS):
+                ax.plot(t, terms[:, i, k], lw=1.2, label=TERM_LABELS[name])
+            ax.set_title(f"robot {i}, episode {e}", fontsize=9)
+        else:
+            ax.set_title("no such episode", fontsize=9)
+        ax.set_xlabel("time step")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    return _save(fig, path)

@@ -1,0 +1,136 @@
+"""The paper's test protocol (Sec. 5.3), batched: run a controller for a simulated duration.
+
+The paper ran one world for 2 h of simulated time on the 43 ``paper-test`` goal pairs, changing
+the goals when every robot reached a unique goal or after E_g = 5 episodes, with deterministic
+(argmax) actions. Here B worlds run in parallel and the duration is shared among them: each world
+runs ``ceil(H x 3600 / (dt x B))`` steps and every episode that *started* within that budget is
+played to its end and counted (episodes starting later are not). Counting by start time keeps
+long episodes (time-outs) from being under-counted, as they would be if the run were simply cut.
+``sim_seconds`` is then the summed duration of the counted episodes.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+
+from mrtanav.env.config import ScenarioConfig
+from mrtanav.env.episode import REWARD_TERMS
+from mrtanav.env.vec_env import MRTAVecEnv
+from mrtanav.eval.log import EpisodeLog
+from mrtanav.policies.base import Policy
+
+
+@dataclass
+class ProtocolResult:
+    log: EpisodeLog
+    sim_seconds: float  # summed duration of the counted episodes
+    wall_s: float
+    steps: int  # env steps taken (per env)
+    num_envs: int
+    interrupted: bool = False
+
+
+def run_protocol(policy: Policy, scenario: ScenarioConfig, sim_hours: float, num_envs: int = 32, seed: int = 0,
+                 device: str | torch.device = "cpu", progress: bool = False) -> ProtocolResult:
+    """Run ``policy`` (argmax actions) on ``scenario``; see the module doc for what is counted.
+
+    Ctrl-C stops early and returns the episodes finished so far (``interrupted=True``).
+    """
+    if not (sim_hours > 0 and math.isfinite(sim_hours)):
+        raise ValueError(f"sim_hours must be a positive number, got {sim_hours!r}")
+    env = MRTAVecEnv(scenario, num_envs=num_envs, device=device, seed=seed)
+    obs, _ = env.reset(seed=seed)
+    B, N = num_envs, env.N
+    budget = max(1, math.ceil(sim_hours * 3600.0 / (env.dt * B)))
+    cap = budget + env.max_steps + 1
+    poses = np.zeros((cap + 1, B, N, 3), np.float32)  # poses[s] = poses after global step s (0 = start)
+    terms = np.zeros((cap, B, N, len(REWARD_TERMS)), np.float32)
+    poses[0] = env.poses.cpu().numpy()
+    ep_start = np.zeros(B, np.int64)  # global step at which each env's current episode began
+    start_pose = poses[0].copy()
+    records: list[dict[str, np.ndarray]] = []
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=budget, unit="step", desc="eval", dynamic_ncols=True)
+    t0, step, interrupted = time.perf_counter(), 0, False
+    try:
+        while True:
+            counting = ep_start < budget  # envs whose current episode counts
+            if step >= budget and not counting.any():
+                break
+            if step >= cap:
+                raise RuntimeError("evaluation exceeded its step budget; an episode did not end by T_max")
+            actions = policy.act(obs, deterministic=True).actions
+            obs, _, _, _, info = env.step(actions)
+            step += 1
+            now = env.poses.cpu().numpy()
+            terms[step - 1] = torch.stack([info["reward_terms"][k] for k in REWARD_TERMS], -1).cpu().numpy()
+            if "done_envs" in info:
+                idx = info["done_envs"].cpu().numpy()
+                now[idx] = info["final_poses"].cpu().numpy()
+                poses[step] = now
+                ep = {k: v.cpu().numpy() for k, v in info["episode"].items()}
+                for j, e in enumerate(idx):
+                    if ep_start[e] < budget:
+                        records.append(_record(ep, j, e, ep_start[e], start_pose[e],
+                                               poses[ep_start[e]:step + 1, e], terms[ep_start[e]:step, e]))
+                ep_start[idx] = step
+                fresh = env.poses.cpu().numpy()
+                start_pose[idx] = fresh[idx]
+                poses[step, idx] = fresh[idx]  # the next episode's path starts at its start pose
+                # keep the final pose for the record above (already copied), start pose for the next
+            else:
+                poses[step] = now
+            if bar is not None and step <= budget:
+                bar.update(1)
+    except KeyboardInterrupt:
+        interrupted = True
+    finally:
+        if bar is not None:
+            bar.close()
+    log = _assemble(records, N, env.dt)
+    return ProtocolResult(log, float(log.time_s.sum()), time.perf_counter() - t0, step, B, interrupted)
+
+
+def _record(ep: dict[str, np.ndarray], j: int, e: int, start_step: int, start_pose: np.ndarray,
+            path: np.ndarray, terms: np.ndarray) -> dict[str, np.ndarray]:
+    path = path.copy()
+    path[0] = start_pose
+    return {
+        "env": np.int64(e), "start_step": np.int64(start_step), "length": ep["length"][j],
+        "time_s": ep["time_s"][j], "outcome": ep["outcome"][j], "category": ep["category"][j],
+        "combo": ep["combo"][j], "start": ep["start"][j], "goals": ep["goals"][j], "goal": ep["goal"][j],
+        "arrival_time_s": ep["arrival_time_s"][j], "distance_m": ep["distance_m"][j],
+        "robot_category": ep["robot_category"][j], "final": path[-1],
+        "returns": np.stack([ep[f"return_{k}"][j] for k in REWARD_TERMS], -1),
+        "path": path, "terms": terms.copy(),
+    }
+
+
+def _assemble(records: list[dict[str, np.ndarray]], n: int, dt: float) -> EpisodeLog:
+    order = sorted(range(len(records)), key=lambda i: (int(records[i]["start_step"]), int(records[i]["env"])))
+    recs = [records[i] for i in order]
+
+    def col(key: str, shape: tuple[int, ...], dtype) -> np.ndarray:
+        if not recs:
+            return np.zeros((0, *shape), dtype)
+        return np.stack([np.asarray(r[key], dtype) for r in recs])
+
+    return EpisodeLog(
+        n_robots=n, dt=dt, env=col("env", (), np.int64), start_step=col("start_step", (), np.int64),
+        length=col("length", (), np.int64), time_s=col("time_s", (), np.float64),
+        outcome=col("outcome", (), np.int64), category=col("category", (), np.int64),
+        combo=col("combo", (), np.int64), start=col("start", (n, 3), np.float64),
+        goals=col("goals", (n, 2), np.float64), goal=col("goal", (n,), np.int64),
+        arrival_time_s=col("arrival_time_s", (n,), np.float64), distance_m=col("distance_m", (n,), np.float64),
+        robot_category=col("robot_category", (n,), np.int64), final=col("final", (n, 3), np.float64),
+        returns=col("returns", (n, len(REWARD_TERMS)), np.float64),
+        paths=[r["path"] for r in recs], terms=[r["terms"] for r in recs],
+    )

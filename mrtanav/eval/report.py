@@ -1,0 +1,133 @@
+"""A self-contained HTML report: results with CIs, descriptions, figures and an animated replay.
+
+Everything is inline (figures as base64 PNG, replay data as JSON, a few lines of JavaScript on
+a canvas), so the page opens offline. The script marks ``<body data-replay="ready">`` once the
+replay started, which the end-to-end test checks.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import json
+from pathlib import Path
+
+import numpy as np
+
+from mrtanav.env.episode import COLLISION, OUTCOME_NAMES, SUCCESS, TIMEOUT
+from mrtanav.eval.log import EpisodeLog
+from mrtanav.eval.metrics import METRICS
+from mrtanav.eval.plots import ROBOT_COLORS
+
+LABELS = {
+    "success_rate": ("success rate", 100, "%"), "extra_time_s": ("extra time", 1, "s"),
+    "extra_distance_m": ("extra distance", 1, "m"), "average_speed_ratio": ("average speed / v_max", 1, ""),
+    "collision_pct": ("collisions", 1, "%"), "category_a_pct": ("Category A", 1, "%"),
+    "category_b_pct": ("Category B", 1, "%"), "category_c_pct": ("Category C", 1, "%"),
+    "timeout_pct": ("timeouts", 1, "%"), "episodes_per_2h": ("episodes per 2 h", 1, ""),
+    "tai": ("TAI (Eq. 14)", 1, ""), "makespan_s": ("makespan (latest arrival)", 1, "s"),
+}
+
+_SCRIPT = """
+const data = JSON.parse(document.getElementById('replay-data').textContent);
+const cv = document.getElementById('replay'), ctx = cv.getContext('2d');
+const S = cv.width / 4.2, X = x => (x + 2.1) * S, Y = y => cv.height - (y + 2.1) * S;
+let ep = 0, k = 0;
+function draw() {
+  const e = data.episodes[ep];
+  ctx.clearRect(0, 0, cv.width, cv.height);
+  ctx.strokeStyle = '#555'; ctx.lineWidth = 3; ctx.strokeRect(X(-2), Y(2), 4 * S, 4 * S);
+  e.goals.forEach((g, i) => { ctx.beginPath(); ctx.arc(X(g[0]), Y(g[1]), 0.2 * S, 0, 7);
+    ctx.strokeStyle = '#000'; ctx.lineWidth = 1; ctx.stroke();
+    ctx.fillStyle = '#000'; ctx.fillText(String(i), X(g[0]) - 3, Y(g[1]) + 4); });
+  e.paths.forEach((p, i) => {
+    ctx.strokeStyle = data.colors[i % data.colors.length]; ctx.lineWidth = 2; ctx.beginPath();
+    for (let t = 0; t <= Math.min(k, p.length - 1); t++) {
+      const q = p[t]; t ? ctx.lineTo(X(q[0]), Y(q[1])) : ctx.moveTo(X(q[0]), Y(q[1])); }
+    ctx.stroke();
+    const q = p[Math.min(k, p.length - 1)];
+    ctx.beginPath(); ctx.arc(X(q[0]), Y(q[1]), 0.15 * S, 0, 7);
+    ctx.fillStyle = data.colors[i % data.colors.length]; ctx.fill();
+    ctx.beginPath(); ctx.moveTo(X(q[0]), Y(q[1]));
+    ctx.lineTo(X(q[0] + 0.2 * Math.cos(q[2])), Y(q[1] + 0.2 * Math.sin(q[2])));
+    ctx.strokeStyle = '#fff'; ctx.stroke();
+  });
+  document.getElementById('replay-caption').textContent =
+    'episode ' + e.id + ' (' + e.outcome + '), t = ' + (Math.min(k, e.len) * data.dt).toFixed(1) + ' s';
+  k += 1;
+  if (k > e.len + 10) { k = 0; ep = (ep + 1) % data.episodes.length; }
+}
+if (data.episodes.length) { draw(); setInterval(draw, 60); }
+document.body.dataset.replay = 'ready';
+"""
+
+
+def _fmt(value: float, scale: float) -> str:
+    return "n/a" if value is None or not np.isfinite(value) else f"{value * scale:.3g}"
+
+
+def results_table(results: dict) -> str:
+    rows = []
+    for m in METRICS:
+        if m not in results:
+            continue
+        label, scale, unit = LABELS[m]
+        lo, hi = results.get(f"{m}_ci95", [float("nan")] * 2)
+        rows.append(f"<tr><td>{label}{f' [{unit}]' if unit else ''}</td><td>{_fmt(results[m], scale)}</td>"
+                    f"<td>[{_fmt(lo, scale)}, {_fmt(hi, scale)}]</td></tr>")
+    return ("<table><tr><th>metric</th><th>value</th><th>95% CI</th></tr>" + "".join(rows) + "</table>")
+
+
+def _replay_episodes(log: EpisodeLog, n: int) -> list[dict]:
+    picks: list[int] = []
+    for code in (SUCCESS, COLLISION, TIMEOUT):
+        picks += [int(e) for e in np.flatnonzero(log.outcome == code)[: max(1, n // 3)]]
+    out = []
+    for e in sorted(set(picks))[:n]:
+        path = log.paths[e]
+        out.append({"id": e, "outcome": OUTCOME_NAMES[int(log.outcome[e])], "len": int(log.length[e]),
+                    "goals": np.round(log.goals[e], 3).tolist(),
+                    "paths": [np.round(path[:, i], 3).tolist() for i in range(log.n_robots)]})
+    return out
+
+
+def write_report(path: str | Path, results: dict, log: EpisodeLog, figures: dict[str, Path],
+                 description: dict[str, str], replay_episodes: int = 6) -> Path:
+    """Write ``report.html`` (atomically) and return its path."""
+    path = Path(path)
+    imgs = []
+    for title, fig in figures.items():
+        b64 = base64.b64encode(Path(fig).read_bytes()).decode()
+        imgs.append(f"<figure><img alt='{html.escape(title)}' src='data:image/png;base64,{b64}'>"
+                    f"<figcaption>{html.escape(title)}</figcaption></figure>")
+    desc = "".join(f"<tr><th>{html.escape(k)}</th><td>{html.escape(str(v))}</td></tr>" for k, v in description.items())
+    data = json.dumps({"dt": log.dt, "colors": list(ROBOT_COLORS), "episodes": _replay_episodes(log, replay_episodes)})
+    page = f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>mrtanav evaluation: {html.escape(str(results.get('method')))}</title>
+<style>
+body {{ font-family: sans-serif; margin: 2em; max-width: 1100px; color: #222; }}
+table {{ border-collapse: collapse; margin: 1em 0; }}
+td, th {{ border: 1px solid #ccc; padding: 4px 10px; text-align: left; }}
+figure {{ margin: 1.5em 0; }} img {{ max-width: 100%; }} figcaption {{ color: #555; font-size: 90%; }}
+canvas {{ border: 1px solid #ccc; background: #fafafa; }}
+</style></head>
+<body data-replay="pending">
+<h1>Evaluation: {html.escape(str(results.get('method')))} on {html.escape(str(results.get('scenario')))}</h1>
+<p>{int(results.get('episodes', 0))} episodes, {float(results.get('sim_seconds', 0)) / 3600:.2f} simulated hours,
+{int(results.get('num_envs', 0))} parallel environments, seed {results.get('seed')}.
+{'<b>Interrupted: partial results.</b>' if results.get('interrupted') else ''}</p>
+<h2>Setting</h2><table>{desc}</table>
+<h2>Results (Table 3 metrics, 95% bootstrap CIs over episodes)</h2>
+{results_table(results)}
+<h2>Replay</h2>
+<canvas id="replay" width="420" height="420"></canvas><div id="replay-caption"></div>
+<h2>Figures</h2>
+{''.join(imgs)}
+<script type="application/json" id="replay-data">{data}</script>
+<script>{_SCRIPT}</script>
+</body></html>
+"""
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(page)
+    tmp.replace(path)
+    return path

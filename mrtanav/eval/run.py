@@ -1,0 +1,161 @@
+"""``mrtanav eval`` and ``mrtanav compare``: protocol -> metrics -> files, figures and report."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from mrtanav.env.config import ScenarioConfig, load_scenario
+from mrtanav.env.episode import COLLISION, SUCCESS
+from mrtanav.eval import plots
+from mrtanav.eval.log import EpisodeLog, read_episode_csv
+from mrtanav.eval.metrics import METRICS, compute_metrics
+from mrtanav.eval.protocol import ProtocolResult, run_protocol
+from mrtanav.eval.report import write_report
+from mrtanav.policies.base import Policy
+from mrtanav.policies.registry import make_policy
+
+# Table 3 and Sec. 5.3 of the paper (2 h test on paper-test): published numbers, for comparison
+PAPER_TABLE3 = {
+    "paper: ours (Elfakharany & Ismail)": {"episodes": 268, "collision_pct": 8.955, "category_a_pct": 1.522,
+                                           "category_b_pct": 7.433, "category_c_pct": 0.0, "timeout_pct": 0.746,
+                                           "episodes_per_2h": 268, "tai": 0.926},
+    "paper: Long et al.": {"episodes": 402, "collision_pct": 2.239, "category_a_pct": 1.254, "category_b_pct": 0.985,
+                           "category_c_pct": 0.0, "timeout_pct": 0.0, "episodes_per_2h": 402, "tai": 0.0},
+    "paper: Fan et al.": {"episodes": 425, "collision_pct": 2.118, "category_a_pct": 2.118, "category_b_pct": 0.0,
+                          "category_c_pct": 0.0, "timeout_pct": 0.0, "episodes_per_2h": 425, "tai": 0.0},
+}
+TABLE_COLUMNS = (("episodes", "episodes", 1), ("episodes_per_2h", "episodes / 2 h", 1),
+                 ("success_rate", "success %", 100), ("collision_pct", "collisions %", 1),
+                 ("category_a_pct", "Cat. A %", 1), ("category_b_pct", "Cat. B %", 1),
+                 ("category_c_pct", "Cat. C %", 1), ("timeout_pct", "timeouts %", 1),
+                 ("extra_time_s", "extra time s", 1), ("extra_distance_m", "extra dist. m", 1),
+                 ("average_speed_ratio", "avg speed / v_max", 1), ("makespan_s", "makespan s", 1), ("tai", "TAI", 1))
+
+
+def _json_safe(obj):
+    if isinstance(obj, float):
+        return obj if math.isfinite(obj) else None
+    if isinstance(obj, dict):
+        return {k: _json_safe(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_json_safe(v) for v in obj]
+    if isinstance(obj, (np.floating, np.integer)):
+        return _json_safe(obj.item())
+    return obj
+
+
+def _write_json(path: Path, data: dict) -> None:
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(json.dumps(_json_safe(data), indent=2))
+    os.replace(tmp, path)
+
+
+def summarize(res: ProtocolResult, scenario: ScenarioConfig, method: str, n_goals_input: int, seed: int,
+              n_boot: int = 2000) -> dict:
+    """results.json content: metadata, every metric and its 95% CI."""
+    metrics = compute_metrics(res.log, scenario.robot.v_max, n_goals_input, n_boot=n_boot, seed=seed,
+                              goal_radius=scenario.task.goal_radius)
+    return {"method": method, "scenario": scenario.name, "episodes": res.log.n_episodes,
+            "sim_seconds": res.sim_seconds, "n_goals_input": n_goals_input, "n_goals": scenario.n_robots,
+            "n_robots": scenario.n_robots, "num_envs": res.num_envs, "seed": seed, "wall_s": res.wall_s,
+            "steps_per_env": res.steps, "v_max": scenario.robot.v_max, "interrupted": res.interrupted, **metrics}
+
+
+def write_outputs(out: Path, results: dict, log: EpisodeLog, description: dict[str, str]) -> dict[str, Path]:
+    out.mkdir(parents=True, exist_ok=True)
+    _write_json(out / "results.json", results)
+    log.write_csv(out / "episodes.csv")
+    log.write_trajectories(out / "trajectories.npz")
+    fig = out / "figures"
+    f5, f6, f7 = "fig5_metrics.png", "fig6_collisions.png", "fig7_collision_map.png"
+    f8, f9, f10, f11 = ("fig8_successes.png", "fig9_goals.png", "fig10_rewards_success.png",
+                        "fig11_rewards_collision.png")
+    figures = {
+        "Fig. 5: metrics": plots.fig5_metric_bars([results], fig / f5),
+        "Fig. 6: episodes ending in collisions": plots.fig6_collision_trajectories(log, fig / f6),
+        "Fig. 7: collision locations": plots.fig7_collision_map({results["method"]: log}, fig / f7),
+        "Fig. 8: successful episodes": plots.fig8_success_trajectories(log, fig / f8),
+        "Fig. 9: goals reached per robot": plots.fig9_goal_distribution(log, fig / f9),
+        "Fig. 10: reward terms, a successful episode": plots.fig_reward_terms(log, SUCCESS, fig / f10),
+        "Fig. 11: reward terms, a collision episode": plots.fig_reward_terms(log, COLLISION, fig / f11),
+    }
+    write_report(out / "report.html", results, log, figures, description)
+    return figures
+
+
+def evaluate(policy_spec: str | Policy, scenario: str | ScenarioConfig, sim_hours: float, out: str | Path | None,
+             num_envs: int = 32, seed: int = 0, device: str | torch.device = "cpu", progress: bool = False,
+             n_goals_input: int | None = None, method: str | None = None) -> dict:
+    """Run the protocol and, if ``out`` is given, write results.json, the logs, figures and report."""
+    scen = scenario if isinstance(scenario, ScenarioConfig) else load_scenario(scenario)
+    if isinstance(policy_spec, str):
+        policy, about = make_policy(policy_spec, scen, seed=seed, device=device)
+    else:
+        policy, about = policy_spec, getattr(policy_spec, "description", policy_spec.name)
+    n_in = n_goals_input or getattr(policy, "n_goals_input", None) or scen.n_robots
+    res = run_protocol(policy, scen, sim_hours, num_envs=num_envs, seed=seed, device=device, progress=progress)
+    results = summarize(res, scen, method or policy.name, n_in, seed)
+    if out is not None:
+        description = {"policy": f"{results['method']}: {about}", "scenario": f"{scen.name}: {scen.description}",
+                       "robots / goals": f"{scen.n_robots} / {scen.n_robots}",
+                       "protocol": f"{sim_hours} simulated h over {num_envs} envs; every episode started within "
+                                   "the budget is counted; argmax actions",
+                       "goals input N_i": str(n_in), "v_max for the metrics": f"{scen.robot.v_max} m/s"}
+        write_outputs(Path(out), results, res.log, description)
+    return results
+
+
+def markdown_table(results: list[dict], with_paper: bool = False) -> str:
+    rows = list(results)
+    if with_paper:
+        rows += [{"method": k, **v} for k, v in PAPER_TABLE3.items()]
+    head = "| method | " + " | ".join(label for _, label, _ in TABLE_COLUMNS) + " |"
+    sep = "|---|" + "---:|" * len(TABLE_COLUMNS)
+    lines = [head, sep]
+    for r in rows:
+        cells = []
+        for key, _, scale in TABLE_COLUMNS:
+            v = r.get(key)
+            if v is None or (isinstance(v, float) and not math.isfinite(v)):
+                cells.append("-")
+                continue
+            text = f"{v * scale:.0f}" if key in ("episodes", "episodes_per_2h") else f"{v * scale:.3g}"
+            ci = r.get(f"{key}_ci95")
+            if ci and all(c is not None and math.isfinite(c) for c in ci) and key != "episodes":
+                text += f" [{ci[0] * scale:.3g}, {ci[1] * scale:.3g}]"
+            cells.append(text)
+        lines.append(f"| {r.get('method')} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def load_results(run_dir: str | Path) -> dict:
+    path = Path(run_dir) / "results.json"
+    if not path.is_file():
+        raise ValueError(f"{run_dir}: no results.json (run `mrtanav eval ... --out {run_dir}` first)")
+    data = json.loads(path.read_text())
+    for m in METRICS:
+        if data.get(m) is None:
+            data[m] = float("nan")
+    return data
+
+
+def compare(run_dirs: list[str | Path], out: str | Path | None = None, with_paper: bool = True) -> str:
+    """Table 3 layout (markdown) of several evaluations; writes Fig. 5 and Fig. 7 into ``out``."""
+    results = [load_results(d) for d in run_dirs]
+    table = markdown_table(results, with_paper=with_paper)
+    if out is not None:
+        out = Path(out)
+        out.mkdir(parents=True, exist_ok=True)
+        plots.fig5_metric_bars(results, out / "fig5_metrics.png")
+        logs = {r["method"]: read_episode_csv(Path(d) / "episodes.csv") for r, d in zip(results, run_dirs)}
+        plots.fig7_collision_map(logs, out / "fig7_collision_map.png")
+        tmp = out / ".table.md.tmp"
+        tmp.write_text(table + "\n")
+        os.replace(tmp, out / "table.md")
+    return table
