@@ -1,4 +1,4 @@
-"""Command line: ``mrtanav train`` and ``mrtanav demo``."""
+"""Command line: ``mrtanav train | eval | compare | demo``."""
 
 from __future__ import annotations
 
@@ -60,6 +60,41 @@ def _train(args: argparse.Namespace) -> int:
     return 0
 
 
+def _eval(args: argparse.Namespace) -> int:
+    from mrtanav.eval.run import evaluate, markdown_table
+    from mrtanav.train.trainer import resolve_device
+    from mrtanav.utils.perf import tune_malloc
+
+    tune_malloc()
+    device = resolve_device(args.device)
+    results = evaluate(args.policy, args.scenario, args.sim_hours, args.out, num_envs=args.envs, seed=args.seed,
+                       device=device, progress=not args.quiet)
+    print(markdown_table([results], with_paper=args.scenario == "paper-test"))
+    note = " (interrupted: partial results)" if results["interrupted"] else ""
+    print(f"{results['episodes']} episodes, {results['sim_seconds'] / 3600:.2f} simulated h in "
+          f"{results['wall_s']:.1f} s{note}; results, episode log, figures and report.html in {args.out}")
+    return 130 if results["interrupted"] else 0
+
+
+def _compare(args: argparse.Namespace) -> int:
+    from mrtanav.eval.run import compare
+
+    print(compare(args.runs, out=args.out, with_paper=not args.no_paper))
+    if args.out:
+        print(f"table.md, fig5_metrics.png and fig7_collision_map.png in {args.out}")
+    return 0
+
+
+def _hours(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--sim-hours must be a number, got {text!r}") from None
+    if not (0 < value < 1e5):
+        raise argparse.ArgumentTypeError(f"--sim-hours must be in (0, 1e5), got {value}")
+    return value
+
+
 def _positive(name: str):
     def parse(text: str) -> int:
         try:
@@ -101,6 +136,22 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--resume", action="store_true", help="continue the run in --out from its checkpoint")
     t.add_argument("--quiet", action="store_true", help="no progress bar")
     t.set_defaults(func=_train)
+    e = sub.add_parser("eval", help="run the paper's test protocol and write metrics, figures and a report")
+    e.add_argument("--policy", required=True,
+                   help="a policy or checkpoint file (.safetensors), or a built-in: random, nearest-goal")
+    e.add_argument("--scenario", default="paper-test", help="scenario name or YAML path (default paper-test)")
+    e.add_argument("--sim-hours", type=_hours, default=2.0, help="simulated hours in total (paper: 2)")
+    e.add_argument("--out", required=True, help="folder for results.json, episodes.csv, figures, report.html")
+    e.add_argument("--envs", type=_positive("--envs"), default=32, help="parallel environments (default 32)")
+    e.add_argument("--seed", type=_seed, default=0)
+    e.add_argument("--device", choices=("cpu", "cuda", "auto"), default="cpu")
+    e.add_argument("--quiet", action="store_true", help="no progress bar")
+    e.set_defaults(func=_eval)
+    c = sub.add_parser("compare", help="Table 3 of several evaluations side by side, plus Fig. 5 and 7")
+    c.add_argument("runs", nargs="+", help="folders written by `mrtanav eval`")
+    c.add_argument("--out", default=None, help="folder for table.md and the figures")
+    c.add_argument("--no-paper", action="store_true", help="leave out the paper's published numbers")
+    c.set_defaults(func=_compare)
     return p
 
 

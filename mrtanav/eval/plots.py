@@ -195,5 +195,6 @@ def fig_reward_terms(log: EpisodeLog, outcome: int, path: str | Path) -> Path:
             ax.set_title("no such episode", fontsize=9)
         ax.set_xlabel("time step")
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
+        if ax.get_lines():
+            ax.legend(fontsize=7)
     return _save(fig, path)

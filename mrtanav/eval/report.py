@@ -13,6 +13,7 @@ import json
 from pathlib import Path
 
 import numpy as np
+from matplotlib.colors import to_hex
 
 from mrtanav.env.episode import COLLISION, OUTCOME_NAMES, SUCCESS, TIMEOUT
 from mrtanav.eval.log import EpisodeLog
@@ -101,7 +102,8 @@ def write_report(path: str | Path, results: dict, log: EpisodeLog, figures: dict
         imgs.append(f"<figure><img alt='{html.escape(title)}' src='data:image/png;base64,{b64}'>"
                     f"<figcaption>{html.escape(title)}</figcaption></figure>")
     desc = "".join(f"<tr><th>{html.escape(k)}</th><td>{html.escape(str(v))}</td></tr>" for k, v in description.items())
-    data = json.dumps({"dt": log.dt, "colors": list(ROBOT_COLORS), "episodes": _replay_episodes(log, replay_episodes)})
+    colors = [to_hex(c) for c in ROBOT_COLORS]
+    data = json.dumps({"dt": log.dt, "colors": colors, "episodes": _replay_episodes(log, replay_episodes)})
     page = f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>mrtanav evaluation: {html.escape(str(results.get('method')))}</title>
 <style>

@@ -1,0 +1,68 @@
+"""Metrics on a synthetic episode log with hand-computed answers (v_max 0.25 m/s, goal radius 0.2 m)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from mrtanav.eval.metrics import METRICS, compute_metrics, task_allocation_index
+from tests.eval.synthetic import synthetic_log
+
+# Robot-episodes that reached a goal (straight-line reference 1.2 - 0.2 = 1.0 m, i.e. 4 s at v_max):
+#   e0 r0: 5 s, 1.5 m -> extra time 1, extra distance 0.5, speed 1.5/5/0.25 = 1.2
+#   e0 r1: 6 s, 1.2 m -> 2, 0.2, 0.8;   e1 r0: 4 s, 1.1 m -> 0, 0.1, 1.1
+EXPECTED = {
+    "success_rate": 3 / 10,
+    "extra_time_s": (1 + 2 + 0) / 3,
+    "extra_distance_m": (0.5 + 0.2 + 0.1) / 3,
+    "average_speed_ratio": (1.2 + 0.8 + 1.1) / 3,
+    "collision_pct": 60.0, "category_a_pct": 20.0, "category_b_pct": 20.0, "category_c_pct": 20.0,
+    "timeout_pct": 20.0,
+    "episodes_per_2h": 7200 * 5 / (6 + 8 + 120 + 10 + 10),
+    "tai": (2 - 1) / (2 - 1) * (1 - 1 / 5),
+    "makespan_s": 6.0,
+}
+
+
+@pytest.fixture(scope="module")
+def metrics():
+    return compute_metrics(synthetic_log(), v_max=0.25, n_goals_input=2, n_boot=500, seed=0)
+
+
+@pytest.mark.parametrize("name", METRICS)
+def test_metric_by_hand(metrics, name):
+    assert metrics[name] == pytest.approx(EXPECTED[name])
+
+
+@pytest.mark.parametrize("name", METRICS)
+def test_ci_contains_the_point_estimate(metrics, name):
+    lo, hi = metrics[f"{name}_ci95"]
+    assert lo <= metrics[name] + 1e-12 and metrics[name] <= hi + 1e-12
+
+
+def test_ci_of_a_constant_is_a_point(metrics):
+    assert metrics["category_c_pct_ci95"][0] >= 0.0
+    assert metrics["makespan_s_ci95"] == [6.0, 6.0]  # one successful episode: every resample sees 6 s or none
+
+
+def test_tai_navigation_only_is_zero_and_eq_14():
+    m = compute_metrics(synthetic_log(), v_max=0.25, n_goals_input=1, n_boot=100)
+    assert m["tai"] == 0.0 and m["tai_ci95"] == [0.0, 0.0]
+    assert task_allocation_index(3, 3, 1, 4) == pytest.approx(0.75)
+    assert task_allocation_index(2, 3, 1, 4) == pytest.approx(0.5 * 0.75)
+    assert task_allocation_index(1, 3, 0, 4) == 0.0
+    assert math.isnan(task_allocation_index(1, 1, 0, 4))
+
+
+def test_bootstrap_is_seeded():
+    a = compute_metrics(synthetic_log(), 0.25, 2, n_boot=200, seed=3)
+    b = compute_metrics(synthetic_log(), 0.25, 2, n_boot=200, seed=3)
+    assert a == b
+
+
+def test_empty_log_gives_nan():
+    log = synthetic_log()
+    empty = type(log)(**{**log.__dict__, **{k: v[:0] for k, v in log.__dict__.items() if isinstance(v, np.ndarray)},
+                         "paths": [], "terms": []})
+    m = compute_metrics(empty, 0.25, 2)
+    assert all(math.isnan(m[k]) for k in METRICS)

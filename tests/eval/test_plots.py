@@ -1,0 +1,58 @@
+"""Every figure function writes a valid, non-empty PNG (and copes with missing episode kinds)."""
+
+import csv
+
+import numpy as np
+import pytest
+
+from mrtanav.env.episode import COLLISION, SUCCESS
+from mrtanav.eval import plots
+from tests.eval.synthetic import synthetic_log
+
+PNG = b"\x89PNG\r\n\x1a\n"
+
+
+def _check_png(path):
+    data = path.read_bytes()
+    assert data[:8] == PNG and len(data) > 5000
+    import matplotlib.image as mpimg
+
+    img = mpimg.imread(path)
+    assert img.ndim == 3 and img.shape[0] > 100 and img.shape[1] > 100
+    assert np.ptp(img[..., :3]) > 0.2  # not a blank canvas
+
+
+def test_episode_figures(tmp_path):
+    log = synthetic_log()
+    _check_png(plots.fig6_collision_trajectories(log, tmp_path / "f6.png"))
+    _check_png(plots.fig7_collision_map({"a": log, "b": log}, tmp_path / "f7.png"))
+    _check_png(plots.fig8_success_trajectories(log, tmp_path / "f8.png"))
+    _check_png(plots.fig9_goal_distribution(log, tmp_path / "f9.png"))
+    _check_png(plots.fig_reward_terms(log, SUCCESS, tmp_path / "f10.png"))
+    _check_png(plots.fig_reward_terms(log, COLLISION, tmp_path / "f11.png"))
+
+
+def test_bar_and_training_figures(tmp_path):
+    res = [{"method": m, "success_rate": s, "success_rate_ci95": [s - 0.1, s + 0.05], "collision_pct": 3.0,
+            "collision_pct_ci95": [1.0, 5.0], "tai": t, "tai_ci95": [t, t]}
+           for m, s, t in (("x", 0.9, 0.9), ("y", 0.5, 0))]
+    _check_png(plots.fig5_metric_bars(res, tmp_path / "f5.png"))
+    progress = tmp_path / "progress.csv"
+    with open(progress, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["iteration", "wall_time_s", "episode_reward"])
+        for i in range(40):
+            w.writerow([i + 1, 60.0 * i, 10 * np.log1p(i)])
+    _check_png(plots.fig4_training_curve(progress, tmp_path / "f4.png"))
+
+
+@pytest.mark.parametrize("outcome", [SUCCESS, COLLISION])
+def test_figures_without_matching_episodes(tmp_path, outcome):
+    log = synthetic_log()
+    keep = log.outcome != outcome
+    sub = type(log)(**{**{k: (v[keep] if isinstance(v, np.ndarray) else v) for k, v in log.__dict__.items()},
+                       "paths": [p for p, k in zip(log.paths, keep) if k],
+                       "terms": [t for t, k in zip(log.terms, keep) if k]})
+    assert plots.fig_reward_terms(sub, outcome, tmp_path / "r.png").stat().st_size > 0
+    grid = plots.fig6_collision_trajectories if outcome == COLLISION else plots.fig8_success_trajectories
+    assert grid(sub, tmp_path / "g.png").stat().st_size > 0
