@@ -26,6 +26,8 @@ lint: venv
 
 bench: venv
 	$(PY) benchmarks/sim_throughput.py
+	$(PY) benchmarks/train_throughput.py
+	$(PY) benchmarks/eval_speed.py
 
 clean:
 	rm -rf $(VENV) *.egg-info .pytest_cache

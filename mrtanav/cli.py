@@ -95,26 +95,24 @@ def _hours(text: str) -> float:
     return value
 
 
-def _positive(name: str):
+def _int_at_least(name: str, lo: int):
+    """An argparse type: an integer >= ``lo``, refused with a message naming the option."""
     def parse(text: str) -> int:
         try:
             value = int(text)
         except ValueError:
             raise argparse.ArgumentTypeError(f"{name} must be an integer, got {text!r}") from None
-        if value < 1:
-            raise argparse.ArgumentTypeError(f"{name} must be >= 1, got {value}")
+        if value < lo:
+            raise argparse.ArgumentTypeError(f"{name} must be >= {lo}, got {value}")
         return value
     return parse
 
 
-def _seed(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"--seed must be an integer, got {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"--seed must be >= 0, got {value}")
-    return value
+def _positive(name: str):
+    return _int_at_least(name, 1)
+
+
+_seed = _int_at_least("--seed", 0)
 
 
 def build_parser() -> argparse.ArgumentParser:
