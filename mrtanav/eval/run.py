@@ -67,7 +67,8 @@ def summarize(res: ProtocolResult, scenario: ScenarioConfig, method: str, n_goal
             "steps_per_env": res.steps, "v_max": scenario.robot.v_max, "interrupted": res.interrupted, **metrics}
 
 
-def write_outputs(out: Path, results: dict, log: EpisodeLog, description: dict[str, str]) -> dict[str, Path]:
+def write_outputs(out: Path, results: dict, log: EpisodeLog, description: dict[str, str],
+                  training_csv: Path | None = None) -> dict[str, Path]:
     out.mkdir(parents=True, exist_ok=True)
     _write_json(out / "results.json", results)
     log.write_csv(out / "episodes.csv")
@@ -85,6 +86,9 @@ def write_outputs(out: Path, results: dict, log: EpisodeLog, description: dict[s
         "Fig. 10: reward terms, a successful episode": plots.fig_reward_terms(log, SUCCESS, fig / f10),
         "Fig. 11: reward terms, a collision episode": plots.fig_reward_terms(log, COLLISION, fig / f11),
     }
+    if training_csv is not None and training_csv.is_file():
+        figures = {"Fig. 4: reward during training": plots.fig4_training_curve(
+            training_csv, fig / "fig4_training.png", labels=[results["method"]]), **figures}
     write_report(out / "report.html", results, log, figures, description)
     return figures
 
@@ -107,7 +111,8 @@ def evaluate(policy_spec: str | Policy, scenario: str | ScenarioConfig, sim_hour
                        "protocol": f"{sim_hours} simulated h over {num_envs} envs; every episode started within "
                                    "the budget is counted; argmax actions",
                        "goals input N_i": str(n_in), "v_max for the metrics": f"{scen.robot.v_max} m/s"}
-        write_outputs(Path(out), results, res.log, description)
+        training_csv = Path(policy_spec).parent / "progress.csv" if isinstance(policy_spec, str) else None
+        write_outputs(Path(out), results, res.log, description, training_csv)
     return results
 
 
