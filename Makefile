@@ -22,7 +22,7 @@ test: venv
 	$(PY) -m pytest
 
 lint: venv
-	$(VENV)/bin/ruff check mrtanav tests benchmarks
+	$(VENV)/bin/ruff check mrtanav tests benchmarks tools
 
 bench: venv
 	$(PY) benchmarks/sim_throughput.py

@@ -4,43 +4,27 @@ from __future__ import annotations
 
 import argparse
 import sys
-import time
+from pathlib import Path
 
 
 def _demo(args: argparse.Namespace) -> int:
-    import mrtanav
-    from mrtanav.env.episode import OUTCOME_NAMES
-    from mrtanav.env.rules import CATEGORY_NAMES
-    from mrtanav.policies import NearestGoalPolicy
+    """The shipped policy on the paper's test protocol: Table 3 next to the paper, and a report."""
+    from mrtanav.eval.run import evaluate, markdown_table
+    from mrtanav.pretrained import POLICY_FILE
     from mrtanav.utils.perf import tune_malloc
 
     tune_malloc()
-    env = mrtanav.make_vec_env(args.scenario, num_envs=args.envs, seed=args.seed)
-    policy = NearestGoalPolicy(env.K)
-    obs, _ = env.reset()
-    outcomes: dict[str, int] = {}
-    cats: dict[str, int] = {}
-    episodes, t0 = 0, time.perf_counter()
-    for _ in range(args.steps):
-        obs, _, _, _, info = env.step(policy.act(obs).actions)
-        if "episode" in info:
-            ep = info["episode"]
-            episodes += len(ep["env"])
-            for o, c in zip(ep["outcome"].tolist(), ep["category"].tolist()):
-                outcomes[OUTCOME_NAMES[o]] = outcomes.get(OUTCOME_NAMES[o], 0) + 1
-                if c:
-                    cats[CATEGORY_NAMES[c]] = cats.get(CATEGORY_NAMES[c], 0) + 1
-    wall = time.perf_counter() - t0
-    sim_s = args.steps * env.dt * args.envs
-    print(f"scenario {args.scenario}: scripted nearest-goal controller, {args.envs} envs x {env.N} robots")
-    print(f"{args.steps * args.envs * env.N:,} robot-steps ({sim_s / 3600:.2f} simulated h) in {wall:.1f} s")
-    print(f"| episodes | {episodes} |")
-    for k in ("success", "collision", "timeout"):
-        print(f"| {k} | {100 * outcomes.get(k, 0) / max(episodes, 1):.1f}% |")
-    for k in ("A", "B", "C"):
-        print(f"| Category {k} | {100 * cats.get(k, 0) / max(episodes, 1):.1f}% |")
-    print("(this controller allocates nothing: Category B/C collisions are expected; the learned "
-          "policy arrives with the trainer)")
+    spec = args.policy
+    if spec == "pretrained" and not POLICY_FILE.exists():
+        print("no shipped policy in this checkout; showing the scripted nearest-goal controller instead")
+        spec = "nearest-goal"
+    print(f"mrtanav demo: policy {spec!r} on {args.scenario}, {args.sim_hours} simulated h over {args.envs} envs")
+    results = evaluate(spec, args.scenario, args.sim_hours, args.out, num_envs=args.envs, seed=args.seed,
+                       progress=not args.quiet)
+    print(markdown_table([results], with_paper=True))
+    print(f"{results['episodes']} episodes, {results['sim_seconds'] / 3600:.2f} simulated h in "
+          f"{results['wall_s']:.1f} s (95% bootstrap CIs in brackets; the paper's rows are its Table 3)")
+    print(f"report: {Path(args.out).resolve() / 'report.html'}")
     return 0
 
 
@@ -49,9 +33,19 @@ def _train(args: argparse.Namespace) -> int:
     from mrtanav.utils.perf import tune_malloc
 
     tune_malloc()
+    hook = None
+    if args.eval_every:
+        from mrtanav.eval.periodic import QuickEval
+        from mrtanav.train.checkpoint import CHECKPOINT_NAME, read_checkpoint
+
+        start = 0
+        if args.resume and (Path(args.out) / CHECKPOINT_NAME).exists():
+            start = read_checkpoint(Path(args.out) / CHECKPOINT_NAME).counters.iteration
+        hook = QuickEval(args.out, args.eval_every, scenario=args.eval_scenario, sim_hours=args.eval_hours,
+                         start_iteration=start)
     try:
         trainer = train(args.config, args.out, steps=args.steps, seed=args.seed, device=args.device,
-                        resume=args.resume, quiet=args.quiet)
+                        resume=args.resume, quiet=args.quiet, on_iteration=hook)
     except KeyboardInterrupt:
         return 130
     c = trainer.counters
@@ -118,11 +112,14 @@ _seed = _int_at_least("--seed", 0)
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="mrtanav", description="Multi-robot task allocation and navigation")
     sub = p.add_subparsers(dest="command", required=True)
-    d = sub.add_parser("demo", help="run a scripted controller on a scenario and print episode outcomes")
+    d = sub.add_parser("demo", help="evaluate the shipped policy on the paper's test protocol and write a report")
+    d.add_argument("--policy", default="pretrained")
     d.add_argument("--scenario", default="paper-test")
-    d.add_argument("--envs", type=_positive("--envs"), default=64)
-    d.add_argument("--steps", type=_positive("--steps"), default=1500)
+    d.add_argument("--sim-hours", type=_hours, default=0.6)
+    d.add_argument("--envs", type=_positive("--envs"), default=32)
     d.add_argument("--seed", type=_seed, default=0)
+    d.add_argument("--out", default="demo-output")
+    d.add_argument("--quiet", action="store_true")
     d.set_defaults(func=_demo)
     t = sub.add_parser("train", help="train the paper's policy with PPO (Algorithm 1)")
     t.add_argument("config", help="training config: a YAML path or a bundled name (paper, fast)")
@@ -133,6 +130,10 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--device", choices=("cpu", "cuda", "auto"), default=None)
     t.add_argument("--resume", action="store_true", help="continue the run in --out from its checkpoint")
     t.add_argument("--quiet", action="store_true", help="no progress bar")
+    t.add_argument("--eval-every", type=_int_at_least("--eval-every", 0), default=0,
+                   help="quick evaluation every K iterations into quick_eval.csv (0 = off)")
+    t.add_argument("--eval-scenario", default="paper-test")
+    t.add_argument("--eval-hours", type=_hours, default=0.25, help="simulated hours per quick evaluation")
     t.set_defaults(func=_train)
     e = sub.add_parser("eval", help="run the paper's test protocol and write metrics, figures and a report")
     e.add_argument("--policy", required=True,

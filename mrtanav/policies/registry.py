@@ -12,6 +12,7 @@ from mrtanav.policies.io import load_policy
 from mrtanav.policies.scripted import NearestGoalPolicy, RandomPolicy
 
 BUILTIN = {
+    "pretrained": "the shipped end-to-end MRTA policy (mrtanav/pretrained, see its MODEL_CARD.md); argmax",
     "random": "uniformly random class indices for both heads (sees nothing)",
     "nearest-goal": "scripted: turn to the nearest goal in o_e and drive; allocates and avoids nothing",
 }
@@ -33,6 +34,15 @@ def make_policy(spec: str, scenario: ScenarioConfig, seed: int = 0,
         return RandomPolicy(K, seed=seed, device=device), BUILTIN["random"]
     if spec == "nearest-goal":
         return NearestGoalPolicy(K, heading_norm=scenario.observation.heading_norm), BUILTIN["nearest-goal"]
+    if spec == "pretrained":
+        from mrtanav.pretrained import POLICY_FILE
+
+        if not POLICY_FILE.exists():
+            raise ValueError(f"no shipped policy at {POLICY_FILE}; train one (`mrtanav train fast ...`) "
+                             "and pass its policy.safetensors")
+        policy, _ = make_policy(str(POLICY_FILE), scenario, seed, device)
+        policy.name = "pretrained"
+        return policy, BUILTIN["pretrained"]
     path = Path(spec)
     if not path.exists():
         raise ValueError(f"--policy {spec!r} is neither a built-in name {policy_names()} nor an existing file")

@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import yaml
 
@@ -61,10 +63,13 @@ def prepare(config: str | Path | dict | TrainConfig, out: str | Path, steps: int
 
 def train(config: str | Path | dict | TrainConfig, out: str | Path, steps: int | None = None,
           seed: int | None = None, device: str | None = None, resume: bool = False, quiet: bool = False,
-          tensorboard: bool = True) -> Trainer:
+          tensorboard: bool = True,
+          on_iteration: Callable[[Trainer, dict], dict[str, Any] | None] | None = None) -> Trainer:
     """Train until ``run.total_steps`` robot-steps; writes into ``out``:
     ``checkpoint.safetensors`` (every ``checkpoint_every`` iterations, at the end and on Ctrl-C),
-    ``policy.safetensors`` (final weights), ``progress.csv``, ``tb/`` and ``config.yaml``."""
+    ``policy.safetensors`` (final weights), ``progress.csv``, ``tb/`` and ``config.yaml``.
+    ``on_iteration(trainer, row)`` runs after each logged iteration (e.g. a quick evaluation); a
+    dict it returns is printed above the progress bar."""
     cfg, ckpt = prepare(config, out, steps, seed, device, resume)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -84,6 +89,10 @@ def train(config: str | Path | dict | TrainConfig, out: str | Path, steps: int |
         while trainer.counters.iteration < trainer.n_iterations:
             row = trainer.train_iteration()
             logger.log(row)
+            if on_iteration is not None:
+                extra = on_iteration(trainer, row)
+                if extra:
+                    logger.message(" ".join(f"{k}={v}" for k, v in extra.items()))
             snap = trainer.snapshot()
             it = trainer.counters.iteration
             if it % cfg.run.checkpoint_every == 0 or it == trainer.n_iterations:

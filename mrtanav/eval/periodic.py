@@ -1,0 +1,58 @@
+"""A quick evaluation every K training iterations (for time-to-quality records).
+
+``QuickEval`` is a callback for ``mrtanav.train.run.train(on_iteration=...)``: every ``every``
+iterations it runs the test protocol (argmax actions) for ``sim_hours`` on ``scenario`` with the
+current policy and appends a row to ``quick_eval.csv`` in the run folder. It only needs the
+trainer's ``policy`` and ``counters``, never the trainer itself.
+"""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+from typing import Any
+
+from mrtanav.env.config import load_scenario
+from mrtanav.eval.metrics import compute_metrics
+from mrtanav.eval.protocol import run_protocol
+
+FIELDS = ("iteration", "robot_steps", "wall_time_s", "episodes", "success_rate", "collision_pct",
+          "category_a_pct", "category_b_pct", "category_c_pct", "timeout_pct", "episodes_per_2h", "tai",
+          "eval_wall_s")
+
+
+class QuickEval:
+    def __init__(self, out: str | Path, every: int, scenario: str = "paper-test", sim_hours: float = 0.25,
+                 num_envs: int = 32, seed: int = 12345, start_iteration: int = 0):
+        self.path = Path(out) / "quick_eval.csv"
+        self.every, self.sim_hours, self.num_envs, self.seed = every, sim_hours, num_envs, seed
+        self.scenario = load_scenario(scenario)
+        self._trim(start_iteration)
+
+    def _trim(self, keep_through: int) -> None:
+        if not self.path.exists():
+            return
+        with open(self.path, newline="") as fh:
+            rows = [r for r in csv.DictReader(fh) if int(r["iteration"]) <= keep_through]
+        self._write(rows, "w")
+
+    def _write(self, rows: list[dict[str, Any]], mode: str) -> None:
+        new = mode == "w" or not self.path.exists()
+        with open(self.path, mode if not new else "w", newline="") as fh:
+            w = csv.DictWriter(fh, FIELDS)
+            if new:
+                w.writeheader()
+            w.writerows(rows)
+
+    def __call__(self, trainer: Any, row: dict[str, Any]) -> dict[str, Any] | None:
+        it = trainer.counters.iteration
+        if it % self.every:
+            return None
+        res = run_protocol(trainer.policy, self.scenario, self.sim_hours, num_envs=self.num_envs, seed=self.seed,
+                           device=trainer.policy.device)
+        m = compute_metrics(res.log, self.scenario.robot.v_max, self.scenario.n_robots, n_boot=1)
+        out = {"iteration": it, "robot_steps": trainer.counters.robot_steps,
+               "wall_time_s": round(trainer.counters.wall_time_s, 2), "episodes": res.log.n_episodes,
+               **{k: round(float(m[k]), 5) for k in FIELDS[4:12]}, "eval_wall_s": round(res.wall_s, 2)}
+        self._write([out], "a")
+        return out

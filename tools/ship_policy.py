@@ -1,0 +1,140 @@
+"""Ship a trained run as ``--policy pretrained`` and write its training record (issue: shipped policy).
+
+    python tools/ship_policy.py runs/mrta-1 [--hours 2] [--seeds 0 1 2] [--envs 32]
+
+1. copies the run's ``policy.safetensors`` and ``config.yaml`` into ``mrtanav/pretrained/``;
+2. evaluates it (argmax) on ``paper-test`` and on ``paper-random-goals`` (goals anywhere free, not
+   from the 43 pairs) for ``--hours`` simulated hours per seed, into ``docs/results/eval-*``;
+3. writes ``docs/results/``: the run's ``progress.csv`` and ``quick_eval.csv``, Fig. 4, the
+   time-to-quality figure and ``summary.json``; and ``mrtanav/pretrained/MODEL_CARD.md``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import shutil
+import subprocess
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import torch  # noqa: E402
+
+from mrtanav.eval import plots  # noqa: E402
+from mrtanav.eval.run import PAPER_TABLE3, evaluate, markdown_table  # noqa: E402
+from mrtanav.pretrained import PRETRAINED_DIR  # noqa: E402
+
+ROOT = Path(__file__).resolve().parent.parent
+RESULTS = ROOT / "docs" / "results"
+PAPER_LEVEL = {"tai": (">=", 0.926), "collision_pct": ("<=", 8.955)}
+TARGETS = {"collision_pct": ("<=", 2.0), "category_b_pct": ("<=", 1.0), "timeout_pct": ("<=", 0.5),
+           "tai": (">=", 0.99), "success_rate": (">=", 0.97), "episodes_per_2h": (">", 425.0)}
+
+
+def meets(row: dict, rules: dict) -> bool:
+    ok = True
+    for k, (op, v) in rules.items():
+        x = float(row[k])
+        ok &= {"<=": x <= v, ">=": x >= v, ">": x > v}[op]
+    return bool(ok)
+
+
+def first_time(rows: list[dict], rules: dict) -> dict | None:
+    for r in rows:
+        if meets(r, rules):
+            return {"iteration": int(r["iteration"]), "robot_steps": int(r["robot_steps"]),
+                    "wall_time_s": float(r["wall_time_s"])}
+    return None
+
+
+def time_to_quality_figure(rows: list[dict], path: Path) -> None:
+    t = np.array([float(r["wall_time_s"]) for r in rows]) / 60
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.5))
+    for ax, (key, label, paper, target) in zip(axes, (
+            ("tai", "TAI", 0.926, 0.99), ("collision_pct", "collisions % (quick eval)", 8.955, 2.0),
+            ("success_rate", "success rate", None, 0.97))):
+        ax.plot(t, [float(r[key]) for r in rows], marker=".", lw=1)
+        if paper is not None:
+            ax.axhline(paper, color="tab:red", ls="--", lw=1, label="paper (Table 3)")
+        ax.axhline(target, color="tab:green", ls=":", lw=1.5, label="our target")
+        ax.set_xlabel("training wall time [min]")
+        ax.set_title(label, fontsize=10)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def aggregate(runs: list[dict]) -> dict:
+    keys = ("success_rate", "collision_pct", "category_a_pct", "category_b_pct", "category_c_pct", "timeout_pct",
+            "episodes_per_2h", "tai", "extra_time_s", "extra_distance_m", "average_speed_ratio", "makespan_s")
+    out = {"episodes": sum(r["episodes"] for r in runs), "sim_seconds": sum(r["sim_seconds"] for r in runs)}
+    for k in keys:
+        vals = [r[k] for r in runs if r.get(k) is not None]
+        out[k] = float(np.mean(vals)) if vals else None
+        out[f"{k}_per_seed"] = vals
+    return out
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("run", type=Path)
+    p.add_argument("--hours", type=float, default=2.0)
+    p.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
+    p.add_argument("--envs", type=int, default=32)
+    args = p.parse_args()
+    run = args.run
+    RESULTS.mkdir(parents=True, exist_ok=True)
+    shutil.copy(run / "policy.safetensors", PRETRAINED_DIR / "policy.safetensors")
+    shutil.copy(run / "config.yaml", PRETRAINED_DIR / "config.yaml")
+    for name in ("progress.csv", "quick_eval.csv", "config.yaml"):
+        if (run / name).exists():
+            shutil.copy(run / name, RESULTS / name)
+    plots.fig4_training_curve(run / "progress.csv", RESULTS / "fig4_training.png", labels=["fast"])
+    qe = []
+    if (run / "quick_eval.csv").exists():
+        import csv
+
+        qe = list(csv.DictReader(open(run / "quick_eval.csv")))
+        time_to_quality_figure(qe, RESULTS / "time_to_quality.png")
+    evals: dict[str, list[dict]] = {"paper-test": [], "paper-random-goals": []}
+    for scen in evals:
+        for s in args.seeds:
+            out = RESULTS / f"eval-{scen}-seed{s}"
+            evals[scen].append(evaluate("pretrained", scen, args.hours, out, num_envs=args.envs, seed=s))
+            print(scen, s, {k: evals[scen][-1][k] for k in ("episodes", "success_rate", "collision_pct", "tai")})
+    last = json.loads(json.dumps(list(csv_rows(run / "progress.csv"))[-1]))
+    summary = {
+        "run": str(run), "commit": subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True,
+                                                  cwd=ROOT).stdout.strip(),
+        "machine": f"{platform.machine()} {platform.processor()}, {torch.get_num_threads()} threads, "
+                   f"torch {torch.__version__}",
+        "training": {"iterations": int(last["iteration"]), "robot_steps": int(last["robot_steps"]),
+                     "wall_time_s": float(last["wall_time_s"])},
+        "time_to_paper_level": first_time(qe, PAPER_LEVEL), "time_to_targets": first_time(qe, TARGETS),
+        "paper_test": aggregate(evals["paper-test"]), "random_goals": aggregate(evals["paper-random-goals"]),
+        "targets": {k: f"{op} {v}" for k, (op, v) in TARGETS.items()},
+    }
+    (RESULTS / "summary.json").write_text(json.dumps(summary, indent=2, default=float))
+    (RESULTS / "table.md").write_text(
+        "## paper-test\n\n" + markdown_table(evals["paper-test"], with_paper=True) +
+        "\n\n## paper-random-goals\n\n" + markdown_table(evals["paper-random-goals"]) + "\n")
+    print(json.dumps(summary, indent=2, default=float))
+    print("PAPER_TABLE3 rows:", list(PAPER_TABLE3))
+
+
+def csv_rows(path: Path):
+    import csv
+
+    with open(path, newline="") as fh:
+        yield from csv.DictReader(fh)
+
+
+if __name__ == "__main__":
+    main()
