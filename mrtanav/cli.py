@@ -45,7 +45,7 @@ def _train(args: argparse.Namespace) -> int:
                          start_iteration=start)
     try:
         trainer = train(args.config, args.out, steps=args.steps, seed=args.seed, device=args.device,
-                        resume=args.resume, quiet=args.quiet, on_iteration=hook)
+                        resume=args.resume, quiet=args.quiet, on_iteration=hook, init_from=args.init_from)
     except KeyboardInterrupt:
         return 130
     c = trainer.counters
@@ -129,6 +129,8 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--seed", type=_seed, default=None, help="seed (default: the config's run.seed)")
     t.add_argument("--device", choices=("cpu", "cuda", "auto"), default=None)
     t.add_argument("--resume", action="store_true", help="continue the run in --out from its checkpoint")
+    t.add_argument("--init-from", default=None,
+                   help="start from these weights (policy or checkpoint file; fresh optimizer), e.g. to fine-tune")
     t.add_argument("--quiet", action="store_true", help="no progress bar")
     t.add_argument("--eval-every", type=_int_at_least("--eval-every", 0), default=0,
                    help="quick evaluation every K iterations into quick_eval.csv (0 = off)")

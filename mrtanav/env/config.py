@@ -58,6 +58,7 @@ class RewardConfig:
     r_d_clip: float | None = spec(10.0, range=(0.0, 1e9))
     r_o_normalized: bool = spec(True)
     d_oth_min: float = spec(0.01, range=(1e-9, 1e3))
+    r_o_max: float | None = spec(None, range=(-1e6, 1e6), doc="cap on r_o per step; null = none (paper)")
 
 
 @dataclass(frozen=True)

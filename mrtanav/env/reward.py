@@ -34,6 +34,8 @@ def other_robot_reward(poses: torch.Tensor, goals: torch.Tensor, dist: torch.Ten
     d_oth = distance from the ego robot's nearest goal to the closest other robot (parked ones
     included); r_o = w_oth1 log10(d_oth) + w_oth2, with d_oth normalised by D (authors' code) and
     floored at ``d_oth_min`` so the log stays finite. Zero when N = 1 (no other robots).
+    ``r_o_max`` (default none, as the paper) caps it; 0 keeps only the penalty part (our
+    deviation for training, see docs/fidelity.md: the uncapped term pays a robot for waiting).
     """
     b, n = poses.shape[:2]
     if n < 2:
@@ -45,7 +47,8 @@ def other_robot_reward(poses: torch.Tensor, goals: torch.Tensor, dist: torch.Ten
     d_oth = d.masked_fill(eye, float("inf")).min(-1).values.clamp_min(cfg.d_oth_min)
     if cfg.r_o_normalized:
         d_oth = d_oth / cfg.D
-    return cfg.w_oth1 * torch.log10(d_oth) + cfg.w_oth2
+    r_o = cfg.w_oth1 * torch.log10(d_oth) + cfg.w_oth2
+    return r_o if cfg.r_o_max is None else r_o.clamp_max(cfg.r_o_max)
 
 
 def time_reward(t: torch.Tensor, T_max: float, cfg: RewardConfig) -> torch.Tensor:

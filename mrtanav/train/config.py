@@ -63,6 +63,7 @@ class RunConfig:
     device: str = spec("cpu", choices=("cpu", "cuda", "auto"))
     threads: int | None = spec(None, range=(1, 1024), doc="torch CPU threads; null = torch default")
     checkpoint_every: int = spec(10, range=(1, 10**9), doc="iterations between checkpoints")
+    init_from: str | None = spec(None, doc="start from these weights (a policy or checkpoint file); optimizer fresh")
 
 
 @dataclass(frozen=True)

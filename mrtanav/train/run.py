@@ -16,7 +16,7 @@ from mrtanav.train.trainer import Snapshot, Trainer
 from mrtanav.utils.config import to_dict
 
 # run settings that may change when a run is resumed; everything else must match the checkpoint
-RESUMABLE = ("total_steps", "device", "threads", "checkpoint_every")
+RESUMABLE = ("total_steps", "device", "threads", "checkpoint_every", "init_from")
 
 
 class TrainError(ValueError):
@@ -35,11 +35,14 @@ def _differences(a: dict, b: dict, prefix: str = "") -> list[str]:
 
 
 def prepare(config: str | Path | dict | TrainConfig, out: str | Path, steps: int | None = None,
-            seed: int | None = None, device: str | None = None, resume: bool = False):
+            seed: int | None = None, device: str | None = None, resume: bool = False,
+            init_from: str | None = None):
     """Resolve the config and the checkpoint to resume from (or refuse, with the reason)."""
     out = Path(out)
     ckpt_path = out / CHECKPOINT_NAME
-    given = load_train_config(config).with_run(total_steps=steps, seed=seed, device=device)
+    given = load_train_config(config).with_run(total_steps=steps, seed=seed, device=device, init_from=init_from)
+    if given.run.init_from and not Path(given.run.init_from).is_file():
+        raise TrainError(f"--init-from: no such file {given.run.init_from}")
     if not resume:
         if ckpt_path.exists() or (out / "progress.csv").exists():
             raise TrainError(f"{out} already holds a training run; pass --resume to continue it, "
@@ -64,13 +67,14 @@ def prepare(config: str | Path | dict | TrainConfig, out: str | Path, steps: int
 def train(config: str | Path | dict | TrainConfig, out: str | Path, steps: int | None = None,
           seed: int | None = None, device: str | None = None, resume: bool = False, quiet: bool = False,
           tensorboard: bool = True,
-          on_iteration: Callable[[Trainer, dict], dict[str, Any] | None] | None = None) -> Trainer:
+          on_iteration: Callable[[Trainer, dict], dict[str, Any] | None] | None = None,
+          init_from: str | None = None) -> Trainer:
     """Train until ``run.total_steps`` robot-steps; writes into ``out``:
     ``checkpoint.safetensors`` (every ``checkpoint_every`` iterations, at the end and on Ctrl-C),
     ``policy.safetensors`` (final weights), ``progress.csv``, ``tb/`` and ``config.yaml``.
     ``on_iteration(trainer, row)`` runs after each logged iteration (e.g. a quick evaluation); a
     dict it returns is printed above the progress bar."""
-    cfg, ckpt = prepare(config, out, steps, seed, device, resume)
+    cfg, ckpt = prepare(config, out, steps, seed, device, resume, init_from)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     tmp = out / ".config.yaml.tmp"

@@ -12,7 +12,7 @@ import yaml
 
 from mrtanav.env.vec_env import MRTAVecEnv
 from mrtanav.policies.actor_critic import ActorCriticPolicy
-from mrtanav.policies.io import save_policy
+from mrtanav.policies.io import load_policy, save_policy
 from mrtanav.train.checkpoint import CHECKPOINT_NAME, Checkpoint, Counters, load_optimizer, save_checkpoint
 from mrtanav.train.config import TrainConfig
 from mrtanav.train.ppo import compute_gae, iterations_for, learning_rate, ppo_update
@@ -69,6 +69,8 @@ class Trainer:
         self.policy.generator.manual_seed(seed + 1)
         self.shuffle = torch.Generator(device=self.device)
         self.shuffle.manual_seed(seed + 2)
+        if cfg.run.init_from:
+            self.policy.net.load_state_dict(load_policy(cfg.run.init_from).net.state_dict())
         self.optimizer = make_optimizer(self.policy.net.parameters(), cfg.ppo.lr, cfg.ppo.adam_eps)
         self.buffer = RolloutBuffer(cfg.ppo.rollout_steps, cfg.env.num_envs, scenario.n_robots, self.obs, self.device)
         self.counters = Counters()

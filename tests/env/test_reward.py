@@ -53,6 +53,20 @@ def test_other_robot_reward_is_finite_at_zero_distance():
     assert torch.isfinite(r).all()
 
 
+def test_other_robot_reward_cap():
+    """r_o_max = 0 keeps only the penalty: 3.5 log10(sqrt(2)/D) + 3.409 = +2.02 -> 0; near: unchanged."""
+    poses = torch.tensor([[[0.1, 0.0, 0.0], [0.0, 1.0, 0.0]], [[0.1, 0.0, 0.0], [0.95, 0.05, 0.0]]])
+    goals = torch.tensor([[[1.0, 0.0], [-1.0, 0.0]]] * 2)
+    dist = (goals.unsqueeze(1) - poses[:, :, None, :2]).norm(dim=-1)
+    free = other_robot_reward(poses, goals, dist, RewardConfig())
+    capped = other_robot_reward(poses, goals, dist, RewardConfig(r_o_max=0.0))
+    assert free[0, 0].item() == pytest.approx(3.5 * math.log10(math.sqrt(2) / D) + 3.409, abs=1e-4)
+    assert capped[0, 0].item() == 0.0
+    near = 3.5 * math.log10(math.hypot(0.05, 0.05) / D) + 3.409  # robot 1 is 7 cm from robot 0's goal
+    assert capped[1, 0].item() == pytest.approx(near, abs=1e-4) and near < 0
+    assert (capped <= 0).all()
+
+
 def test_time_reward():
     r = time_reward(torch.tensor([0.2, 60.0, 120.0]), 120.0, RewardConfig())
     assert r.tolist() == pytest.approx([-5 * 0.2 / 120, -2.5, -15.0])

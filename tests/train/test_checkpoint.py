@@ -120,3 +120,15 @@ def test_interrupt_writes_the_last_finished_iteration(tmp_path, monkeypatch):
     train(SMALL, tmp_path / "full", quiet=True, tensorboard=False)
     a, b = _weights(tmp_path / "full" / "policy.safetensors"), _weights(tmp_path / "r" / "policy.safetensors")
     assert all(torch.equal(a[k], b[k]) for k in a)
+
+
+def test_init_from_starts_with_the_given_weights(tmp_path):
+    t = Trainer(load_train_config(SMALL))
+    t.train_iteration()
+    t.save_policy(tmp_path / "p.safetensors")
+    cfg = load_train_config({**SMALL, "run": {**SMALL["run"], "seed": 9, "init_from": str(tmp_path / "p.safetensors")}})
+    t2 = Trainer(cfg)
+    assert all(torch.equal(v, t2.policy.net.state_dict()[k]) for k, v in t.policy.net.state_dict().items())
+    assert not t2.optimizer.state_dict()["state"]  # a fresh optimizer
+    with pytest.raises(TrainError, match="--init-from: no such file"):
+        train(SMALL, tmp_path / "z", init_from=str(tmp_path / "missing.safetensors"), quiet=True, tensorboard=False)
