@@ -50,6 +50,8 @@ class QuickEval:
             return None
         res = run_protocol(trainer.policy, self.scenario, self.sim_hours, num_envs=self.num_envs, seed=self.seed,
                            device=trainer.policy.device)
+        if res.interrupted:  # Ctrl-C during the evaluation stops the training too
+            raise KeyboardInterrupt
         m = compute_metrics(res.log, self.scenario.robot.v_max, self.scenario.n_robots, n_boot=1)
         out = {"iteration": it, "robot_steps": trainer.counters.robot_steps,
                "wall_time_s": round(trainer.counters.wall_time_s, 2), "episodes": res.log.n_episodes,

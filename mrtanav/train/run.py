@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import os
+import signal
+import threading
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -71,7 +73,8 @@ def train(config: str | Path | dict | TrainConfig, out: str | Path, steps: int |
           init_from: str | None = None) -> Trainer:
     """Train until ``run.total_steps`` robot-steps; writes into ``out``:
     ``checkpoint.safetensors`` (every ``checkpoint_every`` iterations, at the end and on Ctrl-C),
-    ``policy.safetensors`` (final weights), ``progress.csv``, ``tb/`` and ``config.yaml``.
+    ``policy.safetensors`` (final weights), ``progress.csv``, ``tb/`` and ``config.yaml``. SIGTERM
+    is treated like Ctrl-C (a checkpoint of the last finished iteration, then KeyboardInterrupt).
     ``on_iteration(trainer, row)`` runs after each logged iteration (e.g. a quick evaluation); a
     dict it returns is printed above the progress bar."""
     cfg, ckpt = prepare(config, out, steps, seed, device, resume, init_from)
@@ -89,6 +92,12 @@ def train(config: str | Path | dict | TrainConfig, out: str | Path, steps: int |
                          c.robot_steps, quiet, yaml.safe_dump(to_dict(cfg), sort_keys=False), tensorboard)
     saved_at = c.iteration
     snap: Snapshot | None = None
+
+    def _terminate(signum, frame):  # SIGTERM (e.g. `kill`, a batch scheduler) is handled like Ctrl-C
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGTERM, _terminate) if threading.current_thread() is threading.main_thread() \
+        else None
     try:
         while trainer.counters.iteration < trainer.n_iterations:
             row = trainer.train_iteration()
@@ -110,6 +119,8 @@ def train(config: str | Path | dict | TrainConfig, out: str | Path, steps: int |
         raise
     finally:
         logger.close()
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
     if saved_at < trainer.counters.iteration or not ckpt_path.exists():
         trainer.save(ckpt_path)
     trainer.save_policy(out / "policy.safetensors")

@@ -132,3 +132,23 @@ def test_init_from_starts_with_the_given_weights(tmp_path):
     assert not t2.optimizer.state_dict()["state"]  # a fresh optimizer
     with pytest.raises(TrainError, match="--init-from: no such file"):
         train(SMALL, tmp_path / "z", init_from=str(tmp_path / "missing.safetensors"), quiet=True, tensorboard=False)
+
+
+def test_sigterm_is_handled_like_ctrl_c(tmp_path, monkeypatch):
+    import os
+    import signal
+
+    original = Trainer.train_iteration
+    calls = {"n": 0}
+
+    def terminated(self):
+        calls["n"] += 1
+        if calls["n"] == 3:
+            os.kill(os.getpid(), signal.SIGTERM)
+        return original(self)
+
+    monkeypatch.setattr(Trainer, "train_iteration", terminated)
+    with pytest.raises(KeyboardInterrupt):
+        train(SMALL, tmp_path / "t", quiet=True, tensorboard=False)
+    assert read_checkpoint(tmp_path / "t" / CHECKPOINT_NAME).counters.iteration == 2
+    assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL
