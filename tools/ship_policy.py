@@ -1,6 +1,7 @@
 """Ship a trained run as ``--policy pretrained`` and write its training record (issue: shipped policy).
 
-    python tools/ship_policy.py runs/mrta-1 [--hours 2] [--seeds 0 1 2] [--envs 32]
+    python tools/ship_policy.py runs/mrta-2 [--stage1 runs/mrta-1 --stage1-iterations 470]
+                                [--hours 2] [--seeds 0 1 2] [--envs 32]
 
 1. copies the run's ``policy.safetensors`` and ``config.yaml`` into ``mrtanav/pretrained/``;
 2. evaluates it (argmax) on ``paper-test`` and on ``paper-random-goals`` (goals anywhere free, not
@@ -85,6 +86,8 @@ def aggregate(runs: list[dict]) -> dict:
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("run", type=Path)
+    p.add_argument("--stage1", type=Path, default=None, help="the run that --init-from started from")
+    p.add_argument("--stage1-iterations", type=int, default=None, help="its iterations used")
     p.add_argument("--hours", type=float, default=2.0)
     p.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     p.add_argument("--envs", type=int, default=32)
@@ -97,12 +100,34 @@ def main() -> None:
         if (run / name).exists():
             shutil.copy(run / name, RESULTS / name)
     plots.fig4_training_curve(run / "progress.csv", RESULTS / "fig4_training.png", labels=["fast"])
-    qe = []
+    qe: list[dict] = []
+    offset = {"robot_steps": 0, "wall_time_s": 0.0, "iteration": 0}
+    if args.stage1 is not None:
+        s1 = [r for r in csv_rows(args.stage1 / "progress.csv")
+              if args.stage1_iterations is None or int(r["iteration"]) <= args.stage1_iterations]
+        offset = {"robot_steps": int(s1[-1]["robot_steps"]), "wall_time_s": float(s1[-1]["wall_time_s"]),
+                  "iteration": int(s1[-1]["iteration"])}
+        qe += [dict(r, stage="1") for r in csv_rows(args.stage1 / "quick_eval.csv")
+               if int(r["iteration"]) <= offset["iteration"]]
+        shutil.copy(args.stage1 / "progress.csv", RESULTS / "stage1-progress.csv")
+        shutil.copy(args.stage1 / "quick_eval.csv", RESULTS / "stage1-quick_eval.csv")
+        shutil.copy(args.stage1 / "config.yaml", RESULTS / "stage1-config.yaml")
+        plots.fig4_training_curve([args.stage1 / "progress.csv", run / "progress.csv"], RESULTS / "fig4_training.png",
+                                  labels=["stage 1 (r_o uncapped)", "stage 2 (fast.yaml)"])
     if (run / "quick_eval.csv").exists():
+        for r in csv_rows(run / "quick_eval.csv"):
+            qe.append(dict(r, stage="2" if args.stage1 else "1",
+                           iteration=int(r["iteration"]) + offset["iteration"],
+                           robot_steps=int(r["robot_steps"]) + offset["robot_steps"],
+                           wall_time_s=float(r["wall_time_s"]) + offset["wall_time_s"]))
+    if qe:
+        time_to_quality_figure(qe, RESULTS / "time_to_quality.png")
         import csv
 
-        qe = list(csv.DictReader(open(run / "quick_eval.csv")))
-        time_to_quality_figure(qe, RESULTS / "time_to_quality.png")
+        with open(RESULTS / "time_to_quality.csv", "w", newline="") as fh:
+            w = csv.DictWriter(fh, list(qe[0]))
+            w.writeheader()
+            w.writerows(qe)
     evals: dict[str, list[dict]] = {"paper-test": [], "paper-random-goals": []}
     for scen in evals:
         for s in args.seeds:
@@ -115,8 +140,10 @@ def main() -> None:
                                                   cwd=ROOT).stdout.strip(),
         "machine": f"{platform.machine()} {platform.processor()}, {torch.get_num_threads()} threads, "
                    f"torch {torch.__version__}",
-        "training": {"iterations": int(last["iteration"]), "robot_steps": int(last["robot_steps"]),
-                     "wall_time_s": float(last["wall_time_s"])},
+        "training": {"iterations": int(last["iteration"]) + offset["iteration"],
+                     "robot_steps": int(last["robot_steps"]) + offset["robot_steps"],
+                     "wall_time_s": float(last["wall_time_s"]) + offset["wall_time_s"],
+                     "stage1": offset if args.stage1 else None},
         "time_to_paper_level": first_time(qe, PAPER_LEVEL), "time_to_targets": first_time(qe, TARGETS),
         "paper_test": aggregate(evals["paper-test"]), "random_goals": aggregate(evals["paper-random-goals"]),
         "targets": {k: f"{op} {v}" for k, (op, v) in TARGETS.items()},

@@ -4,8 +4,9 @@
 name: fast
 description: "Tuned for a 2-core CPU: 32 envs x 2 robots, random training goals, 64-step rollouts, lr 5e-4 decaying, r_o <= 0"
 env:
-  scenario: paper-random-goals  # paper arena and starts, goals anywhere free, new ones every episode:
-                                # wider than the 33 pairs, so the policy also handles the 10 test-only pairs
+  scenario: paper-train    # paper arena and starts, goals anywhere free (half the draws pushed toward walls
+                           # and corners), new ones every episode: wider than the 33 pairs, so the policy
+                           # also handles the 10 test-only pairs; uniform goals left corner goals unlearnt
   num_envs: 32             # many short trajectories per iteration: fresher, less correlated data
   overrides:
     # r_o capped at 0 (a pure "occupied goal" penalty). Uncapped, r_o = 3.5 log10(d/D) + 3.409 is

@@ -98,6 +98,8 @@ class GoalConfig:
     min_separation: float = spec(0.5, range=(0.0, 10.0))
     min_start_distance: float = spec(0.5, range=(0.0, 10.0))
     wall_clearance: float = spec(0.3, range=(0.0, 10.0))
+    edge_bias: float = spec(0.0, range=(0.0, 1.0),
+                            doc="random mode: fraction of goal draws pushed toward the walls and corners")
 
 
 @dataclass(frozen=True)

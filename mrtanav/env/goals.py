@@ -33,14 +33,16 @@ def _static_clear(cfg: ScenarioConfig, xy: torch.Tensor, clearance: float) -> to
 def sample_points(cfg: ScenarioConfig, n_envs: int, n_points: int, clearance: float,
                   min_sep: float, generator: torch.Generator, device: torch.device,
                   avoid: torch.Tensor | None = None, avoid_dist: float = 0.0,
-                  avoid_circles: torch.Tensor | None = None) -> torch.Tensor:
+                  avoid_circles: torch.Tensor | None = None, edge_bias: float = 0.0) -> torch.Tensor:
     """Place ``n_points`` points per environment, ``min_sep`` apart, ``clearance`` from the walls
     and static shapes, ``avoid_dist`` from points ``avoid`` (E, A, 2) and ``clearance`` from the
     surfaces of circles ``avoid_circles`` (E, C, 3).
 
     Random sequential placement, batched over environments: point p draws ``_TRIES`` candidates
     per environment and keeps the first valid one; an environment where no candidate fits starts
-    over (up to ``_ROUNDS`` times).
+    over (up to ``_ROUNDS`` times). With ``edge_bias`` > 0 that fraction of the candidates has
+    both coordinates warped toward the box edges (u -> 0.5 + 0.5 sign(2u - 1) |2u - 1|^0.3), so
+    goals by the walls and in the corners are drawn far more often than uniformly.
     """
     x0, x1, y0, y1 = _free_box(cfg, clearance)
     if x0 >= x1 or y0 >= y1:
@@ -56,7 +58,13 @@ def sample_points(cfg: ScenarioConfig, n_envs: int, n_points: int, clearance: fl
         placed = torch.zeros(e, 0, 2, device=device)
         ok_env = torch.ones(e, dtype=torch.bool, device=device)
         for _p in range(n_points):  # loop over the few points of a layout, batched over envs
-            cand = lo + span * torch.rand(e, _TRIES, 2, generator=generator, device=device)
+            u = torch.rand(e, _TRIES, 2, generator=generator, device=device)
+            if edge_bias > 0:
+                c = 2 * u - 1
+                warped = 0.5 + 0.5 * torch.sign(c) * c.abs().pow(0.3)
+                pick = torch.rand(e, _TRIES, 1, generator=generator, device=device) < edge_bias
+                u = torch.where(pick, warped, u)
+            cand = lo + span * u
             ok = _static_clear(cfg, cand, clearance)
             if placed.shape[1] > 0:
                 ok &= ((cand.unsqueeze(2) - placed.unsqueeze(1)).norm(dim=-1) >= min_sep).all(-1)
@@ -123,7 +131,7 @@ class GoalSchedule:
             self.goals[idx] = sample_points(
                 cfg, idx.numel(), n, g.wall_clearance, g.min_separation, generator, self.device,
                 avoid=avoid, avoid_dist=g.min_start_distance,
-                avoid_circles=self.obstacles[idx] if cfg.obstacles.count else None)
+                avoid_circles=self.obstacles[idx] if cfg.obstacles.count else None, edge_bias=g.edge_bias)
         self.episodes_with_goals[idx] = 0
 
     def draw_starts(self, mask: torch.Tensor, generator: torch.Generator) -> torch.Tensor:
