@@ -76,3 +76,18 @@ def test_random_scenario_respects_spacing(n):
         assert d.min() >= cfg.starts.min_separation - 1e-6
     dg = (p.unsqueeze(2) - g.unsqueeze(1)).norm(dim=-1)
     assert dg.min() >= cfg.goals.min_start_distance - 1e-6
+
+
+def test_edge_bias_keeps_clearance_and_favours_walls():
+    import mrtanav
+
+    def share_near_walls(name):
+        env = mrtanav.make_vec_env(name, num_envs=1500, seed=0)
+        env.reset()
+        g = env.goals.reshape(-1, 2)
+        assert g.abs().max() <= 1.85 - 0.27 + 1e-6  # clearance from the walls still holds
+        return (g.abs() > 1.45).any(-1).float().mean().item(), (g.abs() > 1.45).all(-1).float().mean().item()
+
+    edge_u, corner_u = share_near_walls("paper-random-goals")
+    edge_b, corner_b = share_near_walls("paper-train")
+    assert edge_b > 1.5 * edge_u and corner_b > 4 * corner_u
