@@ -133,6 +133,10 @@ def main() -> None:
         for s in args.seeds:
             out = RESULTS / f"eval-{scen}-seed{s}"
             evals[scen].append(evaluate("pretrained", scen, args.hours, out, num_envs=args.envs, seed=s))
+            (out / "trajectories.npz").unlink()  # keep the repository small: results, episode log, figures
+            if s != args.seeds[0]:
+                shutil.rmtree(out / "figures")
+                (out / "report.html").unlink()
             print(scen, s, {k: evals[scen][-1][k] for k in ("episodes", "success_rate", "collision_pct", "tai")})
     last = json.loads(json.dumps(list(csv_rows(run / "progress.csv"))[-1]))
     summary = {

@@ -5,9 +5,8 @@ name: fast
 description: "Tuned for a 2-core CPU: 32 envs x 2 robots, random training goals, 64-step rollouts, lr 5e-4 decaying, r_o <= 0"
 env:
   scenario: paper-train    # paper arena and starts, goals anywhere free (half the draws pushed toward walls
-                           # and corners), changed on success or after E_g = 50 episodes: wider than the
-                           # 33 pairs, so the policy also handles the 10 test-only pairs; uniform goals
-                           # drawn anew every episode left corner goals unlearnt
+                           # and corners), new ones every episode: wider than the 33 pairs, so the policy
+                           # also handles the 10 test-only pairs (uniform goals left corner goals unlearnt)
   num_envs: 32             # many short trajectories per iteration: fresher, less correlated data
   overrides:
     # r_o capped at 0 (a pure "occupied goal" penalty). Uncapped, r_o = 3.5 log10(d/D) + 3.409 is

@@ -1,9 +1,10 @@
 # Training goals for `fast.yaml`: the paper arena and starts, 2 goals anywhere free, with half of
 # the draws pushed toward the walls and corners (edge_bias), where the paper's goal tables put
-# many goals (0.29-0.35 m from the walls) and where a uniform draw rarely goes. Goals change on a
-# full success or after E_g = 50 episodes, as in the paper's training: configurations the policy
-# fails are replayed (with E_g = 1 a corner goal reached along a wall stayed a systematic failure).
-# Never the paper's test pairs as such: positions are continuous.
+# many goals (0.29-0.35 m from the walls) and where a uniform draw rarely goes. New goals every
+# episode (E_g = 1): with the paper's E_g = 50, failed configurations are replayed until they fill
+# the batches, and a fine-tuning run with it lost the allocation (Category B rose to 70% of its
+# training episodes within 500 iterations). Never the paper's test pairs as such: positions are
+# continuous.
 name: paper-train
 description: "Paper arena and starts, 2 random goals biased toward walls and corners (training)"
 n_robots: 2
@@ -12,4 +13,4 @@ geometry:
 starts:
   mode: fixed
   poses: [[1.529, 0.873, 3.139593], [-1.392, -0.736, 1.570796]]
-goals: {mode: random, min_separation: 0.5, min_start_distance: 0.4, wall_clearance: 0.27, edge_bias: 0.5, E_g: 50}
+goals: {mode: random, min_separation: 0.5, min_start_distance: 0.4, wall_clearance: 0.27, edge_bias: 0.5, E_g: 1}
