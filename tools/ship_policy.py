@@ -13,6 +13,7 @@
 from __future__ import annotations
 
 import argparse
+import csv
 import json
 import platform
 import shutil
@@ -122,8 +123,6 @@ def main() -> None:
                            wall_time_s=float(r["wall_time_s"]) + offset["wall_time_s"]))
     if qe:
         time_to_quality_figure(qe, RESULTS / "time_to_quality.png")
-        import csv
-
         with open(RESULTS / "time_to_quality.csv", "w", newline="") as fh:
             w = csv.DictWriter(fh, list(qe[0]))
             w.writeheader()
@@ -138,7 +137,7 @@ def main() -> None:
                 shutil.rmtree(out / "figures")
                 (out / "report.html").unlink()
             print(scen, s, {k: evals[scen][-1][k] for k in ("episodes", "success_rate", "collision_pct", "tai")})
-    last = json.loads(json.dumps(list(csv_rows(run / "progress.csv"))[-1]))
+    last = list(csv_rows(run / "progress.csv"))[-1]
     summary = {
         "run": str(run), "commit": subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True,
                                                   cwd=ROOT).stdout.strip(),
@@ -161,8 +160,6 @@ def main() -> None:
 
 
 def csv_rows(path: Path):
-    import csv
-
     with open(path, newline="") as fh:
         yield from csv.DictReader(fh)
 

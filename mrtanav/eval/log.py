@@ -109,8 +109,10 @@ def read_episode_csv(path: str | Path) -> EpisodeLog:
             (E, n) + ((len(keys),) if len(keys) > 1 else ()))
 
     num = lambda s: float(s) if s != "" else float("nan")  # noqa: E731
+    lengths = per_ep("length", int)
+    dt = float(per_ep("time_s", float)[0] / lengths[0]) if E and lengths[0] else 0.2
     return EpisodeLog(
-        n_robots=n, dt=0.2, env=per_ep("env", int), start_step=per_ep("start_step", int),
+        n_robots=n, dt=round(dt, 6), env=per_ep("env", int), start_step=per_ep("start_step", int),
         length=per_ep("length", int), time_s=per_ep("time_s", float), outcome=per_ep("outcome", out_code.get),
         category=per_ep("category", cat_code.get), combo=per_ep("combo", int),
         start=per_robot(("start_x", "start_y", "start_yaw"), float), goals=per_robot(("goal_x", "goal_y"), float),

@@ -58,7 +58,7 @@ def per_episode_terms(log: EpisodeLog, v_max: float, goal_radius: float = 0.2
         "category_c_pct": ((log.category == CAT_C) * 100.0, one),
         "timeout_pct": ((log.outcome == TIMEOUT) * 100.0, one),
         "episodes_per_2h": (one * 7200.0, log.time_s.astype(np.float64)),
-        "category_b_fraction": ((log.category == CAT_B).astype(np.float64), one),
+        "tai": ((log.category == CAT_B).astype(np.float64), one),  # N_B / E; Eq. 14 applied below
         "makespan_s": (makespan, success_ep),
     }
 
@@ -84,8 +84,8 @@ def compute_metrics(log: EpisodeLog, v_max: float, n_goals_input: int, n_boot: i
     for name, (num, den) in terms.items():
         point = float(_ratio(np.array(num.sum()), np.array(den.sum())))
         boot = _ratio(weights @ num, weights @ den)
-        if name == "category_b_fraction":
-            name, point, boot = "tai", scale * (1 - point), scale * (1 - boot)
+        if name == "tai":  # Eq. (14) from the Category B fraction
+            point, boot = scale * (1 - point), scale * (1 - boot)
         out[name] = point
         ok = boot[np.isfinite(boot)]
         out[f"{name}_ci95"] = ([float(np.percentile(ok, 2.5)), float(np.percentile(ok, 97.5))]

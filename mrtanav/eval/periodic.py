@@ -37,10 +37,11 @@ class QuickEval:
         self._write(rows, "w")
 
     def _write(self, rows: list[dict[str, Any]], mode: str) -> None:
-        new = mode == "w" or not self.path.exists()
-        with open(self.path, mode if not new else "w", newline="") as fh:
+        """``mode`` "w" rewrites the file, "a" appends (with a header if the file is new)."""
+        header = mode == "w" or not self.path.exists()
+        with open(self.path, "w" if header else "a", newline="") as fh:
             w = csv.DictWriter(fh, FIELDS)
-            if new:
+            if header:
                 w.writeheader()
             w.writerows(rows)
 

@@ -17,10 +17,10 @@ import numpy as np  # noqa: E402
 from matplotlib.colors import to_rgba  # noqa: E402
 
 from mrtanav.env.episode import COLLISION, REWARD_TERMS, SUCCESS  # noqa: E402
+from mrtanav.env.render import ROBOT_COLOURS  # noqa: E402
 from mrtanav.eval.log import EpisodeLog  # noqa: E402
 
-ROBOT_COLORS = ("tab:blue", "tab:red", "tab:green", "tab:orange", "tab:purple", "tab:brown", "tab:pink",
-                "tab:gray", "tab:olive", "tab:cyan")
+ROBOT_COLORS = ROBOT_COLOURS  # robot 0 red, robot 1 green, as in the paper's Fig. 6 (one palette for the package)
 TERM_LABELS = {"r_d": "$r^d$", "r_col": "$r^{col}$", "r_o": "$r^o$", "r_t": "$r^t$"}
 BAR_METRICS = (("success_rate", "success rate", 100.0), ("collision_pct", "collisions %", 1.0),
                ("category_b_pct", "Category B %", 1.0), ("timeout_pct", "timeouts %", 1.0),
@@ -172,7 +172,8 @@ def fig9_goal_distribution(log: EpisodeLog, path: str | Path) -> Path:
         if len(pts):
             uniq, counts = np.unique(np.round(pts, 3), axis=0, return_counts=True)
             ax.scatter(uniq[:, 0], uniq[:, 1], s=15 + 200 * counts / counts.max(), color=_color(i), alpha=0.6)
-        ax.plot(*log.start[0, i, :2], marker="s", ms=7, mfc="none", mec=_color(i)) if log.n_episodes else None
+        if log.n_episodes:
+            ax.plot(*log.start[0, i, :2], marker="s", ms=7, mfc="none", mec=_color(i))
     fig.tight_layout()
     return _save(fig, path)
 

@@ -85,7 +85,6 @@ def run_protocol(policy: Policy, scenario: ScenarioConfig, sim_hours: float, num
                 fresh = env.poses.cpu().numpy()
                 start_pose[idx] = fresh[idx]
                 poses[step, idx] = fresh[idx]  # the next episode's path starts at its start pose
-                # keep the final pose for the record above (already copied), start pose for the next
             else:
                 poses[step] = now
             if bar is not None and step <= budget:

@@ -50,13 +50,8 @@ def conv_out_len(length: int, k: int, s: int) -> int:
 
 
 def _orthogonal(shape_out_in: tuple[int, int], gain: float, gen: torch.Generator) -> torch.Tensor:
-    """Orthogonal (out, in) matrix with ``gain`` (QR of a Gaussian, as ``nn.init.orthogonal_``)."""
-    rows, cols = shape_out_in
-    flat = torch.randn(max(rows, cols), min(rows, cols), generator=gen, dtype=torch.float64)
-    q, r = torch.linalg.qr(flat)
-    q = q * torch.sign(torch.diagonal(r)).unsqueeze(0)
-    q = q if rows >= cols else q.T
-    return (gain * q[:rows, :cols]).to(torch.float32)
+    """Orthogonal (out, in) matrix with ``gain`` (``nn.init.orthogonal_``, seeded by ``gen``)."""
+    return nn.init.orthogonal_(torch.empty(shape_out_in), gain=gain, generator=gen)
 
 
 class PaperActorCritic(nn.Module):
