@@ -71,6 +71,17 @@ def _eval(args: argparse.Namespace) -> int:
 
 
 def _compare(args: argparse.Namespace) -> int:
+    if bool(args.runs) == bool(args.methods):
+        raise ValueError("give either evaluation folders or --methods NAME ... (not both)")
+    if args.methods:
+        from mrtanav.eval.comparison import run_comparison
+        from mrtanav.train.trainer import resolve_device
+
+        print(run_comparison(args.methods, args.scenario, args.sim_hours, tuple(args.seeds), args.out,
+                             num_envs=args.envs, device=resolve_device(args.device), with_paper=not args.no_paper))
+        if args.out:
+            print(f"table.md, summary.json and Figures 5-7 in {args.out}")
+        return 0
     from mrtanav.eval.run import compare
 
     print(compare(args.runs, out=args.out, with_paper=not args.no_paper))
@@ -149,7 +160,14 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--quiet", action="store_true", help="no progress bar")
     e.set_defaults(func=_eval)
     c = sub.add_parser("compare", help="Table 3 of several evaluations side by side, plus Fig. 5 and 7")
-    c.add_argument("runs", nargs="+", help="folders written by `mrtanav eval`")
+    c.add_argument("runs", nargs="*", help="folders written by `mrtanav eval`")
+    c.add_argument("--methods", nargs="+", default=None, metavar="POLICY",
+                   help="evaluate these --policy names/files now (e.g. pretrained long fan hungarian-orca)")
+    c.add_argument("--scenario", default="paper-test", help="with --methods: scenario (default paper-test)")
+    c.add_argument("--sim-hours", type=_hours, default=2.0, help="with --methods: simulated hours per seed")
+    c.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2], help="with --methods: seeds (default 0 1 2)")
+    c.add_argument("--envs", type=_positive("--envs"), default=32, help="with --methods: parallel environments")
+    c.add_argument("--device", choices=("cpu", "cuda", "auto"), default="cpu", help="with --methods")
     c.add_argument("--out", default=None, help="folder for table.md and the figures")
     c.add_argument("--no-paper", action="store_true", help="leave out the paper's published numbers")
     c.set_defaults(func=_compare)

@@ -11,16 +11,19 @@ CATEGORY_NAMES = {NONE: "none", CAT_A: "A", CAT_B: "B", CAT_C: "C"}
 
 
 def reach_goals(dist: torch.Tensor, active: torch.Tensor, claimed: torch.Tensor,
-                goal_radius: float) -> tuple[torch.Tensor, torch.Tensor]:
+                goal_radius: float, allowed: torch.Tensor | None = None) -> tuple[torch.Tensor, torch.Tensor]:
     """Which active robots park on a goal this step, and which goal.
 
     A robot reaches goal k when its distance is < ``goal_radius`` (Eq. 7) and no robot holds k
     already; it takes the nearest such goal. If two robots reach the same goal in one step the
     lower index takes it (the other keeps driving). Returns ``reached`` (B, N) bool and ``goal``
-    (B, N) long (-1 where not reached).
+    (B, N) long (-1 where not reached). ``allowed`` (B, N, G), if given, limits each robot to
+    some goals (pre-assigned goals of the navigation baselines).
     """
     b, n, g = dist.shape
     within = (dist < goal_radius) & ~claimed.unsqueeze(1) & active.unsqueeze(-1)
+    if allowed is not None:
+        within = within & allowed
     masked = torch.where(within, dist, torch.full_like(dist, float("inf")))
     choice = masked.argmin(-1)
     has = within.any(-1)

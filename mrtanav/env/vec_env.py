@@ -36,15 +36,23 @@ class MRTAVecEnv:
     :class:`EpisodeTracker`); they are reset at once
     (``auto_reset=False`` leaves them for an explicit ``reset()``). ``compile=True`` compiles the
     lidar ray cast with ``torch.compile`` (one-off cost of ~30 s; worth it for long runs).
+
+    ``continuous=True`` takes float actions (B, N, 2) in [-1, 1] instead of class indices: the
+    normalised (v, w) command, scaled by ``robot.v_scale`` / ``w_scale`` (used by the navigation
+    baselines, :mod:`mrtanav.env.navigation`). ``goal_mask`` (B, N, G) bool, when set, restricts
+    the goals each robot may park on (pre-assigned goals); ``None`` (the paper) allows every goal.
     """
 
     def __init__(self, scenario: ScenarioConfig, num_envs: int = 1, device: str | torch.device = "cpu",
-                 seed: int | None = None, auto_reset: bool = True, compile: bool = False):
+                 seed: int | None = None, auto_reset: bool = True, compile: bool = False,
+                 continuous: bool = False):
         if not isinstance(num_envs, int) or num_envs < 1:
             raise ValueError(f"num_envs must be a positive integer, got {num_envs!r}")
         self.cfg, self.B, self.N = scenario, num_envs, scenario.n_robots
         self.device = torch.device(device)
         self.auto_reset = auto_reset
+        self.continuous = bool(continuous)
+        self.goal_mask: torch.Tensor | None = None
         self.K, self.dt, self.T_max = scenario.task.K, scenario.task.dt, scenario.task.T_max
         self.max_steps = int(round(self.T_max / self.dt))
         self.single_observation_space = observation_space(scenario)
@@ -149,6 +157,8 @@ class MRTAVecEnv:
     def _check_actions(self, actions: Any) -> torch.Tensor:
         if isinstance(actions, np.ndarray):
             actions = torch.from_numpy(actions)
+        if self.continuous:
+            return self._check_continuous(actions)
         if not isinstance(actions, torch.Tensor):
             raise ValueError(f"actions must be an integer tensor of shape ({self.B}, {self.N}, 2), "
                              f"got {type(actions).__name__}")
@@ -164,6 +174,21 @@ class MRTAVecEnv:
             raise ValueError(f"action indices must lie in [0, {self.K}), got values in [{lo}, {hi}]")
         return actions
 
+    def _check_continuous(self, actions: Any) -> torch.Tensor:
+        if not isinstance(actions, torch.Tensor) or not actions.dtype.is_floating_point:
+            raise ValueError(f"continuous actions must be a float tensor of shape ({self.B}, {self.N}, 2), got "
+                             f"{type(actions).__name__} {getattr(actions, 'dtype', '')}")
+        if tuple(actions.shape) != (self.B, self.N, 2):
+            raise ValueError(f"actions must have shape ({self.B}, {self.N}, 2) = (envs, robots, "
+                             f"[linear, angular]), got {tuple(actions.shape)}")
+        actions = actions.to(self.device, torch.float32)
+        if not bool(torch.isfinite(actions).all()):
+            raise ValueError("continuous actions must be finite (got NaN or inf)")
+        lo, hi = float(actions.min()), float(actions.max())
+        if lo < -1.0 - 1e-5 or hi > 1.0 + 1e-5:
+            raise ValueError(f"continuous actions must lie in [-1, 1] (normalised v, w), got [{lo:.4g}, {hi:.4g}]")
+        return actions.clamp(-1.0, 1.0)
+
     def step(self, actions: Any) -> tuple[dict[str, torch.Tensor], torch.Tensor, torch.Tensor,
                                           torch.Tensor, dict[str, Any]]:
         if not self._started:
@@ -171,7 +196,8 @@ class MRTAVecEnv:
         actions = self._check_actions(actions)  # raises before any state changes
         cfg, task, sched = self.cfg, self.cfg.task, self.schedule
         active = self.parked_goal < 0  # robots acting this step (B, N)
-        c = action_values(actions, self.K).masked_fill(~active.unsqueeze(-1), 0.0)
+        c = actions if self.continuous else action_values(actions, self.K)
+        c = c.masked_fill(~active.unsqueeze(-1), 0.0)
         xy_before = self.sim.poses[..., :2]
         self.sim.step(c[..., 0] * cfg.robot.v_scale, c[..., 1] * cfg.robot.w_scale, self.dt, frozen=~active)
         self.t = self.t + 1
@@ -182,7 +208,7 @@ class MRTAVecEnv:
         # Goal reached and parking (Eq. 7); collisions of the robots still moving (Eq. 8-9)
         held = torch.nn.functional.one_hot(self.parked_goal.clamp_min(0), self.N).bool()
         claimed = (held & ~active.unsqueeze(-1)).any(1)  # (B, G) goals a parked robot stands on
-        reached, goal = reach_goals(dist, active, claimed, task.goal_radius)
+        reached, goal = reach_goals(dist, active, claimed, task.goal_radius, self.goal_mask)
         self.parked_goal = torch.where(reached, goal, self.parked_goal)
         parked = self.parked_goal >= 0
         robot_cat = collisions(self.sim.surface_distance(), self.sim.robot_distances(), parked,

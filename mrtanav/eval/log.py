@@ -8,7 +8,7 @@ log is written as ``episodes.csv`` (one row per robot-episode) and ``trajectorie
 from __future__ import annotations
 
 import csv
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from pathlib import Path
 
 import numpy as np
@@ -121,3 +121,16 @@ def read_episode_csv(path: str | Path) -> EpisodeLog:
         final=np.concatenate([per_robot(("final_x", "final_y"), float), np.zeros((E, n, 1))], -1),
         returns=per_robot(tuple(f"return_{k}" for k in REWARD_TERMS), float),
     )
+
+
+def concat_logs(logs: list[EpisodeLog]) -> EpisodeLog:
+    """One log holding the episodes of several evaluations (e.g. seeds) of the same setting, in order."""
+    if not logs:
+        raise ValueError("concat_logs needs at least one log")
+    first = logs[0]
+    if any(lg.n_robots != first.n_robots or lg.dt != first.dt for lg in logs):
+        raise ValueError("logs to pool must share the number of robots and dt")
+    arrays = {f.name: np.concatenate([getattr(lg, f.name) for lg in logs])
+              for f in fields(EpisodeLog) if f.name not in ("n_robots", "dt", "paths", "terms")}
+    return EpisodeLog(n_robots=first.n_robots, dt=first.dt, **arrays,
+                      paths=[p for lg in logs for p in lg.paths], terms=[t for lg in logs for t in lg.terms])

@@ -53,7 +53,8 @@ class QuickEval:
                            device=trainer.policy.device)
         if res.interrupted:  # Ctrl-C during the evaluation stops the training too
             raise KeyboardInterrupt
-        m = compute_metrics(res.log, self.scenario.robot.v_max, self.scenario.n_robots, n_boot=1)
+        n_in = getattr(trainer.policy, "n_goals_input", None) or self.scenario.n_robots
+        m = compute_metrics(res.log, self.scenario.robot.v_max, n_in, n_boot=1)
         out = {"iteration": it, "robot_steps": trainer.counters.robot_steps,
                "wall_time_s": round(trainer.counters.wall_time_s, 2), "episodes": res.log.n_episodes,
                **{k: round(float(m[k]), 5) for k in FIELDS[4:12]}, "eval_wall_s": round(res.wall_s, 2)}

@@ -20,6 +20,7 @@ import torch
 
 from mrtanav.env.config import ScenarioConfig
 from mrtanav.env.episode import REWARD_TERMS
+from mrtanav.env.navigation import NavigationVecEnv
 from mrtanav.env.vec_env import MRTAVecEnv
 from mrtanav.eval.log import EpisodeLog
 from mrtanav.policies.base import Policy
@@ -35,6 +36,16 @@ class ProtocolResult:
     interrupted: bool = False
 
 
+def make_eval_env(policy: Policy, scenario: ScenarioConfig, num_envs: int, device: str | torch.device,
+                  seed: int) -> MRTAVecEnv | NavigationVecEnv:
+    """The paper's MRTA environment, or, for a navigation-only controller (one with an
+    ``assignment`` mode), the same world with goals pre-assigned by that mode."""
+    mode = getattr(policy, "assignment", None)
+    if mode is None:
+        return MRTAVecEnv(scenario, num_envs=num_envs, device=device, seed=seed)
+    return NavigationVecEnv(scenario, num_envs, device, seed=seed, assignment=mode)
+
+
 def run_protocol(policy: Policy, scenario: ScenarioConfig, sim_hours: float, num_envs: int = 32, seed: int = 0,
                  device: str | torch.device = "cpu", progress: bool = False) -> ProtocolResult:
     """Run ``policy`` (argmax actions) on ``scenario``; see the module doc for what is counted.
@@ -43,7 +54,7 @@ def run_protocol(policy: Policy, scenario: ScenarioConfig, sim_hours: float, num
     """
     if not (sim_hours > 0 and math.isfinite(sim_hours)):
         raise ValueError(f"sim_hours must be a positive number, got {sim_hours!r}")
-    env = MRTAVecEnv(scenario, num_envs=num_envs, device=device, seed=seed)
+    env = make_eval_env(policy, scenario, num_envs, device, seed)
     obs, _ = env.reset(seed=seed)
     B, N = num_envs, env.N
     budget = max(1, math.ceil(sim_hours * 3600.0 / (env.dt * B)))
@@ -67,7 +78,7 @@ def run_protocol(policy: Policy, scenario: ScenarioConfig, sim_hours: float, num
                 break
             if step >= cap:
                 raise RuntimeError("evaluation exceeded its step budget; an episode did not end by T_max")
-            actions = policy.act(obs, deterministic=True).actions
+            actions = policy.act(obs, deterministic=True).to_env()
             obs, _, _, _, info = env.step(actions)
             step += 1
             now = env.poses.cpu().numpy()

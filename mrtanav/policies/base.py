@@ -2,7 +2,10 @@
 
 A policy maps the environment's observation dict (tensors with leading dims (B, N), see
 :func:`mrtanav.env.observation.build_observation`) to class indices (B, N, 2) for the linear and
-angular heads (Eq. 3-4). Each robot acts on its own observation only (decentralized execution).
+angular heads (Eq. 3-4), or, for the navigation baselines (``continuous = True``, an
+``assignment`` mode), to normalised (v, w) in [-1, 1] on
+:class:`~mrtanav.env.navigation.NavigationVecEnv`'s observation. Each robot acts on its own
+observation only (decentralized execution).
 Learned policies also return the log-probability of the chosen actions under the policy, the
 policy entropy and the value estimate; scripted ones leave those ``None``.
 """
@@ -25,6 +28,13 @@ class PolicyOutput:
     log_prob: torch.Tensor | None = None  # (B, N) log pi(a | O) of the joint action (both heads)
     entropy: torch.Tensor | None = None  # (B, N) entropy of the joint action distribution
     value: torch.Tensor | None = None  # (B, N) V_phi(O)
+    # what the environment receives when it differs from ``actions`` (continuous policies: the
+    # sample clipped to the action box; ``actions`` keeps the unclipped sample for PPO)
+    env_actions: torch.Tensor | None = None
+
+    def to_env(self) -> torch.Tensor:
+        """The actions to send to the environment."""
+        return self.actions if self.env_actions is None else self.env_actions
 
 
 @runtime_checkable
@@ -40,7 +50,7 @@ class Policy(Protocol):
 
 def batch_dims(obs: Observation) -> tuple[int, int]:
     """(B, N) of an observation dict."""
-    b, n = obs["o_aux"].shape[:2]
+    b, n = next(iter(obs.values())).shape[:2]
     return int(b), int(n)
 
 

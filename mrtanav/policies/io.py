@@ -12,6 +12,7 @@ from pathlib import Path
 import torch
 
 from mrtanav.policies.actor_critic import ActorCriticPolicy
+from mrtanav.policies.long import LongActorCritic, LongPolicy
 from mrtanav.policies.networks import NetworkConfig, PaperActorCritic
 from mrtanav.utils.config import from_dict, to_dict
 from mrtanav.utils.tensorfile import TensorFileError, read_tensors, write_tensors
@@ -20,21 +21,34 @@ POLICY_FORMAT = "mrtanav-policy-v1"
 CHECKPOINT_FORMAT = "mrtanav-checkpoint-v1"
 
 
-def policy_tensors(net: PaperActorCritic, weights: dict[str, torch.Tensor] | None = None
+Net = PaperActorCritic | LongActorCritic
+
+
+def policy_tensors(net: Net, weights: dict[str, torch.Tensor] | None = None
                    ) -> tuple[dict[str, torch.Tensor], dict[str, str]]:
     """``model/<param>`` tensors (``weights``, default the net's own) and the ``policy`` metadata
-    (dimensions and network config)."""
-    meta = {"n_robots": net.n_robots, "q": net.q, "beams": net.beams, "K": net.K, "network": to_dict(net.cfg)}
+    (the network kind, its dimensions and config)."""
+    if isinstance(net, LongActorCritic):
+        meta = net.describe()
+    else:
+        meta = {"kind": "mrta", "n_robots": net.n_robots, "q": net.q, "beams": net.beams, "K": net.K,
+                "network": to_dict(net.cfg)}
     weights = net.state_dict() if weights is None else weights
     return {f"model/{k}": v for k, v in weights.items()}, {"policy": json.dumps(meta)}
 
 
 def build_from(tensors: dict[str, torch.Tensor], meta: dict[str, str], path: Path | str,
-               device: str | torch.device = "cpu") -> PaperActorCritic:
+               device: str | torch.device = "cpu") -> Net:
     try:
         info = json.loads(meta["policy"])
-        net = PaperActorCritic(int(info["n_robots"]), int(info["q"]), int(info["beams"]), int(info["K"]),
-                               from_dict(NetworkConfig, info["network"], "network"))
+        kind = info.get("kind", "mrta")
+        if kind == "long":
+            net: Net = LongActorCritic(int(info["beams"]), int(info["frames"]), float(info["log_std_init"]))
+        elif kind == "mrta":
+            net = PaperActorCritic(int(info["n_robots"]), int(info["q"]), int(info["beams"]), int(info["K"]),
+                                   from_dict(NetworkConfig, info["network"], "network"))
+        else:
+            raise ValueError(f"unknown policy kind {kind!r} (known: 'mrta', 'long')")
     except (KeyError, ValueError, TypeError) as err:
         raise TensorFileError(f"{path}: policy description missing or invalid ({err})") from None
     weights = {k[len("model/"):]: v for k, v in tensors.items() if k.startswith("model/")}
@@ -45,15 +59,18 @@ def build_from(tensors: dict[str, torch.Tensor], meta: dict[str, str], path: Pat
     return net.to(device)
 
 
-def save_policy(path: str | Path, net: PaperActorCritic, extra: dict[str, str] | None = None) -> None:
+def save_policy(path: str | Path, net: Net, extra: dict[str, str] | None = None) -> None:
     tensors, meta = policy_tensors(net)
     write_tensors(path, tensors, {**meta, **(extra or {})}, POLICY_FORMAT)
 
 
-def load_policy(path: str | Path, device: str | torch.device = "cpu", seed: int = 0) -> ActorCriticPolicy:
-    """An :class:`ActorCriticPolicy` from a policy file or a training checkpoint."""
+def load_policy(path: str | Path, device: str | torch.device = "cpu", seed: int = 0
+                ) -> ActorCriticPolicy | LongPolicy:
+    """An :class:`ActorCriticPolicy` (or :class:`LongPolicy`) from a policy file or a checkpoint."""
     tensors, meta = read_tensors(path, (POLICY_FORMAT, CHECKPOINT_FORMAT))
     net = build_from(tensors, meta, path, device)
     gen = torch.Generator(device=device)
     gen.manual_seed(seed)
+    if isinstance(net, LongActorCritic):
+        return LongPolicy(net, gen)
     return ActorCriticPolicy(net, gen)

@@ -6,20 +6,63 @@ from pathlib import Path
 
 import torch
 
+from mrtanav.env.assignment import MODES
 from mrtanav.env.config import ScenarioConfig
 from mrtanav.policies.base import Policy
+from mrtanav.policies.fan import FanConfig, FanPolicy
 from mrtanav.policies.io import load_policy
+from mrtanav.policies.long import LongPolicy
+from mrtanav.policies.orca import AssignmentORCAPolicy, ORCAConfig, ORCAController
 from mrtanav.policies.scripted import NearestGoalPolicy, RandomPolicy
 
 BUILTIN = {
     "pretrained": "the shipped end-to-end MRTA policy (mrtanav/pretrained, see its MODEL_CARD.md); argmax",
     "random": "uniformly random class indices for both heads (sees nothing)",
     "nearest-goal": "scripted: turn to the nearest goal in o_e and drive; allocates and avoids nothing",
+    "long": "Long et al. 2018 navigation policy retrained here (mrtanav/pretrained/long); goals pre-assigned "
+            "robot i -> goal i (index; the paper does not say how it assigned them); mean actions",
+    "fan": "Fan et al. 2020 hybrid (PID / safe policy / RL policy switched on lidar and goal distance) around "
+           "the shipped long policy; goals pre-assigned by index",
+    "hungarian-orca": "classical: centralised min-total-distance assignment + ORCA on an effective centre; "
+                      "PRIVILEGED: true poses and velocities of all robots",
+    "minmax-orca": "classical: centralised bottleneck (min-max distance, Eq. 2) assignment + ORCA; PRIVILEGED",
+    "greedy-orca": "classical: centralised greedy assignment + ORCA; PRIVILEGED",
 }
+NAVIGATION = ("long", "fan")  # accept a "-<mode>" suffix: long-hungarian, fan-minmax, ...
 
 
 def policy_names() -> list[str]:
     return sorted(BUILTIN)
+
+
+def _navigation(spec: str, scenario: ScenarioConfig, seed: int, device: str | torch.device
+                ) -> tuple[Policy, str] | None:
+    """``long[-mode]``, ``fan[-mode]`` and ``<mode>-orca``; None for other names."""
+    base, _, mode = spec.partition("-")
+    r = scenario.robot
+    if spec.endswith("-orca") and base in MODES:
+        ctrl = ORCAController(ORCAConfig(), r.v_max, r.w_max, r.v_scale, r.w_scale, scenario.task.dt)
+        about = BUILTIN.get(spec, f"classical: centralised {base} assignment + ORCA; PRIVILEGED")
+        return AssignmentORCAPolicy(base, ctrl), about
+    if base not in NAVIGATION or (mode not in MODES and (mode or spec != base)):
+        return None
+    mode = mode or "index"
+    from mrtanav.pretrained import LONG_POLICY_FILE
+
+    if not LONG_POLICY_FILE.exists():
+        raise ValueError(f"no shipped Long et al. policy at {LONG_POLICY_FILE}; train one (`mrtanav train long`)")
+    long = load_policy(LONG_POLICY_FILE, device=device, seed=seed)
+    if not isinstance(long, LongPolicy) or long.net.beams != scenario.lidar.beams:
+        raise ValueError(f"{LONG_POLICY_FILE}: not a Long et al. policy for {scenario.lidar.beams} lidar beams")
+    about = BUILTIN[base].replace("pre-assigned by index", f"pre-assigned by {mode}")
+    if mode != "index":
+        about = about.replace("robot i -> goal i (index; the paper does not say how it assigned them)", mode)
+    if base == "long":
+        long.assignment, long.name = mode, spec
+        return long, about
+    fan = FanPolicy(long, scenario.observation.lidar_norm, r.v_scale, r.w_scale, FanConfig(), assignment=mode)
+    fan.name = spec
+    return fan, about
 
 
 def make_policy(spec: str, scenario: ScenarioConfig, seed: int = 0,
@@ -30,6 +73,9 @@ def make_policy(spec: str, scenario: ScenarioConfig, seed: int = 0,
     beams and classes per head; otherwise the error names the mismatch.
     """
     K = scenario.task.K
+    nav = _navigation(spec, scenario, seed, device)
+    if nav is not None:
+        return nav
     if spec == "random":
         return RandomPolicy(K, seed=seed, device=device), BUILTIN["random"]
     if spec == "nearest-goal":
@@ -47,6 +93,12 @@ def make_policy(spec: str, scenario: ScenarioConfig, seed: int = 0,
     if not path.exists():
         raise ValueError(f"--policy {spec!r} is neither a built-in name {policy_names()} nor an existing file")
     policy = load_policy(path, device=device, seed=seed)
+    if isinstance(policy, LongPolicy):
+        if policy.net.beams != scenario.lidar.beams:
+            raise ValueError(f"{path}: the policy was trained for {policy.net.beams} lidar beams "
+                             f"(scenario: {scenario.lidar.beams})")
+        policy.name = path.stem if path.stem not in ("policy", "checkpoint") else path.parent.name or path.stem
+        return policy, f"Long et al. policy from {path}; goals pre-assigned by index; mean actions"
     net = policy.net
     want = {"n_robots": scenario.n_robots, "q": scenario.observation.q, "beams": scenario.lidar.beams, "K": K}
     have = {"n_robots": net.n_robots, "q": net.q, "beams": net.beams, "K": net.K}

@@ -1,7 +1,11 @@
-"""The shipped MRTA policy (``--policy pretrained``): weights, training config and model card."""
+"""The shipped policies: the MRTA policy (``--policy pretrained``) and the Long et al. baseline
+(``--policy long``, also inside ``fan``): weights, training configs and model cards."""
 
 from pathlib import Path
 
 PRETRAINED_DIR = Path(__file__).resolve().parent
 POLICY_FILE = PRETRAINED_DIR / "policy.safetensors"
 MODEL_CARD = PRETRAINED_DIR / "MODEL_CARD.md"
+LONG_DIR = PRETRAINED_DIR / "long"
+LONG_POLICY_FILE = LONG_DIR / "policy.safetensors"
+LONG_MODEL_CARD = LONG_DIR / "MODEL_CARD.md"

@@ -18,8 +18,7 @@ from typing import Any
 import torch
 import yaml
 
-from mrtanav.policies.io import CHECKPOINT_FORMAT, policy_tensors
-from mrtanav.policies.networks import PaperActorCritic
+from mrtanav.policies.io import CHECKPOINT_FORMAT, Net, policy_tensors
 from mrtanav.train.config import TrainConfig, load_train_config
 from mrtanav.utils.config import ConfigError, to_dict
 from mrtanav.utils.tensorfile import TensorFileError, read_tensors, write_tensors
@@ -57,7 +56,7 @@ def load_optimizer(opt: torch.optim.Optimizer, tensors: dict[str, torch.Tensor],
     opt.load_state_dict({"state": state, "param_groups": groups})
 
 
-def save_checkpoint(path: str | Path, cfg: TrainConfig, net: PaperActorCritic, weights: dict[str, torch.Tensor],
+def save_checkpoint(path: str | Path, cfg: TrainConfig, net: Net, weights: dict[str, torch.Tensor],
                     optim_state: dict[str, Any], env_state: dict[str, torch.Tensor], rng: dict[str, torch.Tensor],
                     counters: Counters) -> None:
     """Write ``weights`` (a state dict of ``net``'s architecture) and the rest of the state."""

@@ -14,7 +14,9 @@ from typing import Any
 
 import yaml
 
+from mrtanav.env.assignment import MODES
 from mrtanav.env.config import ScenarioConfig, load_scenario
+from mrtanav.env.navigation import NavigationRewardConfig
 from mrtanav.policies.networks import NetworkConfig
 from mrtanav.utils.config import ConfigError, from_dict, spec, to_dict
 
@@ -29,6 +31,8 @@ class EnvConfig:
     overrides: dict[str, Any] = spec(default_factory=dict, doc="flat scenario overrides (q, T_max, E_g, ...)")
     num_envs: int = spec(10, range=(1, 1_000_000))
     compile: bool = spec(False, doc="torch.compile the lidar ray cast (~30 s once; faster for many envs)")
+    assignment: str = spec("index", choices=MODES, doc="method long only: goal pre-assignment")
+    navigation_reward: NavigationRewardConfig = field(default_factory=NavigationRewardConfig)
 
 
 @dataclass(frozen=True)
@@ -70,6 +74,8 @@ class RunConfig:
 class TrainConfig:
     name: str = spec("custom")
     description: str = spec("")
+    method: str = spec("mrta", choices=("mrta", "long"),
+                       doc="mrta: the paper's networks on the MRTA task; long: Long et al., pre-assigned goals")
     env: EnvConfig = field(default_factory=EnvConfig)
     ppo: PPOConfig = field(default_factory=PPOConfig)
     network: NetworkConfig = field(default_factory=NetworkConfig)

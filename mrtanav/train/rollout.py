@@ -18,20 +18,23 @@ from typing import Any
 import torch
 
 from mrtanav.env.episode import COLLISION, REWARD_TERMS, SUCCESS, TIMEOUT
+from mrtanav.env.navigation import NavigationVecEnv
 from mrtanav.env.rules import CAT_A, CAT_B, CAT_C
 from mrtanav.env.vec_env import MRTAVecEnv
 from mrtanav.policies.actor_critic import ActorCriticPolicy
 from mrtanav.policies.base import Observation
+from mrtanav.policies.long import LongPolicy
 
 
 class RolloutBuffer:
     """Tensors (T, B, N, ...) on one device, allocated once and reused every iteration."""
 
-    def __init__(self, T: int, B: int, N: int, obs: Observation, device: torch.device):
+    def __init__(self, T: int, B: int, N: int, obs: Observation, device: torch.device,
+                 action_dtype: torch.dtype = torch.long):
         self.T, self.B, self.N = T, B, N
         self.obs = {k: torch.zeros((T,) + tuple(v.shape), dtype=v.dtype, device=device) for k, v in obs.items()}
         f = dict(device=device)
-        self.actions = torch.zeros(T, B, N, 2, dtype=torch.long, **f)
+        self.actions = torch.zeros(T, B, N, 2, dtype=action_dtype, **f)
         self.log_prob = torch.zeros(T, B, N, **f)
         self.value = torch.zeros(T, B, N, **f)
         self.reward = torch.zeros(T, B, N, **f)
@@ -79,8 +82,9 @@ class EpisodeStats:
 
 
 @torch.no_grad()
-def collect(env: MRTAVecEnv, policy: ActorCriticPolicy, buf: RolloutBuffer, obs: Observation,
-            reward_scale: float = 1.0, bootstrap_truncated: bool = True) -> tuple[Observation, EpisodeStats]:
+def collect(env: MRTAVecEnv | NavigationVecEnv, policy: ActorCriticPolicy | LongPolicy, buf: RolloutBuffer,
+            obs: Observation, reward_scale: float = 1.0, bootstrap_truncated: bool = True
+            ) -> tuple[Observation, EpisodeStats]:
     """Run ``policy`` (sampling) for ``buf.T`` steps from ``obs``; returns the next obs and stats."""
     stats = EpisodeStats()
     for t in range(buf.T):
@@ -88,7 +92,7 @@ def collect(env: MRTAVecEnv, policy: ActorCriticPolicy, buf: RolloutBuffer, obs:
             buf.obs[k][t].copy_(v)
         out = policy.act(obs, deterministic=False)
         buf.actions[t], buf.log_prob[t], buf.value[t] = out.actions, out.log_prob, out.value
-        obs, reward, terminated, _, info = env.step(out.actions)
+        obs, reward, terminated, _, info = env.step(out.to_env())
         active = info["active"]
         terminal = active & (info["reached"] | terminated.unsqueeze(-1))
         buf.reward[t] = reward * reward_scale

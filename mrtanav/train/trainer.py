@@ -10,9 +10,11 @@ from typing import Any
 import torch
 import yaml
 
+from mrtanav.env.navigation import NavigationVecEnv
 from mrtanav.env.vec_env import MRTAVecEnv
 from mrtanav.policies.actor_critic import ActorCriticPolicy
 from mrtanav.policies.io import load_policy, save_policy
+from mrtanav.policies.long import LongPolicy
 from mrtanav.train.checkpoint import CHECKPOINT_NAME, Checkpoint, Counters, load_optimizer, save_checkpoint
 from mrtanav.train.config import TrainConfig
 from mrtanav.train.ppo import compute_gae, iterations_for, learning_rate, ppo_update
@@ -62,17 +64,26 @@ class Trainer:
         self.device = resolve_device(cfg.run.device)
         scenario = cfg.scenario()
         seed = cfg.run.seed
-        self.env = MRTAVecEnv(scenario, cfg.env.num_envs, self.device, seed=seed, compile=cfg.env.compile)
+        self.env: MRTAVecEnv | NavigationVecEnv
+        self.policy: ActorCriticPolicy | LongPolicy
+        if cfg.method == "long":
+            self.env = NavigationVecEnv(scenario, cfg.env.num_envs, self.device, seed=seed,
+                                        assignment=cfg.env.assignment, reward=cfg.env.navigation_reward,
+                                        compile=cfg.env.compile)
+            self.policy = LongPolicy.build(scenario.lidar.beams, seed=seed, device=self.device)
+        else:
+            self.env = MRTAVecEnv(scenario, cfg.env.num_envs, self.device, seed=seed, compile=cfg.env.compile)
+            self.policy = ActorCriticPolicy.build(scenario.n_robots, scenario.observation.q, scenario.lidar.beams,
+                                                  scenario.task.K, cfg.network, seed=seed, device=self.device)
         self.obs, _ = self.env.reset(seed=seed)
-        self.policy = ActorCriticPolicy.build(scenario.n_robots, scenario.observation.q, scenario.lidar.beams,
-                                              scenario.task.K, cfg.network, seed=seed, device=self.device)
         self.policy.generator.manual_seed(seed + 1)
         self.shuffle = torch.Generator(device=self.device)
         self.shuffle.manual_seed(seed + 2)
         if cfg.run.init_from:
             self.policy.net.load_state_dict(load_policy(cfg.run.init_from).net.state_dict())
         self.optimizer = make_optimizer(self.policy.net.parameters(), cfg.ppo.lr, cfg.ppo.adam_eps)
-        self.buffer = RolloutBuffer(cfg.ppo.rollout_steps, cfg.env.num_envs, scenario.n_robots, self.obs, self.device)
+        self.buffer = RolloutBuffer(cfg.ppo.rollout_steps, cfg.env.num_envs, scenario.n_robots, self.obs, self.device,
+                                    torch.float32 if cfg.method == "long" else torch.long)
         self.counters = Counters()
         self.robot_steps_per_iteration = cfg.ppo.rollout_steps * cfg.env.num_envs * scenario.n_robots
 

@@ -3,7 +3,7 @@
 import pytest
 import torch
 
-from mrtanav.policies.assignment import assign_goals, distance_costs
+from mrtanav.env.assignment import assign_goals, distance_costs
 
 
 def test_two_robots_hand_made():

@@ -1,0 +1,107 @@
+"""``mrtanav compare --methods ...``: every method on the same protocol and seeds, one table.
+
+Each method runs the test protocol (:func:`~mrtanav.eval.protocol.run_protocol`) for ``sim_hours``
+once per seed (the seed fixes the goal sequence and the sensor noise, so every method sees the
+same goals in the same order); the episodes of all seeds are pooled for the table (95% bootstrap
+CIs over episodes) and the figures, and the per-seed results and their spread (mean +- std over
+seeds) are kept in ``summary.json``. Written into ``out``:
+
+* ``table.md``: the Table 3 layout plus success, extra time, extra distance, average speed,
+  makespan and TAI, with the paper's published rows;
+* ``fig5_metrics.png`` (Fig. 5), ``fig6_collisions_<method>.png`` (Fig. 6, per method),
+  ``fig7_collision_map.png`` (Fig. 7);
+* ``summary.json`` and ``runs/<method>-seed<k>.json`` (each evaluation's results).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from mrtanav.env.config import load_scenario
+from mrtanav.eval import plots
+from mrtanav.eval.log import EpisodeLog, concat_logs
+from mrtanav.eval.metrics import METRICS, compute_metrics
+from mrtanav.eval.protocol import run_protocol
+from mrtanav.eval.run import _write_json, markdown_table, summarize
+from mrtanav.policies.registry import make_policy
+
+SPREAD = ("success_rate", "collision_pct", "category_b_pct", "timeout_pct", "extra_time_s", "extra_distance_m",
+          "average_speed_ratio", "makespan_s", "episodes_per_2h")
+
+
+def run_comparison(methods: list[str], scenario: str = "paper-test", sim_hours: float = 2.0,
+                   seeds: tuple[int, ...] = (0, 1, 2), out: str | Path | None = None, num_envs: int = 32,
+                   device: str | torch.device = "cpu", with_paper: bool = True,
+                   log: Callable[[str], None] = print) -> str:
+    """Evaluate ``methods`` (``--policy`` names or files) over ``seeds``; returns the markdown table."""
+    if not methods:
+        raise ValueError("give at least one method")
+    if not seeds:
+        raise ValueError("give at least one seed")
+    scen = load_scenario(scenario)
+    pooled: list[dict] = []
+    logs: dict[str, EpisodeLog] = {}
+    per_seed: dict[str, list[dict]] = {}
+    out_dir = Path(out) if out is not None else None
+    for spec in methods:
+        make_policy(spec, scen, seed=0, device=device)  # refuse unknown names before any long run
+    for spec in methods:
+        runs, seed_logs = [], []
+        for seed in seeds:
+            policy, about = make_policy(spec, scen, seed=seed, device=device)
+            n_in = getattr(policy, "n_goals_input", None) or scen.n_robots
+            t0 = time.perf_counter()
+            res = run_protocol(policy, scen, sim_hours, num_envs=num_envs, seed=seed, device=device)
+            if res.interrupted:
+                raise KeyboardInterrupt
+            r = summarize(res, scen, spec, n_in, seed)
+            r["description"] = about
+            runs.append(r)
+            seed_logs.append(res.log)
+            log(f"{spec} seed {seed}: {r['episodes']} episodes, success {100 * r['success_rate']:.1f}%, "
+                f"collisions {r['collision_pct']:.2f}% ({time.perf_counter() - t0:.0f} s)")
+            if out_dir is not None:
+                (out_dir / "runs").mkdir(parents=True, exist_ok=True)
+                _write_json(out_dir / "runs" / f"{_safe(spec)}-seed{seed}.json", r)
+        pool = concat_logs(seed_logs)
+        metrics = compute_metrics(pool, scen.robot.v_max, runs[0]["n_goals_input"], seed=0,
+                                  goal_radius=scen.task.goal_radius)
+        spread = {f"{k}_seed_std": float(np.std([r[k] for r in runs])) for k in SPREAD}
+        pooled.append({"method": spec, "description": runs[0]["description"], "scenario": scen.name,
+                       "seeds": list(seeds), "sim_hours_per_seed": sim_hours, "episodes": pool.n_episodes,
+                       "n_goals_input": runs[0]["n_goals_input"], **metrics, **spread})
+        logs[spec] = pool
+        per_seed[spec] = runs
+    table = markdown_table(pooled, with_paper=with_paper)
+    if out_dir is not None:
+        out_dir.mkdir(parents=True, exist_ok=True)
+        plots.fig5_metric_bars(pooled, out_dir / "fig5_metrics.png")
+        for spec, lg in logs.items():
+            plots.fig6_collision_trajectories(lg, out_dir / f"fig6_collisions_{_safe(spec)}.png")
+        plots.fig7_collision_map(logs, out_dir / "fig7_collision_map.png")
+        _write_json(out_dir / "summary.json", {"scenario": scen.name, "sim_hours_per_seed": sim_hours,
+                                               "seeds": list(seeds), "num_envs": num_envs, "methods": pooled,
+                                               "per_seed": per_seed, "metrics": list(METRICS)})
+        tmp = out_dir / ".table.md.tmp"
+        tmp.write_text(_table_header(scen.name, sim_hours, seeds) + table + "\n")
+        tmp.replace(out_dir / "table.md")
+    return table
+
+
+def _safe(spec: str) -> str:
+    return "".join(c if c.isalnum() or c in "-_" else "_" for c in Path(spec).stem if spec) or "method"
+
+
+def _table_header(scenario: str, hours: float, seeds: tuple[int, ...]) -> str:
+    total = hours * len(seeds)
+    return (f"## {scenario}: {hours:g} simulated h x {len(seeds)} seeds ({', '.join(map(str, seeds))}) per method, "
+            f"pooled ({total:g} h)\n\n95% bootstrap CIs over episodes in brackets; `episodes` is the pooled count. "
+            "Navigation-only methods see one pre-assigned goal, so their TAI is 0 by Eq. 14; compare their "
+            "Category B rate and makespan instead.\n\n"
+            if math.isfinite(total) else "")

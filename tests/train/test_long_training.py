@@ -1,0 +1,44 @@
+"""Training Long et al.'s policy with the same PPO machinery: runs, resumes exactly, ships."""
+
+import math
+
+import torch
+
+from mrtanav.policies.io import load_policy
+from mrtanav.policies.long import LongPolicy
+from mrtanav.train.checkpoint import CHECKPOINT_NAME, read_checkpoint
+from mrtanav.train.config import load_train_config
+from mrtanav.train.run import train
+from mrtanav.train.trainer import Trainer
+
+PER_IT = 8 * 2 * 2
+SMALL = {"method": "long", "env": {"scenario": "paper-train", "num_envs": 2, "assignment": "hungarian"},
+         "ppo": {"rollout_steps": 8, "epochs": 1, "minibatch_size": 16, "microbatch_size": 8, "lr": 1e-3},
+         "run": {"total_steps": 4 * PER_IT, "checkpoint_every": 2, "seed": 1}}
+
+
+def test_bundled_long_config_loads():
+    cfg = load_train_config("long")
+    assert cfg.method == "long" and cfg.env.assignment == "index"
+    assert cfg.env.navigation_reward.r_arrival == 15.0 and cfg.env.navigation_reward.w_threshold == 0.7
+
+
+def test_iteration_updates_the_gaussian_policy():
+    t = Trainer(load_train_config(SMALL))
+    assert isinstance(t.policy, LongPolicy) and t.buffer.actions.dtype == torch.float32
+    before = {k: v.clone() for k, v in t.policy.net.state_dict().items()}
+    row = t.train_iteration()
+    assert all(math.isfinite(float(row[k])) for k in ("policy_loss", "value_loss", "entropy", "approx_kl"))
+    assert not torch.equal(before["log_std"], t.policy.net.log_std.detach())
+
+
+def test_resume_is_bit_identical_and_policy_loads(tmp_path):
+    train(SMALL, tmp_path / "full", quiet=True, tensorboard=False)
+    train(SMALL, tmp_path / "split", steps=2 * PER_IT, quiet=True, tensorboard=False)
+    train(SMALL, tmp_path / "split", resume=True, quiet=True, tensorboard=False)
+    assert read_checkpoint(tmp_path / "split" / CHECKPOINT_NAME).counters.iteration == 4
+    a = load_policy(tmp_path / "full" / "policy.safetensors")
+    b = load_policy(tmp_path / "split" / "policy.safetensors")
+    assert isinstance(a, LongPolicy)
+    for k, v in a.net.state_dict().items():
+        assert torch.equal(v, b.net.state_dict()[k]), k
