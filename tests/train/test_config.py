@@ -41,7 +41,7 @@ def test_bad_values_are_refused_by_name(data, needle):
 
 
 def test_unknown_config_name():
-    with pytest.raises(ConfigError, match="bundled: \\['fast', 'paper'\\]"):
+    with pytest.raises(ConfigError, match="bundled: \\['fast', 'long', 'paper'\\]"):
         load_train_config("papr")
 
 
