@@ -29,6 +29,7 @@ ppo:
   max_grad_norm: 0.5
   reward_scale: 0.1
   bootstrap_truncated: true
+long_network: {squash: true, log_std_init: -0.5}   # Long et al.'s sigmoid / tanh means (as run for stages 1-2)
 run:
   total_steps: 3000000
   seed: 0

@@ -43,7 +43,8 @@ def build_from(tensors: dict[str, torch.Tensor], meta: dict[str, str], path: Pat
         info = json.loads(meta["policy"])
         kind = info.get("kind", "mrta")
         if kind == "long":
-            net: Net = LongActorCritic(int(info["beams"]), int(info["frames"]), float(info["log_std_init"]))
+            net: Net = LongActorCritic(int(info["beams"]), int(info["frames"]), float(info["log_std_init"]),
+                                       squash=bool(info.get("squash", True)))
         elif kind == "mrta":
             net = PaperActorCritic(int(info["n_robots"]), int(info["q"]), int(info["beams"]), int(info["K"]),
                                    from_dict(NetworkConfig, info["network"], "network"))

@@ -6,13 +6,17 @@ Network (their Fig. 3), actor and critic with separate trunks of the same shape:
   pad 1) -> flatten -> Linear(256); with our 360-beam scan the flattened size is 90 x 32 = 2880
   (Long: 512 beams over 180 degrees, 4096);
 * concat [256, o_g (2), o_v (2)] -> Linear(128); ReLU after every hidden layer;
-* actor: Gaussian means, v through a sigmoid (forward only, in [0, 1]) and w through a tanh
-  (in [-1, 1]), with a state-independent learned log-std; critic: Linear(1).
+* actor: Gaussian means with a state-independent learned log-std; critic: Linear(1). Long et
+  al. squash the means (v through a sigmoid into [0, 1], w through a tanh); ``squash=False``
+  (our default) leaves them linear and relies on the clipping below. Deviation, measured: with
+  squashed means our v head saturated at 1 within a few hundred iterations (the sigmoid's gradient
+  vanishes there), so the robot never learned to slow down and arced into walls when its goal was
+  behind it (docs/fidelity.md).
 
 Actions are the normalised (v, w) the navigation environment takes
 (:class:`~mrtanav.env.navigation.NavigationVecEnv`). Training samples a ~ N(mu, sigma) and sends
 it clipped to [0, 1] x [-1, 1] while PPO uses the log-probability of the unclipped sample (as in
-Long et al.'s code); evaluation sends the mean. Long's observation uses the goal and nothing else
+Long et al.'s code); evaluation sends the mean, clipped. Long's observation uses the goal and nothing else
 about the task: each robot needs a pre-assigned goal, so ``n_goals_input = 1`` and TAI = 0 (Eq. 14).
 """
 
@@ -51,9 +55,10 @@ class LongActorCritic(nn.Module):
 
     kind = "long"
 
-    def __init__(self, beams: int = 360, frames: int = FRAMES, log_std_init: float = -0.5, seed: int = 0):
+    def __init__(self, beams: int = 360, frames: int = FRAMES, log_std_init: float = -0.5, seed: int = 0,
+                 squash: bool = False):
         super().__init__()
-        self.beams, self.frames, self.log_std_init = beams, frames, log_std_init
+        self.beams, self.frames, self.log_std_init, self.squash = beams, frames, log_std_init, squash
         self.actor, self.critic = _trunk(frames, beams), _trunk(frames, beams)
         self.mean = nn.Linear(FC2, 2)
         self.value_head = nn.Linear(FC2, 1)
@@ -66,13 +71,14 @@ class LongActorCritic(nn.Module):
                 nn.init.zeros_(m.bias)
 
     def describe(self) -> dict:
-        return {"kind": self.kind, "beams": self.beams, "frames": self.frames, "log_std_init": self.log_std_init}
+        return {"kind": self.kind, "beams": self.beams, "frames": self.frames, "log_std_init": self.log_std_init,
+                "squash": self.squash}
 
     def forward(self, obs: Observation) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
-        """Means (M, 2) in [0, 1] x [-1, 1], log-std (2,) and values (M,) of flat observations."""
+        """Means (M, 2) (in [0, 1] x [-1, 1] when squashed), log-std (2,) and values (M,)."""
         o_z, o_g, o_v = obs["o_z"], obs["o_g"], obs["o_v"]
         h = self.mean(_features(self.actor, o_z, o_g, o_v))
-        mean = torch.stack((torch.sigmoid(h[:, 0]), torch.tanh(h[:, 1])), -1)
+        mean = torch.stack((torch.sigmoid(h[:, 0]), torch.tanh(h[:, 1])), -1) if self.squash else h
         value = self.value_head(_features(self.critic, o_z, o_g, o_v)).squeeze(-1)
         return mean, self.log_std, value
 
@@ -109,8 +115,8 @@ class LongPolicy:
 
     @classmethod
     def build(cls, beams: int = 360, seed: int = 0, device: str | torch.device = "cpu",
-              log_std_init: float = -0.5) -> LongPolicy:
-        net = LongActorCritic(beams, FRAMES, log_std_init, seed=seed).to(device)
+              log_std_init: float = -0.5, squash: bool = False) -> LongPolicy:
+        net = LongActorCritic(beams, FRAMES, log_std_init, seed=seed, squash=squash).to(device)
         gen = torch.Generator(device=device)
         gen.manual_seed(seed)
         return cls(net, gen)

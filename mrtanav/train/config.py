@@ -68,6 +68,16 @@ class RunConfig:
     threads: int | None = spec(None, range=(1, 1024), doc="torch CPU threads; null = torch default")
     checkpoint_every: int = spec(10, range=(1, 10**9), doc="iterations between checkpoints")
     init_from: str | None = spec(None, doc="start from these weights (a policy or checkpoint file); optimizer fresh")
+    init_exclude: list[str] = spec(default_factory=list,
+                                   doc="with init_from: parameter-name prefixes left at their fresh initialisation")
+
+
+@dataclass(frozen=True)
+class LongNetworkConfig:
+    """Long et al.'s network (method ``long``): the actor's mean heads and initial log-std."""
+
+    squash: bool = spec(False, doc="sigmoid / tanh means as Long et al. (true) or linear means, clipped (false)")
+    log_std_init: float = spec(-0.5, range=(-10.0, 5.0))
 
 
 @dataclass(frozen=True)
@@ -79,6 +89,7 @@ class TrainConfig:
     env: EnvConfig = field(default_factory=EnvConfig)
     ppo: PPOConfig = field(default_factory=PPOConfig)
     network: NetworkConfig = field(default_factory=NetworkConfig)
+    long_network: LongNetworkConfig = field(default_factory=LongNetworkConfig)
     run: RunConfig = field(default_factory=RunConfig)
 
     def scenario(self) -> ScenarioConfig:

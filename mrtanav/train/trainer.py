@@ -70,7 +70,9 @@ class Trainer:
             self.env = NavigationVecEnv(scenario, cfg.env.num_envs, self.device, seed=seed,
                                         assignment=cfg.env.assignment, reward=cfg.env.navigation_reward,
                                         compile=cfg.env.compile)
-            self.policy = LongPolicy.build(scenario.lidar.beams, seed=seed, device=self.device)
+            self.policy = LongPolicy.build(scenario.lidar.beams, seed=seed, device=self.device,
+                                           log_std_init=cfg.long_network.log_std_init,
+                                           squash=cfg.long_network.squash)
         else:
             self.env = MRTAVecEnv(scenario, cfg.env.num_envs, self.device, seed=seed, compile=cfg.env.compile)
             self.policy = ActorCriticPolicy.build(scenario.n_robots, scenario.observation.q, scenario.lidar.beams,
@@ -80,12 +82,26 @@ class Trainer:
         self.shuffle = torch.Generator(device=self.device)
         self.shuffle.manual_seed(seed + 2)
         if cfg.run.init_from:
-            self.policy.net.load_state_dict(load_policy(cfg.run.init_from).net.state_dict())
+            self._init_from(cfg.run.init_from, cfg.run.init_exclude)
         self.optimizer = make_optimizer(self.policy.net.parameters(), cfg.ppo.lr, cfg.ppo.adam_eps)
         self.buffer = RolloutBuffer(cfg.ppo.rollout_steps, cfg.env.num_envs, scenario.n_robots, self.obs, self.device,
                                     torch.float32 if cfg.method == "long" else torch.long)
         self.counters = Counters()
         self.robot_steps_per_iteration = cfg.ppo.rollout_steps * cfg.env.num_envs * scenario.n_robots
+
+    def _init_from(self, path: str, exclude: list[str]) -> None:
+        """Weights from a policy/checkpoint file, except names starting with an ``exclude`` prefix."""
+        source = load_policy(path).net.state_dict()
+        own = self.policy.net.state_dict()
+        if set(source) != set(own):
+            extra, missing = sorted(set(source) - set(own))[:3], sorted(set(own) - set(source))[:3]
+            raise ValueError(f"init_from {path}: its network does not match this config's "
+                             f"(unexpected {extra}, missing {missing})")
+        unknown = [p for p in exclude if not any(k.startswith(p) for k in own)]
+        if unknown:
+            raise ValueError(f"init_exclude {unknown} match no parameter; parameters: {sorted(own)}")
+        keep = {k: v for k, v in source.items() if not any(k.startswith(p) for p in exclude)}
+        self.policy.net.load_state_dict({**own, **keep})
 
     @property
     def n_iterations(self) -> int:

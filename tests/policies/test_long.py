@@ -34,13 +34,23 @@ def test_gaussian_maths_matches_torch_distributions():
     assert gaussian_entropy(torch.zeros(2), 1).item() == pytest.approx(2 * 1.4189385, abs=1e-6)
 
 
-def test_mean_actions_in_bounds_and_samples_clipped_for_the_env():
-    pol = LongPolicy.build(seed=1)
+def test_squashed_means_lie_in_the_box_linear_ones_are_clipped():
     o = obs()
-    det = pol.act(o, deterministic=True)
+    sq = LongPolicy.build(seed=1, squash=True)
+    det = sq.act(o, deterministic=True)
     assert det.actions[..., 0].min() >= 0 and det.actions[..., 0].max() <= 1
     assert det.actions[..., 1].abs().max() <= 1
     assert torch.equal(det.to_env(), det.actions)
+    lin = LongPolicy.build(seed=1)
+    with torch.no_grad():
+        lin.net.mean.bias.copy_(torch.tensor([1.5, -2.0]))  # means outside the box
+    sent = lin.act(o, deterministic=True).to_env()
+    assert torch.allclose(sent[..., 0], torch.ones(2, 2)) and torch.allclose(sent[..., 1], -torch.ones(2, 2))
+
+
+def test_samples_clipped_for_the_env():
+    pol = LongPolicy.build(seed=1)
+    o = obs()
     with torch.no_grad():
         pol.net.log_std.fill_(1.0)  # wide: samples leave the box
     out = pol.act(o, deterministic=False)

@@ -2,6 +2,7 @@
 
 import math
 
+import pytest
 import torch
 
 from mrtanav.policies.io import load_policy
@@ -42,3 +43,19 @@ def test_resume_is_bit_identical_and_policy_loads(tmp_path):
     assert isinstance(a, LongPolicy)
     for k, v in a.net.state_dict().items():
         assert torch.equal(v, b.net.state_dict()[k]), k
+
+
+def test_init_from_with_excluded_heads(tmp_path):
+    first = Trainer(load_train_config(SMALL))
+    first.save_policy(tmp_path / "p.safetensors")
+    cfg = {**SMALL, "run": {**SMALL["run"], "seed": 9, "init_from": str(tmp_path / "p.safetensors"),
+                            "init_exclude": ["mean."]}}
+    second = Trainer(load_train_config(cfg))
+    fresh = Trainer(load_train_config({**SMALL, "run": {**SMALL["run"], "seed": 9}}))
+    a, b, c = first.policy.net.state_dict(), second.policy.net.state_dict(), fresh.policy.net.state_dict()
+    assert torch.equal(b["actor.fc1.weight"], a["actor.fc1.weight"])  # carried over
+    assert torch.equal(b["mean.weight"], c["mean.weight"])  # left at the fresh initialisation
+    assert not torch.equal(b["mean.weight"], a["mean.weight"])
+    bad = {**cfg, "run": {**cfg["run"], "init_exclude": ["nosuch."]}}
+    with pytest.raises(ValueError, match="match no parameter"):
+        Trainer(load_train_config(bad))
