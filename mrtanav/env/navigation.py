@@ -130,20 +130,25 @@ class NavigationVecEnv:
         return self._obs()
 
     def _obs(self) -> dict[str, torch.Tensor]:
-        env, b, n = self.env, self.B, self.N
-        q = env.lidar_stack.shape[2]
+        env = self.env
+        return self._build(env.lidar_stack, env.t, env.sim.poses, env.schedule.goals, self.assigned,
+                           env.prev_action, env.parked_goal >= 0)
+
+    def _build(self, lidar_stack: torch.Tensor, t: torch.Tensor, poses: torch.Tensor, goals: torch.Tensor,
+               assigned: torch.Tensor, prev_action: torch.Tensor, parked: torch.Tensor) -> dict[str, torch.Tensor]:
+        """The observation of E environments from their state tensors (leading dim E)."""
+        b, n, q, beams = lidar_stack.shape
         age = torch.arange(self.frames - 1, -1, -1, device=self.device)  # oldest first
-        src = q - 1 - torch.minimum(age.view(1, -1), env.t.view(-1, 1))  # (B, frames): repeat first scan
-        idx = src.view(b, 1, self.frames, 1).expand(b, n, self.frames, env.lidar_stack.shape[-1])
-        o_z = torch.gather(env.lidar_stack, 2, idx) - LIDAR_CENTRE
-        poses, goals = env.sim.poses, env.schedule.goals
+        src = q - 1 - torch.minimum(age.view(1, -1), t.view(-1, 1))  # (E, frames): repeat the first scan
+        idx = src.view(b, 1, self.frames, 1).expand(b, n, self.frames, beams)
+        o_z = torch.gather(lidar_stack, 2, idx) - LIDAR_CENTRE
         dist, heading = goal_polar(poses, goals)
-        pick = self.assigned.unsqueeze(-1)
+        pick = assigned.unsqueeze(-1)
         o_g = torch.stack((dist.gather(-1, pick).squeeze(-1), heading.gather(-1, pick).squeeze(-1)), -1)
-        o_v = env.prev_action * self._scale
+        o_v = prev_action * self._scale
         goal_xy = torch.gather(goals, 1, pick.expand(-1, -1, 2))
         return {"o_z": o_z, "o_g": o_g, "o_v": o_v, "s_pose": poses.clone(), "s_goal": goal_xy, "s_vel": o_v.clone(),
-                "s_parked": (env.parked_goal >= 0).float(), "s_bounds": self._bounds.expand(b, n, 4).clone()}
+                "s_parked": parked.float(), "s_bounds": self._bounds.expand(b, n, 4).clone()}
 
     def step(self, actions: Any) -> tuple[dict[str, torch.Tensor], torch.Tensor, torch.Tensor,
                                           torch.Tensor, dict[str, Any]]:
@@ -165,7 +170,10 @@ class NavigationVecEnv:
         self.ret = self.ret + reward
         self.d_prev = d
         info["assigned"] = assigned.clone()
-        if done_idx is not None:
+        if done_idx is not None:  # the final observation in this env's terms (for bootstrapping)
+            ep, fin = info["episode"], info["final_obs"]
+            info["final_obs"] = self._build(fin["o_l"], ep["length"], info["final_poses"], ep["goals"],
+                                            assigned[done_idx], fin["o_aux"][..., 1:], ep["reached"])
             info["episode"] = {**info["episode"], "return": self.ret[done_idx].clone(),
                                "assigned": assigned[done_idx].clone()}
             mask = torch.zeros(self.B, dtype=torch.bool, device=self.device)

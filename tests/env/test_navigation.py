@@ -126,3 +126,18 @@ def test_bad_arguments_refused():
         NavigationVecEnv(scen, 1, assignment="auction")
     with pytest.raises(ValueError, match="frames"):
         NavigationVecEnv(scen, 1, frames=9)
+
+
+def test_final_observation_is_a_navigation_observation_of_the_last_state():
+    scen = fixed_scenario([(-1.0, 0.0, 0.0), (1.0, 1.0, 0.0)], [(0.5, 0.0), (1.5, -1.0)], T_max=2.0)
+    env = NavigationVecEnv(scen, 2, seed=0)
+    obs, _ = env.reset()
+    for _ in range(10):  # T_max = 2 s = 10 steps: a time-out
+        obs, r, term, trunc, info = env.step(torch.tensor([[0.5, 0.3], [0.0, 0.0]]).expand(2, 2, 2))
+    assert trunc.all() and sorted(info["final_obs"]) == sorted(obs)
+    fin = info["final_obs"]
+    assert torch.equal(fin["s_pose"], info["final_poses"])
+    # robot 1 never moved: its goal (1.5, -1) stays at distance hypot(0.5, 2) from (1, 1)
+    assert fin["o_g"][0, 1, 0].item() == pytest.approx(math.hypot(0.5, 2.0), abs=1e-5)
+    assert fin["o_v"][0, 0].tolist() == pytest.approx([0.13, 0.54], abs=1e-6)
+    assert not torch.equal(fin["s_pose"], obs["s_pose"])  # obs is already the next episode's start
