@@ -4,7 +4,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 PIP := $(VENV)/bin/pip
 
-.PHONY: venv demo test lint bench clean
+.PHONY: venv demo test lint bench comparison clean
 
 $(VENV)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -28,6 +28,12 @@ bench: venv
 	$(PY) benchmarks/sim_throughput.py
 	$(PY) benchmarks/train_throughput.py
 	$(PY) benchmarks/eval_speed.py
+
+# docs/results/comparison: every method on paper-test, 2 simulated h x 3 seeds (about 15 min on 2 cores)
+METHODS := pretrained long long-hungarian long-minmax fan fan-hungarian fan-minmax hungarian-orca minmax-orca greedy-orca
+comparison: venv
+	$(VENV)/bin/mrtanav compare --methods $(METHODS) --scenario paper-test --sim-hours 2 --seeds 0 1 2 \
+		--out docs/results/comparison
 
 clean:
 	rm -rf $(VENV) *.egg-info .pytest_cache

@@ -89,7 +89,8 @@ def run_comparison(methods: list[str], scenario: str = "paper-test", sim_hours: 
                                                "seeds": list(seeds), "num_envs": num_envs, "methods": pooled,
                                                "per_seed": per_seed, "metrics": list(METRICS)})
         tmp = out_dir / ".table.md.tmp"
-        tmp.write_text(_table_header(scen.name, sim_hours, seeds) + table + "\n")
+        methods_md = "\n".join(f"* `{r['method']}`: {r['description']}" for r in pooled)
+        tmp.write_text(_table_header(scen.name, sim_hours, seeds) + table + "\n\nMethods:\n\n" + methods_md + "\n")
         tmp.replace(out_dir / "table.md")
     return table
 
