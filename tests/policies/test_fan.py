@@ -68,4 +68,4 @@ def test_safe_policy_caps_speed_and_rl_is_long_unchanged():
     assert (fan.last_mode == SAFE).all() and out[..., 0].max() <= 0.3 + 1e-6
     fan.cfg = FanConfig(r_safe=0.0, r_risk=10.0)
     out = fan.act(obs).actions
-    assert (fan.last_mode == RL).all() and torch.equal(out, long.act(obs).actions)
+    assert (fan.last_mode == RL).all() and torch.equal(out, long.act(obs).to_env())
