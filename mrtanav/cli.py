@@ -150,7 +150,8 @@ def build_parser() -> argparse.ArgumentParser:
     t.set_defaults(func=_train)
     e = sub.add_parser("eval", help="run the paper's test protocol and write metrics, figures and a report")
     e.add_argument("--policy", required=True,
-                   help="a policy or checkpoint file (.safetensors), or a built-in: random, nearest-goal")
+                   help="a policy or checkpoint file (.safetensors), or a built-in: pretrained, random, nearest-goal, "
+                        "long[-MODE], fan[-MODE], MODE-orca (MODE: index, hungarian, minmax, greedy)")
     e.add_argument("--scenario", default="paper-test", help="scenario name or YAML path (default paper-test)")
     e.add_argument("--sim-hours", type=_hours, default=2.0, help="simulated hours in total (paper: 2)")
     e.add_argument("--out", required=True, help="folder for results.json, episodes.csv, figures, report.html")
