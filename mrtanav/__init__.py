@@ -1,6 +1,7 @@
 """mrtanav: end-to-end multi-robot task allocation and navigation with deep RL.
 
-Public entry points: :func:`make_vec_env` (batched torch env) and :func:`make_parallel_env`
+Public entry points: :func:`make_vec_env` (batched torch env), :func:`make_nav_env` (the same
+world with pre-assigned goals, for navigation-only controllers) and :func:`make_parallel_env`
 (PettingZoo ``ParallelEnv``).
 """
 
@@ -28,6 +29,19 @@ def make_vec_env(scenario: Any = "paper", num_envs: int = 1, device: Any = "cpu"
                       auto_reset=auto_reset, compile=compile_)
 
 
+def make_nav_env(scenario: Any = "paper-test", num_envs: int = 1, device: Any = "cpu", seed: int | None = None,
+                 assignment: str = "index", **overrides: Any):
+    """Batched navigation env: each robot drives to a goal pre-assigned by ``assignment``
+    (``index``, ``hungarian``, ``minmax``, ``greedy``); continuous (v, w) actions in [-1, 1];
+    Long et al.'s observation and reward (:class:`~mrtanav.env.navigation.NavigationVecEnv`)."""
+    from mrtanav.env import load_scenario
+    from mrtanav.env.navigation import NavigationVecEnv
+
+    compile_ = overrides.pop("compile", False)
+    return NavigationVecEnv(load_scenario(scenario, **overrides), num_envs, device, seed=seed,
+                            assignment=assignment, compile=compile_)
+
+
 def make_parallel_env(scenario: Any = "paper", seed: int | None = None, render_mode: str | None = None,
                       **overrides: Any):
     """PettingZoo ``ParallelEnv`` of one world (agents ``robot_0`` .. ``robot_{N-1}``)."""
@@ -36,4 +50,4 @@ def make_parallel_env(scenario: Any = "paper", seed: int | None = None, render_m
     return MRTAParallelEnv(scenario, seed=seed, render_mode=render_mode, **overrides)
 
 
-__all__ = ["__version__", "make_parallel_env", "make_vec_env"]
+__all__ = ["__version__", "make_nav_env", "make_parallel_env", "make_vec_env"]

@@ -141,3 +141,12 @@ def test_final_observation_is_a_navigation_observation_of_the_last_state():
     assert fin["o_g"][0, 1, 0].item() == pytest.approx(math.hypot(0.5, 2.0), abs=1e-5)
     assert fin["o_v"][0, 0].tolist() == pytest.approx([0.13, 0.54], abs=1e-6)
     assert not torch.equal(fin["s_pose"], obs["s_pose"])  # obs is already the next episode's start
+
+
+def test_public_constructor():
+    import mrtanav
+
+    env = mrtanav.make_nav_env("paper-test", num_envs=3, seed=0, assignment="minmax", lidar_noise_std=0.0)
+    obs, info = env.reset()
+    assert obs["o_z"].shape == (3, 2, 3, 360) and env.assignment == "minmax"
+    assert info["assigned"].sort(-1).values.tolist() == [[0, 1]] * 3  # a permutation per world
