@@ -38,7 +38,8 @@ LIDAR_CENTRE = 0.5  # o_z = range / lidar_norm - 0.5, in [-0.5, 0.5] like Long e
 
 @dataclass(frozen=True)
 class NavigationRewardConfig:
-    """Long et al. (2018) reward constants, r = r_g + r_c + r_w (their Eq. 4-7)."""
+    """Long et al. (2018) reward constants, r = r_g + r_c + r_w (their reward, as recalled in
+    ``../shared/reference/baselines.md`` 1.4; not an equation of the paper reproduced here)."""
 
     r_arrival: float = spec(15.0, range=(0.0, 1e6), doc="r_g on reaching the goal")
     w_g: float = spec(2.5, range=(0.0, 1e6), doc="r_g = w_g (d_prev - d) otherwise [per m]")
@@ -108,12 +109,13 @@ class NavigationVecEnv:
         new = assign_goals(cost, self.assignment)
         self.assigned = torch.where(mask.unsqueeze(-1), new, self.assigned)
         self.env.goal_mask = torch.nn.functional.one_hot(self.assigned, self.N).bool()
-        d = self._goal_distance(self.env.sim.poses)
+        d = self._goal_distance(self.env.sim.poses, self.env.schedule.goals)
         self.d_prev = torch.where(mask.unsqueeze(-1), d, self.d_prev)
         self.ret = self.ret.masked_fill(mask.unsqueeze(-1), 0.0)
 
-    def _goal_distance(self, poses: torch.Tensor) -> torch.Tensor:
-        g = torch.gather(self.env.schedule.goals, 1, self.assigned.unsqueeze(-1).expand(-1, -1, 2))
+    def _goal_distance(self, poses: torch.Tensor, goals: torch.Tensor) -> torch.Tensor:
+        """Distance (B, N) of every robot to its assigned goal."""
+        g = torch.gather(goals, 1, self.assigned.unsqueeze(-1).expand(-1, -1, 2))
         return (g - poses[..., :2]).norm(dim=-1)
 
     def reset(self, seed: int | None = None, options: dict[str, Any] | None = None
@@ -155,16 +157,15 @@ class NavigationVecEnv:
         _, _, terminated, truncated, info = self.env.step(actions)
         active = info["active"]
         w = torch.as_tensor(actions, device=self.device)[..., 1].float().clamp(-1.0, 1.0) * self._scale[1]
-        poses = self.env.sim.poses.clone()
+        # distances at the end of this step: for finished envs, their last poses and the episode's
+        # goals (auto-reset has already moved the robots and may have drawn new goals)
+        poses, goals = self.env.sim.poses.clone(), self.env.schedule.goals.clone()
         assigned = self.assigned
         done_idx = info.get("done_envs")
         if done_idx is not None:
             poses[done_idx] = info["final_poses"]
-        g = torch.gather(info["episode"]["goals"], 1, assigned[done_idx].unsqueeze(-1).expand(-1, -1, 2)) \
-            if done_idx is not None else None
-        d = self._goal_distance(poses)
-        if done_idx is not None:  # the episode's goals (auto-reset may have drawn new ones)
-            d[done_idx] = (g - poses[done_idx, :, :2]).norm(dim=-1)
+            goals[done_idx] = info["episode"]["goals"]
+        d = self._goal_distance(poses, goals)
         reward = navigation_reward(d, self.d_prev, info["reached"], info["collision"] > 0, w, self.reward_cfg)
         reward = reward * active
         self.ret = self.ret + reward

@@ -15,7 +15,6 @@ seeds) are kept in ``summary.json``. Written into ``out``:
 
 from __future__ import annotations
 
-import math
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -96,13 +95,13 @@ def run_comparison(methods: list[str], scenario: str = "paper-test", sim_hours: 
 
 
 def _safe(spec: str) -> str:
-    return "".join(c if c.isalnum() or c in "-_" else "_" for c in Path(spec).stem if spec) or "method"
+    """A file-name-safe label: a built-in name as is, a policy file by its stem."""
+    return "".join(c if c.isalnum() or c in "-_" else "_" for c in Path(spec).stem) or "method"
 
 
 def _table_header(scenario: str, hours: float, seeds: tuple[int, ...]) -> str:
-    total = hours * len(seeds)
     return (f"## {scenario}: {hours:g} simulated h x {len(seeds)} seeds ({', '.join(map(str, seeds))}) per method, "
-            f"pooled ({total:g} h)\n\n95% bootstrap CIs over episodes in brackets; `episodes` is the pooled count. "
+            f"pooled ({hours * len(seeds):g} h)\n\n"
+            "95% bootstrap CIs over episodes in brackets; `episodes` is the pooled count. "
             "Navigation-only methods see one pre-assigned goal, so their TAI is 0 by Eq. 14; compare their "
-            "Category B rate and makespan instead.\n\n"
-            if math.isfinite(total) else "")
+            "Category B rate and makespan instead.\n\n")

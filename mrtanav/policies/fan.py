@@ -92,7 +92,7 @@ class FanPolicy:
         mode = hybrid_mode(d_min, obs["o_g"][..., 0], cfg)
         self.last_mode = mode
         rl = self.long.act(obs, deterministic).to_env()
-        safe_obs = {**obs, "o_z": self.ranges(obs["o_z"]) * cfg.safe_scale / self.lidar_norm - LIDAR_CENTRE}
+        safe_obs = {**obs, "o_z": (obs["o_z"] + LIDAR_CENTRE) * cfg.safe_scale - LIDAR_CENTRE}  # ranges x scale
         safe = self.long.act(safe_obs, deterministic).to_env().clone()
         safe[..., 0] = safe[..., 0].clamp_max(cfg.safe_v_max)
         pid = pid_actions(obs["o_g"], cfg, self.v_scale, self.w_scale)

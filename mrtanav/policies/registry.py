@@ -22,13 +22,16 @@ BUILTIN = {
     "long": "Long et al. 2018 navigation policy retrained here (mrtanav/pretrained/long); goals pre-assigned "
             "robot i -> goal i (index; the paper does not say how it assigned them); mean actions",
     "fan": "Fan et al. 2020 hybrid (PID / safe policy / RL policy switched on lidar and goal distance) around "
-           "the shipped long policy; goals pre-assigned by index",
+           "the shipped long policy; goals pre-assigned robot i -> goal i (index)",
     "hungarian-orca": "classical: centralised min-total-distance assignment + ORCA on an effective centre; "
                       "PRIVILEGED: true poses and velocities of all robots",
     "minmax-orca": "classical: centralised bottleneck (min-max distance, Eq. 2) assignment + ORCA; PRIVILEGED",
     "greedy-orca": "classical: centralised greedy assignment + ORCA; PRIVILEGED",
 }
 NAVIGATION = ("long", "fan")  # accept a "-<mode>" suffix: long-hungarian, fan-minmax, ...
+ASSIGNMENT_TEXT = {"index": "robot i -> goal i (index; the paper does not say how it assigned them)",
+                   "hungarian": "by minimum total distance (hungarian)",
+                   "minmax": "by minimum largest distance (minmax, Eq. 2)", "greedy": "greedily, cheapest pair first"}
 
 
 def policy_names() -> list[str]:
@@ -44,7 +47,7 @@ def _navigation(spec: str, scenario: ScenarioConfig, seed: int, device: str | to
         ctrl = ORCAController(ORCAConfig(), r.v_max, r.w_max, r.v_scale, r.w_scale, scenario.task.dt)
         about = BUILTIN.get(spec, f"classical: centralised {base} assignment + ORCA; PRIVILEGED")
         return AssignmentORCAPolicy(base, ctrl), about
-    if base not in NAVIGATION or (mode not in MODES and (mode or spec != base)):
+    if base not in NAVIGATION or ("-" in spec and mode not in MODES):
         return None
     mode = mode or "index"
     from mrtanav.pretrained import LONG_POLICY_FILE
@@ -54,9 +57,11 @@ def _navigation(spec: str, scenario: ScenarioConfig, seed: int, device: str | to
     long = load_policy(LONG_POLICY_FILE, device=device, seed=seed)
     if not isinstance(long, LongPolicy) or long.net.beams != scenario.lidar.beams:
         raise ValueError(f"{LONG_POLICY_FILE}: not a Long et al. policy for {scenario.lidar.beams} lidar beams")
-    about = BUILTIN[base].replace("pre-assigned by index", f"pre-assigned by {mode}")
-    if mode != "index":
-        about = about.replace("robot i -> goal i (index; the paper does not say how it assigned them)", mode)
+    how = ASSIGNMENT_TEXT[mode]
+    about = (f"Long et al. 2018 navigation policy retrained here (mrtanav/pretrained/long); goals pre-assigned "
+             f"{how}; mean actions" if base == "long" else
+             f"Fan et al. 2020 hybrid (PID / safe policy / RL policy switched on lidar and goal distance) around "
+             f"the shipped long policy; goals pre-assigned {how}")
     if base == "long":
         long.assignment, long.name = mode, spec
         return long, about

@@ -61,12 +61,10 @@ def test_robot_parks_only_on_its_assigned_goal():
     # robot 0 drives straight over goal 1 (assigned to robot 1) on its way to goal 0
     env, obs, _ = make([(-1.0, 0.0, 0.0), (0.0, -1.5, 0.0)], [(1.0, 0.0), (0.0, 0.0)])
     drive = torch.tensor([[[1.0, 0.0], [0.0, 0.0]]])
-    parked_at = None
-    for _ in range(12):  # 12 x 0.052 m = 0.62 m: well past goal 1's disc at 1.0 - 0.2 m
+    for _ in range(25):  # 25 x 0.052 m = 1.3 m: from x = -1 to x = 0.3, right across goal 1's disc
         obs, r, term, trunc, info = env.step(drive)
         assert not info["reached"][0, 0], "robot 0 parked on a goal that is not its own"
-        parked_at = obs["s_pose"][0, 0, 0].item()
-    assert parked_at > -0.4  # it drove through goal 1's disc (x in [-0.2, 0.2] is 0.2 m away at most)
+    assert obs["s_pose"][0, 0, 0].item() == pytest.approx(0.3, abs=1e-3)  # past the disc x in [-0.2, 0.2]
     for _ in range(40):
         obs, r, term, trunc, info = env.step(drive)
         if info["reached"][0, 0]:

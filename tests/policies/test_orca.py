@@ -28,7 +28,9 @@ def test_leg_case():
     dist = abs(det(d, v).item())  # distance of v_rel from the leg line through the origin
     assert dist == pytest.approx(abs(math.cos(math.pi / 6) * 0.5 - math.sin(math.pi / 6) * 3.0), abs=1e-6)
     assert u.norm().item() == pytest.approx(dist, abs=1e-6) and (u * d).sum().item() == pytest.approx(0.0, abs=1e-6)
-    assert det(d, (v + u) - v).item() == pytest.approx(-dist, abs=1e-6) or det(d, v + u).item() == pytest.approx(0.0)
+    # v_rel + u is the nearest point on the leg: it lies on the line through the origin along d
+    assert det(d, v + u).item() == pytest.approx(0.0, abs=1e-6)
+    assert (v + u).tolist() == pytest.approx([2.4665, 1.4240], abs=1e-3)  # (3 cos30 + 0.5 sin30) (cos30, sin30)
 
 
 def test_overlap_uses_one_step():
