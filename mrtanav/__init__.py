@@ -33,9 +33,8 @@ def make_nav_env(scenario: Any = "paper-test", num_envs: int = 1, device: Any = 
                  assignment: str = "index", **overrides: Any):
     """Batched navigation env: each robot drives to a goal pre-assigned by ``assignment``
     (``index``, ``hungarian``, ``minmax``, ``greedy``); continuous (v, w) actions in [-1, 1];
-    Long et al.'s observation and reward (:class:`~mrtanav.env.navigation.NavigationVecEnv`)."""
-    from mrtanav.env import load_scenario
-    from mrtanav.env.navigation import NavigationVecEnv
+    Long et al.'s observation and reward (:class:`~mrtanav.env.tasks.navigation.NavigationTask`)."""
+    from mrtanav.env import NavigationVecEnv, load_scenario
 
     compile_ = overrides.pop("compile", False)
     return NavigationVecEnv(load_scenario(scenario, **overrides), num_envs, device, seed=seed,

@@ -60,9 +60,12 @@ def _eval(args: argparse.Namespace) -> int:
     from mrtanav.utils.perf import tune_malloc
 
     tune_malloc()
+    from mrtanav.policies.registry import load_baseline_config
+
     device = resolve_device(args.device)
+    baselines = load_baseline_config(args.baseline_config)
     results = evaluate(args.policy, args.scenario, args.sim_hours, args.out, num_envs=args.envs, seed=args.seed,
-                       device=device, progress=not args.quiet)
+                       device=device, progress=not args.quiet, baselines=baselines)
     print(markdown_table([results], with_paper=args.scenario == "paper-test"))
     note = " (interrupted: partial results)" if results["interrupted"] else ""
     print(f"{results['episodes']} episodes, {results['sim_seconds'] / 3600:.2f} simulated h in "
@@ -75,10 +78,12 @@ def _compare(args: argparse.Namespace) -> int:
         raise ValueError("give either evaluation folders or --methods NAME ... (not both)")
     if args.methods:
         from mrtanav.eval.comparison import run_comparison
+        from mrtanav.policies.registry import load_baseline_config
         from mrtanav.train.trainer import resolve_device
 
         print(run_comparison(args.methods, args.scenario, args.sim_hours, tuple(args.seeds), args.out,
-                             num_envs=args.envs, device=resolve_device(args.device), with_paper=not args.no_paper))
+                             num_envs=args.envs, device=resolve_device(args.device), with_paper=not args.no_paper,
+                             baselines=load_baseline_config(args.baseline_config)))
         if args.out:
             print(f"table.md, summary.json and Figures 5-7 in {args.out}")
         return 0
@@ -159,6 +164,9 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--seed", type=_seed, default=0)
     e.add_argument("--device", choices=("cpu", "cuda", "auto"), default="cpu")
     e.add_argument("--quiet", action="store_true", help="no progress bar")
+    e.add_argument("--baseline-config", default=None, metavar="YAML",
+                   help="settings of the fan / orca baselines (sections 'fan' and 'orca'; keys as FanConfig / "
+                        "ORCAConfig)")
     e.set_defaults(func=_eval)
     c = sub.add_parser("compare", help="Table 3 of several evaluations side by side, plus Fig. 5 and 7")
     c.add_argument("runs", nargs="*", help="folders written by `mrtanav eval`")
@@ -171,6 +179,7 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--device", choices=("cpu", "cuda", "auto"), default="cpu", help="with --methods")
     c.add_argument("--out", default=None, help="folder for table.md and the figures")
     c.add_argument("--no-paper", action="store_true", help="leave out the paper's published numbers")
+    c.add_argument("--baseline-config", default=None, metavar="YAML", help="with --methods: fan / orca settings")
     c.set_defaults(func=_compare)
     return p
 

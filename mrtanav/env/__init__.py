@@ -1,6 +1,8 @@
-"""The MRTA task on top of the simulator: scenarios, goals, episode rules, observation, reward."""
+"""Tasks on top of the simulator: scenarios, goals, episode rules, the task seam, the batched driver."""
 
 from mrtanav.env.config import ScenarioConfig, load_scenario, scenario_names
-from mrtanav.env.vec_env import MRTAVecEnv, action_values
+from mrtanav.env.task import StackSpec, StepRules, Task, TaskSpec, register_task
+from mrtanav.env.vec_env import BatchedEnv, MRTAVecEnv, NavigationVecEnv, action_values, make_env
 
-__all__ = ["MRTAVecEnv", "ScenarioConfig", "action_values", "load_scenario", "scenario_names"]
+__all__ = ["BatchedEnv", "MRTAVecEnv", "NavigationVecEnv", "ScenarioConfig", "StackSpec", "StepRules", "Task",
+           "TaskSpec", "action_values", "load_scenario", "make_env", "register_task", "scenario_names"]

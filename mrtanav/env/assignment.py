@@ -1,7 +1,7 @@
 """Centralised goal pre-assignment for navigation-only controllers (baselines; privileged info).
 
-Given the robot-to-goal costs (B, N, G) with G = N (straight-line distances by default), return
-for every robot the index of its goal (B, N), a permutation per environment:
+Given the robot-to-goal costs (B, N, G) with G >= N (straight-line distances by default), return
+for every robot the index of its goal (B, N), N distinct goals per environment:
 
 * ``index``: robot i -> goal i;
 * ``hungarian``: minimum total cost (linear assignment);
@@ -9,31 +9,34 @@ for every robot the index of its goal (B, N), a permutation per environment:
   broken by the total cost;
 * ``greedy``: repeatedly the cheapest remaining robot-goal pair.
 
-``hungarian`` and ``minmax`` are exact: they enumerate the N! permutations as one batched tensor
-operation, which is fast for the small teams of this task (N <= 7: 5,040 permutations).
+``hungarian`` and ``minmax`` are exact: they enumerate the G! / (G - N)! injective assignments as
+one batched tensor operation, which is fast for the small teams of this task (at most
+``MAX_EXACT`` = 40,320 candidates, e.g. N = G = 8).
 """
 
 from __future__ import annotations
 
 import itertools
+import math
 
 import torch
 
 MODES = ("index", "hungarian", "minmax", "greedy")
-MAX_EXACT_N = 7
+MAX_EXACT = 40_320
 
 
-def _permutations(n: int, device: torch.device) -> torch.Tensor:
-    return torch.tensor(list(itertools.permutations(range(n))), dtype=torch.long, device=device)  # (P, N)
+def _permutations(g: int, n: int, device: torch.device) -> torch.Tensor:
+    """(P, N): every ordered choice of N distinct goals out of G."""
+    return torch.tensor(list(itertools.permutations(range(g), n)), dtype=torch.long, device=device)
 
 
 def assign_goals(cost: torch.Tensor, mode: str = "hungarian") -> torch.Tensor:
-    """Goal index per robot (B, N) for costs (B, N, N); see the module doc for the modes."""
+    """Goal index per robot (B, N) for costs (B, N, G), G >= N; see the module doc for the modes."""
     if mode not in MODES:
         raise ValueError(f"assignment mode {mode!r} is not one of {list(MODES)}")
-    if cost.dim() != 3 or cost.shape[1] != cost.shape[2]:
-        raise ValueError(f"costs must have shape (B, N, N), got {tuple(cost.shape)}")
-    b, n, _ = cost.shape
+    if cost.dim() != 3 or cost.shape[1] > cost.shape[2]:
+        raise ValueError(f"costs must have shape (B, N, G) with G >= N, got {tuple(cost.shape)}")
+    b, n, g = cost.shape
     if mode == "index":
         return torch.arange(n, device=cost.device).expand(b, n).clone()
     if mode == "greedy":
@@ -42,15 +45,17 @@ def assign_goals(cost: torch.Tensor, mode: str = "hungarian") -> torch.Tensor:
         rows = torch.arange(b, device=cost.device)
         for _ in range(n):  # N rounds, batched over environments
             flat = c.reshape(b, -1).argmin(-1)
-            r, g = flat // n, flat % n
-            out[rows, r] = g
+            r, k = flat // g, flat % g
+            out[rows, r] = k
             c[rows, r, :] = float("inf")
-            c[rows, :, g] = float("inf")
+            c[rows, :, k] = float("inf")
         return out
-    if n > MAX_EXACT_N:
-        raise ValueError(f"exact {mode} assignment enumerates N! permutations; N = {n} > {MAX_EXACT_N}")
-    perms = _permutations(n, cost.device)  # (P, N): robot i -> goal perms[p, i]
-    picked = torch.gather(cost.unsqueeze(1).expand(b, perms.shape[0], n, n), 3,
+    count = math.perm(g, n)
+    if count > MAX_EXACT:
+        raise ValueError(f"exact {mode} assignment enumerates G!/(G-N)! = {count} candidates for N = {n}, G = {g}; "
+                         f"more than {MAX_EXACT}")
+    perms = _permutations(g, n, cost.device)  # (P, N): robot i -> goal perms[p, i]
+    picked = torch.gather(cost.unsqueeze(1).expand(b, perms.shape[0], n, g), 3,
                           perms.view(1, -1, n, 1).expand(b, -1, n, 1)).squeeze(-1)  # (B, P, N)
     total = picked.sum(-1)
     if mode == "hungarian":

@@ -119,6 +119,7 @@ class ScenarioConfig:
     name: str = spec("custom")
     description: str = spec("")
     n_robots: int = spec(2, range=(1, 16))
+    n_goals: int | None = spec(None, range=(1, 64), doc="G goals (G >= n_robots); null = n_robots, as the paper")
     geometry: GeometryConfig = spec(default_factory=GeometryConfig)
     robot: RobotConfig = spec(default_factory=RobotConfig)
     lidar: LidarConfig = spec(default_factory=LidarConfig)
@@ -129,14 +130,22 @@ class ScenarioConfig:
     goals: GoalConfig = spec(default_factory=GoalConfig)
     obstacles: ObstacleConfig = spec(default_factory=ObstacleConfig)
 
+    @property
+    def G(self) -> int:
+        """Number of goals (``n_goals``, or ``n_robots`` when not set)."""
+        return self.n_robots if self.n_goals is None else self.n_goals
+
     def __post_init__(self) -> None:
-        n = self.n_robots
-        if self.starts.mode == "fixed" and len(self.starts.poses) != n:
-            raise ConfigError(f"starts.poses: {len(self.starts.poses)} poses given, n_robots is {n}")
+        if self.n_goals is not None and self.n_goals < self.n_robots:
+            raise ConfigError(f"n_goals: {self.n_goals} goals for {self.n_robots} robots; every robot needs "
+                              "its own goal (n_goals >= n_robots, or null for n_goals = n_robots)")
+        if self.starts.mode == "fixed" and len(self.starts.poses) != self.n_robots:
+            raise ConfigError(f"starts.poses: {len(self.starts.poses)} poses given, n_robots is {self.n_robots}")
+        n = self.G
         g = self.goals
         if g.mode == "table":
             if len(g.candidates) != n:
-                raise ConfigError(f"goals.candidates: need one candidate list per goal ({n}), "
+                raise ConfigError(f"goals.candidates: need one candidate list per goal (G = {n}), "
                                   f"got {len(g.candidates)}")
             if not g.combos:
                 raise ConfigError("goals.combos: mode 'table' needs at least one combo")
@@ -145,7 +154,7 @@ class ScenarioConfig:
                     raise ConfigError(f"goals.combos[{i}]: {c} must hold {n} indices into the "
                                       "candidate lists")
         if g.mode == "fixed" and len(g.positions) != n:
-            raise ConfigError(f"goals.positions: {len(g.positions)} given, n_robots is {n}")
+            raise ConfigError(f"goals.positions: {len(g.positions)} given, the scenario has G = {n} goals")
         if self.obstacles.radius_min > self.obstacles.radius_max:
             raise ConfigError("obstacles.radius_min must not exceed obstacles.radius_max")
 

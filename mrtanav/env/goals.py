@@ -10,6 +10,7 @@ import torch
 from mrtanav.env.config import ScenarioConfig
 from mrtanav.sim.geometry import box_distance, circle_distance
 from mrtanav.utils.config import ConfigError
+from mrtanav.utils.state import load_tensors
 
 _TRIES = 256  # candidates per point and environment
 _ROUNDS = 100
@@ -94,12 +95,12 @@ class GoalSchedule:
         g = cfg.goals
         self.combo = torch.full((n_envs,), -1, dtype=torch.long, device=device)
         self.episodes_with_goals = torch.zeros(n_envs, dtype=torch.long, device=device)
-        self.goals = torch.zeros(n_envs, cfg.n_robots, 2, device=device)
+        self.goals = torch.zeros(n_envs, cfg.G, 2, device=device)  # (B, G, 2)
         if g.mode == "table":
             # table[c, k] = position of goal k in combo c
             cand = [torch.tensor(c, dtype=torch.float32, device=device) for c in g.candidates]
             combos = torch.tensor(g.combos, dtype=torch.long, device=device)
-            self.table = torch.stack([cand[k][combos[:, k]] for k in range(cfg.n_robots)], 1)
+            self.table = torch.stack([cand[k][combos[:, k]] for k in range(cfg.G)], 1)
         n_obs = cfg.obstacles.count
         self.obstacles = torch.zeros(n_envs, n_obs, 3, device=device)
         s = cfg.starts
@@ -112,7 +113,7 @@ class GoalSchedule:
         idx = mask.nonzero().squeeze(-1)
         if idx.numel() == 0:
             return
-        cfg, g, n = self.cfg, self.cfg.goals, self.cfg.n_robots
+        cfg, g, n = self.cfg, self.cfg.goals, self.cfg.G
         if cfg.obstacles.count > 0:
             o = cfg.obstacles
             centres = sample_points(cfg, idx.numel(), o.count, o.radius_max + 0.05, 2 * o.radius_max,
@@ -151,6 +152,15 @@ class GoalSchedule:
                * 2 - 1) * torch.pi
         out[idx] = torch.cat((xy, yaw), -1)
         return out
+
+    STATE = ("combo", "episodes_with_goals", "goals", "obstacles")
+
+    def state_dict(self) -> dict[str, torch.Tensor]:
+        """The schedule's dynamic state (copies): current goals, table rows, repeat counts, obstacles."""
+        return {k: getattr(self, k).clone() for k in self.STATE}
+
+    def load_state_dict(self, state: dict[str, torch.Tensor]) -> None:
+        load_tensors(self, "schedule", self.STATE, state)
 
     def end_episodes(self, mask: torch.Tensor, all_unique: torch.Tensor) -> torch.Tensor:
         """Count finished episodes ``mask`` (B,); return which envs need new goals (Sec. 5.1 rule)."""

@@ -24,21 +24,6 @@ def goal_frame(dist: torch.Tensor, heading: torch.Tensor, cfg: ObservationConfig
     return torch.stack((dist / cfg.dist_norm, heading / cfg.heading_norm), dim=2)
 
 
-def push_frame(stack: torch.Tensor, frame: torch.Tensor) -> torch.Tensor:
-    """New stack (B, N, q, ...) with ``frame`` (B, N, ...) appended as the newest (last) frame.
-
-    Returns a fresh tensor, so observations handed out earlier are never modified.
-    """
-    return torch.cat((stack[:, :, 1:], frame.unsqueeze(2)), dim=2)
-
-
-def reset_stack_(stack: torch.Tensor, env_idx: torch.Tensor, frame: torch.Tensor) -> None:
-    """In place, for environments ``env_idx`` (E,): zeros for the q-1 frames before the episode
-    and ``frame`` (E, N, ...) as the newest. Only call it on a stack not yet handed out."""
-    stack[env_idx] = 0.0
-    stack[env_idx, :, -1] = frame
-
-
 def other_robots_view(goal_stack: torch.Tensor, other_idx: torch.Tensor) -> torch.Tensor:
     """o_o (B, N, N-1, q, 2, G): each other robot's own goal frames, others in index order."""
     return goal_stack[:, other_idx]

@@ -93,7 +93,7 @@ class MRTAParallelEnv(ParallelEnv):
             return None
         from mrtanav.env.render import render_frame
 
-        scan = (self.env.lidar_stack[0, :, -1] * self.cfg.observation.lidar_norm).numpy()  # last scan
+        scan = (self.env.stacks["lidar"][0, :, -1] * self.cfg.observation.lidar_norm).numpy()  # last scan
         return render_frame(self.cfg, self.env.sim.poses[0].numpy(), self.env.schedule.goals[0].numpy(),
                             (self.env.parked_goal[0] >= 0).numpy(), scan, np.stack(self._trails, 0),
                             self.env.sim.lidar.cfg.offset, float(self.env.t[0]) * self.env.dt)

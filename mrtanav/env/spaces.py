@@ -11,13 +11,13 @@ from mrtanav.env.config import ScenarioConfig
 
 
 def observation_space(cfg: ScenarioConfig) -> spaces.Dict:
-    """Per-robot observation space: o_e (q, 2, G), o_o (N-1, q, 2, G), o_l (q, beams), o_aux (3,)."""
-    n, q, o = cfg.n_robots, cfg.observation.q, cfg.observation
+    """Per-robot observation space: o_e (q, 2, G), o_o (N-1, q, 2, G), G = the number of goals, o_l (q, beams), o_aux (3,)."""
+    n, g, q, o = cfg.n_robots, cfg.G, cfg.observation.q, cfg.observation
     a = cfg.geometry.arena
     d_max = math.hypot(a.xmax - a.xmin, a.ymax - a.ymin) / o.dist_norm
     h_max = math.pi / o.heading_norm
-    lo = np.zeros((q, 2, n), np.float32)
-    hi = np.zeros((q, 2, n), np.float32)
+    lo = np.zeros((q, 2, g), np.float32)
+    hi = np.zeros((q, 2, g), np.float32)
     lo[:, 1], hi[:, 0], hi[:, 1] = -h_max, d_max * 1.01, h_max
     goal = spaces.Box(lo, hi, dtype=np.float32)
     other = spaces.Box(np.broadcast_to(lo, (n - 1, q, 2, n)).copy(),

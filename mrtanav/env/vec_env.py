@@ -1,4 +1,10 @@
-"""The batched MRTA environment: B environments x N robots stepped as tensors (paper Sec. 3-5)."""
+"""The batched driver: B environments x N robots stepped as tensors (paper Sec. 3-5), any task.
+
+The driver owns what every task shares: the simulator, the goal schedule, time, parking,
+auto-reset, the frame stacks the task asks for, the episode tracker, ``final_obs`` and
+snapshots. Everything task-specific (observation, action decoding, reward, which goals a robot
+may claim) is behind :class:`mrtanav.env.task.Task`.
+"""
 
 from __future__ import annotations
 
@@ -7,56 +13,60 @@ from typing import Any
 import numpy as np
 import torch
 
-from mrtanav.env import observation as obs_mod
 from mrtanav.env.config import ScenarioConfig
 from mrtanav.env.episode import COLLISION, SUCCESS, TIMEOUT, EpisodeTracker
 from mrtanav.env.goals import GoalSchedule
-from mrtanav.env.reward import collision_reward, other_robot_reward, progress_reward, time_reward
-from mrtanav.env.rules import collisions, episode_category, reach_goals
-from mrtanav.env.spaces import action_space, observation_space
+from mrtanav.env.rules import episode_category
+from mrtanav.env.task import Task, TaskSpec, task_class
+from mrtanav.env.tasks.mrta import action_values
+from mrtanav.env.tasks.navigation import NavigationRewardConfig
 from mrtanav.sim.world import Simulator
-from mrtanav.utils.state import generator_state, load_tensor_state, tensor_state
+from mrtanav.utils.state import check_tensors, generator_state, prefixed, section
+
+__all__ = ["BatchedEnv", "MRTAVecEnv", "NavigationVecEnv", "action_values", "make_env"]
 
 
-def action_values(actions: torch.Tensor, K: int) -> torch.Tensor:
-    """Eq. (3)-(4): class index a in [0, K) -> c = (2a + 1)/K - 1 in (-1, 1)."""
-    return (2.0 * actions.to(torch.float32) + 1.0) / K - 1.0
+def push_frame(stack: torch.Tensor, frame: torch.Tensor) -> torch.Tensor:
+    """New stack (B, N, q, ...) with ``frame`` (B, N, ...) appended as the newest (last) frame.
+
+    Returns a fresh tensor, so observations handed out earlier are never modified.
+    """
+    return torch.cat((stack[:, :, 1:], frame.unsqueeze(2)), dim=2)
 
 
-class MRTAVecEnv:
-    """N robots, N goals, in B independent worlds, auto-reset.
+class BatchedEnv:
+    """N robots, G >= N goals, in B independent worlds, auto-reset, running one task.
 
-    ``reset()`` -> (obs, info); ``step(actions)`` with an integer tensor (B, N, 2) -> (obs, reward
-    (B, N), terminated (B,), truncated (B,), info). Robots parked on a goal take no further actions
-    (their entries are ignored) and get zero reward: ``info["active"]`` (B, N) marks the robots whose
-    reward and action counted this step, ``info["robot_done"]`` (B, N) those whose own trajectory
-    ended (parked, or the episode ended). Timeouts are reported as ``truncated``. When environments
-    finish, ``info["done_envs"]`` holds their indices, ``info["final_obs"]`` their last observation,
-    ``info["final_poses"]`` the robots' last poses and ``info["episode"]`` their summary (see
-    :class:`EpisodeTracker`); they are reset at once
-    (``auto_reset=False`` leaves them for an explicit ``reset()``). ``compile=True`` compiles the
-    lidar ray cast with ``torch.compile`` (one-off cost of ~30 s; worth it for long runs).
-
-    ``continuous=True`` takes float actions (B, N, 2) in [-1, 1] instead of class indices: the
-    normalised (v, w) command, scaled by ``robot.v_scale`` / ``w_scale`` (used by the navigation
-    baselines, :mod:`mrtanav.env.navigation`). ``goal_mask`` (B, N, G) bool, when set, restricts
-    the goals each robot may park on (pre-assigned goals); ``None`` (the paper) allows every goal.
+    ``reset()`` -> (obs, info); ``step(actions)`` -> (obs, reward (B, N), terminated (B,),
+    truncated (B,), info). The action format is the task's (``single_action_space``: two K-way
+    class indices for ``mrta``, normalised (v, w) for ``navigation``); bad actions raise
+    ``ValueError`` before anything changes. Robots parked on a goal take no further actions
+    (their entries are ignored) and get zero reward: ``info["active"]`` (B, N) marks the robots
+    whose reward and action counted this step, ``info["robot_done"]`` (B, N) those whose own
+    trajectory ended (parked, or the episode ended). Timeouts are reported as ``truncated``.
+    When environments finish, ``info["done_envs"]`` holds their indices, ``info["final_obs"]``
+    their last observation, ``info["final_poses"]`` the robots' last poses and
+    ``info["episode"]`` their summary (see :class:`EpisodeTracker`); they are reset at once
+    (``auto_reset=False`` leaves them for an explicit ``reset()``). ``compile=True`` compiles
+    the lidar ray cast with ``torch.compile`` (one-off cost of ~30 s; worth it for long runs).
     """
 
     def __init__(self, scenario: ScenarioConfig, num_envs: int = 1, device: str | torch.device = "cpu",
                  seed: int | None = None, auto_reset: bool = True, compile: bool = False,
-                 continuous: bool = False):
-        if not isinstance(num_envs, int) or num_envs < 1:
+                 task: str | TaskSpec | Task = "mrta"):
+        if not isinstance(num_envs, int) or isinstance(num_envs, bool) or num_envs < 1:
             raise ValueError(f"num_envs must be a positive integer, got {num_envs!r}")
-        self.cfg, self.B, self.N = scenario, num_envs, scenario.n_robots
+        self.cfg, self.B, self.N, self.G = scenario, num_envs, scenario.n_robots, scenario.G
         self.device = torch.device(device)
         self.auto_reset = auto_reset
-        self.continuous = bool(continuous)
-        self.goal_mask: torch.Tensor | None = None
+        if isinstance(task, Task):
+            self.task = task
+        else:
+            spec = TaskSpec(task) if isinstance(task, str) else task
+            self.task = task_class(spec.name)(scenario, num_envs, self.device, **spec.options)
         self.K, self.dt, self.T_max = scenario.task.K, scenario.task.dt, scenario.task.T_max
         self.max_steps = int(round(self.T_max / self.dt))
-        self.single_observation_space = observation_space(scenario)
-        self.single_action_space = action_space(scenario)
+        self.single_observation_space, self.single_action_space = self.task.spaces()
         self.observation_space, self.action_space = self.single_observation_space, self.single_action_space
         self.generator = torch.Generator(device=self.device)
         self.generator.manual_seed(int(seed) if seed is not None else int(np.random.SeedSequence().entropy % 2**63))
@@ -64,7 +74,9 @@ class MRTAVecEnv:
                              self.device, max_circles=len(scenario.geometry.circles) + scenario.obstacles.count,
                              compile=compile)
         self.schedule = GoalSchedule(scenario, num_envs, self.device)
-        self.tracker = EpisodeTracker(num_envs, self.N, self.device)
+        self.tracker = EpisodeTracker(num_envs, self.N, self.device, self.task.reward_terms)
+        self.stack_specs = self.task.stacks()
+        self.stacks: dict[str, torch.Tensor] = {}
         self._started = False
 
     # --------------------------------------------------------------- state view
@@ -75,13 +87,18 @@ class MRTAVecEnv:
 
     @property
     def goals(self) -> torch.Tensor:
-        """Goal positions (B, N, 2) [m] (a copy)."""
+        """Goal positions (B, G, 2) [m] (a copy; tasks read ``schedule.goals``)."""
         return self.schedule.goals.clone()
 
     @property
     def parked(self) -> torch.Tensor:
         """Robots standing on a goal (B, N) (a copy)."""
         return (self.parked_goal >= 0).clone()
+
+    @property
+    def time_s(self) -> torch.Tensor:
+        """Episode time (B,) in seconds."""
+        return self.t.float() * self.dt
 
     # ------------------------------------------------------------------- reset
     def reset(self, seed: int | None = None, options: dict[str, Any] | None = None
@@ -96,23 +113,20 @@ class MRTAVecEnv:
         if seed is not None:
             self.generator.manual_seed(int(seed))
             self.sim.lidar.load_state_dict({"pool": None, "pool_age": 0})
-        b, n, g, dev = self.B, self.N, self.N, self.device
-        q, beams = self.cfg.observation.q, self.cfg.lidar.beams
+        b, n, dev = self.B, self.N, self.device
         self.t = torch.zeros(b, dtype=torch.long, device=dev)
         self.parked_goal = torch.full((b, n), -1, dtype=torch.long, device=dev)
         self.prev_action = torch.zeros(b, n, 2, device=dev)
         self.start_poses = torch.zeros(b, n, 3, device=dev)
-        self._d_min = torch.zeros(b, n, device=dev)  # nearest-goal distance before the step (Eq. 6)
-        self.goal_stack = torch.zeros(b, n, q, 2, g, device=dev)
-        self.lidar_stack = torch.zeros(b, n, q, beams, device=dev)
         self.tracker.reset(torch.ones(b, dtype=torch.bool, device=dev))
+        self.stacks = {}  # fresh tensors: observations handed out before are never modified
         everything = torch.ones(b, dtype=torch.bool, device=dev)
         if fresh:
             self.schedule.episodes_with_goals.zero_()
-        self._reset_envs(everything, everything if fresh else self._pending_goals)
-        self._pending_goals = torch.zeros(b, dtype=torch.bool, device=dev)
+        self._reset_envs(everything, everything if fresh else self.pending_goals)
+        self.pending_goals = torch.zeros(b, dtype=torch.bool, device=dev)
         self._started = True
-        return self._obs(), {"combo": self.schedule.combo.clone()}
+        return self.task.observe(self), {"combo": self.schedule.combo.clone()}
 
     def _reset_envs(self, mask: torch.Tensor, new_goals: torch.Tensor) -> None:
         sched = self.schedule
@@ -134,161 +148,139 @@ class MRTAVecEnv:
         self.parked_goal = self.parked_goal.masked_fill(mask.unsqueeze(-1), -1)
         self.prev_action = self.prev_action.masked_fill(mask.view(-1, 1, 1), 0.0)
         self.tracker.reset(mask)
-        dist, heading = obs_mod.goal_polar(self.sim.poses, sched.goals)
-        self._d_min = torch.where(mask.unsqueeze(-1), dist.min(-1).values, self._d_min)
+        self.task.reset(self, mask)
         idx = mask.nonzero().squeeze(-1)
-        frame = obs_mod.goal_frame(dist[idx], heading[idx], self.cfg.observation)
-        obs_mod.reset_stack_(self.goal_stack, idx, frame)
         scan = self.sim.scan(self.generator, env_idx=idx) / self.cfg.observation.lidar_norm
-        obs_mod.reset_stack_(self.lidar_stack, idx, scan)
+        for name, frame in self.task.frames(self, scan, idx).items():
+            spec = self.stack_specs[name]
+            if name not in self.stacks:  # first reset: allocate (B, N, depth, ...)
+                self.stacks[name] = torch.zeros((self.B, self.N, spec.depth) + tuple(frame.shape[2:]),
+                                                dtype=frame.dtype, device=self.device)
+            stack = self.stacks[name]
+            if spec.pad == "zero":
+                stack[idx] = 0.0
+                stack[idx, :, -1] = frame
+            else:
+                stack[idx] = frame.unsqueeze(2).expand_as(stack[idx])
 
     def observe(self) -> dict[str, torch.Tensor]:
         """The current observation (what the last ``reset``/``step`` returned)."""
         if not self._started:
             raise RuntimeError("call reset() before observe()")
-        return self._obs()
-
-    def _obs(self) -> dict[str, torch.Tensor]:
-        t_norm = self.t.float() * self.dt / self.T_max
-        return obs_mod.build_observation(self.goal_stack, self.lidar_stack, t_norm, self.prev_action,
-                                         self.sim.other_idx)
+        return self.task.observe(self)
 
     # -------------------------------------------------------------------- step
-    def _check_actions(self, actions: Any) -> torch.Tensor:
-        if isinstance(actions, np.ndarray):
-            actions = torch.from_numpy(actions)
-        if self.continuous:
-            return self._check_continuous(actions)
-        if not isinstance(actions, torch.Tensor):
-            raise ValueError(f"actions must be an integer tensor of shape ({self.B}, {self.N}, 2), "
-                             f"got {type(actions).__name__}")
-        if tuple(actions.shape) != (self.B, self.N, 2):
-            raise ValueError(f"actions must have shape ({self.B}, {self.N}, 2) = (envs, robots, "
-                             f"[linear, angular]), got {tuple(actions.shape)}")
-        if actions.dtype.is_floating_point or actions.dtype.is_complex or actions.dtype == torch.bool:
-            raise ValueError(f"actions must be integer class indices in [0, {self.K}), got dtype "
-                             f"{actions.dtype} (NaN and fractional values are not actions)")
-        actions = actions.to(self.device)
-        lo, hi = int(actions.min()), int(actions.max())
-        if lo < 0 or hi >= self.K:
-            raise ValueError(f"action indices must lie in [0, {self.K}), got values in [{lo}, {hi}]")
-        return actions
-
-    def _check_continuous(self, actions: Any) -> torch.Tensor:
-        if not isinstance(actions, torch.Tensor) or not actions.dtype.is_floating_point:
-            raise ValueError(f"continuous actions must be a float tensor of shape ({self.B}, {self.N}, 2), got "
-                             f"{type(actions).__name__} {getattr(actions, 'dtype', '')}")
-        if tuple(actions.shape) != (self.B, self.N, 2):
-            raise ValueError(f"actions must have shape ({self.B}, {self.N}, 2) = (envs, robots, "
-                             f"[linear, angular]), got {tuple(actions.shape)}")
-        actions = actions.to(self.device, torch.float32)
-        if not bool(torch.isfinite(actions).all()):
-            raise ValueError("continuous actions must be finite (got NaN or inf)")
-        lo, hi = float(actions.min()), float(actions.max())
-        if lo < -1.0 - 1e-5 or hi > 1.0 + 1e-5:
-            raise ValueError(f"continuous actions must lie in [-1, 1] (normalised v, w), got [{lo:.4g}, {hi:.4g}]")
-        return actions.clamp(-1.0, 1.0)
-
     def step(self, actions: Any) -> tuple[dict[str, torch.Tensor], torch.Tensor, torch.Tensor,
                                           torch.Tensor, dict[str, Any]]:
         if not self._started:
             raise RuntimeError("call reset() before step()")
-        actions = self._check_actions(actions)  # raises before any state changes
-        cfg, task, sched = self.cfg, self.cfg.task, self.schedule
+        c = self.task.decode_actions(actions)  # raises before any state changes
+        cfg, sched = self.cfg, self.schedule
         active = self.parked_goal < 0  # robots acting this step (B, N)
-        c = actions if self.continuous else action_values(actions, self.K)
         c = c.masked_fill(~active.unsqueeze(-1), 0.0)
         xy_before = self.sim.poses[..., :2]
         self.sim.step(c[..., 0] * cfg.robot.v_scale, c[..., 1] * cfg.robot.w_scale, self.dt, frozen=~active)
         self.t = self.t + 1
         self.prev_action = c
         poses = self.sim.poses
-        dist, heading = obs_mod.goal_polar(poses, sched.goals)
 
-        # Goal reached and parking (Eq. 7); collisions of the robots still moving (Eq. 8-9)
-        held = torch.nn.functional.one_hot(self.parked_goal.clamp_min(0), self.N).bool()
-        claimed = (held & ~active.unsqueeze(-1)).any(1)  # (B, G) goals a parked robot stands on
-        reached, goal = reach_goals(dist, active, claimed, task.goal_radius, self.goal_mask)
-        self.parked_goal = torch.where(reached, goal, self.parked_goal)
-        parked = self.parked_goal >= 0
-        robot_cat = collisions(self.sim.surface_distance(), self.sim.robot_distances(), parked,
-                               active & ~reached, task.wall_factor * task.R, task.robot_factor * task.R)
-        collided = robot_cat > 0
-
-        # Reward, Eq. (5)-(13): every term for every robot that acted this step
-        time_s = self.t.float() * self.dt
-        d_min = dist.min(-1).values
-        terms = {
-            "r_d": progress_reward(d_min, self._d_min, reached, self.dt, cfg.reward),
-            "r_col": collision_reward(collided, cfg.reward),
-            "r_o": other_robot_reward(poses, sched.goals, dist, cfg.reward),
-            "r_t": time_reward(time_s, self.T_max, cfg.reward).unsqueeze(-1).expand(self.B, self.N),
-        }
-        terms = {k: v * active for k, v in terms.items()}
-        reward = terms["r_d"] + terms["r_col"] + terms["r_o"] + terms["r_t"]
-        self._d_min = d_min
-
-        # Episode end: any collision, all parked, or T_max
-        any_col = collided.any(-1)
-        all_parked = parked.all(-1)
-        terminated = any_col | all_parked
+        rules = self.task.rules(self, active)
+        self.parked_goal = torch.where(rules.reached, rules.goal, self.parked_goal)
+        terms = {k: v * active for k, v in self.task.reward(self, rules, c).items()}
+        reward = None
+        for k in self.task.reward_terms:
+            reward = terms[k] if reward is None else reward + terms[k]
+        terminated = rules.terminated
         truncated = (self.t >= self.max_steps) & ~terminated
         done = terminated | truncated
         step_len = (poses[..., :2] - xy_before).norm(dim=-1)
-        self.tracker.add(reward, terms, step_len, reached, self.t, robot_cat)
+        self.tracker.add(reward, terms, step_len, rules.reached, self.t, rules.category)
 
-        self.goal_stack = obs_mod.push_frame(self.goal_stack, obs_mod.goal_frame(dist, heading, cfg.observation))
         scan = self.sim.scan(self.generator) / cfg.observation.lidar_norm
-        self.lidar_stack = obs_mod.push_frame(self.lidar_stack, scan)
-        obs = self._obs()
+        for name, frame in self.task.frames(self, scan, None).items():
+            self.stacks[name] = push_frame(self.stacks[name], frame)
+        obs = self.task.observe(self)
         info: dict[str, Any] = {
-            "active": active, "reached": reached, "parked": parked, "goal": goal,
-            "collision": robot_cat, "robot_done": active & (reached | done.unsqueeze(-1)),
-            "reward_terms": terms, "time_s": time_s,
+            "active": active, "reached": rules.reached, "parked": rules.parked, "goal": rules.goal,
+            "collision": rules.category, "robot_done": active & (rules.reached | done.unsqueeze(-1)),
+            "reward_terms": terms, "time_s": self.time_s, **self.task.step_info(self),
         }
         done_idx = done.nonzero().squeeze(-1)
         if done_idx.numel() > 0:
-            outcome = torch.where(any_col, COLLISION, torch.where(all_parked, SUCCESS, TIMEOUT))
+            outcome = torch.where(rules.any_collision, COLLISION, torch.where(rules.all_parked, SUCCESS, TIMEOUT))
             info["done_envs"] = done_idx
             info["final_obs"] = {k: v[done_idx] for k, v in obs.items()}
             info["final_poses"] = poses[done_idx].clone()
-            info["episode"] = self.tracker.summary(
-                done_idx, outcome, episode_category(robot_cat), self.t, self.dt, self.parked_goal,
-                self.start_poses, sched.goals, sched.combo)
-            new_goals = sched.end_episodes(done, all_parked & ~any_col)
+            info["episode"] = {**self.tracker.summary(
+                done_idx, outcome, episode_category(rules.category), self.t, self.dt, self.parked_goal,
+                self.start_poses, sched.goals, sched.combo), **self.task.episode_info(self, done_idx)}
+            if sched.obstacles.shape[1] > 0:
+                info["episode"]["obstacles"] = sched.obstacles[done_idx].clone()
+            new_goals = sched.end_episodes(done, rules.all_parked & ~rules.any_collision)
             if self.auto_reset:
                 self._reset_envs(done, new_goals)
-                obs = self._obs()
+                obs = self.task.observe(self)
             else:
-                self._pending_goals = self._pending_goals | new_goals
+                self.pending_goals = self.pending_goals | new_goals
         return obs, reward, terminated, truncated, info
 
     # -------------------------------------------------------------- snapshot
+    STATE = ("t", "parked_goal", "prev_action", "start_poses", "pending_goals")
+
     def state_dict(self) -> dict[str, torch.Tensor]:
-        """Everything that determines the next steps (world, goals, stacks, trackers, RNG), as
+        """Everything that determines the next steps (world, goals, stacks, trackers, task, RNG), as
         tensors, for exact resume of training. Restore with :meth:`load_state_dict`."""
         if not self._started:
             raise RuntimeError("call reset() before state_dict()")
-        state = {**tensor_state(self, "env"), **tensor_state(self.sim, "sim"),
-                 **tensor_state(self.schedule, "schedule"), **tensor_state(self.tracker, "tracker"),
-                 "rng.env": generator_state(self.generator)}
-        lidar = self.sim.lidar.state_dict()
-        state["lidar.pool_age"] = torch.tensor(int(lidar["pool_age"]))
-        if lidar["pool"] is not None:
-            state["lidar.pool"] = lidar["pool"].clone()
-        return state
+        return {**{f"env.{k}": getattr(self, k).clone() for k in self.STATE},
+                **prefixed("stack", {k: v.clone() for k, v in self.stacks.items()}),
+                **prefixed("sim", self.sim.state_dict()), **prefixed("schedule", self.schedule.state_dict()),
+                **prefixed("tracker", self.tracker.state_dict()), **prefixed("task", self.task.state_dict()),
+                "rng.env": generator_state(self.generator)}
 
     def load_state_dict(self, state: dict[str, torch.Tensor]) -> None:
-        """Restore a :meth:`state_dict` taken from an env of the same scenario and size."""
+        """Restore a :meth:`state_dict` taken from an env of the same scenario, task and size.
+
+        Everything is checked before anything changes; a mismatch raises ``ValueError``.
+        """
         if not self._started:
             self.reset()  # creates the per-episode tensors so that names and shapes can be checked
-        for prefix, obj in (("env", self), ("sim", self.sim), ("schedule", self.schedule),
-                            ("tracker", self.tracker)):
-            load_tensor_state(obj, prefix, state)
+        known = ("env", "stack", "sim", "schedule", "tracker", "task", "rng")
+        unknown = sorted(k for k in state if k.split(".", 1)[0] not in known)
+        if unknown:
+            raise ValueError(f"environment state has unknown entries {unknown[:5]}")
+        current = self.state_dict()
+        check_tensors("env", {k: v for k, v in current.items() if not k.startswith(("sim.", "rng."))},
+                      {k: v for k, v in state.items() if not k.startswith(("sim.", "rng."))})
+        if "rng.env" not in state:
+            raise ValueError("environment state 'rng.env' is missing")
+        self.sim.load_state_dict(section("sim", state))  # checks before it changes anything
+        for k in self.STATE:
+            setattr(self, k, state[f"env.{k}"].to(self.device).clone())
+        self.stacks = {k: v.to(self.device).clone() for k, v in section("stack", state).items()}
+        self.schedule.load_state_dict(section("schedule", state))
+        self.tracker.load_state_dict(section("tracker", state))
+        self.task.load_state_dict(section("task", state))
         self.generator.set_state(state["rng.env"].clone())
-        pool = state.get("lidar.pool")
-        self.sim.lidar.load_state_dict({"pool": None if pool is None else pool.to(self.device).clone(),
-                                        "pool_age": int(state["lidar.pool_age"])})
 
     def close(self) -> None:
         """Nothing to release (kept for the Gymnasium-style API)."""
+
+
+MRTAVecEnv = BatchedEnv  # the paper's task is the default
+
+
+class NavigationVecEnv(BatchedEnv):
+    """The driver running :class:`~mrtanav.env.tasks.navigation.NavigationTask` (pre-assigned goals)."""
+
+    def __init__(self, scenario: ScenarioConfig, num_envs: int = 1, device: str | torch.device = "cpu",
+                 seed: int | None = None, assignment: str = "index", reward: NavigationRewardConfig | None = None,
+                 frames: int = 3, compile: bool = False, auto_reset: bool = True):
+        spec = TaskSpec("navigation", {"assignment": assignment, "reward": reward, "frames": frames})
+        super().__init__(scenario, num_envs, device, seed=seed, auto_reset=auto_reset, compile=compile, task=spec)
+
+
+def make_env(task: str | TaskSpec, scenario: ScenarioConfig, num_envs: int = 1, device: str | torch.device = "cpu",
+             seed: int | None = None, **kwargs: Any) -> BatchedEnv:
+    """The batched driver running ``task`` (a registered task name or a :class:`TaskSpec`)."""
+    return BatchedEnv(scenario, num_envs, device, seed=seed, task=task, **kwargs)

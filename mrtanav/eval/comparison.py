@@ -27,17 +27,15 @@ from mrtanav.eval import plots
 from mrtanav.eval.log import EpisodeLog, concat_logs
 from mrtanav.eval.metrics import METRICS, compute_metrics
 from mrtanav.eval.protocol import run_protocol
-from mrtanav.eval.run import _write_json, markdown_table, summarize
-from mrtanav.policies.registry import make_policy
-
-SPREAD = ("success_rate", "collision_pct", "category_b_pct", "timeout_pct", "extra_time_s", "extra_distance_m",
-          "average_speed_ratio", "makespan_s", "episodes_per_2h")
+from mrtanav.eval.run import markdown_table, summarize
+from mrtanav.policies.registry import BaselineConfig, make_policy
+from mrtanav.utils.files import write_json, write_text
 
 
 def run_comparison(methods: list[str], scenario: str = "paper-test", sim_hours: float = 2.0,
                    seeds: tuple[int, ...] = (0, 1, 2), out: str | Path | None = None, num_envs: int = 32,
                    device: str | torch.device = "cpu", with_paper: bool = True,
-                   log: Callable[[str], None] = print) -> str:
+                   log: Callable[[str], None] = print, baselines: BaselineConfig | None = None) -> str:
     """Evaluate ``methods`` (``--policy`` names or files) over ``seeds``; returns the markdown table."""
     if not methods:
         raise ValueError("give at least one method")
@@ -49,12 +47,12 @@ def run_comparison(methods: list[str], scenario: str = "paper-test", sim_hours: 
     per_seed: dict[str, list[dict]] = {}
     out_dir = Path(out) if out is not None else None
     for spec in methods:
-        make_policy(spec, scen, seed=0, device=device)  # refuse unknown names before any long run
+        make_policy(spec, scen, seed=0, device=device, baselines=baselines)  # refuse unknown names first
     for spec in methods:
         runs, seed_logs = [], []
         for seed in seeds:
-            policy, about = make_policy(spec, scen, seed=seed, device=device)
-            n_in = getattr(policy, "n_goals_input", None) or scen.n_robots
+            policy, about = make_policy(spec, scen, seed=seed, device=device, baselines=baselines)
+            n_in = policy.n_goals_input or scen.G
             t0 = time.perf_counter()
             res = run_protocol(policy, scen, sim_hours, num_envs=num_envs, seed=seed, device=device)
             if res.interrupted:
@@ -67,11 +65,11 @@ def run_comparison(methods: list[str], scenario: str = "paper-test", sim_hours: 
                 f"collisions {r['collision_pct']:.2f}% ({time.perf_counter() - t0:.0f} s)")
             if out_dir is not None:
                 (out_dir / "runs").mkdir(parents=True, exist_ok=True)
-                _write_json(out_dir / "runs" / f"{_safe(spec)}-seed{seed}.json", r)
+                write_json(out_dir / "runs" / f"{_safe(spec)}-seed{seed}.json", r)
         pool = concat_logs(seed_logs)
         metrics = compute_metrics(pool, scen.robot.v_max, runs[0]["n_goals_input"], seed=0,
                                   goal_radius=scen.task.goal_radius)
-        spread = {f"{k}_seed_std": float(np.std([r[k] for r in runs])) for k in SPREAD}
+        spread = {f"{k}_seed_std": float(np.std([r[k] for r in runs])) for k in METRICS if k != "tai"}
         pooled.append({"method": spec, "description": runs[0]["description"], "scenario": scen.name,
                        "seeds": list(seeds), "sim_hours_per_seed": sim_hours, "episodes": pool.n_episodes,
                        "n_goals_input": runs[0]["n_goals_input"], **metrics, **spread})
@@ -84,13 +82,12 @@ def run_comparison(methods: list[str], scenario: str = "paper-test", sim_hours: 
         for spec, lg in logs.items():
             plots.fig6_collision_trajectories(lg, out_dir / f"fig6_collisions_{_safe(spec)}.png")
         plots.fig7_collision_map(logs, out_dir / "fig7_collision_map.png")
-        _write_json(out_dir / "summary.json", {"scenario": scen.name, "sim_hours_per_seed": sim_hours,
+        write_json(out_dir / "summary.json", {"scenario": scen.name, "sim_hours_per_seed": sim_hours,
                                                "seeds": list(seeds), "num_envs": num_envs, "methods": pooled,
                                                "per_seed": per_seed, "metrics": list(METRICS)})
-        tmp = out_dir / ".table.md.tmp"
         methods_md = "\n".join(f"* `{r['method']}`: {r['description']}" for r in pooled)
-        tmp.write_text(_table_header(scen.name, sim_hours, seeds) + table + "\n\nMethods:\n\n" + methods_md + "\n")
-        tmp.replace(out_dir / "table.md")
+        write_text(out_dir / "table.md",
+                   _table_header(scen.name, sim_hours, seeds) + table + "\n\nMethods:\n\n" + methods_md + "\n")
     return table
 
 

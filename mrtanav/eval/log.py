@@ -1,20 +1,42 @@
 """The episode log an evaluation produces: one record per episode and robot, plus paths.
 
 Arrays are numpy (CPU), leading dimension E (episodes) or (E, N) (episodes x robots). The
-log is written as ``episodes.csv`` (one row per robot-episode) and ``trajectories.npz``
-(paths and per-step reward terms, plain arrays: no pickle).
+log is written as ``episodes.csv`` (one row per robot-episode), ``trajectories.npz`` (paths and
+per-step reward terms, plain arrays: no pickle) and ``world.json`` (the world that was
+simulated: arena, boxes, circles, movers, goal radius, robot radius, the reward-term names), so
+that figures and the replay draw what was simulated.
 """
 
 from __future__ import annotations
 
 import csv
+import json
 from dataclasses import dataclass, field, fields
 from pathlib import Path
+from typing import IO, Any
 
 import numpy as np
 
-from mrtanav.env.episode import OUTCOME_NAMES, REWARD_TERMS
+from mrtanav.env.config import ScenarioConfig
+from mrtanav.env.episode import OUTCOME_NAMES
 from mrtanav.env.rules import CATEGORY_NAMES
+from mrtanav.utils.config import to_dict
+from mrtanav.utils.files import atomic_path, atomic_write, write_json
+
+PAPER_TERMS = ("r_d", "r_col", "r_o", "r_t")
+
+
+def world_of(scenario: ScenarioConfig) -> dict[str, Any]:
+    """The simulated world as plain data (what ``world.json`` holds)."""
+    g = scenario.geometry
+    return {"arena": to_dict(g.arena), "boxes": to_dict(g.boxes), "circles": to_dict(g.circles),
+            "movers": to_dict(g.movers), "goal_radius": scenario.task.goal_radius, "robot_radius": scenario.task.R,
+            "body_radius": scenario.robot.body_radius, "n_robots": scenario.n_robots, "n_goals": scenario.G,
+            "random_obstacles": scenario.obstacles.count}
+
+
+DEFAULT_WORLD = {"arena": {"xmin": -1.85, "xmax": 1.85, "ymin": -1.85, "ymax": 1.85, "wall_thickness": 0.15},
+                 "boxes": [], "circles": [], "movers": [], "goal_radius": 0.2, "robot_radius": 0.2}
 
 EPISODE_FIELDS = ("env", "start_step", "length", "time_s", "outcome", "category", "combo")
 ROBOT_FIELDS = ("goal", "arrival_time_s", "distance_m", "robot_category")
@@ -40,13 +62,21 @@ class EpisodeLog:
     distance_m: np.ndarray  # (E, N) path length
     robot_category: np.ndarray  # (E, N) the robot's own collision category
     final: np.ndarray  # (E, N, 3) last poses (collision locations for robot_category > 0)
-    returns: np.ndarray  # (E, N, 4) episode sums of r_d, r_col, r_o, r_t
+    returns: np.ndarray  # (E, N, T) episode sums of the reward terms
     paths: list[np.ndarray] = field(default_factory=list)  # per episode (L + 1, N, 3), start first
-    terms: list[np.ndarray] = field(default_factory=list)  # per episode (L, N, 4) reward terms per step
+    terms: list[np.ndarray] = field(default_factory=list)  # per episode (L, N, T) reward terms per step
+    reward_terms: tuple[str, ...] = PAPER_TERMS  # names of the T reward terms (the task's)
+    world: dict[str, Any] = field(default_factory=lambda: dict(DEFAULT_WORLD))  # see world_of
+    obstacles: np.ndarray | None = None  # (E, C, 3) random obstacles of each episode, if any
 
     @property
     def n_episodes(self) -> int:
         return int(self.outcome.shape[0])
+
+    @property
+    def n_goals(self) -> int:
+        """G (goals per episode)."""
+        return int(self.goals.shape[1]) if self.goals.ndim == 3 else self.n_robots
 
     @property
     def reached(self) -> np.ndarray:
@@ -58,17 +88,22 @@ class EpisodeLog:
         xy = np.take_along_axis(self.goals, idx[..., None].repeat(2, -1), axis=1)
         return np.where(self.reached[..., None], xy, np.nan)
 
+    def csv_header(self) -> list[str]:
+        extra = [f"goal{k}_{c}" for k in range(self.n_robots, self.n_goals) for c in "xy"]
+        return ["episode", *EPISODE_FIELDS, "robot", "start_x", "start_y", "start_yaw", "goal_x", "goal_y",
+                *ROBOT_FIELDS, "final_x", "final_y", *(f"return_{k}" for k in self.reward_terms), "final_yaw", *extra]
+
     def write_csv(self, path: str | Path) -> None:
-        path = Path(path)
-        tmp = path.with_name(f".{path.name}.tmp")
-        with open(tmp, "w", newline="") as fh:
+        """One row per robot-episode; ``goal_x``/``goal_y`` is goal i of the episode on robot i's row
+        and, when G > N, the other goals are in ``goal<k>_x``/``goal<k>_y`` on every row."""
+        def write(fh: IO[str]) -> None:
             w = csv.writer(fh)
-            w.writerow(("episode", *EPISODE_FIELDS, "robot", "start_x", "start_y", "start_yaw", "goal_x", "goal_y",
-                        *ROBOT_FIELDS, "final_x", "final_y", *(f"return_{k}" for k in REWARD_TERMS)))
+            w.writerow(self.csv_header())
             for e in range(self.n_episodes):
                 head = [e, int(self.env[e]), int(self.start_step[e]), int(self.length[e]), f"{self.time_s[e]:.1f}",
                         OUTCOME_NAMES[int(self.outcome[e])], CATEGORY_NAMES[int(self.category[e])],
                         int(self.combo[e])]
+                extra = [f"{v:.4f}" for v in self.goals[e, self.n_robots:].ravel()]
                 for i in range(self.n_robots):
                     arr = self.arrival_time_s[e, i]
                     w.writerow(head + [i, *(f"{v:.4f}" for v in self.start[e, i]),
@@ -76,26 +111,39 @@ class EpisodeLog:
                                        int(self.goal[e, i]), "" if np.isnan(arr) else f"{arr:.1f}",
                                        f"{self.distance_m[e, i]:.4f}", CATEGORY_NAMES[int(self.robot_category[e, i])],
                                        *(f"{v:.4f}" for v in self.final[e, i, :2]),
-                                       *(f"{v:.4f}" for v in self.returns[e, i])])
-        tmp.replace(path)
+                                       *(f"{v:.4f}" for v in self.returns[e, i]), f"{self.final[e, i, 2]:.4f}",
+                                       *extra])
+
+        atomic_write(path, write, newline="")
+
+    def write_world(self, path: str | Path) -> None:
+        write_json(path, {**self.world, "reward_terms": list(self.reward_terms)})
 
     def write_trajectories(self, path: str | Path) -> None:
         """Paths and reward terms, concatenated with offsets (``np.load`` needs no pickle)."""
         lengths = np.array([len(t) for t in self.terms], dtype=np.int64)
-        path = Path(path)
-        tmp = path.with_name(f".{path.name}.tmp.npz")
-        np.savez_compressed(tmp, lengths=lengths,
-                            paths=np.concatenate(self.paths) if self.paths else np.zeros((0, self.n_robots, 3)),
-                            terms=np.concatenate(self.terms) if self.terms else np.zeros((0, self.n_robots, 4)))
-        tmp.replace(path)
+        extra = {} if self.obstacles is None else {"obstacles": self.obstacles}
+        with atomic_path(path, suffix=".npz") as tmp:
+            np.savez_compressed(tmp, lengths=lengths,
+                                paths=np.concatenate(self.paths) if self.paths else np.zeros((0, self.n_robots, 3)),
+                                terms=np.concatenate(self.terms) if self.terms else
+                                np.zeros((0, self.n_robots, len(self.reward_terms))), **extra)
 
 
 def read_episode_csv(path: str | Path) -> EpisodeLog:
-    """An :class:`EpisodeLog` (without paths) from ``episodes.csv``, e.g. for ``mrtanav compare``."""
+    """An :class:`EpisodeLog` (without paths) from ``episodes.csv``, e.g. for ``mrtanav compare``;
+    the world and the reward-term names come from ``world.json`` beside it when present."""
     from mrtanav.env.episode import OUTCOME_NAMES as ON
 
+    path = Path(path)
     with open(path, newline="") as fh:
-        rows = list(csv.DictReader(fh))
+        reader = csv.DictReader(fh)
+        header = list(reader.fieldnames or [])
+        rows = list(reader)
+    world_file = path.with_name("world.json")
+    world = json.loads(world_file.read_text()) if world_file.is_file() else dict(DEFAULT_WORLD)
+    terms = tuple(h[len("return_"):] for h in header if h.startswith("return_"))
+    extra_goals = sorted({int(h[4:].split("_")[0]) for h in header if h.startswith("goal") and h[4:5].isdigit()})
     n = 1 + max((int(r["robot"]) for r in rows), default=0)
     E = len(rows) // n
     out_code = {v: k for k, v in ON.items()}
@@ -111,15 +159,21 @@ def read_episode_csv(path: str | Path) -> EpisodeLog:
     num = lambda s: float(s) if s != "" else float("nan")  # noqa: E731
     lengths = per_ep("length", int)
     dt = float(per_ep("time_s", float)[0] / lengths[0]) if E and lengths[0] else 0.2
+    goals = per_robot(("goal_x", "goal_y"), float)
+    if extra_goals:
+        more = np.array([[[float(rows[e * n][f"goal{k}_{c}"]) for c in "xy"] for k in extra_goals] for e in range(E)])
+        goals = np.concatenate([goals, more.reshape(E, len(extra_goals), 2)], 1)
+    yaw = per_robot(("final_yaw",), float)[..., None] if "final_yaw" in header else np.zeros((E, n, 1))
     return EpisodeLog(
         n_robots=n, dt=round(dt, 6), env=per_ep("env", int), start_step=per_ep("start_step", int),
         length=per_ep("length", int), time_s=per_ep("time_s", float), outcome=per_ep("outcome", out_code.get),
         category=per_ep("category", cat_code.get), combo=per_ep("combo", int),
-        start=per_robot(("start_x", "start_y", "start_yaw"), float), goals=per_robot(("goal_x", "goal_y"), float),
+        start=per_robot(("start_x", "start_y", "start_yaw"), float), goals=goals,
         goal=per_robot(("goal",), int), arrival_time_s=per_robot(("arrival_time_s",), num),
         distance_m=per_robot(("distance_m",), float), robot_category=per_robot(("robot_category",), cat_code.get),
-        final=np.concatenate([per_robot(("final_x", "final_y"), float), np.zeros((E, n, 1))], -1),
-        returns=per_robot(tuple(f"return_{k}" for k in REWARD_TERMS), float),
+        final=np.concatenate([per_robot(("final_x", "final_y"), float), yaw], -1),
+        returns=per_robot(tuple(f"return_{k}" for k in terms), float).reshape(E, n, len(terms)),
+        reward_terms=terms, world={k: v for k, v in world.items() if k != "reward_terms"},
     )
 
 
@@ -128,9 +182,14 @@ def concat_logs(logs: list[EpisodeLog]) -> EpisodeLog:
     if not logs:
         raise ValueError("concat_logs needs at least one log")
     first = logs[0]
-    if any(lg.n_robots != first.n_robots or lg.dt != first.dt for lg in logs):
-        raise ValueError("logs to pool must share the number of robots and dt")
-    arrays = {f.name: np.concatenate([getattr(lg, f.name) for lg in logs])
-              for f in fields(EpisodeLog) if f.name not in ("n_robots", "dt", "paths", "terms")}
+    if any(lg.n_robots != first.n_robots or lg.dt != first.dt or lg.n_goals != first.n_goals
+           or lg.reward_terms != first.reward_terms for lg in logs):
+        raise ValueError("logs to pool must share the number of robots and goals, dt and the reward terms")
+    skip = ("n_robots", "dt", "paths", "terms", "reward_terms", "world", "obstacles")
+    arrays = {f.name: np.concatenate([getattr(lg, f.name) for lg in logs]) for f in fields(EpisodeLog)
+              if f.name not in skip}
+    obstacles = (np.concatenate([lg.obstacles for lg in logs]) if all(lg.obstacles is not None for lg in logs)
+                 else None)
     return EpisodeLog(n_robots=first.n_robots, dt=first.dt, **arrays,
-                      paths=[p for lg in logs for p in lg.paths], terms=[t for lg in logs for t in lg.terms])
+                      paths=[p for lg in logs for p in lg.paths], terms=[t for lg in logs for t in lg.terms],
+                      reward_terms=first.reward_terms, world=first.world, obstacles=obstacles)

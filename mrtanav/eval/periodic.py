@@ -13,12 +13,15 @@ from pathlib import Path
 from typing import Any
 
 from mrtanav.env.config import load_scenario
-from mrtanav.eval.metrics import compute_metrics
+from mrtanav.eval.metrics import METRICS, compute_metrics
 from mrtanav.eval.protocol import run_protocol
+from mrtanav.utils.files import atomic_write
 
-FIELDS = ("iteration", "robot_steps", "wall_time_s", "episodes", "success_rate", "collision_pct",
-          "category_a_pct", "category_b_pct", "category_c_pct", "timeout_pct", "episodes_per_2h", "tai",
-          "eval_wall_s")
+
+def fields() -> tuple[str, ...]:
+    """quick_eval.csv columns: counters, then every registered metric marked ``quick``."""
+    return ("iteration", "robot_steps", "wall_time_s", "episodes",
+            *(m.name for m in METRICS.values() if m.quick), "eval_wall_s")
 
 
 class QuickEval:
@@ -27,6 +30,7 @@ class QuickEval:
         self.path = Path(out) / "quick_eval.csv"
         self.every, self.sim_hours, self.num_envs, self.seed = every, sim_hours, num_envs, seed
         self.scenario = load_scenario(scenario)
+        self.fields = fields()
         self._trim(start_iteration)
 
     def _trim(self, keep_through: int) -> None:
@@ -37,13 +41,17 @@ class QuickEval:
         self._write(rows, "w")
 
     def _write(self, rows: list[dict[str, Any]], mode: str) -> None:
-        """``mode`` "w" rewrites the file, "a" appends (with a header if the file is new)."""
-        header = mode == "w" or not self.path.exists()
-        with open(self.path, "w" if header else "a", newline="") as fh:
-            w = csv.DictWriter(fh, FIELDS)
-            if header:
+        """``mode`` "w" rewrites the file atomically, "a" appends (with a header if the file is new)."""
+        if mode == "w" or not self.path.exists():
+            def write(fh) -> None:  # noqa: ANN001
+                w = csv.DictWriter(fh, self.fields, extrasaction="ignore")
                 w.writeheader()
-            w.writerows(rows)
+                w.writerows(rows)
+
+            atomic_write(self.path, write, newline="")
+            return
+        with open(self.path, "a", newline="") as fh:
+            csv.DictWriter(fh, self.fields, extrasaction="ignore").writerows(rows)
 
     def __call__(self, trainer: Any, row: dict[str, Any]) -> dict[str, Any] | None:
         it = trainer.counters.iteration
@@ -53,10 +61,11 @@ class QuickEval:
                            device=trainer.policy.device)
         if res.interrupted:  # Ctrl-C during the evaluation stops the training too
             raise KeyboardInterrupt
-        n_in = getattr(trainer.policy, "n_goals_input", None) or self.scenario.n_robots
-        m = compute_metrics(res.log, self.scenario.robot.v_max, n_in, n_boot=1)
+        n_in = trainer.policy.n_goals_input or self.scenario.G
+        m = compute_metrics(res.log, self.scenario.robot.v_max, n_in, n_boot=1,
+                            goal_radius=self.scenario.task.goal_radius)
         out = {"iteration": it, "robot_steps": trainer.counters.robot_steps,
                "wall_time_s": round(trainer.counters.wall_time_s, 2), "episodes": res.log.n_episodes,
-               **{k: round(float(m[k]), 5) for k in FIELDS[4:12]}, "eval_wall_s": round(res.wall_s, 2)}
+               **{k: round(float(m[k]), 5) for k in self.fields[4:-1]}, "eval_wall_s": round(res.wall_s, 2)}
         self._write([out], "a")
         return out

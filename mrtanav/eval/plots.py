@@ -1,6 +1,8 @@
 """The paper's figures (Fig. 4-11) from training logs and evaluation episode logs (matplotlib, PNG).
 
-Arena plots show [-2, 2]^2 with the fence; robot i has colour ``ROBOT_COLORS[i]``.
+Arena plots draw the world of the episode log (``log.world``: fence, boxes, circles, the random
+obstacles of each episode, movers' start positions, the goal radius); robot i has colour
+``ROBOT_COLORS[i]``.
 """
 
 from __future__ import annotations
@@ -16,16 +18,19 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.colors import to_rgba  # noqa: E402
 
-from mrtanav.env.episode import COLLISION, REWARD_TERMS, SUCCESS  # noqa: E402
+from mrtanav.env.episode import COLLISION, SUCCESS  # noqa: E402
 from mrtanav.env.render import ROBOT_COLOURS  # noqa: E402
-from mrtanav.eval.log import EpisodeLog  # noqa: E402
+from mrtanav.eval.log import DEFAULT_WORLD, EpisodeLog  # noqa: E402
+from mrtanav.eval.metrics import METRICS  # noqa: E402
+from mrtanav.utils.files import atomic_path  # noqa: E402
 
 ROBOT_COLORS = ROBOT_COLOURS  # robot 0 red, robot 1 green, as in the paper's Fig. 6 (one palette for the package)
-TERM_LABELS = {"r_d": "$r^d$", "r_col": "$r^{col}$", "r_o": "$r^o$", "r_t": "$r^t$"}
-BAR_METRICS = (("success_rate", "success rate", 100.0), ("collision_pct", "collisions %", 1.0),
-               ("category_b_pct", "Category B %", 1.0), ("timeout_pct", "timeouts %", 1.0),
-               ("extra_time_s", "extra time [s]", 1.0), ("extra_distance_m", "extra distance [m]", 1.0),
-               ("average_speed_ratio", "average speed / v_max", 1.0), ("tai", "TAI", 1.0))
+TERM_LABELS = {"r_d": "$r^d$", "r_col": "$r^{col}$", "r_o": "$r^o$", "r_t": "$r^t$"}  # others: their name
+
+
+def bar_metrics() -> list[tuple[str, str, float]]:
+    """(key, title, scale) of Fig. 5's panels: the registry's metrics marked ``figure``."""
+    return [(m.name, m.heading, m.scale) for m in METRICS.values() if m.figure]
 
 
 def _color(i: int) -> str:
@@ -35,21 +40,34 @@ def _color(i: int) -> str:
 def _save(fig: plt.Figure, path: str | Path) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.stem}.tmp.png")
-    fig.savefig(tmp, dpi=110, bbox_inches="tight")
+    with atomic_path(path, suffix=".png") as tmp:
+        fig.savefig(tmp, dpi=110, bbox_inches="tight")
     plt.close(fig)
-    tmp.replace(path)
     return path
 
 
-def _arena(ax: plt.Axes, title: str = "") -> None:
-    ax.add_patch(plt.Rectangle((-2, -2), 4, 4, fill=False, lw=2, ec="0.3"))
-    ax.add_patch(plt.Rectangle((-1.85, -1.85), 3.7, 3.7, fill=False, lw=0.6, ec="0.6", ls="--"))
-    ax.set_xlim(-2.1, 2.1)
-    ax.set_ylim(-2.1, 2.1)
+def _arena(ax: plt.Axes, title: str = "", world: dict | None = None, obstacles: np.ndarray | None = None) -> None:
+    """The fence (outer face solid, inner face dashed), boxes, circles and movers of ``world``."""
+    w = world or DEFAULT_WORLD
+    a = w["arena"]
+    th = a.get("wall_thickness", 0.15)
+    x0, x1, y0, y1 = a["xmin"], a["xmax"], a["ymin"], a["ymax"]
+    ax.add_patch(plt.Rectangle((x0 - th, y0 - th), x1 - x0 + 2 * th, y1 - y0 + 2 * th, fill=False, lw=2, ec="0.3"))
+    ax.add_patch(plt.Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, lw=0.6, ec="0.6", ls="--"))
+    for cx, cy, hx, hy in w.get("boxes", []):
+        ax.add_patch(plt.Rectangle((cx - hx, cy - hy), 2 * hx, 2 * hy, fc="0.75", ec="0.4", lw=0.6))
+    circles = [tuple(c) for c in w.get("circles", [])]
+    if obstacles is not None:
+        circles += [tuple(c) for c in obstacles if c[2] > 0]
+    for cx, cy, r in circles:
+        ax.add_patch(plt.Circle((cx, cy), r, fc="0.75", ec="0.4", lw=0.6))
+    for mv in w.get("movers", []):
+        p = mv["position"] if mv.get("mode") == "bounce" else mv["waypoints"][0]
+        ax.add_patch(plt.Circle(tuple(p), mv["radius"], fc="none", ec="0.4", lw=0.8, ls=":"))
+    m = 0.1 + th
+    ax.set_xlim(x0 - m, x1 + m)
+    ax.set_ylim(y0 - m, y1 + m)
     ax.set_aspect("equal")
-    ax.set_xticks([-2, -1, 0, 1, 2])
-    ax.set_yticks([-2, -1, 0, 1, 2])
     ax.tick_params(labelsize=7)
     if title:
         ax.set_title(title, fontsize=9)
@@ -58,13 +76,13 @@ def _arena(ax: plt.Axes, title: str = "") -> None:
 def _trajectory(ax: plt.Axes, log: EpisodeLog, e: int, mark_collision: bool) -> None:
     path = log.paths[e]
     L = len(path)
+    for k, (gx, gy) in enumerate(log.goals[e]):
+        ax.add_patch(plt.Circle((gx, gy), log.world.get("goal_radius", 0.2), fill=False, ec="k", lw=0.8))
+        ax.text(gx, gy, str(k), fontsize=6, ha="center", va="center")
     for i in range(log.n_robots):
         alpha = np.linspace(0.15, 1.0, L)  # opacity grows with time
         ax.scatter(path[:, i, 0], path[:, i, 1], s=5, c=[to_rgba(_color(i), a) for a in alpha], lw=0)
         ax.plot(*log.start[e, i, :2], marker="s", ms=7, mfc="none", mec=_color(i), mew=1.5)
-        gx, gy = log.goals[e, i]
-        ax.add_patch(plt.Circle((gx, gy), 0.2, fill=False, ec="k", lw=0.8))
-        ax.text(gx, gy, str(i), fontsize=6, ha="center", va="center")
         if mark_collision and log.robot_category[e, i] > 0:
             ax.plot(*log.final[e, i, :2], marker="x", ms=10, mew=2.5, color=_color(i))
 
@@ -94,8 +112,13 @@ def fig4_training_curve(progress_csv: str | Path | Sequence[str | Path], path: s
 
 def fig5_metric_bars(results: Sequence[dict], path: str | Path) -> Path:
     """Fig. 5: one bar group per metric, one bar per method, with 95% CI whiskers."""
-    fig, axes = plt.subplots(2, 4, figsize=(12, 5.5))
-    for ax, (key, label, scale) in zip(axes.flat, BAR_METRICS):
+    panels = bar_metrics()
+    cols = min(4, max(1, len(panels)))
+    fig, axes = plt.subplots(-(-len(panels) // cols), cols, figsize=(3 * cols, 2.75 * -(-len(panels) // cols)),
+                             squeeze=False)
+    for ax in axes.flat[len(panels):]:
+        ax.set_visible(False)
+    for ax, (key, label, scale) in zip(axes.flat, panels):
         vals = [float(r.get(key, np.nan)) * scale for r in results]
         cis = [r.get(f"{key}_ci95", [np.nan, np.nan]) for r in results]
         lo = [max(0.0, v - c[0] * scale) if np.isfinite(v) else 0 for v, c in zip(vals, cis)]
@@ -120,11 +143,12 @@ def _episode_grid(log: EpisodeLog, which: np.ndarray, title: str, path: str | Pa
         ax.set_visible(False)
     for ax, e in zip(axes.flat, idx):
         ax.set_visible(True)
-        _arena(ax, f"episode {e}: {log.time_s[e]:.1f} s")
+        _arena(ax, f"episode {e}: {log.time_s[e]:.1f} s", log.world,
+               None if log.obstacles is None else log.obstacles[int(e)])
         _trajectory(ax, log, int(e), mark)
     if not idx:
         axes[0, 0].set_visible(True)
-        _arena(axes[0, 0], "no such episodes")
+        _arena(axes[0, 0], "no such episodes", log.world)
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     return _save(fig, path)
@@ -151,11 +175,11 @@ def fig7_collision_map(logs: dict[str, EpisodeLog], path: str | Path) -> Path:
         log = logs[m]
         for i in range(n):
             ax = axes[r, i]
-            _arena(ax, f"{m}: robot {i}")
+            _arena(ax, f"{m}: robot {i}", log.world)
             if i < log.n_robots:
                 hit = log.robot_category[:, i] > 0
                 ax.scatter(log.final[hit, i, 0], log.final[hit, i, 1], marker="x", s=25, color=_color(i))
-                ax.text(-1.95, 1.8, f"{int(hit.sum())} collisions", fontsize=7)
+                ax.text(0.02, 0.95, f"{int(hit.sum())} collisions", fontsize=7, transform=ax.transAxes)
     fig.tight_layout()
     return _save(fig, path)
 
@@ -168,7 +192,7 @@ def fig9_goal_distribution(log: EpisodeLog, path: str | Path) -> Path:
     for i in range(n):
         ax = axes[0, i]
         pts = xy[:, i][log.reached[:, i]]
-        _arena(ax, f"robot {i}: {len(pts)} goals reached")
+        _arena(ax, f"robot {i}: {len(pts)} goals reached", log.world)
         if len(pts):
             uniq, counts = np.unique(np.round(pts, 3), axis=0, return_counts=True)
             ax.scatter(uniq[:, 0], uniq[:, 1], s=15 + 200 * counts / counts.max(), color=_color(i), alpha=0.6)
@@ -189,8 +213,8 @@ def fig_reward_terms(log: EpisodeLog, outcome: int, path: str | Path) -> Path:
             e = int(which[0])
             terms = log.terms[e]
             t = np.arange(1, len(terms) + 1)
-            for k, name in enumerate(REWARD_TERMS):
-                ax.plot(t, terms[:, i, k], lw=1.2, label=TERM_LABELS[name])
+            for k, name in enumerate(log.reward_terms):
+                ax.plot(t, terms[:, i, k], lw=1.2, label=TERM_LABELS.get(name, name))
             ax.set_title(f"robot {i}, episode {e}", fontsize=9)
         else:
             ax.set_title("no such episode", fontsize=9)

@@ -19,10 +19,8 @@ import numpy as np
 import torch
 
 from mrtanav.env.config import ScenarioConfig
-from mrtanav.env.episode import REWARD_TERMS
-from mrtanav.env.navigation import NavigationVecEnv
-from mrtanav.env.vec_env import MRTAVecEnv
-from mrtanav.eval.log import EpisodeLog
+from mrtanav.env.vec_env import BatchedEnv
+from mrtanav.eval.log import EpisodeLog, world_of
 from mrtanav.policies.base import Policy
 
 
@@ -37,13 +35,9 @@ class ProtocolResult:
 
 
 def make_eval_env(policy: Policy, scenario: ScenarioConfig, num_envs: int, device: str | torch.device,
-                  seed: int) -> MRTAVecEnv | NavigationVecEnv:
-    """The paper's MRTA environment, or, for a navigation-only controller (one with an
-    ``assignment`` mode), the same world with goals pre-assigned by that mode."""
-    mode = getattr(policy, "assignment", None)
-    if mode is None:
-        return MRTAVecEnv(scenario, num_envs=num_envs, device=device, seed=seed)
-    return NavigationVecEnv(scenario, num_envs, device, seed=seed, assignment=mode)
+                  seed: int) -> BatchedEnv:
+    """The batched driver running the task the policy declares (``policy.task``)."""
+    return BatchedEnv(scenario, num_envs=num_envs, device=device, seed=seed, task=policy.task)
 
 
 def run_protocol(policy: Policy, scenario: ScenarioConfig, sim_hours: float, num_envs: int = 32, seed: int = 0,
@@ -60,7 +54,8 @@ def run_protocol(policy: Policy, scenario: ScenarioConfig, sim_hours: float, num
     budget = max(1, math.ceil(sim_hours * 3600.0 / (env.dt * B)))
     cap = budget + env.max_steps + 1
     poses = np.zeros((cap + 1, B, N, 3), np.float32)  # poses[s] = poses after global step s (0 = start)
-    terms = np.zeros((cap, B, N, len(REWARD_TERMS)), np.float32)
+    term_names = env.task.reward_terms
+    terms = np.zeros((cap, B, N, len(term_names)), np.float32)
     poses[0] = env.poses.cpu().numpy()
     ep_start = np.zeros(B, np.int64)  # global step at which each env's current episode began
     start_pose = poses[0].copy()
@@ -82,7 +77,7 @@ def run_protocol(policy: Policy, scenario: ScenarioConfig, sim_hours: float, num
             obs, _, _, _, info = env.step(actions)
             step += 1
             now = env.poses.cpu().numpy()
-            terms[step - 1] = torch.stack([info["reward_terms"][k] for k in REWARD_TERMS], -1).cpu().numpy()
+            terms[step - 1] = torch.stack([info["reward_terms"][k] for k in term_names], -1).cpu().numpy()
             if "done_envs" in info:
                 idx = info["done_envs"].cpu().numpy()
                 now[idx] = info["final_poses"].cpu().numpy()
@@ -91,7 +86,8 @@ def run_protocol(policy: Policy, scenario: ScenarioConfig, sim_hours: float, num
                 for j, e in enumerate(idx):
                     if ep_start[e] < budget:
                         records.append(_record(ep, j, e, ep_start[e], start_pose[e],
-                                               poses[ep_start[e]:step + 1, e], terms[ep_start[e]:step, e]))
+                                               poses[ep_start[e]:step + 1, e], terms[ep_start[e]:step, e],
+                                               term_names))
                 ep_start[idx] = step
                 fresh = env.poses.cpu().numpy()
                 start_pose[idx] = fresh[idx]
@@ -105,12 +101,12 @@ def run_protocol(policy: Policy, scenario: ScenarioConfig, sim_hours: float, num
     finally:
         if bar is not None:
             bar.close()
-    log = _assemble(records, N, env.dt)
+    log = _assemble(records, N, env.dt, term_names, world_of(scenario), env.G)
     return ProtocolResult(log, float(log.time_s.sum()), time.perf_counter() - t0, step, B, interrupted)
 
 
 def _record(ep: dict[str, np.ndarray], j: int, e: int, start_step: int, start_pose: np.ndarray,
-            path: np.ndarray, terms: np.ndarray) -> dict[str, np.ndarray]:
+            path: np.ndarray, terms: np.ndarray, term_names: tuple[str, ...]) -> dict[str, np.ndarray]:
     path = path.copy()
     path[0] = start_pose
     return {
@@ -119,12 +115,14 @@ def _record(ep: dict[str, np.ndarray], j: int, e: int, start_step: int, start_po
         "combo": ep["combo"][j], "start": ep["start"][j], "goals": ep["goals"][j], "goal": ep["goal"][j],
         "arrival_time_s": ep["arrival_time_s"][j], "distance_m": ep["distance_m"][j],
         "robot_category": ep["robot_category"][j], "final": path[-1],
-        "returns": np.stack([ep[f"return_{k}"][j] for k in REWARD_TERMS], -1),
+        "returns": np.stack([ep[f"return_{k}"][j] for k in term_names], -1),
         "path": path, "terms": terms.copy(),
+        **({"obstacles": ep["obstacles"][j]} if "obstacles" in ep else {}),
     }
 
 
-def _assemble(records: list[dict[str, np.ndarray]], n: int, dt: float) -> EpisodeLog:
+def _assemble(records: list[dict[str, np.ndarray]], n: int, dt: float, term_names: tuple[str, ...],
+              world: dict, g: int) -> EpisodeLog:
     order = sorted(range(len(records)), key=lambda i: (int(records[i]["start_step"]), int(records[i]["env"])))
     recs = [records[i] for i in order]
 
@@ -138,9 +136,10 @@ def _assemble(records: list[dict[str, np.ndarray]], n: int, dt: float) -> Episod
         length=col("length", (), np.int64), time_s=col("time_s", (), np.float64),
         outcome=col("outcome", (), np.int64), category=col("category", (), np.int64),
         combo=col("combo", (), np.int64), start=col("start", (n, 3), np.float64),
-        goals=col("goals", (n, 2), np.float64), goal=col("goal", (n,), np.int64),
+        goals=col("goals", (g, 2), np.float64), goal=col("goal", (n,), np.int64),
         arrival_time_s=col("arrival_time_s", (n,), np.float64), distance_m=col("distance_m", (n,), np.float64),
         robot_category=col("robot_category", (n,), np.int64), final=col("final", (n, 3), np.float64),
-        returns=col("returns", (n, len(REWARD_TERMS)), np.float64),
-        paths=[r["path"] for r in recs], terms=[r["terms"] for r in recs],
+        returns=col("returns", (n, len(term_names)), np.float64),
+        paths=[r["path"] for r in recs], terms=[r["terms"] for r in recs], reward_terms=tuple(term_names),
+        world=world, obstacles=col("obstacles", (0, 3), np.float64) if recs and "obstacles" in recs[0] else None,
     )

@@ -19,26 +19,28 @@ from mrtanav.env.episode import COLLISION, OUTCOME_NAMES, SUCCESS, TIMEOUT
 from mrtanav.eval.log import EpisodeLog
 from mrtanav.eval.metrics import METRICS
 from mrtanav.eval.plots import ROBOT_COLORS
-
-LABELS = {
-    "success_rate": ("success rate", 100, "%"), "extra_time_s": ("extra time", 1, "s"),
-    "extra_distance_m": ("extra distance", 1, "m"), "average_speed_ratio": ("average speed / v_max", 1, ""),
-    "collision_pct": ("collisions", 1, "%"), "category_a_pct": ("Category A", 1, "%"),
-    "category_b_pct": ("Category B", 1, "%"), "category_c_pct": ("Category C", 1, "%"),
-    "timeout_pct": ("timeouts", 1, "%"), "episodes_per_2h": ("episodes per 2 h", 1, ""),
-    "tai": ("TAI (Eq. 14)", 1, ""), "makespan_s": ("makespan (latest arrival)", 1, "s"),
-}
+from mrtanav.utils.files import write_text
 
 _SCRIPT = """
 const data = JSON.parse(document.getElementById('replay-data').textContent);
 const cv = document.getElementById('replay'), ctx = cv.getContext('2d');
-const S = cv.width / 4.2, X = x => (x + 2.1) * S, Y = y => cv.height - (y + 2.1) * S;
+const W = data.world, A = W.arena, th = A.wall_thickness || 0;
+const x0 = A.xmin - th - 0.1, y0 = A.ymin - th - 0.1;
+const S = Math.min(cv.width / (A.xmax - A.xmin + 2 * th + 0.2), cv.height / (A.ymax - A.ymin + 2 * th + 0.2));
+const X = x => (x - x0) * S, Y = y => cv.height - (y - y0) * S;
 let ep = 0, k = 0;
+function disc(c, fill) { ctx.beginPath(); ctx.arc(X(c[0]), Y(c[1]), c[2] * S, 0, 7);
+  ctx.fillStyle = fill; ctx.fill(); ctx.strokeStyle = '#666'; ctx.lineWidth = 1; ctx.stroke(); }
 function draw() {
   const e = data.episodes[ep];
   ctx.clearRect(0, 0, cv.width, cv.height);
-  ctx.strokeStyle = '#555'; ctx.lineWidth = 3; ctx.strokeRect(X(-2), Y(2), 4 * S, 4 * S);
-  e.goals.forEach((g, i) => { ctx.beginPath(); ctx.arc(X(g[0]), Y(g[1]), 0.2 * S, 0, 7);
+  ctx.strokeStyle = '#555'; ctx.lineWidth = 3;
+  ctx.strokeRect(X(A.xmin - th), Y(A.ymax + th), (A.xmax - A.xmin + 2 * th) * S, (A.ymax - A.ymin + 2 * th) * S);
+  W.boxes.forEach(b => { ctx.fillStyle = '#bbb';
+    ctx.fillRect(X(b[0] - b[2]), Y(b[1] + b[3]), 2 * b[2] * S, 2 * b[3] * S); });
+  W.circles.concat(e.obstacles || []).forEach(c => disc(c, '#bbb'));
+  W.movers.forEach(m => disc((m.mode === 'bounce' ? m.position : m.waypoints[0]).concat([m.radius]), 'rgba(0,0,0,0)'));
+  e.goals.forEach((g, i) => { ctx.beginPath(); ctx.arc(X(g[0]), Y(g[1]), W.goal_radius * S, 0, 7);
     ctx.strokeStyle = '#000'; ctx.lineWidth = 1; ctx.stroke();
     ctx.fillStyle = '#000'; ctx.fillText(String(i), X(g[0]) - 3, Y(g[1]) + 4); });
   e.paths.forEach((p, i) => {
@@ -47,7 +49,7 @@ function draw() {
       const q = p[t]; t ? ctx.lineTo(X(q[0]), Y(q[1])) : ctx.moveTo(X(q[0]), Y(q[1])); }
     ctx.stroke();
     const q = p[Math.min(k, p.length - 1)];
-    ctx.beginPath(); ctx.arc(X(q[0]), Y(q[1]), 0.15 * S, 0, 7);
+    ctx.beginPath(); ctx.arc(X(q[0]), Y(q[1]), (W.body_radius || 0.15) * S, 0, 7);
     ctx.fillStyle = data.colors[i % data.colors.length]; ctx.fill();
     ctx.beginPath(); ctx.moveTo(X(q[0]), Y(q[1]));
     ctx.lineTo(X(q[0] + 0.2 * Math.cos(q[2])), Y(q[1] + 0.2 * Math.sin(q[2])));
@@ -69,13 +71,14 @@ def _fmt(value: float, scale: float) -> str:
 
 def results_table(results: dict) -> str:
     rows = []
-    for m in METRICS:
-        if m not in results:
+    for name, metric in METRICS.items():
+        if name not in results:
             continue
-        label, scale, unit = LABELS[m]
-        lo, hi = results.get(f"{m}_ci95", [float("nan")] * 2)
-        rows.append(f"<tr><td>{label}{f' [{unit}]' if unit else ''}</td><td>{_fmt(results[m], scale)}</td>"
-                    f"<td>[{_fmt(lo, scale)}, {_fmt(hi, scale)}]</td></tr>")
+        lo, hi = results.get(f"{name}_ci95", [float("nan")] * 2)
+        unit = f" [{metric.unit}]" if metric.unit else ""
+        rows.append(f"<tr><td title='{html.escape(metric.doc)}'>{html.escape(metric.label)}{unit}</td>"
+                    f"<td>{_fmt(results[name], metric.scale)}</td>"
+                    f"<td>[{_fmt(lo, metric.scale)}, {_fmt(hi, metric.scale)}]</td></tr>")
     return ("<table><tr><th>metric</th><th>value</th><th>95% CI</th></tr>" + "".join(rows) + "</table>")
 
 
@@ -86,8 +89,9 @@ def _replay_episodes(log: EpisodeLog, n: int) -> list[dict]:
     out = []
     for e in sorted(set(picks))[:n]:
         path = log.paths[e]
+        obstacles = [] if log.obstacles is None else [c for c in np.round(log.obstacles[e], 3).tolist() if c[2] > 0]
         out.append({"id": e, "outcome": OUTCOME_NAMES[int(log.outcome[e])], "len": int(log.length[e]),
-                    "goals": np.round(log.goals[e], 3).tolist(),
+                    "goals": np.round(log.goals[e], 3).tolist(), "obstacles": obstacles,
                     "paths": [np.round(path[:, i], 3).tolist() for i in range(log.n_robots)]})
     return out
 
@@ -103,7 +107,9 @@ def write_report(path: str | Path, results: dict, log: EpisodeLog, figures: dict
                     f"<figcaption>{html.escape(title)}</figcaption></figure>")
     desc = "".join(f"<tr><th>{html.escape(k)}</th><td>{html.escape(str(v))}</td></tr>" for k, v in description.items())
     colors = [to_hex(c) for c in ROBOT_COLORS]
-    data = json.dumps({"dt": log.dt, "colors": colors, "episodes": _replay_episodes(log, replay_episodes)})
+    world = {"boxes": [], "circles": [], "movers": [], "goal_radius": 0.2, **log.world}
+    data = json.dumps({"dt": log.dt, "colors": colors, "world": world,
+                       "episodes": _replay_episodes(log, replay_episodes)})
     page = f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>mrtanav evaluation: {html.escape(str(results.get('method')))}</title>
 <style>
@@ -129,7 +135,5 @@ canvas {{ border: 1px solid #ccc; background: #fafafa; }}
 <script>{_SCRIPT}</script>
 </body></html>
 """
-    tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_text(page)
-    tmp.replace(path)
+    write_text(path, page)
     return path

@@ -4,10 +4,8 @@ from __future__ import annotations
 
 import json
 import math
-import os
 from pathlib import Path
 
-import numpy as np
 import torch
 
 from mrtanav.env.config import ScenarioConfig, load_scenario
@@ -18,7 +16,8 @@ from mrtanav.eval.metrics import METRICS, compute_metrics
 from mrtanav.eval.protocol import ProtocolResult, run_protocol
 from mrtanav.eval.report import write_report
 from mrtanav.policies.base import Policy
-from mrtanav.policies.registry import make_policy
+from mrtanav.policies.registry import BaselineConfig, make_policy
+from mrtanav.utils.files import write_json, write_text
 
 # Table 3 and Sec. 5.3 of the paper (2 h test on paper-test): published numbers, for comparison
 PAPER_TABLE3 = {
@@ -30,30 +29,12 @@ PAPER_TABLE3 = {
     "paper: Fan et al.": {"episodes": 425, "collision_pct": 2.118, "category_a_pct": 2.118, "category_b_pct": 0.0,
                           "category_c_pct": 0.0, "timeout_pct": 0.0, "episodes_per_2h": 425, "tai": 0.0},
 }
-TABLE_COLUMNS = (("episodes", "episodes", 1), ("episodes_per_2h", "episodes / 2 h", 1),
-                 ("success_rate", "success %", 100), ("collision_pct", "collisions %", 1),
-                 ("category_a_pct", "Cat. A %", 1), ("category_b_pct", "Cat. B %", 1),
-                 ("category_c_pct", "Cat. C %", 1), ("timeout_pct", "timeouts %", 1),
-                 ("extra_time_s", "extra time s", 1), ("extra_distance_m", "extra dist. m", 1),
-                 ("average_speed_ratio", "avg speed / v_max", 1), ("makespan_s", "makespan s", 1), ("tai", "TAI", 1))
 
 
-def _json_safe(obj):
-    if isinstance(obj, float):
-        return obj if math.isfinite(obj) else None
-    if isinstance(obj, dict):
-        return {k: _json_safe(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_json_safe(v) for v in obj]
-    if isinstance(obj, (np.floating, np.integer)):
-        return _json_safe(obj.item())
-    return obj
-
-
-def _write_json(path: Path, data: dict) -> None:
-    tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_text(json.dumps(_json_safe(data), indent=2))
-    os.replace(tmp, path)
+def table_columns() -> tuple[tuple[str, str, float], ...]:
+    """(key, heading, display scale) of the results table: the episode count, then every metric
+    of the registry marked ``table``."""
+    return (("episodes", "episodes", 1),) + tuple((m.name, m.heading, m.scale) for m in METRICS.values() if m.table)
 
 
 def summarize(res: ProtocolResult, scenario: ScenarioConfig, method: str, n_goals_input: int, seed: int,
@@ -62,7 +43,7 @@ def summarize(res: ProtocolResult, scenario: ScenarioConfig, method: str, n_goal
     metrics = compute_metrics(res.log, scenario.robot.v_max, n_goals_input, n_boot=n_boot, seed=seed,
                               goal_radius=scenario.task.goal_radius)
     return {"method": method, "scenario": scenario.name, "episodes": res.log.n_episodes,
-            "sim_seconds": res.sim_seconds, "n_goals_input": n_goals_input, "n_goals": scenario.n_robots,
+            "sim_seconds": res.sim_seconds, "n_goals_input": n_goals_input, "n_goals": scenario.G,
             "n_robots": scenario.n_robots, "num_envs": res.num_envs, "seed": seed, "wall_s": res.wall_s,
             "steps_per_env": res.steps, "v_max": scenario.robot.v_max, "interrupted": res.interrupted, **metrics}
 
@@ -70,8 +51,9 @@ def summarize(res: ProtocolResult, scenario: ScenarioConfig, method: str, n_goal
 def write_outputs(out: Path, results: dict, log: EpisodeLog, description: dict[str, str],
                   training_csv: Path | None = None) -> dict[str, Path]:
     out.mkdir(parents=True, exist_ok=True)
-    _write_json(out / "results.json", results)
+    write_json(out / "results.json", results)
     log.write_csv(out / "episodes.csv")
+    log.write_world(out / "world.json")
     log.write_trajectories(out / "trajectories.npz")
     fig = out / "figures"
     f5, f6, f7 = "fig5_metrics.png", "fig6_collisions.png", "fig7_collision_map.png"
@@ -95,19 +77,20 @@ def write_outputs(out: Path, results: dict, log: EpisodeLog, description: dict[s
 
 def evaluate(policy_spec: str | Policy, scenario: str | ScenarioConfig, sim_hours: float, out: str | Path | None,
              num_envs: int = 32, seed: int = 0, device: str | torch.device = "cpu", progress: bool = False,
-             n_goals_input: int | None = None, method: str | None = None) -> dict:
+             n_goals_input: int | None = None, method: str | None = None,
+             baselines: BaselineConfig | None = None) -> dict:
     """Run the protocol and, if ``out`` is given, write results.json, the logs, figures and report."""
     scen = scenario if isinstance(scenario, ScenarioConfig) else load_scenario(scenario)
     if isinstance(policy_spec, str):
-        policy, about = make_policy(policy_spec, scen, seed=seed, device=device)
+        policy, about = make_policy(policy_spec, scen, seed=seed, device=device, baselines=baselines)
     else:
         policy, about = policy_spec, getattr(policy_spec, "description", policy_spec.name)
-    n_in = n_goals_input or getattr(policy, "n_goals_input", None) or scen.n_robots
+    n_in = n_goals_input or policy.n_goals_input or scen.G
     res = run_protocol(policy, scen, sim_hours, num_envs=num_envs, seed=seed, device=device, progress=progress)
     results = summarize(res, scen, method or policy.name, n_in, seed)
     if out is not None:
         description = {"policy": f"{results['method']}: {about}", "scenario": f"{scen.name}: {scen.description}",
-                       "robots / goals": f"{scen.n_robots} / {scen.n_robots}",
+                       "robots / goals": f"{scen.n_robots} / {scen.G}",
                        "protocol": f"{sim_hours} simulated h over {num_envs} envs; every episode started within "
                                    "the budget is counted; argmax actions",
                        "goals input N_i": str(n_in), "v_max for the metrics": f"{scen.robot.v_max} m/s"}
@@ -120,12 +103,13 @@ def markdown_table(results: list[dict], with_paper: bool = False) -> str:
     rows = list(results)
     if with_paper:
         rows += [{"method": k, **v} for k, v in PAPER_TABLE3.items()]
-    head = "| method | " + " | ".join(label for _, label, _ in TABLE_COLUMNS) + " |"
-    sep = "|---|" + "---:|" * len(TABLE_COLUMNS)
+    columns = table_columns()
+    head = "| method | " + " | ".join(label for _, label, _ in columns) + " |"
+    sep = "|---|" + "---:|" * len(columns)
     lines = [head, sep]
     for r in rows:
         cells = []
-        for key, _, scale in TABLE_COLUMNS:
+        for key, _, scale in columns:
             v = r.get(key)
             if v is None or (isinstance(v, float) and not math.isfinite(v)):
                 cells.append("-")
@@ -160,7 +144,5 @@ def compare(run_dirs: list[str | Path], out: str | Path | None = None, with_pape
         plots.fig5_metric_bars(results, out / "fig5_metrics.png")
         logs = {r["method"]: read_episode_csv(Path(d) / "episodes.csv") for r, d in zip(results, run_dirs)}
         plots.fig7_collision_map(logs, out / "fig7_collision_map.png")
-        tmp = out / ".table.md.tmp"
-        tmp.write_text(table + "\n")
-        os.replace(tmp, out / "table.md")
+        write_text(out / "table.md", table + "\n")
     return table

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import torch
 
+from mrtanav.env.task import TaskSpec
 from mrtanav.policies.base import Observation, PolicyOutput, batch_dims, flatten_obs
 from mrtanav.policies.networks import NetworkConfig, PaperActorCritic
 
@@ -32,18 +33,22 @@ class ActorCriticPolicy:
     """
 
     name = "mrta-ppo"
+    n_goals_input: int | None = None  # it sees every goal (N_i = G)
 
-    def __init__(self, net: PaperActorCritic, generator: torch.Generator | None = None):
+    def __init__(self, net: PaperActorCritic, generator: torch.Generator | None = None,
+                 task: TaskSpec | None = None):
         self.net, self.K = net, net.K
         self.generator = generator
+        self.task = task or TaskSpec("mrta")
 
     @classmethod
     def build(cls, n_robots: int, q: int, beams: int, K: int, cfg: NetworkConfig | None = None,
-              seed: int = 0, device: str | torch.device = "cpu") -> ActorCriticPolicy:
-        net = PaperActorCritic(n_robots, q, beams, K, cfg, seed=seed).to(device)
+              seed: int = 0, device: str | torch.device = "cpu", n_goals: int | None = None,
+              task: TaskSpec | None = None) -> ActorCriticPolicy:
+        net = PaperActorCritic(n_robots, q, beams, K, cfg, seed=seed, n_goals=n_goals).to(device)
         gen = torch.Generator(device=device)
         gen.manual_seed(seed)
-        return cls(net, gen)
+        return cls(net, gen, task)
 
     @property
     def device(self) -> torch.device:

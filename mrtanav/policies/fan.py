@@ -25,9 +25,9 @@ from dataclasses import dataclass
 
 import torch
 
-from mrtanav.env.navigation import LIDAR_CENTRE
+from mrtanav.env.tasks.navigation import LIDAR_CENTRE
 from mrtanav.policies.base import Observation, PolicyOutput
-from mrtanav.policies.long import LongPolicy
+from mrtanav.policies.long import LongPolicy, navigation_task
 from mrtanav.utils.config import spec
 
 PID, SAFE, RL = 0, 1, 2
@@ -72,12 +72,11 @@ class FanPolicy:
 
     name = "fan"
     n_goals_input = 1
-    continuous = True
-    K = 0
 
     def __init__(self, long: LongPolicy, lidar_norm: float, v_scale: float, w_scale: float,
                  cfg: FanConfig | None = None, assignment: str = "index"):
-        self.long, self.cfg, self.assignment = long, cfg or FanConfig(), assignment
+        self.long, self.cfg = long, cfg or FanConfig()
+        self.task = navigation_task(assignment, long.net.frames)
         self.lidar_norm, self.v_scale, self.w_scale = lidar_norm, v_scale, w_scale
         self.last_mode: torch.Tensor | None = None  # (B, N) sub-policy of the last call
 

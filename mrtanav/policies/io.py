@@ -11,6 +11,7 @@ from pathlib import Path
 
 import torch
 
+from mrtanav.env.task import TaskSpec
 from mrtanav.policies.actor_critic import ActorCriticPolicy
 from mrtanav.policies.long import LongActorCritic, LongPolicy
 from mrtanav.policies.networks import NetworkConfig, PaperActorCritic
@@ -18,7 +19,8 @@ from mrtanav.utils.config import from_dict, to_dict
 from mrtanav.utils.tensorfile import TensorFileError, read_tensors, write_tensors
 
 POLICY_FORMAT = "mrtanav-policy-v1"
-CHECKPOINT_FORMAT = "mrtanav-checkpoint-v1"
+CHECKPOINT_FORMAT = "mrtanav-checkpoint-v2"  # v2: the task seam (environment state by task)
+OLD_CHECKPOINT_FORMATS = ("mrtanav-checkpoint-v1",)  # their weights still load as policies
 
 
 Net = PaperActorCritic | LongActorCritic
@@ -31,8 +33,8 @@ def policy_tensors(net: Net, weights: dict[str, torch.Tensor] | None = None
     if isinstance(net, LongActorCritic):
         meta = net.describe()
     else:
-        meta = {"kind": "mrta", "n_robots": net.n_robots, "q": net.q, "beams": net.beams, "K": net.K,
-                "network": to_dict(net.cfg)}
+        meta = {"kind": "mrta", "n_robots": net.n_robots, "n_goals": net.n_goals, "q": net.q, "beams": net.beams,
+                "K": net.K, "network": to_dict(net.cfg)}
     weights = net.state_dict() if weights is None else weights
     return {f"model/{k}": v for k, v in weights.items()}, {"policy": json.dumps(meta)}
 
@@ -47,7 +49,8 @@ def build_from(tensors: dict[str, torch.Tensor], meta: dict[str, str], path: Pat
                                        squash=bool(info.get("squash", True)))
         elif kind == "mrta":
             net = PaperActorCritic(int(info["n_robots"]), int(info["q"]), int(info["beams"]), int(info["K"]),
-                                   from_dict(NetworkConfig, info["network"], "network"))
+                                   from_dict(NetworkConfig, info["network"], "network"),
+                                   n_goals=int(info.get("n_goals", info["n_robots"])))  # older files: G = N
         else:
             raise ValueError(f"unknown policy kind {kind!r} (known: 'mrta', 'long')")
     except (KeyError, ValueError, TypeError) as err:
@@ -60,18 +63,43 @@ def build_from(tensors: dict[str, torch.Tensor], meta: dict[str, str], path: Pat
     return net.to(device)
 
 
-def save_policy(path: str | Path, net: Net, extra: dict[str, str] | None = None) -> None:
+def save_policy(path: str | Path, net: Net, extra: dict[str, str] | None = None,
+                task: TaskSpec | None = None) -> None:
+    """Write the policy file; ``task`` (the task it was trained in) is recorded when it is not the
+    network kind's default (``mrta`` for the paper network)."""
     tensors, meta = policy_tensors(net)
+    if task is not None:
+        meta["task"] = task_json(task)
     write_tensors(path, tensors, {**meta, **(extra or {})}, POLICY_FORMAT)
+
+
+def task_json(task: TaskSpec) -> str:
+    """The task name and its JSON-representable options (others fall back to the task's defaults)."""
+    opts = {k: v for k, v in task.options.items() if isinstance(v, (str, int, float, bool))}
+    return json.dumps({"name": task.name, "options": opts})
+
+
+def read_task(meta: dict[str, str], path: Path | str) -> TaskSpec | None:
+    if "task" not in meta:
+        return None
+    try:
+        data = json.loads(meta["task"])
+        return TaskSpec(str(data["name"]), dict(data.get("options", {})))
+    except (KeyError, ValueError, TypeError) as err:
+        raise TensorFileError(f"{path}: task description invalid ({err})") from None
 
 
 def load_policy(path: str | Path, device: str | torch.device = "cpu", seed: int = 0
                 ) -> ActorCriticPolicy | LongPolicy:
     """An :class:`ActorCriticPolicy` (or :class:`LongPolicy`) from a policy file or a checkpoint."""
-    tensors, meta = read_tensors(path, (POLICY_FORMAT, CHECKPOINT_FORMAT))
+    tensors, meta = read_tensors(path, (POLICY_FORMAT, CHECKPOINT_FORMAT, *OLD_CHECKPOINT_FORMATS))
     net = build_from(tensors, meta, path, device)
+    task = read_task(meta, path)
     gen = torch.Generator(device=device)
     gen.manual_seed(seed)
     if isinstance(net, LongActorCritic):
-        return LongPolicy(net, gen)
-    return ActorCriticPolicy(net, gen)
+        policy = LongPolicy(net, gen)
+        if task is not None:
+            policy.task = task
+        return policy
+    return ActorCriticPolicy(net, gen, task)

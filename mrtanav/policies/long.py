@@ -14,7 +14,7 @@ Network (their Fig. 3), actor and critic with separate trunks of the same shape:
   behind it (docs/fidelity.md).
 
 Actions are the normalised (v, w) the navigation environment takes
-(:class:`~mrtanav.env.navigation.NavigationVecEnv`). Training samples a ~ N(mu, sigma) and sends
+(:class:`~mrtanav.env.tasks.navigation.NavigationTask`). Training samples a ~ N(mu, sigma) and sends
 it clipped to [0, 1] x [-1, 1] while PPO uses the log-probability of the unclipped sample (as in
 Long et al.'s code); evaluation sends the mean, clipped. Long's observation uses the goal and nothing else
 about the task: each robot needs a pre-assigned goal, so ``n_goals_input = 1`` and TAI = 0 (Eq. 14).
@@ -27,9 +27,15 @@ import math
 import torch
 from torch import nn
 
+from mrtanav.env.task import TaskSpec
 from mrtanav.policies.base import Observation, PolicyOutput, batch_dims, flatten_obs
 
 FRAMES, CONV_CH, FC1, FC2 = 3, 32, 256, 128
+
+
+def navigation_task(assignment: str = "index", frames: int = FRAMES, **options) -> TaskSpec:
+    """The task the navigation baselines act in: pre-assigned goals by ``assignment``."""
+    return TaskSpec("navigation", {"assignment": assignment, "frames": frames, **options})
 
 
 def _trunk(frames: int, beams: int) -> nn.ModuleDict:
@@ -107,11 +113,10 @@ class LongPolicy:
 
     name = "long"
     n_goals_input = 1
-    continuous = True
-    K = 0
 
     def __init__(self, net: LongActorCritic, generator: torch.Generator | None = None, assignment: str = "index"):
-        self.net, self.generator, self.assignment = net, generator, assignment
+        self.net, self.generator = net, generator
+        self.task = navigation_task(assignment, net.frames)
 
     @classmethod
     def build(cls, beams: int = 360, seed: int = 0, device: str | torch.device = "cpu",

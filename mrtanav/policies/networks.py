@@ -55,21 +55,23 @@ def _orthogonal(shape_out_in: tuple[int, int], gain: float, gen: torch.Generator
 
 
 class PaperActorCritic(nn.Module):
-    """pi_theta and V_phi of Fig. 1-2 for ``n_robots`` robots, ``q`` frames, ``beams`` lidar beams.
+    """pi_theta and V_phi of Fig. 1-2 for ``n_robots`` robots, ``q`` frames, ``beams`` lidar beams
+    and ``n_goals`` goals (default ``n_robots``, as the paper).
 
     ``forward(obs)`` takes flat observations (M, ...) and returns logits (M, 2, K) and values (M,).
     """
 
     def __init__(self, n_robots: int, q: int, beams: int, K: int, cfg: NetworkConfig | None = None,
-                 seed: int = 0):
+                 seed: int = 0, n_goals: int | None = None):
         super().__init__()
         cfg = cfg or NetworkConfig()
         self.n_robots, self.q, self.beams, self.K, self.cfg = n_robots, q, beams, K, cfg
+        self.n_goals = n_robots if n_goals is None else int(n_goals)  # G (the paper: G = N)
         self.L1 = conv_out_len(beams, CONV1_K, CONV1_S)
         self.L2 = conv_out_len(self.L1, CONV2_K, CONV2_S)
         if self.L2 < 1:
             raise ValueError(f"{beams} lidar beams are too few for the two convolutions")
-        goal_in = q * 2 * n_robots  # one robot's goal frames: q x (distance, heading) x G goals
+        goal_in = q * 2 * self.n_goals  # one robot's goal frames: q x (distance, heading) x G goals
         trunk_in = cfg.laser_width + OTHER_WIDTH * (n_robots - 1) + goal_in + 3
         shapes = {  # (in, out) of every trunk layer; stored as (2, in, out)
             "conv1": (q * CONV1_K, CONV_CH), "conv2": (CONV_CH * CONV2_K, CONV_CH),

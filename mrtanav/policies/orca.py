@@ -29,6 +29,7 @@ from dataclasses import dataclass
 
 import torch
 
+from mrtanav.env.task import TaskSpec
 from mrtanav.policies.base import PolicyOutput
 from mrtanav.utils.config import spec
 
@@ -181,11 +182,10 @@ class AssignmentORCAPolicy:
     """
 
     n_goals_input = 1
-    continuous = True
-    K = 0
 
     def __init__(self, assignment: str, controller: ORCAController):
-        self.assignment, self.controller = assignment, controller
+        self.controller = controller
+        self.task = TaskSpec("navigation", {"assignment": assignment})
         self.name = f"{assignment}-orca"
 
     @torch.no_grad()

@@ -2,18 +2,21 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import torch
+import yaml
 
 from mrtanav.env.assignment import MODES
 from mrtanav.env.config import ScenarioConfig
 from mrtanav.policies.base import Policy
 from mrtanav.policies.fan import FanConfig, FanPolicy
 from mrtanav.policies.io import load_policy
-from mrtanav.policies.long import LongPolicy
+from mrtanav.policies.long import LongPolicy, navigation_task
 from mrtanav.policies.orca import AssignmentORCAPolicy, ORCAConfig, ORCAController
 from mrtanav.policies.scripted import NearestGoalPolicy, RandomPolicy
+from mrtanav.utils.config import ConfigError, from_dict
 
 BUILTIN = {
     "pretrained": "the shipped end-to-end MRTA policy (mrtanav/pretrained, see its MODEL_CARD.md); argmax",
@@ -38,13 +41,40 @@ def policy_names() -> list[str]:
     return sorted(BUILTIN)
 
 
-def _navigation(spec: str, scenario: ScenarioConfig, seed: int, device: str | torch.device
-                ) -> tuple[Policy, str] | None:
+@dataclass(frozen=True)
+class BaselineConfig:
+    """Settings of the classical and hybrid baselines (``--baseline-config FILE.yaml``: sections
+    ``fan`` and ``orca``, every key validated)."""
+
+    fan: FanConfig = field(default_factory=FanConfig)
+    orca: ORCAConfig = field(default_factory=ORCAConfig)
+
+
+def load_baseline_config(source: str | Path | dict | BaselineConfig | None) -> BaselineConfig:
+    """A :class:`BaselineConfig` from a YAML file, a dict or None (defaults)."""
+    if source is None or isinstance(source, BaselineConfig):
+        return source or BaselineConfig()
+    if isinstance(source, dict):
+        return from_dict(BaselineConfig, source)
+    path = Path(source)
+    if not path.is_file():
+        raise ConfigError(f"baseline config {str(path)!r} is not a file")
+    try:
+        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except (yaml.YAMLError, UnicodeDecodeError) as err:
+        raise ConfigError(f"{path}: not a valid YAML file ({type(err).__name__})") from None
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path}: expected a mapping with sections 'fan' and/or 'orca'")
+    return from_dict(BaselineConfig, data)
+
+
+def _navigation(spec: str, scenario: ScenarioConfig, seed: int, device: str | torch.device,
+                baselines: BaselineConfig) -> tuple[Policy, str] | None:
     """``long[-mode]``, ``fan[-mode]`` and ``<mode>-orca``; None for other names."""
     base, _, mode = spec.partition("-")
     r = scenario.robot
     if spec.endswith("-orca") and base in MODES:
-        ctrl = ORCAController(ORCAConfig(), r.v_max, r.w_max, r.v_scale, r.w_scale, scenario.task.dt)
+        ctrl = ORCAController(baselines.orca, r.v_max, r.w_max, r.v_scale, r.w_scale, scenario.task.dt)
         about = BUILTIN.get(spec, f"classical: centralised {base} assignment + ORCA; PRIVILEGED")
         return AssignmentORCAPolicy(base, ctrl), about
     if base not in NAVIGATION or ("-" in spec and mode not in MODES):
@@ -63,22 +93,23 @@ def _navigation(spec: str, scenario: ScenarioConfig, seed: int, device: str | to
              f"Fan et al. 2020 hybrid (PID / safe policy / RL policy switched on lidar and goal distance) around "
              f"the shipped long policy; goals pre-assigned {how}")
     if base == "long":
-        long.assignment, long.name = mode, spec
+        long.task, long.name = navigation_task(mode, long.net.frames), spec
         return long, about
-    fan = FanPolicy(long, scenario.observation.lidar_norm, r.v_scale, r.w_scale, FanConfig(), assignment=mode)
+    fan = FanPolicy(long, scenario.observation.lidar_norm, r.v_scale, r.w_scale, baselines.fan, assignment=mode)
     fan.name = spec
     return fan, about
 
 
-def make_policy(spec: str, scenario: ScenarioConfig, seed: int = 0,
-                device: str | torch.device = "cpu") -> tuple[Policy, str]:
+def make_policy(spec: str, scenario: ScenarioConfig, seed: int = 0, device: str | torch.device = "cpu",
+                baselines: BaselineConfig | None = None) -> tuple[Policy, str]:
     """The controller for ``spec`` and a one-line description of it.
 
-    A learned policy must have been trained for the scenario's number of robots, frames, lidar
-    beams and classes per head; otherwise the error names the mismatch.
+    A learned policy must have been trained for the scenario's number of robots and goals,
+    frames, lidar beams and classes per head; otherwise the error names the mismatch.
+    ``baselines`` sets the Fan et al. and ORCA constants (default: :class:`BaselineConfig`).
     """
     K = scenario.task.K
-    nav = _navigation(spec, scenario, seed, device)
+    nav = _navigation(spec, scenario, seed, device, baselines or BaselineConfig())
     if nav is not None:
         return nav
     if spec == "random":
@@ -91,7 +122,7 @@ def make_policy(spec: str, scenario: ScenarioConfig, seed: int = 0,
         if not POLICY_FILE.exists():
             raise ValueError(f"no shipped policy at {POLICY_FILE}; train one (`mrtanav train fast ...`) "
                              "and pass its policy.safetensors")
-        policy, _ = make_policy(str(POLICY_FILE), scenario, seed, device)
+        policy, _ = make_policy(str(POLICY_FILE), scenario, seed, device, baselines)
         policy.name = "pretrained"
         return policy, BUILTIN["pretrained"]
     path = Path(spec)
@@ -105,8 +136,9 @@ def make_policy(spec: str, scenario: ScenarioConfig, seed: int = 0,
         policy.name = path.stem if path.stem not in ("policy", "checkpoint") else path.parent.name or path.stem
         return policy, f"Long et al. policy from {path}; goals pre-assigned by index; mean actions"
     net = policy.net
-    want = {"n_robots": scenario.n_robots, "q": scenario.observation.q, "beams": scenario.lidar.beams, "K": K}
-    have = {"n_robots": net.n_robots, "q": net.q, "beams": net.beams, "K": net.K}
+    want = {"n_robots": scenario.n_robots, "n_goals": scenario.G, "q": scenario.observation.q,
+            "beams": scenario.lidar.beams, "K": K}
+    have = {"n_robots": net.n_robots, "n_goals": net.n_goals, "q": net.q, "beams": net.beams, "K": net.K}
     bad = [f"{k} {have[k]} (scenario: {want[k]})" for k in want if want[k] != have[k]]
     if bad:
         raise ValueError(f"{path}: the policy was trained for a different setting: " + ", ".join(bad))

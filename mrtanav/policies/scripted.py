@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import torch
 
+from mrtanav.env.task import TaskSpec
 from mrtanav.policies.base import Observation, PolicyOutput, batch_dims
 
 
@@ -17,6 +18,7 @@ class RandomPolicy:
 
     name = "random"
     n_goals_input = 1  # it sees no goal, so it allocates nothing: TAI = 0 (Eq. 14)
+    task = TaskSpec("mrta")
 
     def __init__(self, K: int = 17, seed: int | None = None, device: str | torch.device = "cpu"):
         self.K = K
@@ -39,6 +41,8 @@ class NearestGoalPolicy:
     """
 
     name = "nearest-goal"
+    n_goals_input: int | None = None
+    task = TaskSpec("mrta")
 
     def __init__(self, K: int = 17, heading_norm: float = torch.pi, gain: float = 2.0):
         self.K, self.heading_norm, self.gain = K, heading_norm, gain

@@ -156,6 +156,32 @@ class Simulator:
         return self.lidar.measure(self.scan_hits(env_idx), generator, fn)
 
     # ------------------------------------------------------------------ state
+    STATE = ("poses", "velocity", "circles", "circle_valid", "mover_pos", "mover_vel", "mover_target")
+
+    def state_dict(self) -> dict[str, torch.Tensor]:
+        """The dynamic state (copies): robots, per-env circles, movers and the lidar's noise pool."""
+        state = {k: getattr(self, k).clone() for k in self.STATE}
+        lidar = self.lidar.state_dict()
+        state["lidar_pool_age"] = torch.tensor(int(lidar["pool_age"]))
+        if lidar["pool"] is not None:
+            state["lidar_pool"] = lidar["pool"].clone()
+        return state
+
+    def load_state_dict(self, state: dict[str, torch.Tensor]) -> None:
+        """Restore a :meth:`state_dict` of a simulator of the same size; mismatches raise ValueError."""
+        for k in self.STATE:
+            cur = getattr(self, k)
+            if k not in state or tuple(state[k].shape) != tuple(cur.shape) or state[k].dtype != cur.dtype:
+                raise ValueError(f"simulator state {k!r} is missing or has another shape/dtype than "
+                                 f"{tuple(cur.shape)} {cur.dtype}")
+        if "lidar_pool_age" not in state:
+            raise ValueError("simulator state 'lidar_pool_age' is missing")
+        for k in self.STATE:
+            setattr(self, k, state[k].to(self.device).clone())
+        pool = state.get("lidar_pool")
+        self.lidar.load_state_dict({"pool": None if pool is None else pool.to(self.device).clone(),
+                                    "pool_age": int(state["lidar_pool_age"])})
+
     def reset_envs(self, mask: torch.Tensor, poses: torch.Tensor) -> None:
         """Put the robots of environments ``mask`` (B,) at ``poses`` (B, N, 3); zero their velocity
         and restart their moving obstacles."""

@@ -18,7 +18,7 @@ from typing import Any
 import torch
 import yaml
 
-from mrtanav.policies.io import CHECKPOINT_FORMAT, Net, policy_tensors
+from mrtanav.policies.io import CHECKPOINT_FORMAT, OLD_CHECKPOINT_FORMATS, Net, policy_tensors
 from mrtanav.train.config import TrainConfig, load_train_config
 from mrtanav.utils.config import ConfigError, to_dict
 from mrtanav.utils.tensorfile import TensorFileError, read_tensors, write_tensors
@@ -64,7 +64,7 @@ def save_checkpoint(path: str | Path, cfg: TrainConfig, net: Net, weights: dict[
     optim, groups = optimizer_tensors(optim_state)
     tensors = {**model, **optim, **{f"env/{k}": v for k, v in env_state.items()},
                **{f"rng/{k}": v for k, v in rng.items()}}
-    meta = {**policy_meta, "config": yaml.safe_dump(to_dict(cfg), sort_keys=False), "param_groups": groups,
+    meta = {**policy_meta, "config": yaml.safe_dump(to_dict(cfg.resolved()), sort_keys=False), "param_groups": groups,
             "counters": json.dumps(vars(counters))}
     write_tensors(path, tensors, meta, CHECKPOINT_FORMAT)
 
@@ -81,8 +81,17 @@ class Checkpoint:
 
 
 def read_checkpoint(path: str | Path) -> Checkpoint:
-    """Read and verify a checkpoint; raises :class:`TensorFileError` with the reason."""
-    tensors, meta = read_tensors(path, CHECKPOINT_FORMAT)
+    """Read and verify a checkpoint; raises :class:`TensorFileError` with the reason.
+
+    Checkpoints of an older format (v1, before the task seam stored the environment by task) are
+    refused with a message: their environment state cannot be restored exactly, but their
+    weights still load as a policy (``--init-from`` or ``mrtanav eval --policy``).
+    """
+    tensors, meta = read_tensors(path, (CHECKPOINT_FORMAT, *OLD_CHECKPOINT_FORMATS))
+    if meta.get("format") in OLD_CHECKPOINT_FORMATS:
+        raise TensorFileError(f"{path}: a {meta['format']} checkpoint from an older mrtanav; its environment state "
+                              "cannot be resumed by this version. Start a new run, optionally from its weights "
+                              f"(--init-from {path}); evaluating it with --policy still works")
     try:
         cfg = load_train_config(yaml.safe_load(meta["config"]))
         counters = Counters(**json.loads(meta["counters"]))

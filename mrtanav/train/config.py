@@ -16,7 +16,8 @@ import yaml
 
 from mrtanav.env.assignment import MODES
 from mrtanav.env.config import ScenarioConfig, load_scenario
-from mrtanav.env.navigation import NavigationRewardConfig
+from mrtanav.env.tasks.navigation import NavigationRewardConfig
+from mrtanav.policies.methods import METHODS, get_method
 from mrtanav.policies.networks import NetworkConfig
 from mrtanav.utils.config import ConfigError, from_dict, spec, to_dict
 
@@ -84,13 +85,20 @@ class LongNetworkConfig:
 class TrainConfig:
     name: str = spec("custom")
     description: str = spec("")
-    method: str = spec("mrta", choices=("mrta", "long"),
-                       doc="mrta: the paper's networks on the MRTA task; long: Long et al., pre-assigned goals")
+    method: str = spec("mrta", doc="a registered method (mrtanav.policies.methods): mrta = the paper's networks on "
+                                   "the MRTA task; long = Long et al., pre-assigned goals")
     env: EnvConfig = field(default_factory=EnvConfig)
     ppo: PPOConfig = field(default_factory=PPOConfig)
     network: NetworkConfig = field(default_factory=NetworkConfig)
     long_network: LongNetworkConfig = field(default_factory=LongNetworkConfig)
     run: RunConfig = field(default_factory=RunConfig)
+    resolved_scenario: dict[str, Any] | None = spec(
+        None, doc="every value of the scenario this run trains on (written when a run starts); when given, the "
+                  "named scenario with its overrides must still resolve to exactly these values")
+
+    def __post_init__(self) -> None:
+        if self.method not in METHODS:
+            raise ConfigError(f"method: {self.method!r} is not a registered method; choose one of {sorted(METHODS)}")
 
     def scenario(self) -> ScenarioConfig:
         """The validated scenario with ``env.overrides`` applied."""
@@ -100,6 +108,13 @@ class TrainConfig:
             raise ConfigError(f"env: {err}") from None
         except FileNotFoundError as err:
             raise ConfigError(f"env.scenario: {err}") from None
+
+    def resolved(self) -> TrainConfig:
+        """This config with ``resolved_scenario`` filled in (what run records store)."""
+        return replace(self, resolved_scenario=to_dict(self.scenario()))
+
+    def method_object(self):  # noqa: ANN201 - a mrtanav.policies.methods.Method
+        return get_method(self.method)
 
     def with_run(self, **changes: Any) -> TrainConfig:
         """A copy with ``run`` fields replaced (``None`` values are ignored), validated."""
@@ -131,7 +146,13 @@ def load_train_config(config: str | Path | dict | TrainConfig) -> TrainConfig:
                 raise ConfigError(f"{path}: expected a mapping at the top level")
             data.setdefault("name", path.stem)
         cfg = from_dict(TrainConfig, data)
-    cfg.scenario()  # validate the scenario and overrides now, not at the first step
+    scen = cfg.scenario()  # validate the scenario and overrides now, not at the first step
+    if cfg.resolved_scenario is not None and cfg.resolved_scenario != to_dict(scen):
+        from mrtanav.train.diff import differences
+
+        diff = differences(cfg.resolved_scenario, to_dict(scen), "resolved_scenario.", ("recorded", "now"))
+        raise ConfigError(f"env.scenario {cfg.env.scenario!r} no longer resolves to the recorded resolved_scenario: "
+                          + "; ".join(diff[:4]))
     if cfg.ppo.microbatch_size > cfg.ppo.minibatch_size:
         cfg = replace(cfg, ppo=replace(cfg.ppo, microbatch_size=cfg.ppo.minibatch_size))
     return cfg

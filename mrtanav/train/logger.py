@@ -6,13 +6,22 @@ import csv
 import math
 from pathlib import Path
 
-COLUMNS = (
-    "iteration", "robot_steps", "samples", "wall_time_s", "episodes", "episode_reward", "episode_r_d",
-    "episode_r_col", "episode_r_o", "episode_r_t", "episode_length", "success_rate", "collision_rate",
-    "category_a_rate", "category_b_rate", "category_c_rate", "timeout_rate", "policy_loss", "value_loss",
-    "entropy", "approx_kl", "clip_fraction", "explained_variance", "learning_rate", "samples_per_s",
-    "rollout_s", "update_s",
+from mrtanav.utils.files import write_csv
+
+HEAD = ("iteration", "robot_steps", "samples", "wall_time_s", "episodes", "episode_reward")
+TAIL = (
+    "episode_length", "success_rate", "collision_rate", "category_a_rate", "category_b_rate", "category_c_rate",
+    "timeout_rate", "policy_loss", "value_loss", "entropy", "approx_kl", "clip_fraction", "explained_variance",
+    "learning_rate", "samples_per_s", "rollout_s", "update_s",
 )
+
+
+def columns(reward_terms: tuple[str, ...] = ("r_d", "r_col", "r_o", "r_t")) -> tuple[str, ...]:
+    """progress.csv columns: one ``episode_<term>`` per reward term of the task."""
+    return HEAD + tuple(f"episode_{k}" for k in reward_terms) + TAIL
+
+
+COLUMNS = columns()  # the paper task's columns
 
 
 def _fmt(v: float | int | None) -> str:
@@ -27,15 +36,17 @@ class TrainLogger:
     match the resumed run."""
 
     def __init__(self, out: Path, total_steps: int, start_iteration: int, start_steps: int,
-                 quiet: bool = False, hparams_text: str | None = None, tensorboard: bool = True):
+                 quiet: bool = False, hparams_text: str | None = None, tensorboard: bool = True,
+                 reward_terms: tuple[str, ...] = ("r_d", "r_col", "r_o", "r_t")):
         self.out = Path(out)
+        self.columns = columns(tuple(reward_terms))
         self.csv_path = self.out / "progress.csv"
         self._trim_csv(start_iteration)
         new = not self.csv_path.exists()
         self._fh = open(self.csv_path, "a", newline="")
         self._csv = csv.writer(self._fh)
         if new:
-            self._csv.writerow(COLUMNS)
+            self._csv.writerow(self.columns)
             self._fh.flush()
         self.tb = None
         if tensorboard:
@@ -56,22 +67,19 @@ class TrainLogger:
             return
         with open(self.csv_path, newline="") as fh:
             rows = list(csv.reader(fh))
-        if not rows or tuple(rows[0]) != COLUMNS:
+        if not rows or tuple(rows[0]) != self.columns:
             raise ValueError(f"{self.csv_path} exists but is not a progress log of this version; "
                              "move it away or choose another --out")
         kept = [rows[0]] + [r for r in rows[1:] if r and int(r[0]) <= keep_through]
         if len(kept) != len(rows):
-            tmp = self.csv_path.with_suffix(".csv.tmp")
-            with open(tmp, "w", newline="") as fh:
-                csv.writer(fh).writerows(kept)
-            tmp.replace(self.csv_path)
+            write_csv(self.csv_path, kept[0], kept[1:])
 
     def log(self, row: dict[str, float | int]) -> None:
-        self._csv.writerow([_fmt(row.get(c)) for c in COLUMNS])
+        self._csv.writerow([_fmt(row.get(c)) for c in self.columns])
         self._fh.flush()
         it = int(row["iteration"])
         if self.tb is not None:
-            for c in COLUMNS[1:]:
+            for c in self.columns[1:]:
                 v = row.get(c)
                 if v is not None and not (isinstance(v, float) and math.isnan(v)):
                     self.tb.add_scalar(f"train/{c}", v, it)

@@ -17,13 +17,10 @@ from typing import Any
 
 import torch
 
-from mrtanav.env.episode import COLLISION, REWARD_TERMS, SUCCESS, TIMEOUT
-from mrtanav.env.navigation import NavigationVecEnv
+from mrtanav.env.episode import COLLISION, SUCCESS, TIMEOUT
 from mrtanav.env.rules import CAT_A, CAT_B, CAT_C
-from mrtanav.env.vec_env import MRTAVecEnv
-from mrtanav.policies.actor_critic import ActorCriticPolicy
-from mrtanav.policies.base import Observation
-from mrtanav.policies.long import LongPolicy
+from mrtanav.env.vec_env import BatchedEnv
+from mrtanav.policies.base import LearnedPolicy, Observation
 
 
 class RolloutBuffer:
@@ -58,8 +55,9 @@ class EpisodeStats:
 
     def add(self, ep: dict[str, torch.Tensor]) -> None:
         self.parts["return"].append(ep["return"].mean(-1))  # mean over robots
-        for k in REWARD_TERMS:
-            self.parts[f"return_{k}"].append(ep[f"return_{k}"].mean(-1))
+        for k in ep:  # the task's reward terms (return_<term>)
+            if k.startswith("return_"):
+                self.parts[k].append(ep[k].mean(-1))
         self.parts["length"].append(ep["length"].float())
         self.parts["outcome"].append(ep["outcome"])
         self.parts["category"].append(ep["category"])
@@ -71,8 +69,9 @@ class EpisodeStats:
         cat = {k: torch.cat(v) for k, v in self.parts.items()}
         out = {"episodes": float(cat["outcome"].numel())}
         out["episode_reward"] = cat["return"].mean().item()
-        for k in REWARD_TERMS:
-            out[f"episode_{k}"] = cat[f"return_{k}"].mean().item()
+        for k in cat:
+            if k.startswith("return_"):
+                out[f"episode_{k[len('return_'):]}"] = cat[k].mean().item()
         out["episode_length"] = cat["length"].mean().item()
         for name, code in (("success_rate", SUCCESS), ("collision_rate", COLLISION), ("timeout_rate", TIMEOUT)):
             out[name] = (cat["outcome"] == code).float().mean().item()
@@ -82,7 +81,7 @@ class EpisodeStats:
 
 
 @torch.no_grad()
-def collect(env: MRTAVecEnv | NavigationVecEnv, policy: ActorCriticPolicy | LongPolicy, buf: RolloutBuffer,
+def collect(env: BatchedEnv, policy: LearnedPolicy, buf: RolloutBuffer,
             obs: Observation, reward_scale: float = 1.0, bootstrap_truncated: bool = True
             ) -> tuple[Observation, EpisodeStats]:
     """Run ``policy`` (sampling) for ``buf.T`` steps from ``obs``; returns the next obs and stats."""

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import os
 import signal
 import threading
 from collections.abc import Callable
@@ -13,9 +12,11 @@ import yaml
 
 from mrtanav.train.checkpoint import CHECKPOINT_NAME, read_checkpoint
 from mrtanav.train.config import TrainConfig, load_train_config
+from mrtanav.train.diff import differences
 from mrtanav.train.logger import TrainLogger
 from mrtanav.train.trainer import Snapshot, Trainer
 from mrtanav.utils.config import to_dict
+from mrtanav.utils.files import write_text
 
 # run settings that may change when a run is resumed; everything else must match the checkpoint
 RESUMABLE = ("total_steps", "device", "threads", "checkpoint_every", "init_from")
@@ -23,17 +24,6 @@ RESUMABLE = ("total_steps", "device", "threads", "checkpoint_every", "init_from"
 
 class TrainError(ValueError):
     """A training session cannot start (bad output folder, missing checkpoint, config mismatch)."""
-
-
-def _differences(a: dict, b: dict, prefix: str = "") -> list[str]:
-    out = []
-    for k in sorted(set(a) | set(b)):
-        key = f"{prefix}{k}"
-        if isinstance(a.get(k), dict) and isinstance(b.get(k), dict):
-            out += _differences(a[k], b[k], key + ".")
-        elif a.get(k) != b.get(k):
-            out.append(f"{key}: checkpoint {a.get(k)!r} vs given {b.get(k)!r}")
-    return out
 
 
 def prepare(config: str | Path | dict | TrainConfig, out: str | Path, steps: int | None = None,
@@ -53,12 +43,12 @@ def prepare(config: str | Path | dict | TrainConfig, out: str | Path, steps: int
     if not ckpt_path.exists():
         raise TrainError(f"--resume: no checkpoint at {ckpt_path}; run without --resume to start a new run")
     ckpt = read_checkpoint(ckpt_path)
-    a, b = to_dict(ckpt.cfg), to_dict(given)
+    a, b = to_dict(ckpt.cfg.resolved()), to_dict(given.resolved())  # resolved values, not names
     for k in RESUMABLE:
         a["run"].pop(k), b["run"].pop(k)
     for k in ("name", "description"):
         a.pop(k), b.pop(k)
-    diff = _differences(a, b)
+    diff = differences(a, b)
     if diff:
         raise TrainError("--resume: the given config differs from the checkpoint's: " + "; ".join(diff[:6]))
     cfg = ckpt.cfg.with_run(total_steps=steps if steps is not None else given.run.total_steps, device=device,
@@ -80,16 +70,15 @@ def train(config: str | Path | dict | TrainConfig, out: str | Path, steps: int |
     cfg, ckpt = prepare(config, out, steps, seed, device, resume, init_from)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    tmp = out / ".config.yaml.tmp"
-    tmp.write_text(yaml.safe_dump(to_dict(cfg), sort_keys=False))
-    os.replace(tmp, out / "config.yaml")
+    record = yaml.safe_dump(to_dict(cfg.resolved()), sort_keys=False)
+    write_text(out / "config.yaml", record)
     trainer = Trainer(cfg)
     if ckpt is not None:
         trainer.restore(ckpt)
     ckpt_path = out / CHECKPOINT_NAME
     c = trainer.counters
     logger = TrainLogger(out, trainer.n_iterations * trainer.robot_steps_per_iteration, c.iteration,
-                         c.robot_steps, quiet, yaml.safe_dump(to_dict(cfg), sort_keys=False), tensorboard)
+                         c.robot_steps, quiet, record, tensorboard, reward_terms=trainer.env.task.reward_terms)
     saved_at = c.iteration
     snap: Snapshot | None = None
 

@@ -10,11 +10,9 @@ from typing import Any
 import torch
 import yaml
 
-from mrtanav.env.navigation import NavigationVecEnv
-from mrtanav.env.vec_env import MRTAVecEnv
-from mrtanav.policies.actor_critic import ActorCriticPolicy
+from mrtanav.env.vec_env import BatchedEnv
+from mrtanav.policies.base import LearnedPolicy
 from mrtanav.policies.io import load_policy, save_policy
-from mrtanav.policies.long import LongPolicy
 from mrtanav.train.checkpoint import CHECKPOINT_NAME, Checkpoint, Counters, load_optimizer, save_checkpoint
 from mrtanav.train.config import TrainConfig
 from mrtanav.train.ppo import compute_gae, iterations_for, learning_rate, ppo_update
@@ -64,19 +62,11 @@ class Trainer:
         self.device = resolve_device(cfg.run.device)
         scenario = cfg.scenario()
         seed = cfg.run.seed
-        self.env: MRTAVecEnv | NavigationVecEnv
-        self.policy: ActorCriticPolicy | LongPolicy
-        if cfg.method == "long":
-            self.env = NavigationVecEnv(scenario, cfg.env.num_envs, self.device, seed=seed,
-                                        assignment=cfg.env.assignment, reward=cfg.env.navigation_reward,
-                                        compile=cfg.env.compile)
-            self.policy = LongPolicy.build(scenario.lidar.beams, seed=seed, device=self.device,
-                                           log_std_init=cfg.long_network.log_std_init,
-                                           squash=cfg.long_network.squash)
-        else:
-            self.env = MRTAVecEnv(scenario, cfg.env.num_envs, self.device, seed=seed, compile=cfg.env.compile)
-            self.policy = ActorCriticPolicy.build(scenario.n_robots, scenario.observation.q, scenario.lidar.beams,
-                                                  scenario.task.K, cfg.network, seed=seed, device=self.device)
+        self.method = cfg.method_object()
+        self.task = self.method.task(cfg)
+        self.env = BatchedEnv(scenario, cfg.env.num_envs, self.device, seed=seed, compile=cfg.env.compile,
+                              task=self.task)
+        self.policy: LearnedPolicy = self.method.make_policy(scenario, cfg, seed, self.device)
         self.obs, _ = self.env.reset(seed=seed)
         self.policy.generator.manual_seed(seed + 1)
         self.shuffle = torch.Generator(device=self.device)
@@ -85,7 +75,7 @@ class Trainer:
             self._init_from(cfg.run.init_from, cfg.run.init_exclude)
         self.optimizer = make_optimizer(self.policy.net.parameters(), cfg.ppo.lr, cfg.ppo.adam_eps)
         self.buffer = RolloutBuffer(cfg.ppo.rollout_steps, cfg.env.num_envs, scenario.n_robots, self.obs, self.device,
-                                    torch.float32 if cfg.method == "long" else torch.long)
+                                    torch.float32 if self.method.continuous else torch.long)
         self.counters = Counters()
         self.robot_steps_per_iteration = cfg.ppo.rollout_steps * cfg.env.num_envs * scenario.n_robots
 
@@ -164,9 +154,11 @@ class Trainer:
         self.counters = Counters(**vars(ckpt.counters))
 
     def save_policy(self, path: str | Path) -> None:
-        save_policy(path, self.policy.net, {"config": yaml.safe_dump(to_dict(self.cfg), sort_keys=False),
+        default = "navigation" if self.method.continuous else "mrta"
+        save_policy(path, self.policy.net, {"config": yaml.safe_dump(to_dict(self.cfg.resolved()), sort_keys=False),
                                             "iteration": str(self.counters.iteration),
-                                            "robot_steps": str(self.counters.robot_steps)})
+                                            "robot_steps": str(self.counters.robot_steps)},
+                    task=None if self.task.name == default and self.method.name in ("mrta", "long") else self.task)
 
     def checkpoint_path(self, out: str | Path) -> Path:
         return Path(out) / CHECKPOINT_NAME

@@ -1,47 +1,48 @@
-"""Snapshot and restore the tensor state of plain objects (environments, simulators, trackers).
+"""Explicit snapshots of tensor state for exact resume.
 
-Used for exact resume: every ``torch.Tensor`` attribute (and every tensor inside a dict
-attribute) is captured by name; restoring checks that the same names and shapes come back, so a
-snapshot from a different scenario or batch size is refused instead of silently misapplied.
+Every stateful object lists the tensors that make up its state (``STATE``) and writes/reads them
+with these helpers: restoring checks that the same names, shapes and dtypes come back, so a
+snapshot from another scenario or batch size is refused instead of silently misapplied.
 """
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from typing import Any
 
 import torch
 
 
-def tensor_state(obj: Any, prefix: str) -> dict[str, torch.Tensor]:
-    """Copies of the tensors held by ``obj`` under keys ``<prefix>.<attr>[.<dict key>]``."""
-    out: dict[str, torch.Tensor] = {}
-    for name, value in vars(obj).items():
-        if isinstance(value, torch.Tensor):
-            out[f"{prefix}.{name}"] = value.detach().clone()
-        elif isinstance(value, dict) and value and all(isinstance(v, torch.Tensor) for v in value.values()):
-            for k, v in value.items():
-                out[f"{prefix}.{name}.{k}"] = v.detach().clone()
-    return out
+def prefixed(prefix: str, state: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+    """``state`` with keys ``<prefix>.<key>``."""
+    return {f"{prefix}.{k}": v for k, v in state.items()}
 
 
-def load_tensor_state(obj: Any, prefix: str, state: dict[str, torch.Tensor]) -> None:
-    """Inverse of :func:`tensor_state`; raises ``ValueError`` naming the first mismatch."""
-    current = tensor_state(obj, prefix)
-    wanted = {k: v for k, v in state.items() if k.startswith(prefix + ".")}
-    if set(current) != set(wanted):
-        missing, extra = sorted(set(current) - set(wanted)), sorted(set(wanted) - set(current))
-        raise ValueError(f"state for {prefix!r} does not match: missing {missing[:5]}, unexpected {extra[:5]}")
-    for key, value in wanted.items():
-        if current[key].shape != value.shape or current[key].dtype != value.dtype:
-            raise ValueError(f"state {key!r} has shape {tuple(value.shape)} {value.dtype}, expected "
+def section(prefix: str, state: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+    """The entries ``<prefix>.<key>`` of ``state``, keyed by ``<key>``."""
+    n = len(prefix) + 1
+    return {k[n:]: v for k, v in state.items() if k.startswith(prefix + ".")}
+
+
+def check_tensors(owner: str, current: dict[str, torch.Tensor], given: dict[str, torch.Tensor]) -> None:
+    """Raise ``ValueError`` naming the first key whose presence, shape or dtype differs."""
+    if set(current) != set(given):
+        missing, extra = sorted(set(current) - set(given)), sorted(set(given) - set(current))
+        raise ValueError(f"state for {owner!r} does not match: missing {missing[:5]}, unexpected {extra[:5]}")
+    for key, value in given.items():
+        if tuple(current[key].shape) != tuple(value.shape) or current[key].dtype != value.dtype:
+            raise ValueError(f"state {owner}.{key} has shape {tuple(value.shape)} {value.dtype}, expected "
                              f"{tuple(current[key].shape)} {current[key].dtype}")
-    for key, value in wanted.items():
-        parts = key[len(prefix) + 1:].split(".")
-        device = current[key].device
-        if len(parts) == 1:
-            setattr(obj, parts[0], value.to(device).clone())
-        else:
-            getattr(obj, parts[0])[parts[1]] = value.to(device).clone()
+
+
+def load_tensors(obj: Any, owner: str, names: Iterable[str], state: dict[str, torch.Tensor]) -> None:
+    """Set the tensor attributes ``names`` of ``obj`` from ``state`` (checked first, then copied)."""
+    names = tuple(names)
+    current = {k: getattr(obj, k) for k in names}
+    check_tensors(owner, current, {k: state[k] for k in names if k in state} if set(names) <= set(state)
+                  else dict(state))
+    for k in names:
+        setattr(obj, k, state[k].to(current[k].device).clone())
 
 
 def generator_state(gen: torch.Generator) -> torch.Tensor:

@@ -1,0 +1,103 @@
+"""The paper's task (Sec. 3-4): every robot picks a unique goal while it drives there.
+
+Observation O = [o_e, o_o, o_l, o_aux] (Sec. 4.1.1), actions two K-way class indices (Eq. 3-4),
+reward r = r_d + r_col + r_o + r_t (Eq. 5-13; the authors' fixes in ``docs/fidelity.md``).
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import torch
+from gymnasium import spaces
+
+from mrtanav.env import observation as obs_mod
+from mrtanav.env.reward import collision_reward, other_robot_reward, progress_reward, time_reward
+from mrtanav.env.spaces import action_space, observation_space
+from mrtanav.env.task import StackSpec, StepRules, Task, register_task
+
+if TYPE_CHECKING:
+    from mrtanav.env.vec_env import BatchedEnv
+
+
+def action_values(actions: torch.Tensor, K: int) -> torch.Tensor:
+    """Eq. (3)-(4): class index a in [0, K) -> c = (2a + 1)/K - 1 in (-1, 1)."""
+    return (2.0 * actions.to(torch.float32) + 1.0) / K - 1.0
+
+
+def check_index_actions(actions: Any, B: int, N: int, K: int, device: torch.device) -> torch.Tensor:
+    """Integer class indices (B, N, 2) in [0, K), or ``ValueError`` saying what is wrong."""
+    if isinstance(actions, np.ndarray):
+        actions = torch.from_numpy(actions)
+    if not isinstance(actions, torch.Tensor):
+        raise ValueError(f"actions must be an integer tensor of shape ({B}, {N}, 2), got {type(actions).__name__}")
+    if tuple(actions.shape) != (B, N, 2):
+        raise ValueError(f"actions must have shape ({B}, {N}, 2) = (envs, robots, [linear, angular]), "
+                         f"got {tuple(actions.shape)}")
+    if actions.dtype.is_floating_point or actions.dtype.is_complex or actions.dtype == torch.bool:
+        raise ValueError(f"actions must be integer class indices in [0, {K}), got dtype {actions.dtype} "
+                         "(NaN and fractional values are not actions)")
+    actions = actions.to(device)
+    lo, hi = int(actions.min()), int(actions.max())
+    if lo < 0 or hi >= K:
+        raise ValueError(f"action indices must lie in [0, {K}), got values in [{lo}, {hi}]")
+    return actions
+
+
+@register_task
+class MRTATask(Task):
+    """The paper's MRTA task; G >= N goals (G = N in the paper), any robot may claim any free goal."""
+
+    name = "mrta"
+    reward_terms = ("r_d", "r_col", "r_o", "r_t")
+
+    def __init__(self, scenario, num_envs: int, device: torch.device):
+        super().__init__(scenario, num_envs, device)
+        self.K = scenario.task.K
+        self.d_min = torch.zeros(num_envs, self.N, device=device)  # nearest-goal distance before the step
+
+    def spaces(self) -> tuple[spaces.Dict, spaces.Space]:
+        return observation_space(self.cfg), action_space(self.cfg)
+
+    def stacks(self) -> dict[str, StackSpec]:
+        q = self.cfg.observation.q
+        return {"goal": StackSpec(q), "lidar": StackSpec(q)}
+
+    def frames(self, env: BatchedEnv, scan: torch.Tensor, idx: torch.Tensor | None) -> dict[str, torch.Tensor]:
+        dist, heading = obs_mod.goal_polar(env.sim.poses, env.schedule.goals)
+        if idx is not None:
+            dist, heading = dist[idx], heading[idx]
+        return {"goal": obs_mod.goal_frame(dist, heading, self.cfg.observation), "lidar": scan}
+
+    def decode_actions(self, actions: Any) -> torch.Tensor:
+        return action_values(check_index_actions(actions, self.B, self.N, self.K, self.device), self.K)
+
+    def reset(self, env: BatchedEnv, mask: torch.Tensor) -> None:
+        dist, _ = obs_mod.goal_polar(env.sim.poses, env.schedule.goals)
+        self.d_min = torch.where(mask.unsqueeze(-1), dist.min(-1).values, self.d_min)
+
+    def reward(self, env: BatchedEnv, rules: StepRules, commands: torch.Tensor) -> dict[str, torch.Tensor]:
+        cfg = self.cfg
+        d_min = rules.dist.min(-1).values
+        terms = {
+            "r_d": progress_reward(d_min, self.d_min, rules.reached, env.dt, cfg.reward),
+            "r_col": collision_reward(rules.collided, cfg.reward),
+            "r_o": other_robot_reward(env.sim.poses, env.schedule.goals, rules.dist, cfg.reward),
+            "r_t": time_reward(env.time_s, env.T_max, cfg.reward).unsqueeze(-1).expand(self.B, self.N),
+        }
+        self.d_min = d_min
+        return terms
+
+    def observe(self, env: BatchedEnv) -> dict[str, torch.Tensor]:
+        t_norm = env.t.float() * env.dt / env.T_max
+        return obs_mod.build_observation(env.stacks["goal"], env.stacks["lidar"], t_norm, env.prev_action,
+                                         env.sim.other_idx)
+
+    def state_dict(self) -> dict[str, torch.Tensor]:
+        return {"d_min": self.d_min.clone()}
+
+    def load_state_dict(self, state: dict[str, torch.Tensor]) -> None:
+        from mrtanav.utils.state import load_tensors
+
+        load_tensors(self, "task", ("d_min",), state)

@@ -1,0 +1,79 @@
+"""Training methods as objects: which task a method trains in, how its policy is built.
+
+The trainer, the policy registry and evaluation read a method from here instead of branching on
+its name: ``task(cfg)`` gives the :class:`~mrtanav.env.task.TaskSpec` it runs in,
+``build(scenario, cfg, seed, device)`` its learned policy, ``continuous`` the action kind
+(float (v, w) or class indices) and ``n_goals_input`` N_i of Eq. 14 (None: every goal of the
+scenario). A new method is one :func:`register_method` call; it may run in a new task
+(:func:`mrtanav.env.task.register_task`) without editing the driver, trainer or evaluation.
+``cfg`` is a :class:`~mrtanav.train.config.TrainConfig` (read by attribute only).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import torch
+
+from mrtanav.env.config import ScenarioConfig
+from mrtanav.env.task import TaskSpec
+from mrtanav.policies.actor_critic import ActorCriticPolicy
+from mrtanav.policies.base import LearnedPolicy
+from mrtanav.policies.long import LongPolicy, navigation_task
+
+
+@dataclass(frozen=True)
+class Method:
+    """One training method (see the module doc)."""
+
+    name: str
+    description: str
+    task: Callable[[Any], TaskSpec]
+    build: Callable[[ScenarioConfig, Any, int, torch.device], LearnedPolicy]
+    continuous: bool = False
+    n_goals_input: int | None = None
+    config_sections: tuple[str, ...] = ()  # the TrainConfig sections this method reads
+
+    def make_policy(self, scenario: ScenarioConfig, cfg: Any, seed: int, device: torch.device) -> LearnedPolicy:
+        """A fresh policy that declares this method's task."""
+        policy = self.build(scenario, cfg, seed, device)
+        policy.task = self.task(cfg)
+        return policy
+
+
+METHODS: dict[str, Method] = {}
+
+
+def register_method(method: Method) -> Method:
+    if not isinstance(method, Method) or not method.name:
+        raise ValueError(f"register_method needs a named Method, got {method!r}")
+    METHODS[method.name] = method
+    return method
+
+
+def get_method(name: str) -> Method:
+    if name not in METHODS:
+        raise ValueError(f"unknown method {name!r}; registered: {sorted(METHODS)}")
+    return METHODS[name]
+
+
+def paper_network(scenario: ScenarioConfig, cfg: Any, seed: int, device: torch.device) -> ActorCriticPolicy:
+    """The paper's networks (Fig. 1-2) for the scenario's robots, goals, frames and beams."""
+    return ActorCriticPolicy.build(scenario.n_robots, scenario.observation.q, scenario.lidar.beams, scenario.task.K,
+                                   cfg.network, seed=seed, device=device, n_goals=scenario.G)
+
+
+def _long_network(scenario: ScenarioConfig, cfg: Any, seed: int, device: torch.device) -> LongPolicy:
+    return LongPolicy.build(scenario.lidar.beams, seed=seed, device=device, log_std_init=cfg.long_network.log_std_init,
+                            squash=cfg.long_network.squash)
+
+
+register_method(Method(
+    "mrta", "the paper's networks on the paper's MRTA task (every robot picks its goal)",
+    task=lambda cfg: TaskSpec("mrta"), build=paper_network, config_sections=("network",)))
+register_method(Method(
+    "long", "Long et al.'s network on the navigation task (goals pre-assigned by env.assignment)",
+    task=lambda cfg: navigation_task(cfg.env.assignment, reward=cfg.env.navigation_reward),
+    build=_long_network, continuous=True, n_goals_input=1, config_sections=("long_network",)))
