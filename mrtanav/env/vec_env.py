@@ -126,7 +126,7 @@ class BatchedEnv:
         self._reset_envs(everything, everything if fresh else self.pending_goals)
         self.pending_goals = torch.zeros(b, dtype=torch.bool, device=dev)
         self._started = True
-        return self.task.observe(self), {"combo": self.schedule.combo.clone()}
+        return self.task.observe(self), {"combo": self.schedule.combo.clone(), **self.task.step_info(self)}
 
     def _reset_envs(self, mask: torch.Tensor, new_goals: torch.Tensor) -> None:
         sched = self.schedule

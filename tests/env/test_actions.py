@@ -32,14 +32,21 @@ def test_bad_actions_raise_and_leave_state(bad, match):
     env = mrtanav.make_vec_env("paper", num_envs=2, seed=0)
     env.reset()
     env.step(torch.full((2, 2, 2), 12))
-    state = (env.poses, env.t.clone(), env.lidar_stack.clone(), env.generator.get_state())
+    before = env.state_dict()
     with pytest.raises(ValueError, match=match):
         env.step(bad)
-    assert torch.equal(state[0], env.poses) and torch.equal(state[1], env.t)
-    assert torch.equal(state[2], env.lidar_stack) and torch.equal(state[3], env.generator.get_state())
+    after = env.state_dict()
+    assert set(before) == set(after)
+    assert all(torch.equal(before[k], after[k]) for k in before)  # nothing changed, RNG included
 
 
 def test_numpy_actions_accepted():
-    env = mrtanav.make_vec_env("paper", num_envs=1, seed=0)
-    env.reset()
-    env.step(np.full((1, 2, 2), 8, dtype=np.int64))
+    """A numpy array acts exactly like the same torch tensor (same poses, reward and observation)."""
+    a, b = (mrtanav.make_vec_env("paper", num_envs=1, seed=0) for _ in range(2))
+    a.reset(), b.reset()
+    acts = np.array([[[16, 4], [12, 9]]], dtype=np.int64)
+    obs_a, r_a, *_ = a.step(acts)
+    obs_b, r_b, *_ = b.step(torch.from_numpy(acts))
+    assert torch.equal(a.poses, b.poses) and torch.equal(r_a, r_b)
+    assert all(torch.equal(obs_a[k], obs_b[k]) for k in obs_a)
+    assert a.sim.velocity[0, 0, 0].item() == pytest.approx(0.26 * 16 / 17, rel=1e-5)  # the indices were used

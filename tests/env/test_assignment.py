@@ -34,7 +34,7 @@ def test_batched_permutations_and_bad_input():
     with pytest.raises(ValueError, match="not one of"):
         assign_goals(cost, "auction")
     with pytest.raises(ValueError, match="shape"):
-        assign_goals(torch.rand(2, 3, 4), "index")
+        assign_goals(torch.rand(2, 4, 3), "index")  # fewer goals than robots
 
 
 def test_distance_costs():

@@ -6,7 +6,8 @@ import pytest
 import torch
 
 from mrtanav.env.episode import SUCCESS
-from mrtanav.env.navigation import NavigationRewardConfig, NavigationVecEnv, navigation_reward
+from mrtanav.env.tasks.navigation import NavigationRewardConfig, navigation_reward
+from mrtanav.env.vec_env import NavigationVecEnv
 from tests.conftest import fixed_scenario
 
 
@@ -146,5 +147,5 @@ def test_public_constructor():
 
     env = mrtanav.make_nav_env("paper-test", num_envs=3, seed=0, assignment="minmax", lidar_noise_std=0.0)
     obs, info = env.reset()
-    assert obs["o_z"].shape == (3, 2, 3, 360) and env.assignment == "minmax"
+    assert obs["o_z"].shape == (3, 2, 3, 360) and env.task.assignment == "minmax"
     assert info["assigned"].sort(-1).values.tolist() == [[0, 1]] * 3  # a permutation per world

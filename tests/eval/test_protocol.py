@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from mrtanav.env.episode import SUCCESS
+from mrtanav.env.task import TaskSpec
 from mrtanav.eval.protocol import run_protocol
 from mrtanav.policies import NearestGoalPolicy, RandomPolicy
 from tests.conftest import fixed_scenario
@@ -55,7 +56,7 @@ def test_ctrl_c_returns_what_finished():
     calls = {"n": 0}
 
     class Interrupting:
-        K, name = 17, "x"
+        K, name, task, n_goals_input = 17, "x", TaskSpec("mrta"), None
 
         def act(self, obs, deterministic=True):
             calls["n"] += 1

@@ -15,7 +15,7 @@ SCEN = load_scenario("paper-test")
                                         ("greedy-orca", "greedy"), ("index-orca", "index")])
 def test_classical_pipelines(name, mode):
     pol, about = make_policy(name, SCEN)
-    assert isinstance(pol, AssignmentORCAPolicy) and pol.assignment == mode and pol.name == name
+    assert isinstance(pol, AssignmentORCAPolicy) and pol.task.options["assignment"] == mode and pol.name == name
     assert "PRIVILEGED" in about and pol.n_goals_input == 1
 
 
@@ -23,7 +23,7 @@ def test_classical_pipelines(name, mode):
                                              ("fan", FanPolicy, "index"), ("fan-hungarian", FanPolicy, "hungarian")])
 def test_learned_baselines_use_the_shipped_long_policy(name, cls, mode):
     pol, about = make_policy(name, SCEN)
-    assert isinstance(pol, cls) and pol.assignment == mode and pol.name == name and pol.n_goals_input == 1
+    assert isinstance(pol, cls) and pol.task.options["assignment"] == mode and pol.name == name and pol.n_goals_input == 1
     assert mode in about
 
 

@@ -27,7 +27,8 @@ def test_round_trip_restores_everything(tmp_path):
     t1.save(tmp_path / "c.safetensors")
     ck = read_checkpoint(tmp_path / "c.safetensors")
     assert ck.counters.iteration == 1 and ck.counters.robot_steps == PER_IT
-    assert ck.cfg == t1.cfg
+    assert ck.cfg == t1.cfg.resolved()  # the record holds the resolved scenario
+    assert ck.cfg.resolved_scenario["n_robots"] == 2 and ck.cfg.resolved_scenario["task"]["T_max"] == 120.0
     t2 = Trainer(load_train_config(SMALL))
     t2.restore(ck)
     for k, v in t1.policy.net.state_dict().items():
@@ -82,7 +83,7 @@ def test_missing_and_wrong_kind(tmp_path):
         read_checkpoint(tmp_path / "nope.safetensors")
     t = Trainer(load_train_config(SMALL))
     t.save_policy(tmp_path / "p.safetensors")
-    with pytest.raises(TensorFileError, match="not a mrtanav-checkpoint-v1 file"):
+    with pytest.raises(TensorFileError, match="not a mrtanav-checkpoint-v2 or mrtanav-checkpoint-v1 file"):
         read_checkpoint(tmp_path / "p.safetensors")
 
 
