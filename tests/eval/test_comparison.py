@@ -4,6 +4,7 @@ import json
 
 from mrtanav.cli import main
 from mrtanav.eval.comparison import run_comparison
+from tests.mdtable import parse_table
 
 
 def test_comparison_pools_seeds_and_writes_everything(tmp_path):
@@ -23,7 +24,8 @@ def test_comparison_pools_seeds_and_writes_everything(tmp_path):
     assert [r["seed"] for r in runs] == [0, 1]
     # seeds fix the goal sequence: the same seed gives the same episodes
     again = run_comparison(["hungarian-orca"], "paper-test", 0.02, (1,), None, num_envs=4, log=lambda _: None)
-    assert again.splitlines()[2].split("|")[2].strip() == str(runs[1]["episodes"])
+    row = {r["method"]: r for r in parse_table(again)}["hungarian-orca"]
+    assert row["episodes"] == str(runs[1]["episodes"])
 
 
 def test_cli_refuses_both_or_neither(tmp_path, capsys):

@@ -1,4 +1,5 @@
-"""The shipped policy loads and clearly beats random on a short, seeded paper-test evaluation."""
+"""The shipped policy loads, holds its model card's level on a short seeded paper-test run (its
+card: success 99.9-100%, collisions 0-0.14%, TAI 1.0 over 2 h x 3 seeds), and beats random."""
 
 from mrtanav.eval.run import evaluate
 from mrtanav.pretrained import MODEL_CARD, POLICY_FILE
@@ -13,5 +14,7 @@ def test_shipped_policy_beats_random():
           f"TAI {trained['tai']:.3f} over {trained['episodes']} episodes; random: success "
           f"{rand['success_rate']:.2f}, collisions {rand['collision_pct']:.1f}%")
     assert trained["method"] == "pretrained" and trained["n_goals_input"] == 2
+    assert trained["episodes"] >= 80
+    assert trained["success_rate"] >= 0.95 and trained["collision_pct"] <= 2.0 and trained["tai"] >= 0.98
     assert trained["success_rate"] >= rand["success_rate"] + 0.5
     assert trained["collision_pct"] <= rand["collision_pct"] - 30
