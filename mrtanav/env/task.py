@@ -130,8 +130,9 @@ class Task(ABC):
         """The observation dict, every tensor with leading dims (B, N)."""
 
     # ------------------------------------------------------ default behaviour
-    def reset(self, env: BatchedEnv, mask: torch.Tensor) -> None:
+    def reset(self, env: BatchedEnv, mask: torch.Tensor) -> None:  # noqa: B027 (optional hook)
         """Reset the task's own per-episode state in the environments ``mask`` (B,)."""
+        return None
 
     def allowed_goals(self, env: BatchedEnv) -> torch.Tensor | None:
         """(B, N, G) bool: the goals each robot may park on; None (the paper): any free goal."""

@@ -74,13 +74,6 @@ def register_metric(metric: Metric) -> Metric:
     return metric
 
 
-def task_allocation_index(n_goals_input: int, n_goals: int, n_category_b: float, n_episodes: float) -> float:
-    """TAI = (N_i - 1) / (N_g - 1) x (1 - N_B / N_episodes), Eq. (14). Undefined (NaN) for one goal."""
-    if n_goals <= 1 or n_episodes <= 0:
-        return float("nan")
-    return (n_goals_input - 1) / (n_goals - 1) * (1.0 - n_category_b / n_episodes)
-
-
 # ------------------------------------------------------------ the paper's metrics
 def _straight(log: EpisodeLog, ctx: MetricContext) -> np.ndarray:
     """Reference for a robot that reached goal g from start p: max(0, |g - p| - goal_radius), the

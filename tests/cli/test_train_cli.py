@@ -2,6 +2,7 @@
 
 import csv
 
+import pytest
 import yaml
 
 from mrtanav.cli import main
@@ -32,8 +33,8 @@ def test_cli_errors_are_clear(tmp_path, capsys):
     assert "neither a file nor a bundled name" in capsys.readouterr().err
     assert main(["train", "fast", "--out", str(tmp_path / "y"), "--resume", "--quiet"]) == 2
     assert "no checkpoint at" in capsys.readouterr().err
-    try:
+    with pytest.raises(SystemExit) as exc:  # argparse refuses it before anything runs
         main(["train", "fast", "--out", str(tmp_path / "z"), "--steps", "0"])
-    except SystemExit as exc:
-        assert exc.code == 2
+    assert exc.value.code == 2
     assert "--steps must be >= 1" in capsys.readouterr().err
+    assert not (tmp_path / "z").exists()

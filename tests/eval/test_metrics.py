@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from mrtanav.eval.metrics import METRICS, compute_metrics, task_allocation_index
+from mrtanav.eval.metrics import METRICS, MetricContext, compute_metrics
 from tests.eval.synthetic import synthetic_log
 
 # Robot-episodes that reached a goal (straight-line reference 1.2 - 0.2 = 1.0 m, i.e. 4 s at v_max):
@@ -48,10 +48,11 @@ def test_ci_of_a_constant_is_a_point(metrics):
 def test_tai_navigation_only_is_zero_and_eq_14():
     m = compute_metrics(synthetic_log(), v_max=0.25, n_goals_input=1, n_boot=100)
     assert m["tai"] == 0.0 and m["tai_ci95"] == [0.0, 0.0]
-    assert task_allocation_index(3, 3, 1, 4) == pytest.approx(0.75)
-    assert task_allocation_index(2, 3, 1, 4) == pytest.approx(0.5 * 0.75)
-    assert task_allocation_index(1, 3, 0, 4) == 0.0
-    assert math.isnan(task_allocation_index(1, 1, 0, 4))
+    # Eq. 14 by hand on the synthetic log: 1 Category B episode out of 5, N_g = 2
+    m = compute_metrics(synthetic_log(), v_max=0.25, n_goals_input=2, n_boot=100)
+    assert m["tai"] == pytest.approx((2 - 1) / (2 - 1) * (1 - 1 / 5))
+    tai = METRICS["tai"]  # N_g = 1: Eq. 14 divides by zero, TAI is undefined
+    assert math.isnan(float(tai.finish(np.array(0.2), MetricContext(0.25, 0.2, n_goals_input=1, n_goals=1))))
 
 
 def test_bootstrap_is_seeded():

@@ -23,7 +23,8 @@ def test_classical_pipelines(name, mode):
                                              ("fan", FanPolicy, "index"), ("fan-hungarian", FanPolicy, "hungarian")])
 def test_learned_baselines_use_the_shipped_long_policy(name, cls, mode):
     pol, about = make_policy(name, SCEN)
-    assert isinstance(pol, cls) and pol.task.options["assignment"] == mode and pol.name == name and pol.n_goals_input == 1
+    assert isinstance(pol, cls) and pol.task.options["assignment"] == mode and pol.name == name
+    assert pol.n_goals_input == 1
     assert mode in about
 
 

@@ -1,0 +1,37 @@
+"""QuickEval (the source of every time-to-quality record): rows, columns, trimming on resume."""
+
+import csv
+from types import SimpleNamespace
+
+import pytest
+
+from mrtanav.eval.periodic import QuickEval, fields
+from mrtanav.eval.run import evaluate
+from mrtanav.policies.scripted import NearestGoalPolicy
+from mrtanav.train.checkpoint import Counters
+
+
+def _trainer(it):
+    return SimpleNamespace(policy=SimpleNamespace(**{k: getattr(NearestGoalPolicy(17), k) for k in ("name", "task")},
+                                                  n_goals_input=None, device="cpu",
+                                                  act=NearestGoalPolicy(17).act),
+                           counters=Counters(iteration=it, robot_steps=100 * it, wall_time_s=1.5 * it))
+
+
+def test_rows_equal_a_direct_evaluation_and_trim_on_resume(tmp_path):
+    q = QuickEval(tmp_path, every=2, scenario="paper-test", sim_hours=0.02, num_envs=4, seed=7)
+    assert q(_trainer(1), {}) is None  # not an evaluation iteration
+    row = q(_trainer(2), {})
+    q(_trainer(4), {})
+    direct = evaluate(NearestGoalPolicy(17), "paper-test", 0.02, None, num_envs=4, seed=7)
+    assert row["episodes"] == direct["episodes"] > 0
+    assert row["success_rate"] == pytest.approx(direct["success_rate"], abs=1e-5)
+    assert row["collision_pct"] == pytest.approx(direct["collision_pct"], abs=1e-5)
+    with open(tmp_path / "quick_eval.csv", newline="") as fh:
+        reader = csv.DictReader(fh)
+        rows = list(reader)
+    assert tuple(reader.fieldnames) == fields() and [int(r["iteration"]) for r in rows] == [2, 4]
+    assert int(rows[0]["robot_steps"]) == 200 and float(rows[1]["wall_time_s"]) == 6.0
+    QuickEval(tmp_path, every=2, scenario="paper-test", start_iteration=3)  # resumed from iteration 3
+    with open(tmp_path / "quick_eval.csv", newline="") as fh:
+        assert [int(r["iteration"]) for r in csv.DictReader(fh)] == [2]
