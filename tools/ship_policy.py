@@ -1,4 +1,4 @@
-"""Ship a trained run as ``--policy pretrained`` and write its training record (issue: shipped policy).
+"""Ship a trained run as ``--policy pretrained`` and write its training record.
 
     python tools/ship_policy.py runs/mrta-2 [--stage1 runs/mrta-1 --stage1-iterations 470]
                                 [--hours 2] [--seeds 0 1 2] [--envs 32]

@@ -1,9 +1,9 @@
-# Long et al. (2018)'s navigation policy, retrained in our simulator for the baselines (issue 6).
+# Long et al. (2018)'s navigation policy, retrained in our simulator for the baselines.
 # Their network, observation (3 lidar frames, polar goal, velocity), Gaussian actions and reward
 # (arrival +15, progress 2.5 per m, collision -15, rotation -0.1 |w| above 0.7 rad/s); PPO with our
 # CPU settings (fast.yaml) instead of theirs (lr 5e-5, 128-step horizons of 24-44 robots, clip 0.1,
 # value weight 20, entropy 5e-4): on a 2-core CPU their learning rate would not converge within
-# the budget. The [E21] authors trained Long with Long's hyper-parameters for 22 h.
+# the budget. The paper's authors (Elfakharany & Ismail 2021) trained Long with Long's hyper-parameters for 22 h.
 name: long
 description: "Long et al. 2018 policy on pre-assigned goals (index), paper arena, random goals; our PPO settings"
 method: long

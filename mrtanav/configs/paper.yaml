@@ -6,7 +6,7 @@
 name: paper
 description: "Paper Table 2: PPO, 10 envs x 2 robots, T_th 1100, E 10, lr 5e-5"
 env:
-  scenario: paper          # fixed starts, 33 training goal pairs (seed-code-facts 1-2)
+  scenario: paper          # fixed starts, 33 training goal pairs (docs/authors-code.md 1-2)
   num_envs: 10
   overrides:
     q: 5                   # consecutive frames per observation

@@ -41,7 +41,7 @@ class TaskConfig:
 
 @dataclass(frozen=True)
 class RewardConfig:
-    """Reward constants, Eq. (5)-(13) and Table 2, plus the authors' code choices (seed-code-facts 6).
+    """Reward constants, Eq. (5)-(13) and Table 2, plus the authors' code choices (docs/authors-code.md 6).
 
     ``D`` normalises distances in r_d and r_o as the authors do (hypot(5, 5)/2 = 3.5355 m);
     ``r_d_clip`` bounds the progress term (authors: +-10; null = no clip); ``d_oth_min`` floors the

@@ -1,4 +1,4 @@
-"""Goal schedule and start poses (paper Sec. 5.1; seed-code-facts 1.4, 2.1-2.3).
+"""Goal schedule and start poses (paper Sec. 5.1; docs/authors-code.md 1.4, 2.1-2.3).
 
 All draws are batched over the environments that need them and use the env's generator.
 """
@@ -85,7 +85,7 @@ def sample_points(cfg: ScenarioConfig, n_envs: int, n_points: int, clearance: fl
 class GoalSchedule:
     """Draws goals (and, for random scenarios, starts and obstacles) per environment.
 
-    Rule (Sec. 5.1, seed-code-facts 2.3): before an episode, new goals are drawn if the previous
+    Rule (Sec. 5.1, docs/authors-code.md 2.3): before an episode, new goals are drawn if the previous
     episode ended with every robot on a unique goal, or if ``E_g`` episodes have been played with
     the current goals. ``combo`` (B,) records the table row in use (-1 for other modes).
     """

@@ -1,4 +1,4 @@
-"""Observation O = [o_e, o_o, o_l, o_aux] (paper Sec. 4.1.1; seed-code-facts 4)."""
+"""Observation O = [o_e, o_o, o_l, o_aux] (paper Sec. 4.1.1; docs/authors-code.md 4)."""
 
 from __future__ import annotations
 

@@ -11,7 +11,7 @@ the distance d_g to its pre-assigned goal (their hybrid-control rule):
 * otherwise Long's **RL policy**, unchanged.
 
 Fan et al. used r_safe = 0.1 m and r_risk = 0.8 m for their robots as far as recalled
-(``../shared/reference/baselines.md``, approximate); with the Turtlebot's 0.2 m radius (and other
+(``docs/baselines-reference.md`` 2, approximate); with the Turtlebot's 0.2 m radius (and other
 robots visible to the lidar only as their 0.055 m LDS housing) our defaults are r_safe = 0.45 m,
 r_risk = 0.8 m. No PID gains are published; ours: w = k_w * heading error, v = k_v * d_g, both
 capped at the robot's limits, v scaled by cos(heading error) and zero while the heading error

@@ -9,11 +9,11 @@ geometry:
 starts:
   mode: fixed
   # env_handler.py start list indices 13 and 37; yaw from the spawn quaternion z = 1000 / 1, w = 1
-  # (Gazebo normalises it: yaw = 2 atan2(z, 1)), seed-code-facts 1.4
+  # (Gazebo normalises it: yaw = 2 atan2(z, 1)), docs/authors-code.md 1.4
   poses: [[1.529, 0.873, 3.139593], [-1.392, -0.736, 1.570796]]
 goals:
   mode: table
-  # goals_handler.py stage-1 arrays reshaped to 2 x 18 (seed-code-facts 2.1), exact values
+  # goals_handler.py stage-1 arrays reshaped to 2 x 18 (docs/authors-code.md 2.1), exact values
   candidates:
     - [[1.481, 0.2898], [0.98, 0.2764], [0.3566, 0.279], [0.9715, 0.97], [0.3338, 0.9646], [0.3365, 1.561], [0.92, 1.4925], [1.5395, 1.4978], [0, -1], [-1.5119, 1.5723], [-0.9243, 1.5543], [-0.318, 1.5457], [-0.8987, 0.9813], [-0.3421, 0.957], [-0.318, 0.3379], [-0.9547, 0.3921], [-1.559, 0.4572], [1, 0]]
     - [[-1.5595, -0.3251], [-0.8939, -0.337], [-0.302, -0.338], [-0.8966, -0.9418], [-0.3062, -0.9783], [-0.3104, -1.523], [-0.9319, -1.5295], [-1.5119, -1.4508], [0, 1], [1.5547, -1.5328], [0.996, -1.5458], [0.3214, -1.5523], [1.025, -1.0102], [0.3469, -0.9859], [0.3745, -0.3901], [0.958, -0.3684], [1.5871, -0.3797], [-1, 0]]

@@ -1,5 +1,5 @@
 # ROBOTIS stage 2: the stage-1 arena plus four cylinders r = 0.15 m at (+-0.6, +-0.6)
-# (turtlebot3_stage_2.world). The authors' stage-2 goal tables (seed-code-facts A.4), 2-robot pairs.
+# (turtlebot3_stage_2.world). The authors' stage-2 goal tables (docs/authors-code.md A.4), 2-robot pairs.
 name: stage2
 description: "ROBOTIS stage 2: four static cylinders, 2 robots"
 n_robots: 2

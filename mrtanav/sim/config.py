@@ -9,7 +9,7 @@ from mrtanav.utils.config import ConfigError, spec
 
 @dataclass(frozen=True)
 class RobotConfig:
-    """Turtlebot3 Waffle Pi differential drive (seed-code-facts 3.1, 5).
+    """Turtlebot3 Waffle Pi differential drive (docs/authors-code.md 3.1, 5).
 
     ``v_scale`` / ``w_scale`` map a normalised command c in [-1, 1] to m/s and rad/s (the authors'
     0.26 and 1.8); ``v_max`` / ``w_max`` are the hardware limits every command is clipped to.
@@ -29,7 +29,7 @@ class RobotConfig:
 
 @dataclass(frozen=True)
 class LidarConfig:
-    """LDS-01 as simulated in the authors' Gazebo world (seed-code-facts 3.1-3.2).
+    """LDS-01 as simulated in the authors' Gazebo world (docs/authors-code.md 3.1-3.2).
 
     Beam k points ``k * 360/beams`` degrees counter-clockwise from the heading. Other robots are
     seen as a disc of ``robot_scan_radius`` centred ``robot_scan_offset`` behind their reference

@@ -47,7 +47,7 @@ def test_trunk_equals_conv1d_reference(n, beams):
 
 
 def test_parameter_counts_match_the_authors_network():
-    """seed-code-facts 7.4: with the code's laser layer of 256 each trunk has 805,632 weights,
+    """docs/authors-code.md 7.4: with the code's laser layer of 256 each trunk has 805,632 weights,
     the actor 814,370 and the critic 805,889."""
     net = PaperActorCritic(2, 5, 360, 17, NetworkConfig(laser_width=256))
     total = sum(p.numel() for p in net.parameters())
