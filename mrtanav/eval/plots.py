@@ -105,7 +105,7 @@ def fig4_training_curve(progress_csv: str | Path | Sequence[str | Path], path: s
     ax.set_xlabel("training wall time [h]")
     ax.set_ylabel("average episode reward per robot")
     ax.grid(alpha=0.3)
-    if files:
+    if ax.get_legend_handles_labels()[0]:
         ax.legend(fontsize=8)
     return _save(fig, path)
 

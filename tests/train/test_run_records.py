@@ -66,3 +66,11 @@ def test_baseline_settings_from_yaml(tmp_path):
     f.write_text("orca:\n  horizon: 3\n")
     with pytest.raises(ConfigError, match="unknown key 'orca.horizon'"):
         load_baseline_config(f)
+
+
+@pytest.mark.parametrize("name", ["config.yaml", "long/config.yaml"])
+def test_shipped_configs_carry_their_resolved_scenario(name):
+    from mrtanav.pretrained import POLICY_FILE
+
+    cfg = load_train_config(yaml.safe_load((POLICY_FILE.parent / name).read_text()))
+    assert cfg.resolved_scenario == to_dict(cfg.scenario())  # load_train_config also refuses a drifted one

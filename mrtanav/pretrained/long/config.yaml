@@ -45,3 +45,80 @@ run:
   init_from: runs/long-2/checkpoint.safetensors
   init_exclude:
   - mean.
+resolved_scenario:
+  name: nav-train
+  description: Paper arena, random starts and goals (biased toward walls), new every
+    episode (navigation training)
+  n_robots: 2
+  n_goals: null
+  geometry:
+    arena:
+      xmin: -1.85
+      xmax: 1.85
+      ymin: -1.85
+      ymax: 1.85
+      wall_thickness: 0.15
+    boxes: []
+    circles: []
+    movers: []
+  robot:
+    v_scale: 0.26
+    w_scale: 1.8
+    v_max: 0.26
+    w_max: 1.82
+    lin_acc_max: null
+    ang_acc_max: null
+    body_radius: 0.15
+    substeps: 2
+  lidar:
+    beams: 360
+    range_min: 0.12
+    range_max: 3.5
+    noise_std: 0.01
+    offset: 0.064
+    robot_scan_radius: 0.055
+    robot_scan_offset: 0.049
+  task:
+    R: 0.2
+    goal_radius: 0.2
+    wall_factor: 1.1
+    robot_factor: 2.0
+    T_max: 120.0
+    dt: 0.2
+    K: 17
+  reward:
+    r_terminal: 15.0
+    w_g: 200.0
+    w_oth1: 3.5
+    w_oth2: 3.409
+    w_t: -5.0
+    D: 3.5355
+    r_d_clip: 10.0
+    r_o_normalized: true
+    d_oth_min: 0.01
+    r_o_max: null
+  observation:
+    q: 5
+    dist_norm: 3.5355
+    heading_norm: 3.141592653589793
+    lidar_norm: 3.5
+  starts:
+    mode: random
+    poses: []
+    min_separation: 0.6
+    wall_clearance: 0.3
+  goals:
+    mode: random
+    candidates: []
+    combos: []
+    positions: []
+    E_g: 1
+    min_separation: 0.5
+    min_start_distance: 0.4
+    wall_clearance: 0.27
+    edge_bias: 0.5
+  obstacles:
+    count: 0
+    radius_min: 0.1
+    radius_max: 0.2
+    clearance: 0.35
