@@ -1,5 +1,7 @@
 """Checkpoints: round trip, bit-exact resume, refusal of missing / truncated / corrupt files."""
 
+import csv
+
 import pytest
 import torch
 
@@ -52,11 +54,16 @@ def test_resume_is_bit_identical(tmp_path):
     train(CONSTANT, tmp_path / "split", steps=5 * PER_IT, resume=True, quiet=True, tensorboard=False)
     a, b = _weights(tmp_path / "full" / "policy.safetensors"), _weights(tmp_path / "split" / "policy.safetensors")
     assert all(torch.equal(a[k], b[k]) for k in a)
-    rows_full = (tmp_path / "full" / "progress.csv").read_text().splitlines()
-    rows_split = (tmp_path / "split" / "progress.csv").read_text().splitlines()
-    assert len(rows_full) == len(rows_split) == 6
-    strip = lambda r: r.split(",")[4:23]  # noqa: E731  (everything except timings)
-    assert [strip(r) for r in rows_full] == [strip(r) for r in rows_split]
+    def rows(name):
+        with open(tmp_path / name / "progress.csv", newline="") as fh:
+            return list(csv.DictReader(fh))
+
+    rows_full, rows_split = rows("full"), rows("split")
+    assert len(rows_full) == len(rows_split) == 5
+    timing = {"wall_time_s", "samples_per_s", "rollout_s", "update_s"}  # everything else must match
+    assert [{k: v for k, v in r.items() if k not in timing} for r in rows_full] == \
+        [{k: v for k, v in r.items() if k not in timing} for r in rows_split]
+    assert {r["policy_loss"] for r in rows_full} != {""}
 
 
 @pytest.mark.parametrize("damage", ["truncate", "flip", "empty", "garbage"])
