@@ -18,10 +18,16 @@ SMALL = {"method": "long", "env": {"scenario": "paper-train", "num_envs": 2, "as
          "run": {"total_steps": 4 * PER_IT, "checkpoint_every": 2, "seed": 1}}
 
 
-def test_bundled_long_config_loads():
-    cfg = load_train_config("long")
-    assert cfg.method == "long" and cfg.env.assignment == "index"
-    assert cfg.env.navigation_reward.r_arrival == 15.0 and cfg.env.navigation_reward.w_threshold == 0.7
+def test_bundled_long_config_builds_the_navigation_task():
+    """The bundled config really trains Long's network in the navigation task with Long's reward
+    (the constants recalled in docs/baselines-reference.md), not just a YAML that parses."""
+    t = Trainer(load_train_config("long"))
+    task = t.env.task
+    assert task.name == "navigation" and task.assignment == "index" and t.method.continuous
+    r = task.reward_cfg
+    assert (r.r_arrival, r.w_g, r.r_collision, r.w_w, r.w_threshold) == (15.0, 2.5, -15.0, -0.1, 0.7)
+    assert isinstance(t.policy, LongPolicy) and t.policy.task.name == "navigation"
+    assert set(t.obs) >= {"o_z", "o_g", "o_v"} and t.obs["o_z"].shape[2] == 3
 
 
 def test_iteration_updates_the_gaussian_policy():
