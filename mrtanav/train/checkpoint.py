@@ -1,7 +1,7 @@
 """Training checkpoints: one safetensors file with everything needed to continue exactly.
 
 Tensors: ``model/*`` (pi_theta and V_phi), ``optim/<i>/<key>`` (Adam moments and step counts),
-``env/*`` (the whole batched environment, see ``MRTAVecEnv.state_dict``) and ``rng/*`` (the
+``env/*`` (the whole batched environment, see ``BatchedEnv.state_dict``) and ``rng/*`` (the
 sampling and shuffling generators). Metadata: the resolved training config (YAML), the counters
 and the optimizer's hyper-parameters (JSON). Written atomically; read back with a checksum, so a
 missing, truncated or corrupt checkpoint is refused (never a silent fresh start). Nothing is
