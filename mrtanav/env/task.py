@@ -111,9 +111,11 @@ class Task(ABC):
         """The frame stacks this task needs, by name (``env.stacks[name]``: (B, N, depth, ...))."""
 
     @abstractmethod
-    def frames(self, env: BatchedEnv, scan: torch.Tensor, idx: torch.Tensor | None) -> dict[str, torch.Tensor]:
+    def frames(self, env: BatchedEnv, scan: torch.Tensor, idx: torch.Tensor | None,
+               rules: StepRules | None = None) -> dict[str, torch.Tensor]:
         """The newest frame of every stack for environments ``idx`` (all when None); ``scan`` is
-        the lidar scan of those environments divided by ``observation.lidar_norm``."""
+        the lidar scan of those environments divided by ``observation.lidar_norm``. After a step,
+        ``rules`` is that step's outcome (its goal distances need not be computed again)."""
 
     @abstractmethod
     def decode_actions(self, actions: Any) -> torch.Tensor:

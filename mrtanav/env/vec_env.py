@@ -197,7 +197,7 @@ class BatchedEnv:
         self.tracker.add(reward, terms, step_len, rules.reached, self.t, rules.category)
 
         scan = self.sim.scan(self.generator) / cfg.observation.lidar_norm
-        for name, frame in self.task.frames(self, scan, None).items():
+        for name, frame in self.task.frames(self, scan, None, rules).items():
             self.stacks[name] = push_frame(self.stacks[name], frame)
         obs = self.task.observe(self)
         info: dict[str, Any] = {

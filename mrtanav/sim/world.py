@@ -11,6 +11,7 @@ from mrtanav.sim.config import GeometryConfig, LidarConfig, RobotConfig
 from mrtanav.sim.geometry import arena_distance, box_distance, circle_distance
 from mrtanav.sim.kinematics import rate_limit, unicycle_step
 from mrtanav.sim.lidar import Lidar, readings
+from mrtanav.utils.state import check_tensors
 
 
 class Simulator:
@@ -169,11 +170,8 @@ class Simulator:
 
     def load_state_dict(self, state: dict[str, torch.Tensor]) -> None:
         """Restore a :meth:`state_dict` of a simulator of the same size; mismatches raise ValueError."""
-        for k in self.STATE:
-            cur = getattr(self, k)
-            if k not in state or tuple(state[k].shape) != tuple(cur.shape) or state[k].dtype != cur.dtype:
-                raise ValueError(f"simulator state {k!r} is missing or has another shape/dtype than "
-                                 f"{tuple(cur.shape)} {cur.dtype}")
+        check_tensors("sim", {k: getattr(self, k) for k in self.STATE},
+                      {k: v for k, v in state.items() if not k.startswith("lidar_")})
         if "lidar_pool_age" not in state:
             raise ValueError("simulator state 'lidar_pool_age' is missing")
         for k in self.STATE:

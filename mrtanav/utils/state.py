@@ -39,8 +39,7 @@ def load_tensors(obj: Any, owner: str, names: Iterable[str], state: dict[str, to
     """Set the tensor attributes ``names`` of ``obj`` from ``state`` (checked first, then copied)."""
     names = tuple(names)
     current = {k: getattr(obj, k) for k in names}
-    check_tensors(owner, current, {k: state[k] for k in names if k in state} if set(names) <= set(state)
-                  else dict(state))
+    check_tensors(owner, current, state)
     for k in names:
         setattr(obj, k, state[k].to(current[k].device).clone())
 

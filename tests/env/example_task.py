@@ -14,11 +14,10 @@ from mrtanav.policies.methods import Method, paper_network, register_method
 
 @register_task
 class NearestFreeGoalTask(MRTATask):
-    """The paper's observation and actions; a robot may park only on its nearest free goal.
-
-    Reward: r_near = 10 x (decrease of the distance to the nearest free goal) [per m], +5 on
-    parking; r_col = -5 on a collision.
-    """
+    """The paper's observation, actions and episode rules (a robot parks on the nearest free goal
+    within the goal radius, Eq. 7); its own reward pulls every robot to the goal nearest to it that
+    no robot holds: r_near = 10 x (decrease of that distance) [per m], +5 on parking; r_col = -5
+    on a collision."""
 
     name = "nearest-free"
     reward_terms = ("r_near", "r_col")
@@ -32,10 +31,6 @@ class NearestFreeGoalTask(MRTATask):
         masked = torch.where(free.unsqueeze(1), dist, torch.full_like(dist, float("inf")))
         d, k = masked.min(-1)
         return d, k
-
-    def allowed_goals(self, env) -> torch.Tensor:
-        _, k = self._nearest_free(env)
-        return torch.nn.functional.one_hot(k, self.G).bool()
 
     def reset(self, env, mask: torch.Tensor) -> None:
         d, _ = self._nearest_free(env)

@@ -35,18 +35,23 @@ def test_example_task_trains_and_evaluates(tmp_path):
     assert json.loads((tmp_path / "ev" / "world.json").read_text())["reward_terms"] == ["r_near", "r_col"]
 
 
-def test_example_task_parks_only_on_the_nearest_free_goal():
-    # robot 0 passes through the disc of goal 1 (not its nearest free goal at the start) on its
-    # way; it may park there only once goal 1 is its nearest free goal
+def test_example_task_reward_by_hand():
+    # robot 0 at the origin facing +x, its nearest free goal 0.3 m ahead; robot 1 far away
     scen = fixed_scenario([(0.0, 0.0, 0.0), (-1.5, -1.5, 0.0)], [(0.6, 0.0), (0.3, 0.0)])
     env = BatchedEnv(scen, 1, seed=0, task="nearest-free")
     env.reset()
-    forward = torch.tensor([[[16, 8], [8, 8]]])  # robot 0 full speed ahead, robot 1 creeps
+    forward = torch.tensor([[[16, 8], [8, 8]]])  # robot 0: v = 0.26 x 16/17 m/s, w = 0; robot 1 creeps
     _, r, _, _, info = env.step(forward)
-    assert info["reward_terms"]["r_near"][0, 0].item() == pytest.approx(10 * 0.26 * 16 / 17 * 0.2, rel=1e-3)
-    for _ in range(3):
-        _, _, _, _, info = env.step(forward)
-    assert env.parked_goal[0, 0].item() == 1  # nearest free goal (0.3, 0) reached first
+    step = 0.26 * 16 / 17 * 0.2  # metres driven in one 0.2 s period
+    assert info["reward_terms"]["r_near"][0, 0].item() == pytest.approx(10 * step, rel=1e-4)
+    assert info["reward_terms"]["r_col"][0].tolist() == [0.0, 0.0]
+    assert r[0, 0].item() == pytest.approx(10 * step, rel=1e-4)
+    rewards = []
+    for _ in range(3):  # 0.3 - 2 x 0.0489 = 0.202 m after step 2; 0.153 m (inside the disc) after step 3
+        _, r, _, _, info = env.step(forward)
+        rewards.append(info["reward_terms"]["r_near"][0, 0].item())
+    assert env.parked_goal[0, 0].item() == 1  # parked on step 3; step 4 it no longer acts (reward 0)
+    assert rewards == [pytest.approx(10 * step, rel=1e-4), 5.0, 0.0]
 
 
 def test_more_goals_than_robots():

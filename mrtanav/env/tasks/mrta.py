@@ -64,8 +64,12 @@ class MRTATask(Task):
         q = self.cfg.observation.q
         return {"goal": StackSpec(q), "lidar": StackSpec(q)}
 
-    def frames(self, env: BatchedEnv, scan: torch.Tensor, idx: torch.Tensor | None) -> dict[str, torch.Tensor]:
-        dist, heading = obs_mod.goal_polar(env.sim.poses, env.schedule.goals)
+    def frames(self, env: BatchedEnv, scan: torch.Tensor, idx: torch.Tensor | None,
+               rules: StepRules | None = None) -> dict[str, torch.Tensor]:
+        if rules is not None:  # after a step: the distances the rules computed at the same poses
+            dist, heading = rules.dist, rules.heading
+        else:
+            dist, heading = obs_mod.goal_polar(env.sim.poses, env.schedule.goals)
         if idx is not None:
             dist, heading = dist[idx], heading[idx]
         return {"goal": obs_mod.goal_frame(dist, heading, self.cfg.observation), "lidar": scan}

@@ -130,7 +130,8 @@ class NavigationTask(Task):
     def stacks(self) -> dict[str, StackSpec]:
         return {"lidar": StackSpec(self.n_frames, pad="repeat")}
 
-    def frames(self, env: BatchedEnv, scan: torch.Tensor, idx: torch.Tensor | None) -> dict[str, torch.Tensor]:
+    def frames(self, env: BatchedEnv, scan: torch.Tensor, idx: torch.Tensor | None,
+               rules: StepRules | None = None) -> dict[str, torch.Tensor]:
         return {"lidar": scan}
 
     def decode_actions(self, actions: Any) -> torch.Tensor:
