@@ -15,6 +15,7 @@ from typing import Any
 from mrtanav.env.config import load_scenario
 from mrtanav.eval.metrics import METRICS, compute_metrics
 from mrtanav.eval.protocol import run_protocol
+from mrtanav.policies.inference import training_forward
 from mrtanav.utils.files import atomic_write
 
 
@@ -57,8 +58,9 @@ class QuickEval:
         it = trainer.counters.iteration
         if it % self.every:
             return None
-        res = run_protocol(trainer.policy, self.scenario, self.sim_hours, num_envs=self.num_envs, seed=self.seed,
-                           device=trainer.policy.device)
+        with training_forward():  # the training record must not depend on the inference layout
+            res = run_protocol(trainer.policy, self.scenario, self.sim_hours, num_envs=self.num_envs,
+                               seed=self.seed, device=trainer.policy.device)
         if res.interrupted:  # Ctrl-C during the evaluation stops the training too
             raise KeyboardInterrupt
         n_in = trainer.policy.n_goals_input or self.scenario.G

@@ -41,7 +41,8 @@ def _save(fig: plt.Figure, path: str | Path) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     with atomic_path(path, suffix=".png") as tmp:
-        fig.savefig(tmp, dpi=110, bbox_inches="tight")
+        # every figure lays itself out (tight_layout); bbox_inches="tight" would draw it twice
+        fig.savefig(tmp, dpi=110)
     plt.close(fig)
     return path
 
@@ -80,8 +81,9 @@ def _trajectory(ax: plt.Axes, log: EpisodeLog, e: int, mark_collision: bool) -> 
         ax.add_patch(plt.Circle((gx, gy), log.world.get("goal_radius", 0.2), fill=False, ec="k", lw=0.8))
         ax.text(gx, gy, str(k), fontsize=6, ha="center", va="center")
     for i in range(log.n_robots):
-        alpha = np.linspace(0.15, 1.0, L)  # opacity grows with time
-        ax.scatter(path[:, i, 0], path[:, i, 1], s=5, c=[to_rgba(_color(i), a) for a in alpha], lw=0)
+        rgba = np.tile(to_rgba(_color(i)), (L, 1))
+        rgba[:, 3] = np.linspace(0.15, 1.0, L)  # opacity grows with time
+        ax.scatter(path[:, i, 0], path[:, i, 1], s=5, c=rgba, lw=0)
         ax.plot(*log.start[e, i, :2], marker="s", ms=7, mfc="none", mec=_color(i), mew=1.5)
         if mark_collision and log.robot_category[e, i] > 0:
             ax.plot(*log.final[e, i, :2], marker="x", ms=10, mew=2.5, color=_color(i))
@@ -107,6 +109,7 @@ def fig4_training_curve(progress_csv: str | Path | Sequence[str | Path], path: s
     ax.grid(alpha=0.3)
     if ax.get_legend_handles_labels()[0]:
         ax.legend(fontsize=8)
+    fig.tight_layout()
     return _save(fig, path)
 
 
@@ -222,4 +225,5 @@ def fig_reward_terms(log: EpisodeLog, outcome: int, path: str | Path) -> Path:
         ax.grid(alpha=0.3)
         if ax.get_lines():
             ax.legend(fontsize=7)
+    fig.tight_layout()
     return _save(fig, path)

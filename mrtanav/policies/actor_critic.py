@@ -3,7 +3,8 @@ interface, plus the distribution maths PPO needs.
 
 The two heads are independent K-way categoricals (Sec. 4.1.2), so the joint action
 a = (a_v, a_w) has log pi(a|O) = log p_v(a_v) + log p_w(a_w) and entropy H = H_v + H_w.
-Training samples both heads; evaluation takes each head's argmax.
+Training samples both heads; evaluation takes each head's argmax, through the actor-only
+forward of :mod:`mrtanav.policies.inference` (no value network; ``value`` is then None).
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ import torch
 
 from mrtanav.env.task import TaskSpec
 from mrtanav.policies.base import Observation, PolicyOutput, batch_dims, flatten_obs
+from mrtanav.policies.inference import PaperActor, fast_inference_enabled
 from mrtanav.policies.networks import NetworkConfig, PaperActorCritic
 
 
@@ -40,6 +42,7 @@ class ActorCriticPolicy:
         self.net, self.K = net, net.K
         self.generator = generator
         self.task = task or TaskSpec("mrta")
+        self.actor = PaperActor(net)
 
     @classmethod
     def build(cls, n_robots: int, q: int, beams: int, K: int, cfg: NetworkConfig | None = None,
@@ -54,8 +57,22 @@ class ActorCriticPolicy:
     def device(self) -> torch.device:
         return self.net.policy_head_bias.device
 
-    @torch.no_grad()
     def act(self, obs: Observation, deterministic: bool = True) -> PolicyOutput:
+        if deterministic and fast_inference_enabled():
+            return self._act_greedy(obs)
+        return self._act_full(obs, deterministic)
+
+    @torch.inference_mode()
+    def _act_greedy(self, obs: Observation) -> PolicyOutput:
+        """Argmax actions from pi_theta alone (evaluation: V_phi is not computed)."""
+        b, n = batch_dims(obs)
+        log_p = torch.log_softmax(self.actor(flatten_obs(obs)), -1)
+        actions = log_p.argmax(-1)
+        return PolicyOutput(actions=actions.view(b, n, 2), log_prob=joint_log_prob(log_p, actions).view(b, n),
+                            entropy=joint_entropy(log_p).view(b, n))
+
+    @torch.no_grad()
+    def _act_full(self, obs: Observation, deterministic: bool) -> PolicyOutput:
         b, n = batch_dims(obs)
         logits, value = self.net(flatten_obs(obs))
         log_p = torch.log_softmax(logits, -1)  # (M, 2, K)

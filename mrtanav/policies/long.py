@@ -29,6 +29,7 @@ from torch import nn
 
 from mrtanav.env.task import TaskSpec
 from mrtanav.policies.base import Observation, PolicyOutput, batch_dims, flatten_obs
+from mrtanav.policies.inference import fast_inference_enabled
 
 FRAMES, CONV_CH, FC1, FC2 = 3, 32, 256, 128
 
@@ -88,6 +89,11 @@ class LongActorCritic(nn.Module):
         value = self.value_head(_features(self.critic, o_z, o_g, o_v)).squeeze(-1)
         return mean, self.log_std, value
 
+    def mean_action(self, obs: Observation) -> torch.Tensor:
+        """The actor's means (M, 2) alone, as :meth:`forward` computes them (no critic)."""
+        h = self.mean(_features(self.actor, obs["o_z"], obs["o_g"], obs["o_v"]))
+        return torch.stack((torch.sigmoid(h[:, 0]), torch.tanh(h[:, 1])), -1) if self.squash else h
+
 
 def gaussian_log_prob(actions: torch.Tensor, mean: torch.Tensor, log_std: torch.Tensor) -> torch.Tensor:
     """log N(a; mu, sigma) summed over the two action dims (M,)."""
@@ -130,8 +136,23 @@ class LongPolicy:
     def device(self) -> torch.device:
         return self.net.log_std.device
 
-    @torch.no_grad()
     def act(self, obs: Observation, deterministic: bool = True) -> PolicyOutput:
+        if deterministic and fast_inference_enabled():
+            return self._act_mean(obs)
+        return self._act_full(obs, deterministic)
+
+    @torch.inference_mode()
+    def _act_mean(self, obs: Observation) -> PolicyOutput:
+        """Evaluation: the actor's mean, clipped (the critic is not computed; ``value`` is None)."""
+        b, n = batch_dims(obs)
+        mean = self.net.mean_action(flatten_obs(obs))
+        log_std = self.net.log_std
+        return PolicyOutput(actions=mean.view(b, n, 2), log_prob=gaussian_log_prob(mean, mean, log_std).view(b, n),
+                            entropy=gaussian_entropy(log_std, b * n).view(b, n),
+                            env_actions=clip_actions(mean).view(b, n, 2))
+
+    @torch.no_grad()
+    def _act_full(self, obs: Observation, deterministic: bool) -> PolicyOutput:
         b, n = batch_dims(obs)
         mean, log_std, value = self.net(flatten_obs(obs))
         if deterministic:
