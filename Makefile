@@ -24,10 +24,16 @@ test: venv
 lint: venv
 	$(VENV)/bin/ruff check mrtanav tests benchmarks tools
 
+# every benchmark -> benchmarks/results-*.json -> the tables in README.md and benchmarks/README.md
+BENCH := $(PY) benchmarks
 bench: venv
-	$(PY) benchmarks/sim_throughput.py
-	$(PY) benchmarks/train_throughput.py
-	$(PY) benchmarks/eval_speed.py
+	$(PIP) install -q -e ".[dev,bench]"
+	$(BENCH)/eval_speed.py --out benchmarks/results-eval_speed.json > /dev/null
+	$(BENCH)/decision_latency.py --out benchmarks/results-decision_latency.json > /dev/null
+	$(BENCH)/sim_throughput.py --out benchmarks/results-sim_throughput.json > /dev/null
+	$(BENCH)/vmas_compare.py --out benchmarks/results-vmas_compare.json > /dev/null
+	$(BENCH)/train_throughput.py --out benchmarks/results-train_throughput.json > /dev/null
+	$(BENCH)/tables.py --write
 
 # docs/results/comparison: every method on paper-test, 2 simulated h x 3 seeds (about 15 min on 2 cores)
 METHODS := pretrained long long-hungarian long-minmax fan fan-hungarian fan-minmax hungarian-orca minmax-orca greedy-orca

@@ -1,10 +1,12 @@
 """Simulator + env throughput: random actions on the paper scenario (prints JSON).
 
-    python benchmarks/sim_throughput.py [--envs 1 64 1024 4096] [--repeats 5] [--no-compile]
+    python benchmarks/sim_throughput.py [--envs 1 64 1024 4096] [--repeats 5] [--no-compile] [--out FILE]
 
 For each batch size: warm-up steps, then ``repeats`` timed runs of ``steps`` env steps; reports the
-median env-steps/s and robot-steps/s, eager and with ``compile=True`` (torch.compile of the lidar
-cast), plus ns per robot-beam to show that the cost grows linearly with envs x robots x beams.
+median env-steps/s and robot-steps/s of the **default** configuration (what ``train`` and ``eval``
+use: eager, the full scan in cache-sized env blocks) and with ``compile=True`` (torch.compile of
+the lidar cast, ~20-30 s once per process), plus ns per robot-beam to show that the cost grows
+linearly with envs x robots x beams.
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ import time
 import torch
 
 import mrtanav
+from mrtanav.utils.files import write_json
 from mrtanav.utils.perf import tune_malloc
 
 
@@ -37,7 +40,8 @@ def measure(num_envs: int, compile_: bool, repeats: int, steps: int, seed: int =
         rates.append(steps / (time.perf_counter() - t0))
     env_steps = statistics.median(rates)
     robot_steps = env_steps * num_envs * env.N
-    return {"num_envs": num_envs, "compile": compile_, "env_steps_per_s": round(env_steps, 1),
+    return {"num_envs": num_envs, "config": "compile=True" if compile_ else "default", "compile": compile_,
+            "env_steps_per_s": round(env_steps, 1),
             "robot_steps_per_s": round(robot_steps),
             "ns_per_robot_beam": round(1e9 / (robot_steps * env.cfg.lidar.beams), 3),
             "runs_robot_steps_per_s": [round(r * num_envs * env.N) for r in rates]}
@@ -48,18 +52,23 @@ def main() -> None:
     p.add_argument("--envs", type=int, nargs="+", default=[1, 64, 1024, 4096])
     p.add_argument("--repeats", type=int, default=5)
     p.add_argument("--no-compile", action="store_true")
+    p.add_argument("--threads", type=int, default=min(2, os.cpu_count() or 1))
+    p.add_argument("--out", help="also write the JSON here")
     args = p.parse_args()
-    torch.set_num_threads(os.cpu_count() or 1)
+    torch.set_num_threads(args.threads)
     malloc_tuned = tune_malloc()
     results = []
     for compile_ in ([False] if args.no_compile else [False, True]):
         for b in args.envs:
             steps = max(20, min(400, 20000 // b))
             results.append(measure(b, compile_, args.repeats, steps))
-    print(json.dumps({"benchmark": "sim_throughput", "scenario": "paper", "robots_per_env": 2,
-                      "torch": torch.__version__, "threads": torch.get_num_threads(),
-                      "cpu": platform.processor() or platform.machine(), "malloc_tuned": malloc_tuned,
-                      "repeats": args.repeats, "results": results}, indent=1))
+    report = {"benchmark": "sim_throughput", "scenario": "paper", "robots_per_env": 2,
+              "torch": torch.__version__, "threads": torch.get_num_threads(),
+              "cpu": platform.processor() or platform.machine(), "malloc_tuned": malloc_tuned,
+              "repeats": args.repeats, "results": results}
+    print(json.dumps(report, indent=1))
+    if args.out:
+        write_json(args.out, report)
 
 
 if __name__ == "__main__":

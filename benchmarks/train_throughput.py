@@ -28,6 +28,7 @@ from mrtanav.train.config import load_train_config
 from mrtanav.train.ppo import compute_gae, ppo_update
 from mrtanav.train.rollout import collect
 from mrtanav.train.trainer import Trainer
+from mrtanav.utils.files import write_json
 from mrtanav.utils.perf import tune_malloc
 
 
@@ -133,7 +134,10 @@ def main() -> None:
     p.add_argument("--configs", nargs="+", default=["paper", "fast"])
     p.add_argument("--iterations", type=int, default=3)
     p.add_argument("--no-reference", action="store_true")
+    p.add_argument("--threads", type=int, default=min(2, os.cpu_count() or 1))
+    p.add_argument("--out", help="also write the JSON here")
     args = p.parse_args()
+    torch.set_num_threads(args.threads)
     tune_malloc()
     mm = matmul_gflops()
     results = [measure(c, args.iterations, not args.no_reference) for c in args.configs]
@@ -141,12 +145,15 @@ def main() -> None:
     matmul = max(mm, mm_after)
     for r in results:
         r["update_vs_matmul"] = round(r["update_gflops"] / matmul, 3)
-    print(json.dumps({
+    report = {
         "benchmark": "train_throughput", "torch": torch.__version__, "threads": torch.get_num_threads(),
         "cpu": platform.processor() or platform.machine(), "cores": os.cpu_count(),
         "matmul_fp32_gflops": round(matmul, 1), "matmul_fp32_gflops_before_after": [round(mm, 1), round(mm_after, 1)],
-        "results": results,
-    }, indent=2))
+        "target_update_vs_matmul": 0.45, "results": results,
+    }
+    print(json.dumps(report, indent=2))
+    if args.out:
+        write_json(args.out, report)
 
 
 if __name__ == "__main__":

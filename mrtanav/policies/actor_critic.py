@@ -4,7 +4,8 @@ interface, plus the distribution maths PPO needs.
 The two heads are independent K-way categoricals (Sec. 4.1.2), so the joint action
 a = (a_v, a_w) has log pi(a|O) = log p_v(a_v) + log p_w(a_w) and entropy H = H_v + H_w.
 Training samples both heads; evaluation takes each head's argmax, through the actor-only
-forward of :mod:`mrtanav.policies.inference` (no value network; ``value`` is then None).
+forward of :mod:`mrtanav.policies.inference` (no value network, no log-probabilities: only the
+actions are returned).
 """
 
 from __future__ import annotations
@@ -64,12 +65,10 @@ class ActorCriticPolicy:
 
     @torch.inference_mode()
     def _act_greedy(self, obs: Observation) -> PolicyOutput:
-        """Argmax actions from pi_theta alone (evaluation: V_phi is not computed)."""
+        """Argmax actions from pi_theta alone (evaluation). The argmax of the logits is that of the
+        softmax, so nothing else is computed: ``log_prob``, ``entropy`` and ``value`` are None."""
         b, n = batch_dims(obs)
-        log_p = torch.log_softmax(self.actor(flatten_obs(obs)), -1)
-        actions = log_p.argmax(-1)
-        return PolicyOutput(actions=actions.view(b, n, 2), log_prob=joint_log_prob(log_p, actions).view(b, n),
-                            entropy=joint_entropy(log_p).view(b, n))
+        return PolicyOutput(actions=self.actor(flatten_obs(obs)).argmax(-1).view(b, n, 2))
 
     @torch.no_grad()
     def _act_full(self, obs: Observation, deterministic: bool) -> PolicyOutput:

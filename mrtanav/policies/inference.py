@@ -65,13 +65,13 @@ class PaperActor:
 
     def __init__(self, net: PaperActorCritic):
         self.net = net
+        self._params = list(net.parameters())
         self._key: tuple | None = None
         self._w: dict[str, torch.Tensor] = {}
 
     def _version(self) -> tuple:
-        return tuple((p._version, p.data_ptr(), p.device) for p in self.net.parameters())
+        return tuple([p._version for p in self._params] + [p.data_ptr() for p in self._params])
 
-    @torch.no_grad()
     def _weights(self) -> dict[str, torch.Tensor]:
         key = self._version()
         if key == self._key:
@@ -92,6 +92,7 @@ class PaperActor:
         self._key = key
         return self._w
 
+    @torch.inference_mode()
     def __call__(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
         w, n = self._weights(), self.net
         o_l = obs["o_l"]

@@ -143,13 +143,10 @@ class LongPolicy:
 
     @torch.inference_mode()
     def _act_mean(self, obs: Observation) -> PolicyOutput:
-        """Evaluation: the actor's mean, clipped (the critic is not computed; ``value`` is None)."""
+        """Evaluation: the actor's mean, clipped (no critic; ``log_prob``, ``entropy``, ``value`` None)."""
         b, n = batch_dims(obs)
-        mean = self.net.mean_action(flatten_obs(obs))
-        log_std = self.net.log_std
-        return PolicyOutput(actions=mean.view(b, n, 2), log_prob=gaussian_log_prob(mean, mean, log_std).view(b, n),
-                            entropy=gaussian_entropy(log_std, b * n).view(b, n),
-                            env_actions=clip_actions(mean).view(b, n, 2))
+        mean = self.net.mean_action(flatten_obs(obs)).view(b, n, 2)
+        return PolicyOutput(actions=mean, env_actions=clip_actions(mean))
 
     @torch.no_grad()
     def _act_full(self, obs: Observation, deterministic: bool) -> PolicyOutput:

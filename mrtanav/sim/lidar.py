@@ -74,6 +74,12 @@ class Lidar:
             t = torch.minimum(t, ray_circles(ox, oy, dx, dy, circles))
         return t
 
+    def noise(self, shape: tuple[int, ...], like: torch.Tensor, generator: torch.Generator | None) -> torch.Tensor:
+        """Standard-normal noise of ``shape`` for one scan (zeros when ``noise_std`` is 0)."""
+        if self.cfg.noise_std <= 0:
+            return torch.zeros(shape, device=like.device, dtype=like.dtype)
+        return self._noise(torch.Size(shape), like, generator)
+
     def _noise(self, shape: torch.Size, like: torch.Tensor, generator: torch.Generator | None) -> torch.Tensor:
         n = math.prod(shape)
         if n < _POOL_MIN_BATCH:
@@ -93,7 +99,7 @@ class Lidar:
 
         ``readings_fn`` replaces :func:`readings` (e.g. by a compiled copy)."""
         cfg = self.cfg
-        noise = self._noise(hits.shape, hits, generator) if cfg.noise_std > 0 else torch.zeros_like(hits)
+        noise = self.noise(hits.shape, hits, generator)
         return (readings_fn or readings)(hits, noise, cfg.noise_std, cfg.range_min, cfg.range_max)
 
     def state_dict(self) -> dict[str, torch.Tensor | int | None]:

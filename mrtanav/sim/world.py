@@ -46,6 +46,7 @@ class Simulator:
         # faster on a CPU); partial scans (auto-reset of a few envs) vary in size and stay eager.
         self._cast_full = torch.compile(self.lidar.cast, dynamic=False) if compile else self.lidar.cast
         self._readings_full = torch.compile(readings, dynamic=False) if compile else readings
+        self._compiled = bool(compile)
         self.poses = torch.zeros(B, N, 3, device=dev, dtype=dtype)
         self.velocity = torch.zeros(B, N, 2, device=dev, dtype=dtype)
         eye = torch.eye(N, device=dev, dtype=torch.bool)
@@ -121,10 +122,10 @@ class Simulator:
         d = (xy.unsqueeze(2) - xy.unsqueeze(1)).norm(dim=-1)
         return d.masked_fill(self._eye, float("inf"))
 
-    def scan_hits(self, env_idx: torch.Tensor | None = None) -> torch.Tensor:
+    def scan_hits(self, env_idx: torch.Tensor | slice | None = None) -> torch.Tensor:
         """Exact lidar hit distances (B, N, R): walls, boxes, circles, movers and other robots.
 
-        With ``env_idx`` (E,) only those environments are scanned: (E, N, R).
+        With ``env_idx`` (E,) indices or a slice, only those environments are scanned: (E, N, R).
         """
         cfg, N = self.lidar.cfg, self.N
         sel = (lambda x: x) if env_idx is None else (lambda x: x[env_idx])
@@ -152,11 +153,30 @@ class Simulator:
     def scan(self, generator: torch.Generator | None = None, env_idx: torch.Tensor | None = None
              ) -> torch.Tensor:
         """LDS-01 readings (B, N, R) in metres (noise and range limits applied); see
-        :meth:`scan_hits` for ``env_idx``."""
-        fn = self._readings_full if env_idx is None else readings
-        return self.lidar.measure(self.scan_hits(env_idx), generator, fn)
+        :meth:`scan_hits` for ``env_idx``.
+
+        A full eager scan of many environments runs in chunks of about ``SCAN_CHUNK`` readings:
+        the ~40 element-wise passes of the ray cast then work on tensors that stay in the CPU's
+        caches instead of streaming (B, N, R) arrays through memory (measured 1.3x faster at 1024
+        envs on a 2-core CPU). Every reading is computed by the same element-wise arithmetic
+        from the same noise draw, so the result is bit-identical to one pass.
+        """
+        chunk = max(1, self.SCAN_CHUNK // (self.N * self.lidar.cfg.beams))
+        if env_idx is not None or self._compiled or chunk >= self.B:
+            fn = self._readings_full if env_idx is None else readings
+            return self.lidar.measure(self.scan_hits(env_idx), generator, fn)
+        cfg = self.lidar.cfg
+        shape = (self.B, self.N, cfg.beams)
+        noise = self.lidar.noise(shape, self.poses, generator)
+        out = torch.empty(shape, device=self.device, dtype=self.dtype)
+        for start in range(0, self.B, chunk):  # a few cache-sized blocks of environments, not a loop over them
+            sl = slice(start, start + chunk)
+            hits = self.scan_hits(sl)
+            out[sl] = readings(hits, noise[sl], cfg.noise_std, cfg.range_min, cfg.range_max)
+        return out
 
     # ------------------------------------------------------------------ state
+    SCAN_CHUNK = 184_320  # readings per block of a chunked scan (256 envs x 2 robots x 360 beams)
     STATE = ("poses", "velocity", "circles", "circle_valid", "mover_pos", "mover_vel", "mover_target")
 
     def state_dict(self) -> dict[str, torch.Tensor]:

@@ -80,10 +80,8 @@ def test_greedy_act_skips_the_value_and_keeps_actions():
         out = policy.act(obs, deterministic=True)
     with fast(False):
         ref = policy.act(obs, deterministic=True)
-    assert out.value is None and ref.value is not None
+    assert out.value is None and out.log_prob is None and ref.value is not None
     assert torch.equal(out.actions, ref.actions)
-    torch.testing.assert_close(out.log_prob, ref.log_prob, atol=1e-5, rtol=1e-5)
-    torch.testing.assert_close(out.entropy, ref.entropy, atol=1e-5, rtol=1e-5)
 
 
 def test_long_mean_action_is_the_forward_mean():

@@ -98,3 +98,20 @@ def test_waypoint_mover_loops_and_bounce_reflects():
     assert s.mover_pos[0, 0].tolist() == pytest.approx([0.0, 0.0], abs=0.051)  # within one sub-step
     assert s.mover_vel[0, 1, 0].item() < 0  # bounced off x = 1.85 - 0.1
     assert s.mover_pos[0, 1, 0].item() <= 1.75 + 1e-6
+
+
+def test_chunked_full_scan_is_bit_identical(monkeypatch):
+    """A full scan computed in env blocks equals the one-pass scan exactly (same noise draw)."""
+    from mrtanav.sim.world import Simulator as Sim
+
+    def scans(chunk):
+        monkeypatch.setattr(Sim, "SCAN_CHUNK", chunk)
+        g = torch.Generator().manual_seed(0)
+        s = Simulator(7, 3, RobotConfig(), LidarConfig(noise_std=0.01), GeometryConfig(circles=[(1.0, 0.5, 0.2)]))
+        poses = torch.rand(7, 3, 3, generator=g) * torch.tensor([2.0, 2.0, 6.0]) - torch.tensor([1.0, 1.0, 3.0])
+        s.reset_envs(torch.ones(7, dtype=torch.bool), poses)
+        return s.scan(torch.Generator().manual_seed(1))
+
+    one_pass = scans(10**9)
+    assert torch.equal(scans(2 * 3 * 360), one_pass)  # blocks of 2 envs (the last one holds 1)
+    assert torch.equal(scans(1), one_pass)  # one env per block

@@ -1,0 +1,103 @@
+"""One decision of a learned policy: batch 1 and per robot at batch 64 (prints JSON).
+
+    python benchmarks/decision_latency.py [--policies pretrained long] [--repeats 7] [--out FILE]
+
+What an evaluation or a robot pays per ``policy.act(obs, deterministic=True)``: the greedy
+actor-only path (:mod:`mrtanav.policies.inference`) against the training forward that acting
+used before (both trunks, value included), timed interleaved in one process. Batch 1 runs on one
+thread (a robot's on-board decision); batch 64 on ``--threads`` (an evaluation step of 32 envs x
+2 robots). Each figure is the median over ``repeats`` rounds of the median of ``calls`` calls.
+Observations are recorded from a short ``paper-test`` run, so that the inputs are realistic.
+ONNX Runtime is not measured yet: the package has no ONNX export.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import statistics
+import time
+from collections.abc import Callable
+
+import torch
+
+from mrtanav.env.config import load_scenario
+from mrtanav.eval.protocol import make_eval_env
+from mrtanav.policies.inference import set_fast_inference
+from mrtanav.policies.registry import make_policy
+from mrtanav.utils.files import write_json
+from mrtanav.utils.perf import tune_malloc
+
+TARGET_B1_US = 100.0
+
+
+def recorded_obs(policy, batch: int, seed: int = 0) -> dict[str, torch.Tensor]:
+    """``batch`` robot observations (B = ceil(batch / N) envs) after 20 steps of the policy."""
+    scenario = load_scenario("paper-test")
+    envs = -(-batch // scenario.n_robots)
+    env = make_eval_env(policy, scenario, envs, "cpu", seed)
+    obs, _ = env.reset(seed=seed)
+    for _ in range(20):
+        obs = env.step(policy.act(obs).to_env())[0]
+    if batch == 1:  # one robot's own observation (contiguous, as a deployed robot builds it)
+        return {k: v[:1, :1].contiguous() for k, v in obs.items()}
+    return obs
+
+
+def time_call(fn: Callable[[], object], calls: int) -> float:
+    """Median seconds of ``calls`` calls of ``fn``."""
+    ts = []
+    for _ in range(calls):
+        t0 = time.perf_counter()
+        fn()
+        ts.append(time.perf_counter() - t0)
+    return statistics.median(ts)
+
+
+def measure(spec: str, batch: int, threads: int, repeats: int, calls: int) -> dict:
+    torch.set_num_threads(threads)
+    policy, _ = make_policy(spec, load_scenario("paper-test"))
+    obs = recorded_obs(policy, batch)
+    robots = next(iter(obs.values())).shape[:2].numel()
+    runs: dict[str, list[float]] = {"actor_only": [], "training_forward": []}
+    for _ in range(repeats):  # interleaved: both paths see the same machine state
+        for name, fast in (("actor_only", True), ("training_forward", False)):
+            set_fast_inference(fast)
+            for _ in range(5):
+                policy.act(obs)
+            runs[name].append(time_call(lambda: policy.act(obs), calls) * 1e6 / robots)
+    set_fast_inference(True)
+    med = {k: round(statistics.median(v), 1) for k, v in runs.items()}
+    return {"policy": spec, "batch": robots, "threads": threads, "us_per_robot": med,
+            "runs_us_per_robot": {k: [round(x, 1) for x in v] for k, v in runs.items()},
+            "speedup": round(med["training_forward"] / med["actor_only"], 2)}
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--policies", nargs="+", default=["pretrained", "long"])
+    p.add_argument("--repeats", type=int, default=7)
+    p.add_argument("--calls", type=int, default=200)
+    p.add_argument("--threads", type=int, default=2, help="threads for batch 64 (batch 1 uses one)")
+    p.add_argument("--out", help="also write the JSON here")
+    args = p.parse_args()
+    tune_malloc()
+    results = []
+    for spec in args.policies:
+        results.append(measure(spec, 1, 1, args.repeats, args.calls))
+        results.append(measure(spec, 64, args.threads, args.repeats, max(20, args.calls // 8)))
+    b1 = next(r for r in results if r["policy"] == "pretrained" and r["batch"] == 1) \
+        if "pretrained" in args.policies else None
+    report = {"benchmark": "decision_latency", "torch": torch.__version__, "cpu": platform.processor()
+              or platform.machine(), "repeats": args.repeats, "results": results,
+              "onnxruntime": None, "onnxruntime_note": "no ONNX export in the package yet",
+              "target_b1_us": TARGET_B1_US,
+              "meets_target": None if b1 is None else b1["us_per_robot"]["actor_only"] <= TARGET_B1_US}
+    print(json.dumps(report, indent=1))
+    if args.out:
+        write_json(args.out, report)
+
+
+if __name__ == "__main__":
+    main()
