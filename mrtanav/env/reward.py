@@ -44,7 +44,7 @@ def other_robot_reward(poses: torch.Tensor, goals: torch.Tensor, dist: torch.Ten
     g = torch.gather(goals, 1, nearest.unsqueeze(-1).expand(b, n, 2))  # (B, N, 2) goal of robot i
     d = (g.unsqueeze(2) - poses[:, None, :, :2]).norm(dim=-1)  # (B, i, j)
     eye = torch.eye(n, dtype=torch.bool, device=poses.device)
-    d_oth = d.masked_fill(eye, float("inf")).min(-1).values.clamp_min(cfg.d_oth_min)
+    d_oth = d.masked_fill(eye, float("inf")).amin(-1).clamp_min(cfg.d_oth_min)
     if cfg.r_o_normalized:
         d_oth = d_oth / cfg.D
     r_o = cfg.w_oth1 * torch.log10(d_oth) + cfg.w_oth2

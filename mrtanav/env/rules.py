@@ -60,4 +60,4 @@ def episode_category(robot_cat: torch.Tensor) -> torch.Tensor:
     """One category (B,) per environment from the robots' categories, with priority B > C > A."""
     prio = torch.tensor([0, 1, 3, 2], device=robot_cat.device)  # none < A < C < B
     code = torch.tensor([NONE, CAT_A, CAT_C, CAT_B], device=robot_cat.device)
-    return code[prio[robot_cat].max(-1).values]
+    return code[prio[robot_cat].amax(-1)]

@@ -18,12 +18,12 @@ MISS = 1e9  # distance standing for "no hit" in branch-free ray casts
 def arena_distance(p: torch.Tensor, bounds: torch.Tensor) -> torch.Tensor:
     """Distance from points ``p`` (..., 2) inside the arena to its nearest wall face.
 
-    ``bounds`` = (xmin, xmax, ymin, ymax). Negative outside the arena.
+    ``bounds`` = (xmin, xmax, ymin, ymax). Negative outside the arena. Written as four whole-tensor
+    operations (``min(p - lo, hi - p)`` per axis, then the nearer axis), the same arithmetic as
+    the per-coordinate form.
     """
-    x, y = p[..., 0], p[..., 1]
-    dx = torch.minimum(x - bounds[0], bounds[1] - x)
-    dy = torch.minimum(y - bounds[2], bounds[3] - y)
-    return torch.minimum(dx, dy)
+    b = bounds.view(2, 2)  # rows (xmin, xmax), (ymin, ymax)
+    return torch.minimum(p - b[:, 0], b[:, 1] - p).amin(-1)
 
 
 def box_distance(p: torch.Tensor, boxes: torch.Tensor) -> torch.Tensor:
@@ -77,7 +77,7 @@ def ray_boxes(ox: torch.Tensor, oy: torch.Tensor, dx: torch.Tensor, dy: torch.Te
     t_far = torch.minimum(torch.maximum(lo_x, hi_x), torch.maximum(lo_y, hi_y))
     hit = (t_far >= t_near) & (t_far >= 0)
     t = torch.where(hit, t_near.clamp_min(0.0), torch.full_like(t_near, float("inf")))
-    return t.min(dim=-1).values
+    return t.amin(dim=-1)
 
 
 def ray_circles(ox: torch.Tensor, oy: torch.Tensor, dx: torch.Tensor, dy: torch.Tensor,

@@ -106,14 +106,14 @@ class Simulator:
         xy = self.poses[..., :2] if xy is None else xy
         d = arena_distance(xy, self.bounds)
         if self.boxes.shape[1] > 0:
-            d = torch.minimum(d, box_distance(xy, self.boxes.unsqueeze(1)).min(-1).values)
+            d = torch.minimum(d, box_distance(xy, self.boxes.unsqueeze(1)).amin(-1))
         if self.circles.shape[1] > 0:
             dc = circle_distance(xy, self.circles.unsqueeze(1))
             dc = torch.where(self.circle_valid.unsqueeze(1), dc, torch.full_like(dc, float("inf")))
-            d = torch.minimum(d, dc.min(-1).values)
+            d = torch.minimum(d, dc.amin(-1))
         if self.mover_pos.shape[1] > 0:
             mc = torch.cat((self.mover_pos, self.mover_radius.expand(self.B, -1).unsqueeze(-1)), -1)
-            d = torch.minimum(d, circle_distance(xy, mc.unsqueeze(1)).min(-1).values)
+            d = torch.minimum(d, circle_distance(xy, mc.unsqueeze(1)).amin(-1))
         return d
 
     def robot_distances(self, xy: torch.Tensor | None = None) -> torch.Tensor:
@@ -237,7 +237,7 @@ class Simulator:
         h = dt / rc.substeps
         body = rc.body_radius
         old_s = self.surface_distance() if body > 0 else None
-        old_r = self.robot_distances().min(-1).values if body > 0 and self.N > 1 else None
+        old_r = self.robot_distances().amin(-1) if body > 0 and self.N > 1 else None
         for _ in range(rc.substeps):  # fixed small count; each iteration is batched over B x N
             v = rate_limit(self.velocity[..., 0], v_cmd, rc.lin_acc_max, h)
             w = rate_limit(self.velocity[..., 1], w_cmd, rc.ang_acc_max, h)
@@ -247,13 +247,13 @@ class Simulator:
                 new_s = self.surface_distance(new[..., :2])
                 blocked = (new_s < body) & (new_s < old_s)
                 if old_r is not None:
-                    new_r = self.robot_distances(new[..., :2]).min(-1).values
+                    new_r = self.robot_distances(new[..., :2]).amin(-1)
                     blocked = blocked | ((new_r < 2 * body) & (new_r < old_r))
             self.poses = torch.where(blocked.unsqueeze(-1), self.poses, new)
             if body > 0:  # distances at the accepted poses seed the next sub-step's check
                 old_s = torch.where(blocked, old_s, new_s)
                 if old_r is not None:  # recomputed: a blocked robot changes its neighbours' distances
-                    old_r = self.robot_distances().min(-1).values
+                    old_r = self.robot_distances().amin(-1)
             zero = torch.zeros_like(v)
             self.velocity = torch.stack((torch.where(blocked, zero, v), torch.where(blocked, zero, w)), -1)
             self._step_movers(h)

@@ -79,11 +79,11 @@ class MRTATask(Task):
 
     def reset(self, env: BatchedEnv, mask: torch.Tensor) -> None:
         dist, _ = obs_mod.goal_polar(env.sim.poses, env.schedule.goals)
-        self.d_min = torch.where(mask.unsqueeze(-1), dist.min(-1).values, self.d_min)
+        self.d_min = torch.where(mask.unsqueeze(-1), dist.amin(-1), self.d_min)
 
     def reward(self, env: BatchedEnv, rules: StepRules, commands: torch.Tensor) -> dict[str, torch.Tensor]:
         cfg = self.cfg
-        d_min = rules.dist.min(-1).values
+        d_min = rules.dist.amin(-1)
         terms = {
             "r_d": progress_reward(d_min, self.d_min, rules.reached, env.dt, cfg.reward),
             "r_col": collision_reward(rules.collided, cfg.reward),
