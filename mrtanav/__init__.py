@@ -19,12 +19,13 @@ def make_vec_env(scenario: Any = "paper", num_envs: int = 1, device: Any = "cpu"
     ``scenario`` is a bundled name (``paper``, ``paper-test``, ``stage2``, ``dynamic``,
     ``random-N``), a YAML path, a dict or a :class:`~mrtanav.env.ScenarioConfig`; ``overrides``
     are scenario keys such as ``lidar_noise_std=0.0`` or ``T_max=60``, plus ``auto_reset`` (default
-    True) and ``compile`` (default False: ``torch.compile`` the lidar cast).
+    True) and ``compile`` (default None: ``torch.compile`` the lidar scan when a full scan has at
+    least 2^18 readings, e.g. 1024 envs x 2 robots; see :mod:`mrtanav.sim.accel`).
     """
     from mrtanav.env import MRTAVecEnv, load_scenario
 
     auto_reset = overrides.pop("auto_reset", True)
-    compile_ = overrides.pop("compile", False)
+    compile_ = overrides.pop("compile", None)
     return MRTAVecEnv(load_scenario(scenario, **overrides), num_envs=num_envs, device=device, seed=seed,
                       auto_reset=auto_reset, compile=compile_)
 
@@ -36,7 +37,7 @@ def make_nav_env(scenario: Any = "paper-test", num_envs: int = 1, device: Any = 
     Long et al.'s observation and reward (:class:`~mrtanav.env.tasks.navigation.NavigationTask`)."""
     from mrtanav.env import NavigationVecEnv, load_scenario
 
-    compile_ = overrides.pop("compile", False)
+    compile_ = overrides.pop("compile", None)
     return NavigationVecEnv(load_scenario(scenario, **overrides), num_envs, device, seed=seed,
                             assignment=assignment, compile=compile_)
 

@@ -47,12 +47,12 @@ class BatchedEnv:
     When environments finish, ``info["done_envs"]`` holds their indices, ``info["final_obs"]``
     their last observation, ``info["final_poses"]`` the robots' last poses and
     ``info["episode"]`` their summary (see :class:`EpisodeTracker`); they are reset at once
-    (``auto_reset=False`` leaves them for an explicit ``reset()``). ``compile=True`` compiles
-    the lidar ray cast with ``torch.compile`` (one-off cost of ~30 s; worth it for long runs).
+    (``auto_reset=False`` leaves them for an explicit ``reset()``). ``compile`` (default None:
+    by size) compiles the full lidar scan with ``torch.compile``; see :mod:`mrtanav.sim.accel`.
     """
 
     def __init__(self, scenario: ScenarioConfig, num_envs: int = 1, device: str | torch.device = "cpu",
-                 seed: int | None = None, auto_reset: bool = True, compile: bool = False,
+                 seed: int | None = None, auto_reset: bool = True, compile: bool | None = None,
                  task: str | TaskSpec | Task = "mrta"):
         if not isinstance(num_envs, int) or isinstance(num_envs, bool) or num_envs < 1:
             raise ValueError(f"num_envs must be a positive integer, got {num_envs!r}")
@@ -275,7 +275,7 @@ class NavigationVecEnv(BatchedEnv):
 
     def __init__(self, scenario: ScenarioConfig, num_envs: int = 1, device: str | torch.device = "cpu",
                  seed: int | None = None, assignment: str = "index", reward: NavigationRewardConfig | None = None,
-                 frames: int = 3, compile: bool = False, auto_reset: bool = True):
+                 frames: int = 3, compile: bool | None = None, auto_reset: bool = True):
         spec = TaskSpec("navigation", {"assignment": assignment, "reward": reward, "frames": frames})
         super().__init__(scenario, num_envs, device, seed=seed, auto_reset=auto_reset, compile=compile, task=spec)
 

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import torch
 
+from mrtanav.sim.accel import CompiledOrEager, resolve_compile
 from mrtanav.sim.config import GeometryConfig, LidarConfig, RobotConfig
 from mrtanav.sim.geometry import arena_distance, box_distance, circle_distance
 from mrtanav.sim.kinematics import rate_limit, unicycle_step
@@ -25,7 +26,7 @@ class Simulator:
     def __init__(self, num_envs: int, n_robots: int, robot: RobotConfig, lidar: LidarConfig,
                  geometry: GeometryConfig, device: torch.device | str = "cpu",
                  dtype: torch.dtype = torch.float32, max_circles: int | None = None,
-                 compile: bool = False):
+                 compile: bool | None = None):
         self.B, self.N = int(num_envs), int(n_robots)
         self.robot, self.geometry = robot, geometry
         self.device, self.dtype = torch.device(device), dtype
@@ -42,11 +43,11 @@ class Simulator:
             self.circle_valid[:, :k] = True
         self._init_movers()
         self.lidar = Lidar(lidar, dev, dtype)
-        # torch.compile fuses the ~40 element-wise ops of a full scan into one loop (about 6x
-        # faster on a CPU); partial scans (auto-reset of a few envs) vary in size and stay eager.
-        self._cast_full = torch.compile(self.lidar.cast, dynamic=False) if compile else self.lidar.cast
-        self._readings_full = torch.compile(readings, dynamic=False) if compile else readings
-        self._compiled = bool(compile)
+        # compile (None: by size, see mrtanav.sim.accel) fuses the ~40 element-wise ops of a full
+        # scan into one loop; partial scans (auto-reset of a few envs) vary in size and stay eager.
+        self.compile = resolve_compile(compile, B, N, lidar.beams)
+        self._cast_full = CompiledOrEager(self.lidar.cast, "the lidar scan") if self.compile else self.lidar.cast
+        self._readings_full = CompiledOrEager(readings, "the lidar scan") if self.compile else readings
         self.poses = torch.zeros(B, N, 3, device=dev, dtype=dtype)
         self.velocity = torch.zeros(B, N, 2, device=dev, dtype=dtype)
         eye = torch.eye(N, device=dev, dtype=torch.bool)
@@ -162,7 +163,7 @@ class Simulator:
         from the same noise draw, so the result is bit-identical to one pass.
         """
         chunk = max(1, self.SCAN_CHUNK // (self.N * self.lidar.cfg.beams))
-        if env_idx is not None or self._compiled or chunk >= self.B:
+        if env_idx is not None or self.compile or chunk >= self.B:
             fn = self._readings_full if env_idx is None else readings
             return self.lidar.measure(self.scan_hits(env_idx), generator, fn)
         cfg = self.lidar.cfg

@@ -19,6 +19,7 @@ from mrtanav.env.config import ScenarioConfig, load_scenario
 from mrtanav.env.tasks.navigation import NavigationRewardConfig
 from mrtanav.policies.methods import METHODS, get_method
 from mrtanav.policies.networks import NetworkConfig
+from mrtanav.sim.accel import resolve_compile
 from mrtanav.utils.config import ConfigError, from_dict, spec, to_dict
 
 CONFIG_DIR = Path(__file__).resolve().parent.parent / "configs"
@@ -31,7 +32,8 @@ class EnvConfig:
     scenario: str = spec("paper", doc="bundled scenario name or YAML path")
     overrides: dict[str, Any] = spec(default_factory=dict, doc="flat scenario overrides (q, T_max, E_g, ...)")
     num_envs: int = spec(10, range=(1, 1_000_000))
-    compile: bool = spec(False, doc="torch.compile the lidar ray cast (~30 s once; faster for many envs)")
+    compile: bool | None = spec(None, doc="torch.compile the lidar scan: true, false or null (by size: from "
+                                        "2^18 readings per scan; mrtanav.sim.accel)")
     assignment: str = spec("index", choices=MODES, doc="method long only: goal pre-assignment")
     navigation_reward: NavigationRewardConfig = field(default_factory=NavigationRewardConfig)
 
@@ -110,8 +112,11 @@ class TrainConfig:
             raise ConfigError(f"env.scenario: {err}") from None
 
     def resolved(self) -> TrainConfig:
-        """This config with ``resolved_scenario`` filled in (what run records store)."""
-        return replace(self, resolved_scenario=to_dict(self.scenario()))
+        """This config with ``resolved_scenario`` filled in and ``env.compile`` decided (what run
+        records store)."""
+        scen = self.scenario()
+        compile_ = resolve_compile(self.env.compile, self.env.num_envs, scen.n_robots, scen.lidar.beams)
+        return replace(self, resolved_scenario=to_dict(scen), env=replace(self.env, compile=compile_))
 
     def method_object(self):  # noqa: ANN201 - a mrtanav.policies.methods.Method
         return get_method(self.method)
