@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import platform
 import statistics
 import time
 from collections.abc import Callable
@@ -27,7 +26,7 @@ from mrtanav.eval.protocol import make_eval_env
 from mrtanav.policies.inference import set_fast_inference
 from mrtanav.policies.registry import make_policy
 from mrtanav.utils.files import write_json
-from mrtanav.utils.perf import tune_malloc
+from mrtanav.utils.perf import cpu_name, tune_malloc
 
 TARGET_B1_US = 100.0
 
@@ -89,8 +88,8 @@ def main() -> None:
         results.append(measure(spec, 64, args.threads, args.repeats, max(20, args.calls // 8)))
     b1 = next(r for r in results if r["policy"] == "pretrained" and r["batch"] == 1) \
         if "pretrained" in args.policies else None
-    report = {"benchmark": "decision_latency", "torch": torch.__version__, "cpu": platform.processor()
-              or platform.machine(), "repeats": args.repeats, "results": results,
+    report = {"benchmark": "decision_latency", "torch": torch.__version__, "cpu": cpu_name(), "repeats": args.repeats,
+              "results": results,
               "onnxruntime": None, "onnxruntime_note": "no ONNX export in the package yet",
               "target_b1_us": TARGET_B1_US,
               "meets_target": None if b1 is None else b1["us_per_robot"]["actor_only"] <= TARGET_B1_US}

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import platform
 import statistics
 import tempfile
 import time
@@ -22,7 +21,7 @@ import torch
 
 from mrtanav.eval.run import evaluate
 from mrtanav.utils.files import write_json
-from mrtanav.utils.perf import tune_malloc
+from mrtanav.utils.perf import cpu_name, tune_malloc
 
 TARGETS = {"pretrained": {"protocol_s": 6.0, "total_s": 10.0}}
 
@@ -61,7 +60,7 @@ def main() -> None:
         results.append(row)
     report = {"benchmark": "eval_speed", "scenario": args.scenario, "sim_hours": args.sim_hours, "envs": args.envs,
               "threads": torch.get_num_threads(), "torch": torch.__version__,
-              "cpu": platform.processor() or platform.machine(), "repeats": args.repeats, "results": results}
+              "cpu": cpu_name(), "repeats": args.repeats, "results": results}
     print(json.dumps(report, indent=1))
     if args.out:
         write_json(args.out, report)

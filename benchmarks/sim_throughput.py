@@ -4,8 +4,9 @@
 
 For each batch size: warm-up steps, then ``repeats`` timed runs of ``steps`` env steps; reports the
 median env-steps/s and robot-steps/s of the **default** configuration (what ``train`` and ``eval``
-use: eager, the full scan in cache-sized env blocks) and with ``compile=True`` (torch.compile of
-the lidar cast, ~20-30 s once per process), plus ns per robot-beam to show that the cost grows
+use: ``compile=None``, i.e. compiled from 2^18 readings per scan, eager in cache-sized env blocks
+below; ``mrtanav.sim.accel``) and with ``compile=True`` (torch.compile of
+the lidar cast; ``--no-compile`` skips these), plus ns per robot-beam to show that the cost grows
 linearly with envs x robots x beams.
 """
 
@@ -14,7 +15,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
 import statistics
 import time
 
@@ -22,10 +22,11 @@ import torch
 
 import mrtanav
 from mrtanav.utils.files import write_json
-from mrtanav.utils.perf import tune_malloc
+from mrtanav.utils.perf import cpu_name, tune_malloc
 
 
-def measure(num_envs: int, compile_: bool, repeats: int, steps: int, seed: int = 0) -> dict:
+def measure(num_envs: int, compile_: bool | None, repeats: int, steps: int, seed: int = 0) -> dict:
+    """``compile_`` None = the default configuration (compiled by size), True = always compiled."""
     env = mrtanav.make_vec_env("paper", num_envs=num_envs, seed=seed, compile=compile_)
     env.reset()
     g = torch.Generator().manual_seed(seed)
@@ -40,7 +41,7 @@ def measure(num_envs: int, compile_: bool, repeats: int, steps: int, seed: int =
         rates.append(steps / (time.perf_counter() - t0))
     env_steps = statistics.median(rates)
     robot_steps = env_steps * num_envs * env.N
-    return {"num_envs": num_envs, "config": "compile=True" if compile_ else "default", "compile": compile_,
+    return {"num_envs": num_envs, "config": "compile=True" if compile_ else "default", "compile": env.sim.compile,
             "env_steps_per_s": round(env_steps, 1),
             "robot_steps_per_s": round(robot_steps),
             "ns_per_robot_beam": round(1e9 / (robot_steps * env.cfg.lidar.beams), 3),
@@ -58,13 +59,13 @@ def main() -> None:
     torch.set_num_threads(args.threads)
     malloc_tuned = tune_malloc()
     results = []
-    for compile_ in ([False] if args.no_compile else [False, True]):
+    for compile_ in ([None] if args.no_compile else [None, True]):
         for b in args.envs:
             steps = max(20, min(400, 20000 // b))
             results.append(measure(b, compile_, args.repeats, steps))
     report = {"benchmark": "sim_throughput", "scenario": "paper", "robots_per_env": 2,
               "torch": torch.__version__, "threads": torch.get_num_threads(),
-              "cpu": platform.processor() or platform.machine(), "malloc_tuned": malloc_tuned,
+              "cpu": cpu_name(), "malloc_tuned": malloc_tuned,
               "repeats": args.repeats, "results": results}
     print(json.dumps(report, indent=1))
     if args.out:

@@ -74,15 +74,16 @@ def sim_table(d: dict) -> list[str]:
     rows = []
     for b in envs:
         dft, cmp_ = by.get((b, "default")), by.get((b, "compile=True"))
-        rows.append([b, f"{dft['robot_steps_per_s']:,}" if dft else "-",
+        rows.append([b, ("compiled" if dft["compile"] else "eager") if dft else "-",
+                     f"{dft['robot_steps_per_s']:,}" if dft else "-",
                      f"{cmp_['robot_steps_per_s']:,}" if cmp_ else "-",
                      f"{dft['robot_steps_per_s'] / cmp_['robot_steps_per_s']:.2f}" if dft and cmp_ else "-",
                      f"{dft['ns_per_robot_beam']:.1f}" if dft else "-"])
     return [f"Simulator, random actions on `{d['scenario']}` ({d['robots_per_env']} robots per env; "
             f"`benchmarks/sim_throughput.py`; {d['cpu']}, {d['threads']} threads, torch {d['torch']}; median of "
             f"{d['repeats']}):", "",
-            *_table(["envs", "default robot-steps/s", "compile=True robot-steps/s", "default / compiled",
-                     "default ns / robot-beam"], "rrrrr", rows)]
+            *_table(["envs", "default runs", "default robot-steps/s", "compile=True robot-steps/s",
+                     "default / compiled", "default ns / robot-beam"], "rlrrrr", rows)]
 
 
 def vmas_table(d: dict) -> list[str]:

@@ -15,7 +15,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
 import statistics
 import time
 from dataclasses import replace
@@ -29,7 +28,7 @@ from mrtanav.train.ppo import compute_gae, ppo_update
 from mrtanav.train.rollout import collect
 from mrtanav.train.trainer import Trainer
 from mrtanav.utils.files import write_json
-from mrtanav.utils.perf import tune_malloc
+from mrtanav.utils.perf import cpu_name, tune_malloc
 
 
 def matmul_gflops(n: int = 2048, repeats: int = 7) -> float:
@@ -147,7 +146,7 @@ def main() -> None:
         r["update_vs_matmul"] = round(r["update_gflops"] / matmul, 3)
     report = {
         "benchmark": "train_throughput", "torch": torch.__version__, "threads": torch.get_num_threads(),
-        "cpu": platform.processor() or platform.machine(), "cores": os.cpu_count(),
+        "cpu": cpu_name(), "cores": os.cpu_count(),
         "matmul_fp32_gflops": round(matmul, 1), "matmul_fp32_gflops_before_after": [round(mm, 1), round(mm_after, 1)],
         "target_update_vs_matmul": 0.45, "results": results,
     }

@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import platform
 import statistics
 import sys
 import time
@@ -25,7 +24,7 @@ import torch
 import mrtanav
 from mrtanav.env.config import ScenarioConfig
 from mrtanav.utils.files import write_json
-from mrtanav.utils.perf import tune_malloc
+from mrtanav.utils.perf import cpu_name, tune_malloc
 
 TARGET = 20.0
 INSTALL_HINT = 'vmas_compare.py needs VMAS: pip install "vmas>=1.5,<1.6" (or pip install "mrtanav[bench]")'
@@ -128,7 +127,7 @@ def main() -> None:
     arena = f"[{cfg.geometry.arena.xmin}, {cfg.geometry.arena.xmax}]^2 free interior"
     result = {
         "benchmark": "vmas_compare", "vmas_version": vmas.__version__, "torch": torch.__version__,
-        "threads": torch.get_num_threads(), "cpu": platform.processor() or platform.machine(),
+        "threads": torch.get_num_threads(), "cpu": cpu_name(),
         "malloc_tuned": malloc_tuned, "envs": B, "robots_per_env": N, "beams": cfg.lidar.beams,
         "repeats": args.repeats, "steps": {"ours": args.steps_ours, "vmas": args.steps_vmas, "warmup": args.warmup},
         "unit": "robot_steps_per_s",

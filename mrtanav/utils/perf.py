@@ -29,3 +29,17 @@ def tune_malloc() -> bool:
         return bool(ok)
     except (OSError, AttributeError):
         return False
+
+
+def cpu_name() -> str:
+    """The CPU model ("AMD EPYC", "Intel(R) Xeon(R) ...") and its logical core count, for
+    benchmark records; falls back to the architecture name."""
+    import platform
+
+    model = ""
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8") as fh:
+            model = next((line.split(":", 1)[1].strip() for line in fh if line.startswith("model name")), "")
+    except OSError:
+        pass
+    return f"{model or platform.processor() or platform.machine()}, {os.cpu_count()} logical cores"
