@@ -33,6 +33,7 @@ bench: venv
 	$(BENCH)/sim_throughput.py --out benchmarks/results-sim_throughput.json > /dev/null
 	$(BENCH)/vmas_compare.py --out benchmarks/results-vmas_compare.json > /dev/null
 	$(BENCH)/train_throughput.py --out benchmarks/results-train_throughput.json > /dev/null
+	$(BENCH)/ppo_profile.py --out benchmarks/results-ppo_profile.json > /dev/null
 	$(BENCH)/tables.py --write
 
 # docs/results/comparison: every method on paper-test, 2 simulated h x 3 seeds (about 15 min on 2 cores)

@@ -111,10 +111,21 @@ def train_table(d: dict) -> list[str]:
                 f"{_yes(ok)}."]
 
 
+def ppo_table(d: dict) -> list[str]:
+    rows = [[r["microbatch_size"] if r["microbatch_size"] != d["config_microbatch_size"]
+             else f"{r['microbatch_size']} (config)", f"{r['epoch_s']:.3f}", f"{r['gflops']:.1f}"]
+            for r in d["microbatch_sweep"]]
+    top = ", ".join(f"`{o['op'].removeprefix('aten::')}` {100 * o['share']:.0f}%" for o in d["top_ops"][:4])
+    return [f"Inside one epoch of the `{d['config']}` update (`benchmarks/ppo_profile.py`; {d['samples']:,} samples, "
+            f"{d['threads']} threads): matrix products take {100 * d['matmul_share']:.0f}% of the time "
+            f"(top operations: {top}); the micro-batch size moves it little:", "",
+            *_table(["micro-batch", "epoch s", "GFLOP/s"], "rrr", rows)]
+
+
 def render() -> str:
     parts = [eval_table(load("eval_speed")), decision_table(load("decision_latency")),
              sim_table(load("sim_throughput")), vmas_table(load("vmas_compare")),
-             train_table(load("train_throughput")), [NO_GPU]]
+             train_table(load("train_throughput")), ppo_table(load("ppo_profile")), [NO_GPU]]
     return "\n\n".join("\n".join(p) for p in parts)
 
 
