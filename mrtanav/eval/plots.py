@@ -8,7 +8,10 @@ obstacles of each episode, movers' start positions, the goal radius); robot i ha
 from __future__ import annotations
 
 import csv
-from collections.abc import Sequence
+import multiprocessing as mp
+import os
+from collections.abc import Callable, Sequence
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import matplotlib
@@ -26,6 +29,46 @@ from mrtanav.utils.files import atomic_path  # noqa: E402
 
 ROBOT_COLORS = ROBOT_COLOURS  # robot 0 red, robot 1 green, as in the paper's Fig. 6 (one palette for the package)
 TERM_LABELS = {"r_d": "$r^d$", "r_col": "$r^{col}$", "r_o": "$r^o$", "r_t": "$r^t$"}  # others: their name
+
+
+_JOBS: Sequence[tuple[str, Callable[..., Path], tuple]] = ()  # read by forked workers (never pickled)
+
+
+def _warm_up() -> None:
+    fig, ax = plt.subplots(figsize=(1, 1))
+    ax.set_title("$r^d$ 0.5", fontsize=9)
+    ax.plot([0, 1], [0, 1], label="x")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.canvas.draw()
+    plt.close(fig)
+
+
+def _run(i: int) -> Path:
+    _, fn, args = _JOBS[i]
+    return fn(*args)
+
+
+def render(jobs: Sequence[tuple[str, Callable[..., Path], tuple]], workers: int | None = None) -> dict[str, Path]:
+    """Draw ``(label, figure function, args)`` jobs; returns {label: path} in job order.
+
+    With two or more CPU cores (and ``fork`` available) the figures are drawn by forked worker
+    processes, which inherit the jobs (the episode log is not copied or pickled); matplotlib work
+    is single-threaded Python, so threads would not help. ``workers=1`` draws them here.
+    """
+    global _JOBS
+    n = min(len(jobs), workers if workers is not None else (os.cpu_count() or 1))
+    if n > 1 and "fork" in mp.get_all_start_methods():
+        _warm_up()  # fonts and text layout load once here, not once per worker
+        _JOBS = jobs
+        try:
+            with ProcessPoolExecutor(max_workers=n, mp_context=mp.get_context("fork")) as pool:
+                paths = list(pool.map(_run, range(len(jobs))))
+        finally:
+            _JOBS = ()
+    else:
+        paths = [fn(*args) for _, fn, args in jobs]
+    return {label: path for (label, _, _), path in zip(jobs, paths)}
 
 
 def bar_metrics() -> list[tuple[str, str, float]]:

@@ -56,18 +56,20 @@ def write_outputs(out: Path, results: dict, log: EpisodeLog, description: dict[s
     log.write_world(out / "world.json")
     log.write_trajectories(out / "trajectories.npz")
     fig = out / "figures"
-    f5, f6, f7 = "fig5_metrics.png", "fig6_collisions.png", "fig7_collision_map.png"
-    f8, f9, f10, f11 = ("fig8_successes.png", "fig9_goals.png", "fig10_rewards_success.png",
-                        "fig11_rewards_collision.png")
-    figures = {
-        "Fig. 5: metrics": plots.fig5_metric_bars([results], fig / f5),
-        "Fig. 6: episodes ending in collisions": plots.fig6_collision_trajectories(log, fig / f6),
-        "Fig. 7: collision locations": plots.fig7_collision_map({results["method"]: log}, fig / f7),
-        "Fig. 8: successful episodes": plots.fig8_success_trajectories(log, fig / f8),
-        "Fig. 9: goals reached per robot": plots.fig9_goal_distribution(log, fig / f9),
-        "Fig. 10: reward terms, a successful episode": plots.fig_reward_terms(log, SUCCESS, fig / f10),
-        "Fig. 11: reward terms, a collision episode": plots.fig_reward_terms(log, COLLISION, fig / f11),
-    }
+    jobs = [
+        ("Fig. 5: metrics", plots.fig5_metric_bars, ([results], fig / "fig5_metrics.png")),
+        ("Fig. 6: episodes ending in collisions", plots.fig6_collision_trajectories,
+         (log, fig / "fig6_collisions.png")),
+        ("Fig. 7: collision locations", plots.fig7_collision_map, ({results["method"]: log},
+                                                                   fig / "fig7_collision_map.png")),
+        ("Fig. 8: successful episodes", plots.fig8_success_trajectories, (log, fig / "fig8_successes.png")),
+        ("Fig. 9: goals reached per robot", plots.fig9_goal_distribution, (log, fig / "fig9_goals.png")),
+        ("Fig. 10: reward terms, a successful episode", plots.fig_reward_terms,
+         (log, SUCCESS, fig / "fig10_rewards_success.png")),
+        ("Fig. 11: reward terms, a collision episode", plots.fig_reward_terms,
+         (log, COLLISION, fig / "fig11_rewards_collision.png")),
+    ]
+    figures = plots.render(jobs)
     if training_csv is not None and training_csv.is_file():
         figures = {"Fig. 4: reward during training": plots.fig4_training_curve(
             training_csv, fig / "fig4_training.png", labels=[results["method"]]), **figures}

@@ -56,3 +56,19 @@ def test_figures_without_matching_episodes(tmp_path, outcome):
     assert plots.fig_reward_terms(sub, outcome, tmp_path / "r.png").stat().st_size > 0
     grid = plots.fig6_collision_trajectories if outcome == COLLISION else plots.fig8_success_trajectories
     assert grid(sub, tmp_path / "g.png").stat().st_size > 0
+
+
+def test_parallel_rendering_writes_the_same_files(tmp_path):
+    """Figures drawn by forked workers are byte-identical to figures drawn in this process."""
+    log = synthetic_log()
+
+    def jobs(d):
+        return [("f6", plots.fig6_collision_trajectories, (log, d / "f6.png")),
+                ("f9", plots.fig9_goal_distribution, (log, d / "f9.png")),
+                ("f10", plots.fig_reward_terms, (log, SUCCESS, d / "f10.png"))]
+
+    one = plots.render(jobs(tmp_path / "one"), workers=1)
+    two = plots.render(jobs(tmp_path / "two"), workers=2)
+    assert list(one) == list(two) == ["f6", "f9", "f10"]
+    for k in one:
+        assert one[k].read_bytes() == two[k].read_bytes() and two[k].parent == tmp_path / "two"
