@@ -1,0 +1,58 @@
+"""Every benchmark script runs end to end with tiny settings and writes the JSON its table reads.
+
+Smoke runs only (no timing is asserted: performance targets live in the benchmarks themselves).
+"""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+TINY = {
+    "eval_speed": ["--policies", "random", "pretrained", "--sim-hours", "0.01", "--envs", "2", "--repeats", "1"],
+    "decision_latency": ["--policies", "pretrained", "--repeats", "1", "--calls", "3"],
+    "sim_throughput": ["--envs", "1", "4", "--repeats", "1", "--no-compile"],
+}
+
+
+def _run(name, args, tmp_path):
+    out = tmp_path / f"results-{name}.json"
+    proc = subprocess.run([sys.executable, str(ROOT / "benchmarks" / f"{name}.py"), *args, "--out", str(out)],
+                          capture_output=True, text=True, timeout=300, cwd=ROOT)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    data = json.loads(out.read_text())
+    assert data == json.loads(proc.stdout) and data["benchmark"] == name
+    return data
+
+
+@pytest.mark.parametrize("name", sorted(TINY))
+def test_benchmark_runs_and_its_table_renders(name, tmp_path):
+    import importlib.util
+
+    data = _run(name, TINY[name], tmp_path)
+    spec = importlib.util.spec_from_file_location("bench_tables", ROOT / "benchmarks" / "tables.py")
+    tables = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(tables)
+    render = {"eval_speed": tables.eval_table, "decision_latency": tables.decision_table,
+              "sim_throughput": tables.sim_table}[name]
+    text = "\n".join(render(data))
+    assert text.count("\n|") >= 3  # a header, a rule and at least one row
+    if name == "eval_speed":
+        pre = next(r for r in data["results"] if r["policy"] == "pretrained")
+        assert pre["median_total_s"] >= pre["median_protocol_s"] > 0
+        verdict = "**met**" if pre["meets_targets"] else "**missed**"
+        assert f"in all: {verdict}" in text
+    if name == "sim_throughput":
+        assert {r["config"] for r in data["results"]} == {"default"}
+        assert all(r["compile"] is False for r in data["results"])  # 1 and 4 envs are below the threshold
+
+
+def test_vmas_comparison_refuses_cleanly_without_vmas(tmp_path):
+    """Without the optional extra the script names the install command and exits 2 (no traceback)."""
+    code = ("import sys, runpy; sys.modules['vmas'] = None; sys.argv = ['vmas_compare.py']; "
+            f"runpy.run_path({str(ROOT / 'benchmarks' / 'vmas_compare.py')!r}, run_name='__main__')")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, cwd=ROOT)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr and "pip install" in proc.stderr
