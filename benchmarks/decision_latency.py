@@ -8,6 +8,8 @@ used before (both trunks, value included), timed interleaved in one process. Bat
 thread (a robot's on-board decision); batch 64 on ``--threads`` (an evaluation step of 32 envs x
 2 robots). Each figure is the median over ``repeats`` rounds of the median of ``calls`` calls.
 Observations are recorded from a short ``paper-test`` run, so that the inputs are realistic.
+``actor_layouts`` compares, for ``pretrained``, the actor computed with oneDNN convolutions (what
+``PaperActor`` uses) and in the training forward's matmul layout (im2col + paired products).
 ONNX Runtime is not measured yet: the package has no ONNX export.
 """
 
@@ -23,12 +25,64 @@ import torch
 
 from mrtanav.env.config import load_scenario
 from mrtanav.eval.protocol import make_eval_env
-from mrtanav.policies.inference import set_fast_inference
+from mrtanav.policies.base import flatten_obs
+from mrtanav.policies.inference import PaperActor, set_fast_inference
 from mrtanav.policies.registry import make_policy
 from mrtanav.utils.files import write_json
 from mrtanav.utils.perf import cpu_name, tune_malloc
 
 TARGET_B1_US = 100.0
+
+
+class MatmulLayoutActor:
+    """pi_theta alone in the training forward's layout (conv 1 by im2col, conv 2 as a paired matrix
+    product, position-major laser features), for the layout comparison against ``PaperActor``."""
+
+    def __init__(self, net):
+        n, q, ch = net, net.q, 32
+        d = lambda t: t.detach()  # noqa: E731
+        self.n, self.q = n, q
+        self.w1 = d(n.conv1_weight[0]).view(5, q, ch).transpose(0, 1).reshape(q * 5, ch).contiguous()
+        w2 = d(n.conv2_weight[0])
+        self.p2 = torch.cat([w2[:2 * ch], torch.cat([w2[2 * ch:], torch.zeros(ch, ch)])], 1).contiguous()
+        self.b = {k: d(getattr(n, f"{k}_bias")[0, 0]) for k in ("conv1", "conv2", "laser_fc", "other_fc", "trunk_fc")}
+        self.w = {k: d(getattr(n, f"{k}_weight")[0]).contiguous() for k in ("laser_fc", "other_fc", "trunk_fc")}
+
+    @torch.inference_mode()
+    def __call__(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
+        n, q, b, w = self.n, self.q, self.b, self.w
+        m, l1, l2 = obs["o_l"].shape[0], n.L1, n.L2
+        win = obs["o_l"].unfold(2, 5, 2).transpose(1, 2).reshape(m * l1, q * 5)
+        h1 = torch.addmm(b["conv1"], win, self.w1).relu_().view(m, l1, 32)
+        if l1 % 2:
+            h1 = torch.nn.functional.pad(h1, (0, 0, 0, 1))
+        z = torch.mm(h1.reshape(-1, 64), self.p2).view(m, -1, 64)
+        h2 = (z[:, :l2, :32] + z[:, 1:l2 + 1, 32:]).add_(b["conv2"]).relu_()
+        parts = [torch.addmm(b["laser_fc"], h2.reshape(m, -1), w["laser_fc"]).relu_()]
+        if n.n_robots > 1:
+            o = obs["o_o"].reshape(m * (n.n_robots - 1), -1)
+            parts.append(torch.addmm(b["other_fc"], o, w["other_fc"]).relu_().view(m, -1))
+        parts += [obs["o_e"].reshape(m, -1), obs["o_aux"].reshape(m, -1)]
+        h = torch.addmm(b["trunk_fc"], torch.cat(parts, -1), w["trunk_fc"]).relu_()
+        return torch.addmm(n.policy_head_bias.detach(), h, n.policy_head_weight.detach()).view(m, 2, n.K)
+
+
+def layouts(batch: int, threads: int, repeats: int, calls: int) -> dict:
+    """The actor's logits through oneDNN convolutions (kept) and through the matmul layout."""
+    torch.set_num_threads(threads)
+    policy, _ = make_policy("pretrained", load_scenario("paper-test"))
+    flat = flatten_obs(recorded_obs(policy, batch))
+    kinds = {"conv1d_onednn": PaperActor(policy.net), "matmul_layout": MatmulLayoutActor(policy.net)}
+    with torch.no_grad():
+        ref = policy.net(flat)[0]
+    for f in kinds.values():  # both compute the training forward's logits
+        torch.testing.assert_close(f(flat), ref, atol=5e-5, rtol=1e-5)
+    runs: dict[str, list[float]] = {k: [] for k in kinds}
+    for _ in range(repeats):
+        for k, f in kinds.items():
+            runs[k].append(time_call(lambda f=f: f(flat), calls) * 1e6 / flat["o_l"].shape[0])
+    return {"batch": flat["o_l"].shape[0], "threads": threads,
+            "us_per_robot": {k: round(statistics.median(v), 1) for k, v in runs.items()}}
 
 
 def recorded_obs(policy, batch: int, seed: int = 0) -> dict[str, torch.Tensor]:
@@ -86,10 +140,12 @@ def main() -> None:
     for spec in args.policies:
         results.append(measure(spec, 1, 1, args.repeats, args.calls))
         results.append(measure(spec, 64, args.threads, args.repeats, max(20, args.calls // 8)))
+    layout = [layouts(1, 1, args.repeats, args.calls),
+              layouts(64, args.threads, args.repeats, max(20, args.calls // 8))]
     b1 = next(r for r in results if r["policy"] == "pretrained" and r["batch"] == 1) \
         if "pretrained" in args.policies else None
     report = {"benchmark": "decision_latency", "torch": torch.__version__, "cpu": cpu_name(), "repeats": args.repeats,
-              "results": results,
+              "results": results, "actor_layouts": layout,
               "onnxruntime": None, "onnxruntime_note": "no ONNX export in the package yet",
               "target_b1_us": TARGET_B1_US,
               "meets_target": None if b1 is None else b1["us_per_robot"]["actor_only"] <= TARGET_B1_US}

@@ -10,8 +10,10 @@ from __future__ import annotations
 import csv
 import multiprocessing as mp
 import os
+import warnings
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 
 import matplotlib
@@ -58,15 +60,20 @@ def render(jobs: Sequence[tuple[str, Callable[..., Path], tuple]], workers: int 
     """
     global _JOBS
     n = min(len(jobs), workers if workers is not None else (os.cpu_count() or 1))
+    paths: list[Path] | None = None
     if n > 1 and "fork" in mp.get_all_start_methods():
         _warm_up()  # fonts and text layout load once here, not once per worker
         _JOBS = jobs
         try:
-            with ProcessPoolExecutor(max_workers=n, mp_context=mp.get_context("fork")) as pool:
-                paths = list(pool.map(_run, range(len(jobs))))
+            with warnings.catch_warnings():  # Python >= 3.12 warns on fork() in a threaded process;
+                warnings.filterwarnings("ignore", message=".*fork", category=DeprecationWarning)  # workers only plot
+                with ProcessPoolExecutor(max_workers=n, mp_context=mp.get_context("fork")) as pool:
+                    paths = list(pool.map(_run, range(len(jobs))))
+        except (BrokenProcessPool, OSError):  # no workers here (e.g. a sandbox without fork): draw in-process
+            paths = None
         finally:
             _JOBS = ()
-    else:
+    if paths is None:
         paths = [fn(*args) for _, fn, args in jobs]
     return {label: path for (label, _, _), path in zip(jobs, paths)}
 
