@@ -61,10 +61,14 @@ def decision_table(d: dict) -> list[str]:
            f"median of {d['repeats']} interleaved rounds), microseconds per robot:", "",
            *_table(["policy", "batch", "threads", "actor-only (now)", "training forward (before)", "speed-up"],
                    "lrrrrr", rows)]
+    def faster(u: dict) -> str:
+        return "oneDNN" if u["conv1d_onednn"] <= u["matmul_layout"] else "matmul layout"
+
     lay = "; ".join(f"batch {x['batch']}: oneDNN convolutions {x['us_per_robot']['conv1d_onednn']:.1f} us, "
-                    f"matmul layout {x['us_per_robot']['matmul_layout']:.1f} us" for x in d.get("actor_layouts", []))
+                    f"matmul layout {x['us_per_robot']['matmul_layout']:.1f} us ({faster(x['us_per_robot'])} faster)"
+                    for x in d.get("actor_layouts", []))
     if lay:
-        out += ["", f"Actor layouts (`pretrained`, per robot): {lay}. The faster one is used for acting."]
+        out += ["", f"Actor layouts (`pretrained`, per robot; acting uses the oneDNN convolutions): {lay}."]
     if b1:
         out += ["", f"Target: one decision at batch 1 on one thread <= {d['target_b1_us']:g} us: "
                     f"{_yes(d['meets_target'])} ({b1[0]['us_per_robot']['actor_only']:.0f} us). ONNX Runtime: "
