@@ -7,7 +7,8 @@ median env-steps/s and robot-steps/s of the **default** configuration (what ``tr
 use: ``compile=None``, i.e. compiled from 2^18 readings per scan, eager in cache-sized env blocks
 below; ``mrtanav.sim.accel``) and with ``compile=True`` (torch.compile of
 the lidar cast; ``--no-compile`` skips these), plus ns per robot-beam to show that the cost grows
-linearly with envs x robots x beams.
+linearly with envs x robots x beams. ``startup`` is the time to the first step of a default
+1024-env simulator in a fresh process, with an empty and with a filled TorchInductor cache.
 """
 
 from __future__ import annotations
@@ -16,6 +17,9 @@ import argparse
 import json
 import os
 import statistics
+import subprocess
+import sys
+import tempfile
 import time
 
 import torch
@@ -48,6 +52,30 @@ def measure(num_envs: int, compile_: bool | None, repeats: int, steps: int, seed
             "runs_robot_steps_per_s": [round(r * num_envs * env.N) for r in rates]}
 
 
+STARTUP = """
+import sys, time, torch, mrtanav
+torch.set_num_threads(int(sys.argv[1]))
+t0 = time.perf_counter()
+env = mrtanav.make_vec_env("paper", num_envs=int(sys.argv[2]), seed=0)
+env.reset()
+env.step(torch.zeros(env.B, env.N, 2, dtype=torch.long))
+print(time.perf_counter() - t0, env.sim.compile)
+"""
+
+
+def startup(num_envs: int, threads: int) -> dict:
+    """Seconds from building a default env to its first step done, in fresh processes: with an
+    empty TorchInductor cache (the first run on a machine) and again with that cache filled."""
+    out = {"num_envs": num_envs}
+    with tempfile.TemporaryDirectory() as cache:
+        for label in ("cold_cache_s", "warm_cache_s"):
+            proc = subprocess.run([sys.executable, "-c", STARTUP, str(threads), str(num_envs)], capture_output=True,
+                                  text=True, timeout=600, env={**os.environ, "TORCHINDUCTOR_CACHE_DIR": cache})
+            seconds, compiled = proc.stdout.split()
+            out[label], out["compiled"] = round(float(seconds), 2), compiled == "True"
+    return out
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--envs", type=int, nargs="+", default=[1, 64, 1024, 4096])
@@ -63,7 +91,8 @@ def main() -> None:
         for b in args.envs:
             steps = max(20, min(400, 20000 // b))
             results.append(measure(b, compile_, args.repeats, steps))
-    report = {"benchmark": "sim_throughput", "scenario": "paper", "robots_per_env": 2,
+    first = startup(1024, args.threads)
+    report = {"benchmark": "sim_throughput", "startup": first, "scenario": "paper", "robots_per_env": 2,
               "torch": torch.__version__, "threads": torch.get_num_threads(),
               "cpu": cpu_name(), "malloc_tuned": malloc_tuned,
               "repeats": args.repeats, "results": results}

@@ -87,11 +87,15 @@ def sim_table(d: dict) -> list[str]:
                      f"{cmp_['robot_steps_per_s']:,}" if cmp_ else "-",
                      f"{dft['robot_steps_per_s'] / cmp_['robot_steps_per_s']:.2f}" if dft and cmp_ else "-",
                      f"{dft['ns_per_robot_beam']:.1f}" if dft else "-"])
+    st = d.get("startup")
+    note = [] if not st else ["", f"Start-up of a default {st['num_envs']}-env simulator (fresh process, to the end of "
+                                  f"its first step): {st['cold_cache_s']:.1f} s the first time on a machine "
+                                  f"(empty TorchInductor cache), {st['warm_cache_s']:.1f} s afterwards."]
     return [f"Simulator, random actions on `{d['scenario']}` ({d['robots_per_env']} robots per env; "
             f"`benchmarks/sim_throughput.py`; {d['cpu']}, {d['threads']} threads, torch {d['torch']}; median of "
             f"{d['repeats']}):", "",
             *_table(["envs", "default runs", "default robot-steps/s", "compile=True robot-steps/s",
-                     "default / compiled", "default ns / robot-beam"], "rlrrrr", rows)]
+                     "default / compiled", "default ns / robot-beam"], "rlrrrr", rows), *note]
 
 
 def vmas_table(d: dict) -> list[str]:

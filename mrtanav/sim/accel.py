@@ -8,8 +8,8 @@ size: a simulator whose full scan has at least :data:`AUTO_COMPILE_READINGS` rea
 (1024 envs x 2 robots x 360 beams = 737,280 do; 32 x 2 x 360 = 23,040 do not), the others run
 eager, in cache-sized env blocks (``Simulator.SCAN_CHUNK``).
 
-Compiling costs ~20-30 s the first time on a machine; TorchInductor keeps the compiled kernel in
-its on-disk cache (``TORCHINDUCTOR_CACHE_DIR``, by default under the system temp folder), so a
+Compiling costs tens of seconds the first time on a machine (``benchmarks/sim_throughput.py``
+measures it); TorchInductor keeps the compiled kernel in its on-disk cache (``TORCHINDUCTOR_CACHE_DIR``, by default under the system temp folder), so a
 later process with the same shapes starts in a few seconds. Where compiling is not possible
 (no C++ compiler, an unsupported device), the first call warns once and the scan runs eager.
 A compiled scan may differ from the eager one in the last bits of a reading (fused arithmetic),
@@ -51,8 +51,8 @@ class CompiledOrEager:
             return self.fn(*args)
         if self._first and self.label not in _announced:
             _announced.add(self.label)
-            print(f"mrtanav: compiling {self.label} with torch.compile (once per machine: ~20-30 s the first "
-                  "time, a few s when cached; compile=False turns it off)", file=sys.stderr, flush=True)
+            print(f"mrtanav: compiling {self.label} with torch.compile (slow the first time on a machine, a few "
+                  "seconds once cached; compile=False turns it off)", file=sys.stderr, flush=True)
         try:
             out = self.compiled(*args)
         except Exception as exc:  # noqa: BLE001 - any compile failure (no compiler, backend) -> eager
