@@ -44,10 +44,19 @@ def run_protocol(policy: Policy, scenario: ScenarioConfig, sim_hours: float, num
                  device: str | torch.device = "cpu", progress: bool = False) -> ProtocolResult:
     """Run ``policy`` (argmax actions) on ``scenario``; see the module doc for what is counted.
 
-    Ctrl-C stops early and returns the episodes finished so far (``interrupted=True``).
+    Ctrl-C stops early and returns the episodes finished so far (``interrupted=True``). The whole
+    run is in ``torch.inference_mode`` (nothing here needs gradients; it skips autograd's
+    bookkeeping on every tensor operation of the simulator, ~10% of an evaluation): the same
+    kernels, so the same results, and the environment never outlives the call.
     """
     if not (sim_hours > 0 and math.isfinite(sim_hours)):
         raise ValueError(f"sim_hours must be a positive number, got {sim_hours!r}")
+    with torch.inference_mode():
+        return _run(policy, scenario, sim_hours, num_envs, seed, device, progress)
+
+
+def _run(policy: Policy, scenario: ScenarioConfig, sim_hours: float, num_envs: int, seed: int,
+         device: str | torch.device, progress: bool) -> ProtocolResult:
     env = make_eval_env(policy, scenario, num_envs, device, seed)
     obs, _ = env.reset(seed=seed)
     B, N = num_envs, env.N

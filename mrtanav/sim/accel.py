@@ -9,11 +9,12 @@ size: a simulator whose full scan has at least :data:`AUTO_COMPILE_READINGS` rea
 eager, in cache-sized env blocks (``Simulator.SCAN_CHUNK``).
 
 Compiling costs tens of seconds the first time on a machine (``benchmarks/sim_throughput.py``
-measures it); TorchInductor keeps the compiled kernel in its on-disk cache (``TORCHINDUCTOR_CACHE_DIR``, by default under the system temp folder), so a
-later process with the same shapes starts in a few seconds. Where compiling is not possible
-(no C++ compiler, an unsupported device), the first call warns once and the scan runs eager.
-A compiled scan may differ from the eager one in the last bits of a reading (fused arithmetic),
-so results are reproducible for a given ``num_envs`` and ``compile`` setting, not across them.
+measures it); TorchInductor keeps the compiled kernel in its on-disk cache
+(``TORCHINDUCTOR_CACHE_DIR``, by default under the system temp folder), so a later process with
+the same shapes starts in a few seconds. Where compiling is not possible (no C++ compiler, an
+unsupported device), the first call warns once and the scan runs eager. A compiled scan may
+differ from the eager one in the last bits of a reading (fused arithmetic), so results are
+reproducible for a given ``num_envs`` and ``compile`` setting, not across them.
 """
 
 from __future__ import annotations
