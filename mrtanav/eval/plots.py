@@ -33,49 +33,41 @@ ROBOT_COLORS = ROBOT_COLOURS  # robot 0 red, robot 1 green, as in the paper's Fi
 TERM_LABELS = {"r_d": "$r^d$", "r_col": "$r^{col}$", "r_o": "$r^o$", "r_t": "$r^t$"}  # others: their name
 
 
-_JOBS: Sequence[tuple[str, Callable[..., Path], tuple]] = ()  # read by forked workers (never pickled)
-
-
-def _warm_up() -> None:
-    fig, ax = plt.subplots(figsize=(1, 1))
-    ax.set_title("$r^d$ 0.5", fontsize=9)
-    ax.plot([0, 1], [0, 1], label="x")
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.canvas.draw()
-    plt.close(fig)
+Job = tuple[str, Callable[..., Path], tuple, float]  # (label, figure function, its args, relative cost)
+_JOBS: Sequence[Job] = ()  # read by forked workers (never pickled)
 
 
 def _run(i: int) -> Path:
-    _, fn, args = _JOBS[i]
+    _, fn, args, _ = _JOBS[i]
     return fn(*args)
 
 
-def render(jobs: Sequence[tuple[str, Callable[..., Path], tuple]], workers: int | None = None) -> dict[str, Path]:
-    """Draw ``(label, figure function, args)`` jobs; returns {label: path} in job order.
+def render(jobs: Sequence[Job], workers: int | None = None) -> dict[str, Path]:
+    """Draw the figure jobs; returns {label: path} in job order.
 
     With two or more CPU cores (and ``fork`` available) the figures are drawn by forked worker
-    processes, which inherit the jobs (the episode log is not copied or pickled); matplotlib work
-    is single-threaded Python, so threads would not help. ``workers=1`` draws them here.
+    processes, which inherit the jobs (the episode log is not copied or pickled) and start with
+    the costliest; matplotlib work is single-threaded Python, so threads would not help.
+    ``workers=1`` draws them here.
     """
     global _JOBS
     n = min(len(jobs), workers if workers is not None else (os.cpu_count() or 1))
-    paths: list[Path] | None = None
+    paths: dict[int, Path] | None = None
     if n > 1 and "fork" in mp.get_all_start_methods():
-        _warm_up()  # fonts and text layout load once here, not once per worker
         _JOBS = jobs
+        order = sorted(range(len(jobs)), key=lambda i: -jobs[i][3])
         try:
             with warnings.catch_warnings():  # Python >= 3.12 warns on fork() in a threaded process;
                 warnings.filterwarnings("ignore", message=".*fork", category=DeprecationWarning)  # workers only plot
                 with ProcessPoolExecutor(max_workers=n, mp_context=mp.get_context("fork")) as pool:
-                    paths = list(pool.map(_run, range(len(jobs))))
+                    paths = dict(zip(order, pool.map(_run, order)))
         except (BrokenProcessPool, OSError):  # no workers here (e.g. a sandbox without fork): draw in-process
             paths = None
         finally:
             _JOBS = ()
     if paths is None:
-        paths = [fn(*args) for _, fn, args in jobs]
-    return {label: path for (label, _, _), path in zip(jobs, paths)}
+        paths = {i: fn(*args) for i, (_, fn, args, _) in enumerate(jobs)}
+    return {jobs[i][0]: paths[i] for i in range(len(jobs))}
 
 
 def bar_metrics() -> list[tuple[str, str, float]]:

@@ -56,18 +56,18 @@ def write_outputs(out: Path, results: dict, log: EpisodeLog, description: dict[s
     log.write_world(out / "world.json")
     log.write_trajectories(out / "trajectories.npz")
     fig = out / "figures"
-    jobs = [
-        ("Fig. 5: metrics", plots.fig5_metric_bars, ([results], fig / "fig5_metrics.png")),
+    jobs = [  # (label, figure, args, relative cost: the workers start with the slowest)
+        ("Fig. 5: metrics", plots.fig5_metric_bars, ([results], fig / "fig5_metrics.png"), 2.0),
         ("Fig. 6: episodes ending in collisions", plots.fig6_collision_trajectories,
-         (log, fig / "fig6_collisions.png")),
+         (log, fig / "fig6_collisions.png"), 1.0),
         ("Fig. 7: collision locations", plots.fig7_collision_map, ({results["method"]: log},
-                                                                   fig / "fig7_collision_map.png")),
-        ("Fig. 8: successful episodes", plots.fig8_success_trajectories, (log, fig / "fig8_successes.png")),
-        ("Fig. 9: goals reached per robot", plots.fig9_goal_distribution, (log, fig / "fig9_goals.png")),
+                                                                   fig / "fig7_collision_map.png"), 1.0),
+        ("Fig. 8: successful episodes", plots.fig8_success_trajectories, (log, fig / "fig8_successes.png"), 2.5),
+        ("Fig. 9: goals reached per robot", plots.fig9_goal_distribution, (log, fig / "fig9_goals.png"), 1.0),
         ("Fig. 10: reward terms, a successful episode", plots.fig_reward_terms,
-         (log, SUCCESS, fig / "fig10_rewards_success.png")),
+         (log, SUCCESS, fig / "fig10_rewards_success.png"), 1.1),
         ("Fig. 11: reward terms, a collision episode", plots.fig_reward_terms,
-         (log, COLLISION, fig / "fig11_rewards_collision.png")),
+         (log, COLLISION, fig / "fig11_rewards_collision.png"), 1.1),
     ]
     figures = plots.render(jobs)
     if training_csv is not None and training_csv.is_file():

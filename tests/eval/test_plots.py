@@ -63,9 +63,9 @@ def test_parallel_rendering_writes_the_same_files(tmp_path):
     log = synthetic_log()
 
     def jobs(d):
-        return [("f6", plots.fig6_collision_trajectories, (log, d / "f6.png")),
-                ("f9", plots.fig9_goal_distribution, (log, d / "f9.png")),
-                ("f10", plots.fig_reward_terms, (log, SUCCESS, d / "f10.png"))]
+        return [("f6", plots.fig6_collision_trajectories, (log, d / "f6.png"), 1.0),
+                ("f9", plots.fig9_goal_distribution, (log, d / "f9.png"), 2.0),  # drawn first by the pool
+                ("f10", plots.fig_reward_terms, (log, SUCCESS, d / "f10.png"), 1.0)]
 
     one = plots.render(jobs(tmp_path / "one"), workers=1)
     two = plots.render(jobs(tmp_path / "two"), workers=2)
