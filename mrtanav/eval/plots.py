@@ -89,6 +89,16 @@ def _save(fig: plt.Figure, path: str | Path) -> Path:
     return path
 
 
+def _arena_layout(fig: plt.Figure, rows: int, cols: int, panel: float, suptitle: bool = False) -> None:
+    """Fixed margins for a grid of ``panel``-inch square arena plots (titles above, tick labels at
+    7 pt): the same room ``tight_layout`` finds, without measuring every tick label first (which
+    is about a third of the drawing time of these figures)."""
+    w, h = cols * panel, rows * panel
+    top = 0.32 + (0.3 if suptitle else 0.0)
+    fig.subplots_adjust(left=0.5 / w, right=1 - 0.12 / w, bottom=0.32 / h, top=1 - top / h,
+                        wspace=0.55 / (panel - 0.55), hspace=0.62 / (panel - 0.62))
+
+
 def _arena(ax: plt.Axes, title: str = "", world: dict | None = None, obstacles: np.ndarray | None = None) -> None:
     """The fence (outer face solid, inner face dashed), boxes, circles and movers of ``world``."""
     w = world or DEFAULT_WORLD
@@ -195,7 +205,7 @@ def _episode_grid(log: EpisodeLog, which: np.ndarray, title: str, path: str | Pa
         axes[0, 0].set_visible(True)
         _arena(axes[0, 0], "no such episodes", log.world)
     fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
+    _arena_layout(fig, rows, cols, 3.3, suptitle=True)
     return _save(fig, path)
 
 
@@ -225,7 +235,7 @@ def fig7_collision_map(logs: dict[str, EpisodeLog], path: str | Path) -> Path:
                 hit = log.robot_category[:, i] > 0
                 ax.scatter(log.final[hit, i, 0], log.final[hit, i, 1], marker="x", s=25, color=_color(i))
                 ax.text(0.02, 0.95, f"{int(hit.sum())} collisions", fontsize=7, transform=ax.transAxes)
-    fig.tight_layout()
+    _arena_layout(fig, max(1, len(methods)), n, 3.2)
     return _save(fig, path)
 
 
@@ -243,7 +253,7 @@ def fig9_goal_distribution(log: EpisodeLog, path: str | Path) -> Path:
             ax.scatter(uniq[:, 0], uniq[:, 1], s=15 + 200 * counts / counts.max(), color=_color(i), alpha=0.6)
         if log.n_episodes:
             ax.plot(*log.start[0, i, :2], marker="s", ms=7, mfc="none", mec=_color(i))
-    fig.tight_layout()
+    _arena_layout(fig, 1, n, 3.4)
     return _save(fig, path)
 
 

@@ -62,7 +62,7 @@ def write_outputs(out: Path, results: dict, log: EpisodeLog, description: dict[s
          (log, fig / "fig6_collisions.png"), 1.0),
         ("Fig. 7: collision locations", plots.fig7_collision_map, ({results["method"]: log},
                                                                    fig / "fig7_collision_map.png"), 1.0),
-        ("Fig. 8: successful episodes", plots.fig8_success_trajectories, (log, fig / "fig8_successes.png"), 2.5),
+        ("Fig. 8: successful episodes", plots.fig8_success_trajectories, (log, fig / "fig8_successes.png"), 1.6),
         ("Fig. 9: goals reached per robot", plots.fig9_goal_distribution, (log, fig / "fig9_goals.png"), 1.0),
         ("Fig. 10: reward terms, a successful episode", plots.fig_reward_terms,
          (log, SUCCESS, fig / "fig10_rewards_success.png"), 1.1),
