@@ -277,5 +277,7 @@ def fig_reward_terms(log: EpisodeLog, outcome: int, path: str | Path) -> Path:
         ax.grid(alpha=0.3)
         if ax.get_lines():
             ax.legend(fontsize=7)
-    fig.tight_layout()
+    w = 4.2 * n  # fixed margins (inches): y tick labels left, the x label below, the title above
+    fig.subplots_adjust(left=0.6 / w, right=1 - 0.15 / w, bottom=0.5 / 3.2, top=1 - 0.32 / 3.2,
+                        wspace=0.75 / (4.2 - 0.75))
     return _save(fig, path)
