@@ -48,8 +48,10 @@ def eval_table(d: dict) -> list[str]:
     for r in d["results"]:
         if "targets_s" in r:
             t = r["targets_s"]
-            out += ["", f"Target for `{r['policy']}`: <= {t['protocol_s']:g} s of protocol and <= {t['total_s']:g} s "
-                        f"in all: {_yes(r['meets_targets'])}."]
+            p_ok, t_ok = r["median_protocol_s"] <= t["protocol_s"], r["median_total_s"] <= t["total_s"]
+            out += ["", f"Targets for `{r['policy']}`: <= {t['protocol_s']:g} s of protocol: {_yes(p_ok)} "
+                        f"({r['median_protocol_s']:.2f} s); <= {t['total_s']:g} s in all: {_yes(t_ok)} "
+                        f"({r['median_total_s']:.2f} s)."]
     return out
 
 

@@ -43,7 +43,7 @@ def test_benchmark_runs_and_its_table_renders(name, tmp_path):
     if name == "eval_speed":
         pre = next(r for r in data["results"] if r["policy"] == "pretrained")
         assert pre["median_total_s"] >= pre["median_protocol_s"] > 0
-        verdict = "**met**" if pre["meets_targets"] else "**missed**"
+        verdict = "**met**" if pre["median_total_s"] <= 10.0 else "**missed**"
         assert f"in all: {verdict}" in text
     if name == "sim_throughput":
         assert {r["config"] for r in data["results"]} == {"default"}
