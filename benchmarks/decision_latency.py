@@ -26,7 +26,7 @@ import torch
 from mrtanav.env.config import load_scenario
 from mrtanav.eval.protocol import make_eval_env
 from mrtanav.policies.base import flatten_obs
-from mrtanav.policies.inference import PaperActor, set_fast_inference
+from mrtanav.policies.inference import PaperActor, actor_head, set_fast_inference
 from mrtanav.policies.registry import make_policy
 from mrtanav.utils.files import write_json
 from mrtanav.utils.perf import cpu_name, tune_malloc
@@ -45,12 +45,15 @@ class MatmulLayoutActor:
         self.w1 = d(n.conv1_weight[0]).view(5, q, ch).transpose(0, 1).reshape(q * 5, ch).contiguous()
         w2 = d(n.conv2_weight[0])
         self.p2 = torch.cat([w2[:2 * ch], torch.cat([w2[2 * ch:], torch.zeros(ch, ch)])], 1).contiguous()
-        self.b = {k: d(getattr(n, f"{k}_bias")[0, 0]) for k in ("conv1", "conv2", "laser_fc", "other_fc", "trunk_fc")}
-        self.w = {k: d(getattr(n, f"{k}_weight")[0]).contiguous() for k in ("laser_fc", "other_fc", "trunk_fc")}
+        self.b = {k: d(getattr(n, f"{k}_bias")[0, 0]) for k in ("conv1", "conv2", "laser_fc")}
+        self.wl = d(n.laser_fc_weight[0]).contiguous()
+        self.head = {"wo": d(n.other_fc_weight[0]).contiguous(), "bo": d(n.other_fc_bias[0, 0]),
+                     "wt": d(n.trunk_fc_weight[0]).contiguous(), "bt": d(n.trunk_fc_bias[0, 0]),
+                     "wh": d(n.policy_head_weight), "bh": d(n.policy_head_bias)}
 
     @torch.inference_mode()
     def __call__(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
-        n, q, b, w = self.n, self.q, self.b, self.w
+        n, q, b = self.n, self.q, self.b
         m, l1, l2 = obs["o_l"].shape[0], n.L1, n.L2
         win = obs["o_l"].unfold(2, 5, 2).transpose(1, 2).reshape(m * l1, q * 5)
         h1 = torch.addmm(b["conv1"], win, self.w1).relu_().view(m, l1, 32)
@@ -58,13 +61,7 @@ class MatmulLayoutActor:
             h1 = torch.nn.functional.pad(h1, (0, 0, 0, 1))
         z = torch.mm(h1.reshape(-1, 64), self.p2).view(m, -1, 64)
         h2 = (z[:, :l2, :32] + z[:, 1:l2 + 1, 32:]).add_(b["conv2"]).relu_()
-        parts = [torch.addmm(b["laser_fc"], h2.reshape(m, -1), w["laser_fc"]).relu_()]
-        if n.n_robots > 1:
-            o = obs["o_o"].reshape(m * (n.n_robots - 1), -1)
-            parts.append(torch.addmm(b["other_fc"], o, w["other_fc"]).relu_().view(m, -1))
-        parts += [obs["o_e"].reshape(m, -1), obs["o_aux"].reshape(m, -1)]
-        h = torch.addmm(b["trunk_fc"], torch.cat(parts, -1), w["trunk_fc"]).relu_()
-        return torch.addmm(n.policy_head_bias.detach(), h, n.policy_head_weight.detach()).view(m, 2, n.K)
+        return actor_head(n, self.head, obs, torch.addmm(b["laser_fc"], h2.reshape(m, -1), self.wl).relu_())
 
 
 def layouts(batch: int, threads: int, repeats: int, calls: int) -> dict:

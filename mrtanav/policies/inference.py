@@ -99,10 +99,19 @@ class PaperActor:
         m = o_l.shape[0]
         h1 = F.conv1d(o_l, w["w1"], w["b1"], stride=CONV1_S).relu_()  # (M, 32, L1)
         h2 = F.conv1d(h1, w["w2"], w["b2"], stride=CONV2_S).relu_()  # (M, 32, L2)
-        parts = [torch.addmm(w["bl"], h2.reshape(m, -1), w["wl"]).relu_()]
-        if n.n_robots > 1:
-            others = obs["o_o"].reshape(m * (n.n_robots - 1), -1)
-            parts.append(torch.addmm(w["bo"], others, w["wo"]).relu_().view(m, -1))
-        parts += [obs["o_e"].reshape(m, -1), obs["o_aux"].reshape(m, -1)]
-        h = torch.addmm(w["bt"], torch.cat(parts, -1), w["wt"]).relu_()
-        return torch.addmm(w["bh"], h, w["wh"]).view(m, 2, n.K)
+        return actor_head(n, w, obs, torch.addmm(w["bl"], h2.reshape(m, -1), w["wl"]).relu_())
+
+
+def actor_head(net: PaperActorCritic, w: dict[str, torch.Tensor], obs: dict[str, torch.Tensor],
+               laser: torch.Tensor) -> torch.Tensor:
+    """Logits (M, 2, K) from the laser features (M, laser_width): the shared per-robot Linear on
+    o_o, the trunk Linear on [laser, o_o features, o_e, o_aux] and the two heads (weights ``w``:
+    ``wo, bo, wt, bt, wh, bh``, theta's)."""
+    m = laser.shape[0]
+    parts = [laser]
+    if net.n_robots > 1:
+        others = obs["o_o"].reshape(m * (net.n_robots - 1), -1)
+        parts.append(torch.addmm(w["bo"], others, w["wo"]).relu_().view(m, -1))
+    parts += [obs["o_e"].reshape(m, -1), obs["o_aux"].reshape(m, -1)]
+    h = torch.addmm(w["bt"], torch.cat(parts, -1), w["wt"]).relu_()
+    return torch.addmm(w["bh"], h, w["wh"]).view(m, 2, net.K)
