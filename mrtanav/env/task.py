@@ -24,6 +24,7 @@ from gymnasium import spaces
 from mrtanav.env.config import ScenarioConfig
 from mrtanav.env.observation import goal_polar
 from mrtanav.env.rules import collisions, reach_goals
+from mrtanav.utils.registry import lookup, register
 
 if TYPE_CHECKING:  # the driver passes itself to the task hooks
     from mrtanav.env.vec_env import BatchedEnv
@@ -176,15 +177,11 @@ TASKS: dict[str, type[Task]] = {}
 
 def register_task(cls: type[Task]) -> type[Task]:
     """Make a :class:`Task` subclass available by its ``name`` (usable as a class decorator)."""
-    if not (isinstance(cls, type) and issubclass(cls, Task)) or not cls.name:
-        raise ValueError(f"register_task needs a Task subclass with a name, got {cls!r}")
-    TASKS[cls.name] = cls
-    return cls
+    return register(TASKS, cls, isinstance(cls, type) and issubclass(cls, Task), "register_task",
+                    "a Task subclass with a name")
 
 
 def task_class(name: str) -> type[Task]:
     from mrtanav.env import tasks  # noqa: F401  (registers the bundled tasks)
 
-    if name not in TASKS:
-        raise ValueError(f"unknown task {name!r}; registered: {sorted(TASKS)}")
-    return TASKS[name]
+    return lookup(TASKS, name, "task")

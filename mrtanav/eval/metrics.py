@@ -20,6 +20,7 @@ import numpy as np
 from mrtanav.env.episode import COLLISION, SUCCESS, TIMEOUT
 from mrtanav.env.rules import CAT_A, CAT_B, CAT_C
 from mrtanav.eval.log import EpisodeLog
+from mrtanav.utils.registry import register
 
 
 @dataclass(frozen=True)
@@ -68,10 +69,7 @@ METRICS: dict[str, Metric] = {}
 
 def register_metric(metric: Metric) -> Metric:
     """Add (or replace) a metric; every output that lists metrics picks it up."""
-    if not isinstance(metric, Metric) or not metric.name:
-        raise ValueError(f"register_metric needs a named Metric, got {metric!r}")
-    METRICS[metric.name] = metric
-    return metric
+    return register(METRICS, metric, isinstance(metric, Metric), "register_metric", "a named Metric")
 
 
 # ------------------------------------------------------------ the paper's metrics

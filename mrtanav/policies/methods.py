@@ -22,6 +22,7 @@ from mrtanav.env.task import TaskSpec
 from mrtanav.policies.actor_critic import ActorCriticPolicy
 from mrtanav.policies.base import LearnedPolicy
 from mrtanav.policies.long import LongPolicy, navigation_task
+from mrtanav.utils.registry import lookup, register
 
 
 @dataclass(frozen=True)
@@ -47,16 +48,11 @@ METHODS: dict[str, Method] = {}
 
 
 def register_method(method: Method) -> Method:
-    if not isinstance(method, Method) or not method.name:
-        raise ValueError(f"register_method needs a named Method, got {method!r}")
-    METHODS[method.name] = method
-    return method
+    return register(METHODS, method, isinstance(method, Method), "register_method", "a named Method")
 
 
 def get_method(name: str) -> Method:
-    if name not in METHODS:
-        raise ValueError(f"unknown method {name!r}; registered: {sorted(METHODS)}")
-    return METHODS[name]
+    return lookup(METHODS, name, "method")
 
 
 def paper_network(scenario: ScenarioConfig, cfg: Any, seed: int, device: torch.device) -> ActorCriticPolicy:
