@@ -83,14 +83,11 @@ class LongActorCritic(nn.Module):
 
     def forward(self, obs: Observation) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
         """Means (M, 2) (in [0, 1] x [-1, 1] when squashed), log-std (2,) and values (M,)."""
-        o_z, o_g, o_v = obs["o_z"], obs["o_g"], obs["o_v"]
-        h = self.mean(_features(self.actor, o_z, o_g, o_v))
-        mean = torch.stack((torch.sigmoid(h[:, 0]), torch.tanh(h[:, 1])), -1) if self.squash else h
-        value = self.value_head(_features(self.critic, o_z, o_g, o_v)).squeeze(-1)
-        return mean, self.log_std, value
+        value = self.value_head(_features(self.critic, obs["o_z"], obs["o_g"], obs["o_v"])).squeeze(-1)
+        return self.mean_action(obs), self.log_std, value
 
     def mean_action(self, obs: Observation) -> torch.Tensor:
-        """The actor's means (M, 2) alone, as :meth:`forward` computes them (no critic)."""
+        """The actor's means (M, 2) alone (what :meth:`forward` returns as its first output)."""
         h = self.mean(_features(self.actor, obs["o_z"], obs["o_g"], obs["o_v"]))
         return torch.stack((torch.sigmoid(h[:, 0]), torch.tanh(h[:, 1])), -1) if self.squash else h
 
