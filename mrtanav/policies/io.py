@@ -13,8 +13,10 @@ import torch
 
 from mrtanav.env.task import TaskSpec
 from mrtanav.policies.actor_critic import ActorCriticPolicy
+from mrtanav.policies.any_n import SetPolicy
 from mrtanav.policies.long import LongActorCritic, LongPolicy
 from mrtanav.policies.networks import NetworkConfig, PaperActorCritic
+from mrtanav.policies.set_network import SetActorCritic, SetNetworkConfig
 from mrtanav.utils.config import from_dict, to_dict
 from mrtanav.utils.tensorfile import TensorFileError, read_tensors, write_tensors
 
@@ -23,14 +25,14 @@ CHECKPOINT_FORMAT = "mrtanav-checkpoint-v2"  # v2: the task seam (environment st
 OLD_CHECKPOINT_FORMATS = ("mrtanav-checkpoint-v1",)  # their weights still load as policies
 
 
-Net = PaperActorCritic | LongActorCritic
+Net = PaperActorCritic | LongActorCritic | SetActorCritic
 
 
 def policy_tensors(net: Net, weights: dict[str, torch.Tensor] | None = None
                    ) -> tuple[dict[str, torch.Tensor], dict[str, str]]:
     """``model/<param>`` tensors (``weights``, default the net's own) and the ``policy`` metadata
     (the network kind, its dimensions and config)."""
-    if isinstance(net, LongActorCritic):
+    if isinstance(net, (LongActorCritic, SetActorCritic)):
         meta = net.describe()
     else:
         meta = {"kind": "mrta", "n_robots": net.n_robots, "n_goals": net.n_goals, "q": net.q, "beams": net.beams,
@@ -51,8 +53,11 @@ def build_from(tensors: dict[str, torch.Tensor], meta: dict[str, str], path: Pat
             net = PaperActorCritic(int(info["n_robots"]), int(info["q"]), int(info["beams"]), int(info["K"]),
                                    from_dict(NetworkConfig, info["network"], "network"),
                                    n_goals=int(info.get("n_goals", info["n_robots"])))  # older files: G = N
+        elif kind == "set":
+            net = SetActorCritic(int(info["q"]), int(info["beams"]), int(info["K"]),
+                                 from_dict(SetNetworkConfig, info["network"], "network"))
         else:
-            raise ValueError(f"unknown policy kind {kind!r} (known: 'mrta', 'long')")
+            raise ValueError(f"unknown policy kind {kind!r} (known: 'mrta', 'long', 'set')")
     except (KeyError, ValueError, TypeError) as err:
         raise TensorFileError(f"{path}: policy description missing or invalid ({err})") from None
     weights = {k[len("model/"):]: v for k, v in tensors.items() if k.startswith("model/")}
@@ -91,7 +96,8 @@ def read_task(meta: dict[str, str], path: Path | str) -> TaskSpec | None:
 
 def load_policy(path: str | Path, device: str | torch.device = "cpu", seed: int = 0
                 ) -> ActorCriticPolicy | LongPolicy:
-    """An :class:`ActorCriticPolicy` (or :class:`LongPolicy`) from a policy file or a checkpoint."""
+    """An :class:`ActorCriticPolicy` (a :class:`SetPolicy` for the any-N network, a
+    :class:`LongPolicy` for Long et al.'s) from a policy file or a checkpoint."""
     tensors, meta = read_tensors(path, (POLICY_FORMAT, CHECKPOINT_FORMAT, *OLD_CHECKPOINT_FORMATS))
     net = build_from(tensors, meta, path, device)
     task = read_task(meta, path)
@@ -102,4 +108,6 @@ def load_policy(path: str | Path, device: str | torch.device = "cpu", seed: int 
         if task is not None:
             policy.task = task
         return policy
+    if isinstance(net, SetActorCritic):
+        return SetPolicy(net, gen, task)
     return ActorCriticPolicy(net, gen, task)

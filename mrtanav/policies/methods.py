@@ -20,6 +20,7 @@ import torch
 from mrtanav.env.config import ScenarioConfig
 from mrtanav.env.task import TaskSpec
 from mrtanav.policies.actor_critic import ActorCriticPolicy
+from mrtanav.policies.any_n import SetPolicy
 from mrtanav.policies.base import LearnedPolicy
 from mrtanav.policies.long import LongPolicy, navigation_task
 from mrtanav.utils.registry import lookup, register
@@ -36,6 +37,7 @@ class Method:
     continuous: bool = False
     n_goals_input: int | None = None
     config_sections: tuple[str, ...] = ()  # the TrainConfig sections this method reads
+    any_n: bool = False  # one network for every N and G: may train on several team sizes at once (env.mix)
 
     def make_policy(self, scenario: ScenarioConfig, cfg: Any, seed: int, device: torch.device) -> LearnedPolicy:
         """A fresh policy that declares this method's task."""
@@ -61,6 +63,12 @@ def paper_network(scenario: ScenarioConfig, cfg: Any, seed: int, device: torch.d
                                    cfg.network, seed=seed, device=device, n_goals=scenario.G)
 
 
+def set_network(scenario: ScenarioConfig, cfg: Any, seed: int, device: torch.device) -> SetPolicy:
+    """The any-N network (:mod:`mrtanav.policies.set_network`): N and G are not part of its shape."""
+    return SetPolicy.build_set(scenario.observation.q, scenario.lidar.beams, scenario.task.K, cfg.set_network,
+                               seed=seed, device=device)
+
+
 def _long_network(scenario: ScenarioConfig, cfg: Any, seed: int, device: torch.device) -> LongPolicy:
     return LongPolicy.build(scenario.lidar.beams, seed=seed, device=device, log_std_init=cfg.long_network.log_std_init,
                             squash=cfg.long_network.squash)
@@ -73,3 +81,6 @@ register_method(Method(
     "long", "Long et al.'s network on the navigation task (goals pre-assigned by env.assignment)",
     task=lambda cfg: navigation_task(cfg.env.assignment, reward=cfg.env.navigation_reward),
     build=_long_network, continuous=True, n_goals_input=1, config_sections=("long_network",)))
+register_method(Method(
+    "any-n", "the any-N attention network (one set of weights for every N and G) on the paper's MRTA task",
+    task=lambda cfg: TaskSpec("mrta"), build=set_network, config_sections=("set_network",), any_n=True))

@@ -49,7 +49,31 @@ def conv_out_len(length: int, k: int, s: int) -> int:
     return (length - k) // s + 1
 
 
-def _orthogonal(shape_out_in: tuple[int, int], gain: float, gen: torch.Generator) -> torch.Tensor:
+def paired_conv_laser(net: nn.Module, o_l: torch.Tensor, nets: slice = slice(0, 2)) -> torch.Tensor:
+    """o_l (M, q, beams) -> laser features (S, M, laser_width) of networks ``nets`` of ``net``
+    (default both: S = 2).
+
+    ``net`` holds ``conv1_*``, ``conv2_*`` and ``laser_fc_*`` weights with a leading dimension 2
+    (theta, phi) and the conv output lengths ``L1``, ``L2`` (see the module doc for the layout).
+    """
+    m, L1, L2 = o_l.shape[0], net.L1, net.L2
+    w1, w2, w3 = net.conv1_weight[nets], net.conv2_weight[nets], net.laser_fc_weight[nets]
+    s = w1.shape[0]
+    x = o_l.transpose(1, 2)  # (M, beams, q): position-major windows
+    span = CONV1_S * (L1 - 1) + 1
+    win = torch.cat([x[:, k:k + span:CONV1_S] for k in range(CONV1_K)], -1).reshape(1, m * L1, -1)
+    h1 = F.relu(torch.baddbmm(net.conv1_bias[nets], win.expand(s, -1, -1), w1))  # (S, M*L1, 32)
+    # conv 2 (k 3, s 2): out_j = [h_2j, h_2j+1] @ W[0:2] + h_2j+2 @ W[2]
+    if L1 % 2:  # pad one position so that inputs pair up (the padded pair is never read)
+        h1 = F.pad(h1.view(s, m, L1, CONV_CH), (0, 0, 0, 1)).view(s, -1, CONV_CH)
+    pairs = h1.reshape(s, -1, 2 * CONV_CH)  # (S, M*P, 64), P = ceil(L1 / 2)
+    za = torch.bmm(pairs, w2[:, :2 * CONV_CH]).view(s, m, -1, CONV_CH)
+    zb = torch.bmm(pairs[..., :CONV_CH], w2[:, 2 * CONV_CH:]).view(s, m, -1, CONV_CH)
+    h2 = F.relu(za[:, :, :L2] + zb[:, :, 1:L2 + 1] + net.conv2_bias[nets].unsqueeze(1))
+    return F.relu(torch.baddbmm(net.laser_fc_bias[nets], h2.reshape(s, m, -1), w3))
+
+
+def orthogonal(shape_out_in: tuple[int, int], gain: float, gen: torch.Generator) -> torch.Tensor:
     """Orthogonal (out, in) matrix with ``gain`` (``nn.init.orthogonal_``, seeded by ``gen``)."""
     return nn.init.orthogonal_(torch.empty(shape_out_in), gain=gain, generator=gen)
 
@@ -80,37 +104,20 @@ class PaperActorCritic(nn.Module):
         }
         gen = torch.Generator().manual_seed(seed)
         for name, (n_in, n_out) in shapes.items():
-            w = torch.stack([_orthogonal((n_out, n_in), math.sqrt(2), gen).T for _ in range(2)])
+            w = torch.stack([orthogonal((n_out, n_in), math.sqrt(2), gen).T for _ in range(2)])
             self.register_parameter(f"{name}_weight", nn.Parameter(w))
             self.register_parameter(f"{name}_bias", nn.Parameter(torch.zeros(2, 1, n_out)))
         self.policy_head_weight = nn.Parameter(torch.cat(
-            [_orthogonal((K, TRUNK_WIDTH), 0.01, gen).T for _ in range(2)], 1))  # (256, 2K): linear | angular
+            [orthogonal((K, TRUNK_WIDTH), 0.01, gen).T for _ in range(2)], 1))  # (256, 2K): linear | angular
         self.policy_head_bias = nn.Parameter(torch.zeros(2 * K))
-        self.value_head_weight = nn.Parameter(_orthogonal((1, TRUNK_WIDTH), 1.0, gen).T)  # (256, 1)
+        self.value_head_weight = nn.Parameter(orthogonal((1, TRUNK_WIDTH), 1.0, gen).T)  # (256, 1)
         self.value_head_bias = nn.Parameter(torch.zeros(1))
 
     # ------------------------------------------------------------------ trunk
-    def _laser(self, o_l: torch.Tensor) -> torch.Tensor:
-        """o_l (M, q, beams) -> laser features (2, M, laser_width) for both networks."""
-        m, L1, L2 = o_l.shape[0], self.L1, self.L2
-        x = o_l.transpose(1, 2)  # (M, beams, q): position-major windows
-        span = CONV1_S * (L1 - 1) + 1
-        win = torch.cat([x[:, k:k + span:CONV1_S] for k in range(CONV1_K)], -1).reshape(1, m * L1, -1)
-        h1 = F.relu(torch.baddbmm(self.conv1_bias, win.expand(2, -1, -1), self.conv1_weight))  # (2, M*L1, 32)
-        # conv 2 (k 3, s 2): out_j = [h_2j, h_2j+1] @ W[0:2] + h_2j+2 @ W[2]
-        if L1 % 2:  # pad one position so that inputs pair up (the padded pair is never read)
-            h1 = F.pad(h1.view(2, m, L1, CONV_CH), (0, 0, 0, 1)).view(2, -1, CONV_CH)
-        pairs = h1.reshape(2, -1, 2 * CONV_CH)  # (2, M*P, 64), P = ceil(L1 / 2)
-        w2 = self.conv2_weight
-        za = torch.bmm(pairs, w2[:, :2 * CONV_CH]).view(2, m, -1, CONV_CH)
-        zb = torch.bmm(pairs[..., :CONV_CH], w2[:, 2 * CONV_CH:]).view(2, m, -1, CONV_CH)
-        h2 = F.relu(za[:, :, :L2] + zb[:, :, 1:L2 + 1] + self.conv2_bias.unsqueeze(1))
-        return F.relu(torch.baddbmm(self.laser_fc_bias, h2.reshape(2, m, -1), self.laser_fc_weight))
-
     def trunk(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
         """Hidden features (2, M, 256): index 0 feeds pi_theta's heads, index 1 V_phi's."""
         m = obs["o_l"].shape[0]
-        laser = self._laser(obs["o_l"])
+        laser = paired_conv_laser(self, obs["o_l"])
         parts = [laser]
         if self.n_robots > 1:
             others = obs["o_o"].reshape(1, m * (self.n_robots - 1), -1).expand(2, -1, -1)

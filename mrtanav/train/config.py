@@ -19,6 +19,7 @@ from mrtanav.env.config import ScenarioConfig, load_scenario
 from mrtanav.env.tasks.navigation import NavigationRewardConfig
 from mrtanav.policies.methods import METHODS, get_method
 from mrtanav.policies.networks import NetworkConfig
+from mrtanav.policies.set_network import SetNetworkConfig
 from mrtanav.sim.accel import resolve_compile
 from mrtanav.utils.config import ConfigError, from_dict, spec, to_dict
 
@@ -26,8 +27,20 @@ CONFIG_DIR = Path(__file__).resolve().parent.parent / "configs"
 
 
 @dataclass(frozen=True)
+class MixGroupConfig:
+    """One more group of environments trained on at the same time (``env.mix``): its scenario,
+    its own overrides (on top of ``env.overrides``) and how many environments it runs."""
+
+    scenario: str = spec("paper", doc="bundled scenario name or YAML path")
+    overrides: dict[str, Any] = spec(default_factory=dict, doc="flat scenario overrides for this group only")
+    num_envs: int = spec(10, range=(1, 1_000_000))
+
+
+@dataclass(frozen=True)
 class EnvConfig:
-    """Which scenario to train on, and how many environments run in parallel."""
+    """Which scenario to train on, and how many environments run in parallel. ``mix`` adds groups
+    of other scenarios (e.g. other team sizes) that every iteration collects from as well (methods
+    whose network takes any N only)."""
 
     scenario: str = spec("paper", doc="bundled scenario name or YAML path")
     overrides: dict[str, Any] = spec(default_factory=dict, doc="flat scenario overrides (q, T_max, E_g, ...)")
@@ -36,6 +49,7 @@ class EnvConfig:
                                         "2^18 readings per scan; mrtanav.sim.accel)")
     assignment: str = spec("index", choices=MODES, doc="method long only: goal pre-assignment")
     navigation_reward: NavigationRewardConfig = field(default_factory=NavigationRewardConfig)
+    mix: list[MixGroupConfig] = spec(default_factory=list, doc="more scenario groups trained on at once (any-n)")
 
 
 @dataclass(frozen=True)
@@ -73,6 +87,9 @@ class RunConfig:
     init_from: str | None = spec(None, doc="start from these weights (a policy or checkpoint file); optimizer fresh")
     init_exclude: list[str] = spec(default_factory=list,
                                    doc="with init_from: parameter-name prefixes left at their fresh initialisation")
+    init_only: list[str] = spec(default_factory=list,
+                                doc="with init_from: copy only parameters with these name prefixes (they must exist "
+                                    "with the same shapes in both networks; e.g. the lidar encoder of another kind)")
 
 
 @dataclass(frozen=True)
@@ -93,10 +110,13 @@ class TrainConfig:
     ppo: PPOConfig = field(default_factory=PPOConfig)
     network: NetworkConfig = field(default_factory=NetworkConfig)
     long_network: LongNetworkConfig = field(default_factory=LongNetworkConfig)
+    set_network: SetNetworkConfig = field(default_factory=SetNetworkConfig)
     run: RunConfig = field(default_factory=RunConfig)
     resolved_scenario: dict[str, Any] | None = spec(
         None, doc="every value of the scenario this run trains on (written when a run starts); when given, the "
                   "named scenario with its overrides must still resolve to exactly these values")
+    resolved_mix: list[dict[str, Any]] | None = spec(
+        None, doc="the same for every env.mix group (written when a run starts)")
 
     def __post_init__(self) -> None:
         if self.method not in METHODS:
@@ -111,12 +131,30 @@ class TrainConfig:
         except FileNotFoundError as err:
             raise ConfigError(f"env.scenario: {err}") from None
 
+    def mix_scenarios(self) -> list[ScenarioConfig]:
+        """The validated scenario of every ``env.mix`` group (``env.overrides``, then its own)."""
+        out = []
+        for i, g in enumerate(self.env.mix):
+            try:
+                out.append(load_scenario(g.scenario, **{**self.env.overrides, **g.overrides}))
+            except ConfigError as err:
+                raise ConfigError(f"env.mix[{i}]: {err}") from None
+            except FileNotFoundError as err:
+                raise ConfigError(f"env.mix[{i}].scenario: {err}") from None
+        return out
+
+    def groups(self) -> list[tuple[ScenarioConfig, int]]:
+        """(scenario, environments) of every group the trainer runs: the main one, then ``env.mix``."""
+        return [(self.scenario(), self.env.num_envs)] + [
+            (scen, g.num_envs) for scen, g in zip(self.mix_scenarios(), self.env.mix)]
+
     def resolved(self) -> TrainConfig:
-        """This config with ``resolved_scenario`` filled in and ``env.compile`` decided (what run
-        records store)."""
+        """This config with ``resolved_scenario`` (and ``resolved_mix``) filled in and
+        ``env.compile`` decided (what run records store)."""
         scen = self.scenario()
         compile_ = resolve_compile(self.env.compile, self.env.num_envs, scen.n_robots, scen.lidar.beams)
-        return replace(self, resolved_scenario=to_dict(scen), env=replace(self.env, compile=compile_))
+        mix = [to_dict(s) for s in self.mix_scenarios()] or None
+        return replace(self, resolved_scenario=to_dict(scen), resolved_mix=mix, env=replace(self.env, compile=compile_))
 
     def method_object(self):  # noqa: ANN201 - a mrtanav.policies.methods.Method
         return get_method(self.method)
@@ -158,6 +196,26 @@ def load_train_config(config: str | Path | dict | TrainConfig) -> TrainConfig:
         diff = differences(cfg.resolved_scenario, to_dict(scen), "resolved_scenario.", ("recorded", "now"))
         raise ConfigError(f"env.scenario {cfg.env.scenario!r} no longer resolves to the recorded resolved_scenario: "
                           + "; ".join(diff[:4]))
+    _check_mix(cfg, scen)
     if cfg.ppo.microbatch_size > cfg.ppo.minibatch_size:
         cfg = replace(cfg, ppo=replace(cfg.ppo, microbatch_size=cfg.ppo.minibatch_size))
     return cfg
+
+
+def _check_mix(cfg: TrainConfig, main: ScenarioConfig) -> None:
+    """``env.mix`` needs an any-N method, groups that share q, beams and K, and its record to match."""
+    if not cfg.env.mix:
+        if cfg.resolved_mix:
+            raise ConfigError("resolved_mix is recorded but env.mix is empty")
+        return
+    if not cfg.method_object().any_n:
+        raise ConfigError(f"env.mix: method {cfg.method!r} has a network of fixed N; mixing scenarios needs "
+                          f"an any-N method ({sorted(k for k, m in METHODS.items() if m.any_n)})")
+    mix = cfg.mix_scenarios()
+    key = (main.observation.q, main.lidar.beams, main.task.K)
+    for i, scen in enumerate(mix):
+        if (scen.observation.q, scen.lidar.beams, scen.task.K) != key:
+            raise ConfigError(f"env.mix[{i}]: scenario {scen.name!r} has (q, beams, K) = "
+                              f"{(scen.observation.q, scen.lidar.beams, scen.task.K)}; the main scenario has {key}")
+    if cfg.resolved_mix is not None and cfg.resolved_mix != [to_dict(s) for s in mix]:
+        raise ConfigError("env.mix no longer resolves to the recorded resolved_mix (a scenario file changed)")

@@ -17,6 +17,7 @@ Deviations from Algorithm 1, each also in ``docs/fidelity.md``:
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import torch
@@ -87,29 +88,46 @@ def explained_variance(pred: torch.Tensor, target: torch.Tensor) -> float:
     return float("nan") if var.item() == 0 else float(1 - (target - pred).var() / var)
 
 
-def ppo_update(policy: ActorCriticPolicy, optimizer: torch.optim.Optimizer, buf: RolloutBuffer,
-               advantage: torch.Tensor, returns: torch.Tensor, cfg: PPOConfig,
+def ppo_update(policy: ActorCriticPolicy, optimizer: torch.optim.Optimizer,
+               buffers: RolloutBuffer | Sequence[RolloutBuffer], advantage: torch.Tensor | Sequence[torch.Tensor],
+               returns: torch.Tensor | Sequence[torch.Tensor], cfg: PPOConfig,
                generator: torch.Generator) -> dict[str, float]:
     """E epochs over shuffled minibatches of the active samples (Alg. 1 lines 17-29).
 
     theta_old is the acting policy: its log-probabilities were stored during collection. Each
     minibatch is split into ``microbatch_size`` chunks whose gradients are accumulated (the same
     gradient as one pass; smaller chunks stay in cache and run faster on CPU).
+
+    Several buffers (groups of environments with different team sizes, ``env.mix``) are updated
+    together: every epoch shuffles each group's samples into minibatches of its own (one team
+    size per minibatch, so no padding), and the minibatches of all groups in a random order.
     """
-    valid = buf.active.flatten().nonzero().squeeze(-1)
-    n = valid.numel()
+    if isinstance(buffers, RolloutBuffer):
+        buffers, advantage, returns = [buffers], [advantage], [returns]
+    groups = []
+    for buf, adv_g, ret_g in zip(buffers, advantage, returns):
+        valid = buf.active.flatten().nonzero().squeeze(-1)
+        flat = {k: v.flatten() for k, v in (("adv", adv_g), ("ret", ret_g), ("logp", buf.log_prob))}
+        groups.append((buf, valid, flat, buf.actions.view(-1, 2)))
     stats: dict[str, float | torch.Tensor] = {
         k: 0.0 for k in ("policy_loss", "value_loss", "entropy", "approx_kl", "clip_fraction")}
-    if n == 0:
+    if sum(v.numel() for _, v, _, _ in groups) == 0:
         return {**stats, "explained_variance": float("nan"), "minibatches": 0}
-    flat = {k: v.flatten() for k, v in (("adv", advantage), ("ret", returns), ("logp", buf.log_prob))}
-    actions = buf.actions.view(-1, 2)
     mbs = 0
     params = [p for group in optimizer.param_groups for p in group["params"]]
     for _ in range(cfg.epochs):
-        perm = valid[torch.randperm(n, generator=generator, device=generator.device).to(valid.device)]
-        for start in range(0, n, cfg.minibatch_size):
-            mb = perm[start:start + cfg.minibatch_size]
+        batches = []
+        for g, (_, valid, _, _) in enumerate(groups):
+            n = valid.numel()
+            if n == 0:
+                continue
+            perm = valid[torch.randperm(n, generator=generator, device=generator.device).to(valid.device)]
+            batches += [(g, perm[start:start + cfg.minibatch_size]) for start in range(0, n, cfg.minibatch_size)]
+        if len(groups) > 1:
+            order = torch.randperm(len(batches), generator=generator, device=generator.device).tolist()
+            batches = [batches[i] for i in order]
+        for g, mb in batches:
+            buf, _, flat, actions = groups[g]
             adv = flat["adv"][mb]
             adv = (adv - adv.mean()) / (adv.std() + 1e-8) if mb.numel() > 1 else adv * 0.0
             optimizer.zero_grad(set_to_none=True)
@@ -127,8 +145,9 @@ def ppo_update(policy: ActorCriticPolicy, optimizer: torch.optim.Optimizer, buf:
             optimizer.step()
             mbs += 1
     out: dict[str, float] = {k: float(v) / mbs for k, v in stats.items()}
-    v_all = buf.value.flatten()[valid]
-    out["explained_variance"] = explained_variance(v_all, flat["ret"][valid])
+    v_all = torch.cat([buf.value.flatten()[valid] for buf, valid, _, _ in groups])
+    r_all = torch.cat([flat["ret"][valid] for _, valid, flat, _ in groups])
+    out["explained_variance"] = explained_variance(v_all, r_all)
     out["minibatches"] = mbs
     return out
 

@@ -82,10 +82,11 @@ class EpisodeStats:
 
 @torch.no_grad()
 def collect(env: BatchedEnv, policy: LearnedPolicy, buf: RolloutBuffer,
-            obs: Observation, reward_scale: float = 1.0, bootstrap_truncated: bool = True
-            ) -> tuple[Observation, EpisodeStats]:
-    """Run ``policy`` (sampling) for ``buf.T`` steps from ``obs``; returns the next obs and stats."""
-    stats = EpisodeStats()
+            obs: Observation, reward_scale: float = 1.0, bootstrap_truncated: bool = True,
+            stats: tuple[EpisodeStats, ...] | None = None) -> tuple[Observation, EpisodeStats]:
+    """Run ``policy`` (sampling) for ``buf.T`` steps from ``obs``; returns the next obs and the
+    finished episodes' stats (added to every collector in ``stats`` when given, else a new one)."""
+    sinks = stats or (EpisodeStats(),)
     for t in range(buf.T):
         for k, v in obs.items():
             buf.obs[k][t].copy_(v)
@@ -98,13 +99,14 @@ def collect(env: BatchedEnv, policy: LearnedPolicy, buf: RolloutBuffer,
         buf.active[t], buf.done[t], buf.terminal[t] = active, info["robot_done"], terminal
         buf.boot_value[t].zero_()
         if "done_envs" in info:
-            stats.add(info["episode"])
+            for sink in sinks:
+                sink.add(info["episode"])
             idx = info["done_envs"]
             cut = info["robot_done"][idx] & ~terminal[idx]  # streams cut by the time limit
             if bootstrap_truncated and bool(cut.any()):
                 buf.boot_value[t, idx] = policy.value(info["final_obs"]) * cut
     buf.last_value = policy.value(obs)
-    return obs, stats
+    return obs, sinks[0]
 
 
 def rollout_info(buf: RolloutBuffer) -> dict[str, Any]:

@@ -16,7 +16,7 @@ from mrtanav.policies.io import load_policy, save_policy
 from mrtanav.train.checkpoint import CHECKPOINT_NAME, Checkpoint, Counters, load_optimizer, save_checkpoint
 from mrtanav.train.config import TrainConfig
 from mrtanav.train.ppo import compute_gae, iterations_for, learning_rate, ppo_update
-from mrtanav.train.rollout import RolloutBuffer, collect
+from mrtanav.train.rollout import EpisodeStats, RolloutBuffer, collect
 from mrtanav.utils.config import to_dict
 from mrtanav.utils.state import generator_state
 from mrtanav.utils.tensorfile import TensorFileError
@@ -48,6 +48,9 @@ class Snapshot:
     counters: Counters
 
 
+MIX_SEED_STRIDE = 1000  # env.mix group g is seeded with run.seed + 1000 g
+
+
 class Trainer:
     """Builds the environment, networks and optimizer from a :class:`TrainConfig`.
 
@@ -60,29 +63,54 @@ class Trainer:
         if cfg.run.threads is not None:
             torch.set_num_threads(cfg.run.threads)
         self.device = resolve_device(cfg.run.device)
-        scenario = cfg.scenario()
+        groups = cfg.groups()
+        scenario = groups[0][0]
         seed = cfg.run.seed
         self.method = cfg.method_object()
         self.task = self.method.task(cfg)
-        self.env = BatchedEnv(scenario, cfg.env.num_envs, self.device, seed=seed, compile=cfg.env.compile,
-                              task=self.task)
+        # group 0 is env.scenario (seeded with the run seed); env.mix groups follow with seeds seed + 1000 g
+        self.envs = [BatchedEnv(scen, n_envs, self.device, seed=seed + MIX_SEED_STRIDE * g, compile=cfg.env.compile,
+                                task=self.task) for g, (scen, n_envs) in enumerate(groups)]
         self.policy: LearnedPolicy = self.method.make_policy(scenario, cfg, seed, self.device)
-        self.obs, _ = self.env.reset(seed=seed)
+        self.obs_groups = [env.reset(seed=seed + MIX_SEED_STRIDE * g)[0] for g, env in enumerate(self.envs)]
         self.policy.generator.manual_seed(seed + 1)
         self.shuffle = torch.Generator(device=self.device)
         self.shuffle.manual_seed(seed + 2)
         if cfg.run.init_from:
-            self._init_from(cfg.run.init_from, cfg.run.init_exclude)
+            self._init_from(cfg.run.init_from, cfg.run.init_exclude, cfg.run.init_only)
         self.optimizer = make_optimizer(self.policy.net.parameters(), cfg.ppo.lr, cfg.ppo.adam_eps)
-        self.buffer = RolloutBuffer(cfg.ppo.rollout_steps, cfg.env.num_envs, scenario.n_robots, self.obs, self.device,
-                                    torch.float32 if self.method.continuous else torch.long)
+        dtype = torch.float32 if self.method.continuous else torch.long
+        self.buffers = [RolloutBuffer(cfg.ppo.rollout_steps, env.B, env.N, obs, self.device, dtype)
+                        for env, obs in zip(self.envs, self.obs_groups)]
         self.counters = Counters()
-        self.robot_steps_per_iteration = cfg.ppo.rollout_steps * cfg.env.num_envs * scenario.n_robots
+        self.robot_steps_per_iteration = cfg.ppo.rollout_steps * sum(env.B * env.N for env in self.envs)
 
-    def _init_from(self, path: str, exclude: list[str]) -> None:
-        """Weights from a policy/checkpoint file, except names starting with an ``exclude`` prefix."""
+    # the main group (the only one without env.mix)
+    @property
+    def env(self) -> BatchedEnv:
+        return self.envs[0]
+
+    @property
+    def buffer(self) -> RolloutBuffer:
+        return self.buffers[0]
+
+    @property
+    def obs(self) -> dict[str, torch.Tensor]:
+        return self.obs_groups[0]
+
+    def _init_from(self, path: str, exclude: list[str], only: list[str] | None = None) -> None:
+        """Weights from a policy/checkpoint file, except names starting with an ``exclude`` prefix;
+        with ``only``, just the parameters starting with those prefixes (same names and shapes)."""
         source = load_policy(path).net.state_dict()
         own = self.policy.net.state_dict()
+        if only:
+            picked = {k: v for k, v in source.items() if any(k.startswith(p) for p in only)}
+            bad = [k for k, v in picked.items() if k not in own or own[k].shape != v.shape]
+            if not picked or bad:
+                raise ValueError(f"init_only {only}: {'no parameter of ' + path + ' matches' if not picked else ''}"
+                                 f"{'parameters missing or shaped differently here: ' + str(bad[:3]) if bad else ''}")
+            self.policy.net.load_state_dict({**own, **picked})
+            return
         if set(source) != set(own):
             extra, missing = sorted(set(source) - set(own))[:3], sorted(set(own) - set(source))[:3]
             raise ValueError(f"init_from {path}: its network does not match this config's "
@@ -99,19 +127,26 @@ class Trainer:
 
     # ---------------------------------------------------------------- the loop
     def train_iteration(self) -> dict[str, float | int]:
-        cfg, buf = self.cfg.ppo, self.buffer
+        cfg = self.cfg.ppo
         it = self.counters.iteration
         lr = learning_rate(cfg, it, self.n_iterations)
         for group in self.optimizer.param_groups:
             group["lr"] = lr
         t0 = time.perf_counter()
-        self.obs, episodes = collect(self.env, self.policy, buf, self.obs, cfg.reward_scale, cfg.bootstrap_truncated)
+        episodes = EpisodeStats()
+        per_group = []
+        for g, (env, buf) in enumerate(zip(self.envs, self.buffers)):
+            own = EpisodeStats()
+            self.obs_groups[g], _ = collect(env, self.policy, buf, self.obs_groups[g], cfg.reward_scale,
+                                            cfg.bootstrap_truncated, stats=(episodes, own))
+            per_group.append(own)
         t1 = time.perf_counter()
-        adv, ret = compute_gae(buf.reward, buf.value, buf.active, buf.done, buf.boot_value, buf.last_value,
-                               cfg.gamma, cfg.lam)
-        stats = ppo_update(self.policy, self.optimizer, buf, adv, ret, cfg, self.shuffle)
+        gae = [compute_gae(buf.reward, buf.value, buf.active, buf.done, buf.boot_value, buf.last_value,
+                           cfg.gamma, cfg.lam) for buf in self.buffers]
+        stats = ppo_update(self.policy, self.optimizer, self.buffers, [a for a, _ in gae], [r for _, r in gae],
+                           cfg, self.shuffle)
         t2 = time.perf_counter()
-        samples = int(buf.active.sum())
+        samples = sum(int(buf.active.sum()) for buf in self.buffers)
         c = self.counters
         c.iteration += 1
         c.robot_steps += self.robot_steps_per_iteration
@@ -122,6 +157,9 @@ class Trainer:
             "wall_time_s": c.wall_time_s, **episodes.summary(), **stats, "learning_rate": lr,
             "samples_per_s": self.robot_steps_per_iteration / (t2 - t0), "rollout_s": t1 - t0, "update_s": t2 - t1,
         }
+        if len(self.envs) > 1:  # each group's success rate, named after its scenario and position
+            for g, (env, own) in enumerate(zip(self.envs, per_group)):
+                row[f"group{g}_{env.cfg.name}_success_rate"] = own.summary().get("success_rate", float("nan"))
         row.pop("minibatches", None)
         return row
 
@@ -131,7 +169,7 @@ class Trainer:
         optim = {"state": {i: {k: v.clone() if isinstance(v, torch.Tensor) else v for k, v in st.items()}
                            for i, st in opt["state"].items()}, "param_groups": opt["param_groups"]}
         return Snapshot({k: v.clone() for k, v in self.policy.net.state_dict().items()}, optim,
-                        self.env.state_dict(),
+                        self._env_state(),
                         {"policy": generator_state(self.policy.generator), "shuffle": generator_state(self.shuffle)},
                         Counters(**vars(self.counters)))
 
@@ -144,14 +182,32 @@ class Trainer:
         try:
             self.policy.net.load_state_dict(ckpt.section("model"), strict=True)
             load_optimizer(self.optimizer, ckpt.section("optim"), ckpt.meta["param_groups"])
-            self.env.load_state_dict(ckpt.section("env"))
+            self._load_env_state(ckpt.section("env"))
             rng = ckpt.section("rng")
             self.policy.generator.set_state(rng["policy"])
             self.shuffle.set_state(rng["shuffle"])
         except (RuntimeError, ValueError, KeyError) as err:
             raise TensorFileError(f"checkpoint does not fit this configuration ({err})") from None
-        self.obs = self.env.observe()
+        self.obs_groups = [env.observe() for env in self.envs]
         self.counters = Counters(**vars(ckpt.counters))
+
+    def _env_state(self) -> dict[str, torch.Tensor]:
+        """Every group's environment state: group 0 unprefixed (as a single-group run), group g >= 1
+        under ``mix<g>.``."""
+        state = dict(self.envs[0].state_dict())
+        for g, env in enumerate(self.envs[1:], 1):
+            state.update({f"mix{g}.{k}": v for k, v in env.state_dict().items()})
+        return state
+
+    def _load_env_state(self, state: dict[str, torch.Tensor]) -> None:
+        mixed = {k for k in state if k.startswith("mix") and "." in k and k[3:k.index(".")].isdigit()}
+        self.envs[0].load_state_dict({k: v for k, v in state.items() if k not in mixed})
+        for g, env in enumerate(self.envs[1:], 1):
+            pre = f"mix{g}."
+            env.load_state_dict({k[len(pre):]: v for k, v in state.items() if k.startswith(pre)})
+        extra = {k for k in mixed if int(k[3:k.index(".")]) >= len(self.envs)}
+        if extra:
+            raise ValueError(f"the checkpoint holds more environment groups than env.mix ({sorted(extra)[0]})")
 
     def save_policy(self, path: str | Path) -> None:
         default = "navigation" if self.method.continuous else "mrta"

@@ -1,0 +1,11 @@
+# scale-2: 2 robots at the paper's density: a square arena of inner side
+# 3.7 m x sqrt(N / 2) = 3.700 m, random starts and goals with the clearances of `random`, T_max
+# scaled with the side (120 s x sqrt(N / 2)), new goals every episode (E_g 1). docs/scale.md.
+name: scale-2
+description: "2 robots, 3.70 m square arena (paper density), random starts and goals, E_g 1"
+n_robots: 2
+geometry:
+  arena: {xmin: -1.85, xmax: 1.85, ymin: -1.85, ymax: 1.85, wall_thickness: 0.15}
+task: {T_max: 120.0}
+starts: {mode: random, min_separation: 0.45, wall_clearance: 0.3}
+goals: {mode: random, min_separation: 0.4, min_start_distance: 0.4, wall_clearance: 0.25, E_g: 1}
