@@ -16,10 +16,13 @@ from mrtanav.policies.io import load_policy
 from mrtanav.policies.long import LongPolicy, navigation_task
 from mrtanav.policies.orca import AssignmentORCAPolicy, ORCAConfig, ORCAController
 from mrtanav.policies.scripted import NearestGoalPolicy, RandomPolicy
+from mrtanav.policies.set_network import SetActorCritic
 from mrtanav.utils.config import ConfigError, from_dict
 
 BUILTIN = {
     "pretrained": "the shipped end-to-end MRTA policy (mrtanav/pretrained, see its MODEL_CARD.md); argmax",
+    "any-n": "the shipped any-N MRTA policy (mrtanav/pretrained/any-n, see its MODEL_CARD.md): one attention "
+             "network for every number of robots and goals; argmax",
     "random": "uniformly random class indices for both heads (sees nothing)",
     "nearest-goal": "scripted: turn to the nearest goal in o_e and drive; allocates and avoids nothing",
     "long": "Long et al. 2018 navigation policy retrained here (mrtanav/pretrained/long); goals pre-assigned "
@@ -125,6 +128,15 @@ def make_policy(spec: str, scenario: ScenarioConfig, seed: int = 0, device: str 
         policy, _ = make_policy(str(POLICY_FILE), scenario, seed, device, baselines)
         policy.name = "pretrained"
         return policy, BUILTIN["pretrained"]
+    if spec == "any-n":
+        from mrtanav.pretrained import ANY_N_POLICY_FILE
+
+        if not ANY_N_POLICY_FILE.exists():
+            raise ValueError(f"no shipped any-N policy at {ANY_N_POLICY_FILE}; train one (`mrtanav train any-n ...`) "
+                             "and pass its policy.safetensors")
+        policy, _ = make_policy(str(ANY_N_POLICY_FILE), scenario, seed, device, baselines)
+        policy.name = "any-n"
+        return policy, BUILTIN["any-n"]
     path = Path(spec)
     if not path.exists():
         raise ValueError(f"--policy {spec!r} is neither a built-in name {policy_names()} nor an existing file")
@@ -138,10 +150,14 @@ def make_policy(spec: str, scenario: ScenarioConfig, seed: int = 0, device: str 
     net = policy.net
     want = {"n_robots": scenario.n_robots, "n_goals": scenario.G, "q": scenario.observation.q,
             "beams": scenario.lidar.beams, "K": K}
-    have = {"n_robots": net.n_robots, "n_goals": net.n_goals, "q": net.q, "beams": net.beams, "K": net.K}
+    if isinstance(net, SetActorCritic):  # any N and G
+        want = {k: want[k] for k in ("q", "beams", "K")}
+    have = {k: getattr(net, k) for k in want}
     bad = [f"{k} {have[k]} (scenario: {want[k]})" for k in want if want[k] != have[k]]
     if bad:
         raise ValueError(f"{path}: the policy was trained for a different setting: " + ", ".join(bad))
     policy.name = path.stem if path.stem not in ("policy", "checkpoint") else path.parent.name or path.stem
+    if isinstance(net, SetActorCritic):
+        return policy, (f"learned (PPO, any-N attention network, width {net.cfg.width}) from {path}; argmax actions")
     return policy, (f"learned (PPO, paper networks, laser width {net.cfg.laser_width}) from {path}; "
                     "argmax actions")

@@ -1,5 +1,6 @@
-"""The shipped policies: the MRTA policy (``--policy pretrained``) and the Long et al. baseline
-(``--policy long``, also inside ``fan``): weights, training configs and model cards."""
+"""The shipped policies: the MRTA policy (``--policy pretrained``), the any-N policy (``--policy
+any-n``) and the Long et al. baseline (``--policy long``, also inside ``fan``):
+weights, training configs and model cards."""
 
 from pathlib import Path
 
@@ -9,3 +10,6 @@ MODEL_CARD = PRETRAINED_DIR / "MODEL_CARD.md"
 LONG_DIR = PRETRAINED_DIR / "long"
 LONG_POLICY_FILE = LONG_DIR / "policy.safetensors"
 LONG_MODEL_CARD = LONG_DIR / "MODEL_CARD.md"
+ANY_N_DIR = PRETRAINED_DIR / "any-n"
+ANY_N_POLICY_FILE = ANY_N_DIR / "policy.safetensors"
+ANY_N_MODEL_CARD = ANY_N_DIR / "MODEL_CARD.md"
