@@ -147,8 +147,10 @@ class NavigationTask(Task):
 
     def reset(self, env: BatchedEnv, mask: torch.Tensor) -> None:
         """Pre-assign goals in the environments ``mask`` (B,) from their start poses."""
-        cost = distance_costs(env.sim.poses, env.schedule.goals)
-        self.assigned = torch.where(mask.unsqueeze(-1), assign_goals(cost, self.assignment), self.assigned)
+        idx = mask.nonzero().squeeze(-1)  # only the environments that start an episode
+        if idx.numel():
+            cost = distance_costs(env.sim.poses[idx], env.schedule.goals[idx])
+            self.assigned = self.assigned.index_copy(0, idx, assign_goals(cost, self.assignment))
         d = self._goal_distance(env.sim.poses, env.schedule.goals)
         self.d_prev = torch.where(mask.unsqueeze(-1), d, self.d_prev)
 
