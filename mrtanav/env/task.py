@@ -133,6 +133,13 @@ class Task(ABC):
         """The observation dict, every tensor with leading dims (B, N)."""
 
     # ------------------------------------------------------ default behaviour
+    def observe_envs(self, env: BatchedEnv, idx: torch.Tensor, obs: dict[str, torch.Tensor]
+                     ) -> dict[str, torch.Tensor]:
+        """The observation after environments ``idx`` (E,) were auto-reset, given ``obs``, built this
+        step before their reset and not handed out yet. Default: :meth:`observe` again; a task may
+        instead rebuild only those rows (the paper's o_o is O(N^2 G) per environment)."""
+        return self.observe(env)
+
     def reset(self, env: BatchedEnv, mask: torch.Tensor) -> None:  # noqa: B027 (optional hook)
         """Reset the task's own per-episode state in the environments ``mask`` (B,)."""
         return None

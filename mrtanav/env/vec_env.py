@@ -219,7 +219,7 @@ class BatchedEnv:
             new_goals = sched.end_episodes(done, rules.all_parked & ~rules.any_collision)
             if self.auto_reset:
                 self._reset_envs(done, new_goals)
-                obs = self.task.observe(self)
+                obs = self.task.observe_envs(self, done_idx, obs)
             else:
                 self.pending_goals = self.pending_goals | new_goals
         return obs, reward, terminated, truncated, info

@@ -96,13 +96,20 @@ def ray_circles(ox: torch.Tensor, oy: torch.Tensor, dx: torch.Tensor, dy: torch.
     """
     t = torch.full_like(dx, float("inf"))
     for m in range(circles.shape[-2]):
-        rel_x = circles[..., m, 0:1] - ox
-        rel_y = circles[..., m, 1:2] - oy
-        r_sq = circles[..., m, 2:3].square()
-        along = rel_x * dx + rel_y * dy
-        perp = rel_x * dy - rel_y * dx
-        disc = r_sq - perp * perp
-        hit = along - disc.clamp_min(1e-30).sqrt()  # not 0: sqrt(0) is ~6x slower on x86 CPUs
-        miss = (disc - 1e-12).clamp_max(0.0) + hit.clamp_max(0.0)  # < 0 exactly for misses
-        t = torch.minimum(t, hit - MISS * miss.sign())
+        t = torch.minimum(t, circle_hits(ox, oy, dx, dy, circles[..., m, :]))
     return t
+
+
+def circle_hits(ox: torch.Tensor, oy: torch.Tensor, dx: torch.Tensor, dy: torch.Tensor,
+                circle: torch.Tensor) -> torch.Tensor:
+    """Hit distances of rays against one circle per leading index (the arithmetic of
+    :func:`ray_circles`): ``circle`` (..., 3) broadcast against ``dx, dy`` (..., R) as (..., 1)."""
+    rel_x = circle[..., 0:1] - ox
+    rel_y = circle[..., 1:2] - oy
+    r_sq = circle[..., 2:3].square()
+    along = rel_x * dx + rel_y * dy
+    perp = rel_x * dy - rel_y * dx
+    disc = r_sq - perp * perp
+    hit = along - disc.clamp_min(1e-30).sqrt()  # not 0: sqrt(0) is ~6x slower on x86 CPUs
+    miss = (disc - 1e-12).clamp_max(0.0) + hit.clamp_max(0.0)  # < 0 exactly for misses
+    return hit - MISS * miss.sign()

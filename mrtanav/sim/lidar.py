@@ -8,7 +8,7 @@ from collections.abc import Callable
 import torch
 
 from mrtanav.sim.config import LidarConfig
-from mrtanav.sim.geometry import ray_arena, ray_boxes, ray_circles
+from mrtanav.sim.geometry import circle_hits, ray_arena, ray_boxes, ray_circles
 
 _POOL_MIN_BATCH = 1 << 16  # readings per scan from which the pool is used
 _POOL_FACTOR = 4  # pool size = 4 x readings per scan
@@ -73,6 +73,52 @@ class Lidar:
         if circles is not None and circles.shape[-2] > 0:
             t = torch.minimum(t, ray_circles(ox, oy, dx, dy, circles))
         return t
+
+    def cast_circles_culled(self, poses: torch.Tensor, circles: torch.Tensor, t: torch.Tensor) -> torch.Tensor:
+        """``t`` (B, N, R) lowered by the hits on ``circles`` (B, N, M, 3), testing only the beams
+        that can hit a circle within range: the same readings as :meth:`cast` with the circles.
+
+        A ray cast against every circle costs B N M R tests, though at most a few circles lie
+        within ``range_max`` and a circle of radius r at distance d spans only the beams within
+        asin(r / d) of its bearing. So: (1) circles whose near surface is beyond ``range_max``,
+        padding (r = 0) and circles around the lidar (never seen, as in :func:`ray_circles`) are
+        culled, and the rest are packed into K = the largest count per robot; (2) each kept circle
+        is tested on a window of W beams around its bearing, W = floor(2 max asin(r / d) / dθ) + 3
+        (one spare beam on each side); (3) the hits are min-scattered into ``t``. Every tested
+        (beam, circle) pair uses the arithmetic of :func:`ray_circles`, so each hit below
+        ``range_max`` is bit-identical to the full cast's; beams and circles that are not tested
+        could not hit within range, where both read ``range_max``. Cost: B N K W tests.
+        """
+        b, n, r_beams = t.shape
+        o = self.origins(poses)
+        ox, oy = o[..., 0:1].unsqueeze(-1), o[..., 1:2].unsqueeze(-1)  # (B, N, 1, 1)
+        rel_x, rel_y = circles[..., 0:1] - ox, circles[..., 1:2] - oy  # (B, N, M, 1)
+        dist = torch.sqrt(rel_x.square() + rel_y.square()).squeeze(-1)
+        radius = circles[..., 2]
+        keep = (radius > 0) & (dist > radius) & (dist - radius < self.cfg.range_max)
+        k = int(keep.sum(-1).amax()) if keep.numel() else 0
+        if k == 0:
+            return t
+        order = torch.argsort((~keep).to(torch.uint8), dim=-1, stable=True)[..., :k]  # kept circles first
+        c = torch.gather(circles, 2, order.unsqueeze(-1).expand(-1, -1, -1, 3))  # (B, N, K, 3)
+        kept = torch.gather(keep, 2, order)
+        d = torch.gather(dist, 2, order)
+        step = 2 * math.pi / r_beams
+        half = torch.asin((c[..., 2] / d).clamp(max=1.0)).where(kept, torch.zeros_like(d))
+        w = min(r_beams, int(2 * float(half.amax()) / step) + 3)
+        bearing = torch.atan2(torch.gather(rel_y.squeeze(-1), 2, order), torch.gather(rel_x.squeeze(-1), 2, order))
+        first = torch.floor((bearing - poses[..., 2:3] - half) / step).long() - 1  # one spare beam
+        beams = (first.unsqueeze(-1) + torch.arange(w, device=t.device)) % r_beams  # (B, N, K, W)
+        yaw = poses[..., 2:3].unsqueeze(-1)
+        cy, sy = torch.cos(yaw), torch.sin(yaw)
+        cos_b, sin_b = self.cos_b[beams], self.sin_b[beams]
+        dx = cy * cos_b - sy * sin_b  # exactly the full cast's direction of each beam
+        dy = sy * cos_b + cy * sin_b
+        hit = circle_hits(ox, oy, dx, dy, c)
+        hit = torch.where(kept.unsqueeze(-1), hit, torch.full_like(hit, float("inf")))
+        flat = t.reshape(b * n, r_beams).clone()
+        flat.scatter_reduce_(1, beams.reshape(b * n, -1), hit.reshape(b * n, -1), "amin")
+        return flat.view(b, n, r_beams)
 
     def noise(self, shape: tuple[int, ...], like: torch.Tensor, generator: torch.Generator | None) -> torch.Tensor:
         """Standard-normal noise of ``shape`` for one scan (zeros when ``noise_std`` is 0)."""

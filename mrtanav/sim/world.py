@@ -125,6 +125,8 @@ class Simulator:
 
     def scan_hits(self, env_idx: torch.Tensor | slice | None = None) -> torch.Tensor:
         """Exact lidar hit distances (B, N, R): walls, boxes, circles, movers and other robots.
+        With ``CULL_MIN_CIRCLES`` or more circles per robot the circles are cast culled: hits
+        beyond ``range_max`` then read larger than the full cast's, every reading is the same.
 
         With ``env_idx`` (E,) indices or a slice, only those environments are scanned: (E, N, R).
         """
@@ -149,6 +151,8 @@ class Simulator:
             parts.append(housing[:, self.other_idx])  # (B, N, N-1, 3): the others' LDS housings
         circles = torch.cat(parts, dim=2) if parts else None
         cast = self._cast_full if env_idx is None else self.lidar.cast
+        if circles is not None and circles.shape[2] >= self.CULL_MIN_CIRCLES:  # many robots / obstacles
+            return self.lidar.cast_circles_culled(poses, circles, cast(poses, self.bounds, self.boxes, None))
         return cast(poses, self.bounds, self.boxes, circles)
 
     def scan(self, generator: torch.Generator | None = None, env_idx: torch.Tensor | None = None
@@ -177,6 +181,9 @@ class Simulator:
         return out
 
     # ------------------------------------------------------------------ state
+    # from this many circles per robot (other robots' housings, obstacles, movers) the lidar tests
+    # only the beams and circles that can hit within range (Lidar.cast_circles_culled: same readings)
+    CULL_MIN_CIRCLES = 4
     SCAN_CHUNK = 184_320  # readings per block of a chunked scan (256 envs x 2 robots x 360 beams)
     STATE = ("poses", "velocity", "circles", "circle_valid", "mover_pos", "mover_vel", "mover_target")
 

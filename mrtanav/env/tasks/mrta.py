@@ -98,6 +98,17 @@ class MRTATask(Task):
         return obs_mod.build_observation(env.stacks["goal"], env.stacks["lidar"], t_norm, env.prev_action,
                                          env.sim.other_idx)
 
+    def observe_envs(self, env: BatchedEnv, idx: torch.Tensor, obs: dict[str, torch.Tensor]
+                     ) -> dict[str, torch.Tensor]:
+        """Only the reset environments' rows are rebuilt, in place: ``obs`` was made this step
+        (``o_o`` by this step's gather, ``o_e`` / ``o_l`` are the current frame stacks)."""
+        t_norm = env.t[idx].float() * env.dt / env.T_max
+        fresh = obs_mod.build_observation(env.stacks["goal"][idx], env.stacks["lidar"][idx], t_norm,
+                                          env.prev_action[idx], env.sim.other_idx)
+        for k, v in fresh.items():
+            obs[k][idx] = v
+        return obs
+
     def state_dict(self) -> dict[str, torch.Tensor]:
         return {"d_min": self.d_min.clone()}
 
