@@ -40,11 +40,12 @@ def resolve_compile(compile: bool | None, num_envs: int, n_robots: int, beams: i
 
 
 class CompiledOrEager:
-    """``torch.compile(fn)``, falling back to ``fn`` (with one warning) if compiling fails."""
+    """``torch.compile(fn)``, falling back to ``fn`` (with one warning) if compiling fails.
+    ``dynamic`` compiles one kernel for all input shapes (the culled cast's K and W vary)."""
 
-    def __init__(self, fn: Callable[..., Any], label: str):
+    def __init__(self, fn: Callable[..., Any], label: str, dynamic: bool = False):
         self.fn, self.label = fn, label
-        self.compiled: Callable[..., Any] | None = torch.compile(fn, dynamic=False)
+        self.compiled: Callable[..., Any] | None = torch.compile(fn, dynamic=dynamic)
         self._first = True
 
     def __call__(self, *args: Any) -> Any:

@@ -45,6 +45,7 @@ class Lidar:
         angles = torch.arange(cfg.beams, device=device, dtype=torch.float64) * (2 * math.pi / cfg.beams)
         self.cos_b = torch.cos(angles).to(dtype)
         self.sin_b = torch.sin(angles).to(dtype)
+        self._trig = torch.stack((self.cos_b, self.sin_b), -1)  # (R, 2), for gathers of beam subsets
         self._pool: torch.Tensor | None = None
         self._pool_age = 0
 
@@ -89,33 +90,51 @@ class Lidar:
         ``range_max`` is bit-identical to the full cast's; beams and circles that are not tested
         could not hit within range, where both read ``range_max``. Cost: B N K W tests.
         """
-        b, n, r_beams = t.shape
+        picked = self.cull_circles(poses, circles)
+        return t if picked is None else self.culled_hits(poses, t, *picked)
+
+    def cull_circles(self, poses: torch.Tensor, circles: torch.Tensor) -> tuple[torch.Tensor, ...] | None:
+        """Step (1) of :meth:`cast_circles_culled`: the kept circles (B, N, K, 3), whether each is
+        real (B, N, K), their offsets from the lidar (B, N, K, 2) and distances (B, N, K), and the
+        window offsets ``arange(W)``; None when no circle is within range."""
         o = self.origins(poses)
-        ox, oy = o[..., 0:1].unsqueeze(-1), o[..., 1:2].unsqueeze(-1)  # (B, N, 1, 1)
-        rel_x, rel_y = circles[..., 0:1] - ox, circles[..., 1:2] - oy  # (B, N, M, 1)
-        dist = torch.sqrt(rel_x.square() + rel_y.square()).squeeze(-1)
+        rel = circles[..., :2] - o.unsqueeze(2)  # (B, N, M, 2)
+        dist = rel.norm(dim=-1)
         radius = circles[..., 2]
         keep = (radius > 0) & (dist > radius) & (dist - radius < self.cfg.range_max)
         k = int(keep.sum(-1).amax()) if keep.numel() else 0
         if k == 0:
-            return t
-        order = torch.argsort((~keep).to(torch.uint8), dim=-1, stable=True)[..., :k]  # kept circles first
-        c = torch.gather(circles, 2, order.unsqueeze(-1).expand(-1, -1, -1, 3))  # (B, N, K, 3)
-        kept = torch.gather(keep, 2, order)
-        d = torch.gather(dist, 2, order)
+            return None
+        if k < circles.shape[2]:  # pack the kept circles first (their order does not matter: a min)
+            order = torch.topk(keep.to(torch.float32), k, dim=-1, sorted=False).indices
+            circles = torch.gather(circles, 2, order.unsqueeze(-1).expand(-1, -1, -1, 3))
+            keep, dist, rel = (torch.gather(keep, 2, order), torch.gather(dist, 2, order),
+                               torch.gather(rel, 2, order.unsqueeze(-1).expand(-1, -1, -1, 2)))
+        r_beams = self.cos_b.shape[0]
+        half_max = float(torch.asin((circles[..., 2] / dist).clamp(max=1.0)).where(keep, 0.0).amax())
+        w = min(r_beams, int(half_max * r_beams / math.pi) + 3)
+        return circles, keep, rel, dist, torch.arange(w, device=poses.device)
+
+    def culled_hits(self, poses: torch.Tensor, t: torch.Tensor, circles: torch.Tensor, keep: torch.Tensor,
+                    rel: torch.Tensor, dist: torch.Tensor, window: torch.Tensor) -> torch.Tensor:
+        """Steps (2)-(3) of :meth:`cast_circles_culled` (tensors only: this is what compiles)."""
+        b, n, r_beams = t.shape
+        o = self.origins(poses)
+        ox, oy = o[..., 0:1].unsqueeze(-1), o[..., 1:2].unsqueeze(-1)  # (B, N, 1, 1)
         step = 2 * math.pi / r_beams
-        half = torch.asin((c[..., 2] / d).clamp(max=1.0)).where(kept, torch.zeros_like(d))
-        w = min(r_beams, int(2 * float(half.amax()) / step) + 3)
-        bearing = torch.atan2(torch.gather(rel_y.squeeze(-1), 2, order), torch.gather(rel_x.squeeze(-1), 2, order))
-        first = torch.floor((bearing - poses[..., 2:3] - half) / step).long() - 1  # one spare beam
-        beams = (first.unsqueeze(-1) + torch.arange(w, device=t.device)) % r_beams  # (B, N, K, W)
+        half = torch.asin((circles[..., 2] / dist).clamp(max=1.0)).where(keep, torch.zeros_like(dist))
+        bearing = torch.atan2(rel[..., 1], rel[..., 0]) - poses[..., 2:3]
+        first = torch.remainder(torch.floor((bearing - half) / step).long() - 1, r_beams)  # one spare beam
+        beams = first.unsqueeze(-1) + window  # (B, N, K, W), < 2 R
+        beams = torch.where(beams >= r_beams, beams - r_beams, beams)
         yaw = poses[..., 2:3].unsqueeze(-1)
         cy, sy = torch.cos(yaw), torch.sin(yaw)
-        cos_b, sin_b = self.cos_b[beams], self.sin_b[beams]
+        trig = self._trig[beams]  # (B, N, K, W, 2): cos, sin of each beam's angle
+        cos_b, sin_b = trig[..., 0], trig[..., 1]
         dx = cy * cos_b - sy * sin_b  # exactly the full cast's direction of each beam
         dy = sy * cos_b + cy * sin_b
-        hit = circle_hits(ox, oy, dx, dy, c)
-        hit = torch.where(kept.unsqueeze(-1), hit, torch.full_like(hit, float("inf")))
+        hit = circle_hits(ox, oy, dx, dy, circles)
+        hit = torch.where(keep.unsqueeze(-1), hit, torch.full_like(hit, float("inf")))
         flat = t.reshape(b * n, r_beams).clone()
         flat.scatter_reduce_(1, beams.reshape(b * n, -1), hit.reshape(b * n, -1), "amin")
         return flat.view(b, n, r_beams)

@@ -48,6 +48,8 @@ class Simulator:
         self.compile = resolve_compile(compile, B, N, lidar.beams)
         self._cast_full = CompiledOrEager(self.lidar.cast, "the lidar scan") if self.compile else self.lidar.cast
         self._readings_full = CompiledOrEager(readings, "the lidar scan") if self.compile else readings
+        self._culled_full = (CompiledOrEager(self.lidar.culled_hits, "the culled lidar scan", dynamic=True)
+                             if self.compile else self.lidar.culled_hits)
         self.poses = torch.zeros(B, N, 3, device=dev, dtype=dtype)
         self.velocity = torch.zeros(B, N, 2, device=dev, dtype=dtype)
         eye = torch.eye(N, device=dev, dtype=torch.bool)
@@ -152,7 +154,10 @@ class Simulator:
         circles = torch.cat(parts, dim=2) if parts else None
         cast = self._cast_full if env_idx is None else self.lidar.cast
         if circles is not None and circles.shape[2] >= self.CULL_MIN_CIRCLES:  # many robots / obstacles
-            return self.lidar.cast_circles_culled(poses, circles, cast(poses, self.bounds, self.boxes, None))
+            t = cast(poses, self.bounds, self.boxes, None)
+            picked = self.lidar.cull_circles(poses, circles)
+            hits = self._culled_full if env_idx is None else self.lidar.culled_hits
+            return t if picked is None else hits(poses, t, *picked)
         return cast(poses, self.bounds, self.boxes, circles)
 
     def scan(self, generator: torch.Generator | None = None, env_idx: torch.Tensor | None = None
