@@ -78,12 +78,19 @@ def _compare(args: argparse.Namespace) -> int:
         raise ValueError("give either evaluation folders or --methods NAME ... (not both)")
     if args.methods:
         from mrtanav.eval.comparison import run_comparison
+        from mrtanav.eval.family import is_family, run_family
         from mrtanav.policies.registry import load_baseline_config
         from mrtanav.train.trainer import resolve_device
 
+        device, baselines = resolve_device(args.device), load_baseline_config(args.baseline_config)
+        if is_family(args.scenario):
+            print(run_family(args.methods, args.scenario, args.sim_hours, tuple(args.seeds), args.out,
+                             num_envs=args.envs, device=device, baselines=baselines))
+            if args.out:
+                print(f"family.md, family.json, family_metrics.png and one comparison per scenario in {args.out}")
+            return 0
         print(run_comparison(args.methods, args.scenario, args.sim_hours, tuple(args.seeds), args.out,
-                             num_envs=args.envs, device=resolve_device(args.device), with_paper=not args.no_paper,
-                             baselines=load_baseline_config(args.baseline_config)))
+                             num_envs=args.envs, device=device, with_paper=not args.no_paper, baselines=baselines))
         if args.out:
             print(f"table.md, summary.json and Figures 5-7 in {args.out}")
         return 0
@@ -172,7 +179,9 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("runs", nargs="*", help="folders written by `mrtanav eval`")
     c.add_argument("--methods", nargs="+", default=None, metavar="POLICY",
                    help="evaluate these --policy names/files now (e.g. pretrained long fan hungarian-orca)")
-    c.add_argument("--scenario", default="paper-test", help="with --methods: scenario (default paper-test)")
+    c.add_argument("--scenario", default="paper-test",
+                   help="with --methods: a scenario (default paper-test), a family (scale, dense: every <family>-N, "
+                        "metrics drawn against N) or a comma-separated list of scenarios")
     c.add_argument("--sim-hours", type=_hours, default=2.0, help="with --methods: simulated hours per seed")
     c.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2], help="with --methods: seeds (default 0 1 2)")
     c.add_argument("--envs", type=_positive("--envs"), default=32, help="with --methods: parallel environments")

@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from mrtanav.env.config import load_scenario
+from mrtanav.env.config import ScenarioConfig, load_scenario
 from mrtanav.eval import plots
 from mrtanav.eval.log import EpisodeLog, concat_logs
 from mrtanav.eval.metrics import METRICS, compute_metrics
@@ -35,17 +35,46 @@ from mrtanav.utils.files import write_json, write_text
 def run_comparison(methods: list[str], scenario: str = "paper-test", sim_hours: float = 2.0,
                    seeds: tuple[int, ...] = (0, 1, 2), out: str | Path | None = None, num_envs: int = 32,
                    device: str | torch.device = "cpu", with_paper: bool = True,
-                   log: Callable[[str], None] = print, baselines: BaselineConfig | None = None) -> str:
-    """Evaluate ``methods`` (``--policy`` names or files) over ``seeds``; returns the markdown table."""
+                   log: Callable[[str], None] = print, baselines: BaselineConfig | None = None,
+                   rows_out: list[dict] | None = None) -> str:
+    """Evaluate ``methods`` (``--policy`` names or files) over ``seeds``; returns the markdown table
+    (and appends the pooled row of every method to ``rows_out`` when given)."""
     if not methods:
         raise ValueError("give at least one method")
     if not seeds:
         raise ValueError("give at least one seed")
     scen = load_scenario(scenario)
+    out_dir = Path(out) if out is not None else None
+    pooled, logs, per_seed = evaluate_methods(methods, scen, sim_hours, seeds, num_envs, device, log, baselines,
+                                              out_dir)
+    if rows_out is not None:
+        rows_out.extend(pooled)
+    table = markdown_table(pooled, with_paper=with_paper)
+    if out_dir is not None:
+        out_dir.mkdir(parents=True, exist_ok=True)
+        plots.fig5_metric_bars(pooled, out_dir / "fig5_metrics.png")
+        for spec, lg in logs.items():
+            plots.fig6_collision_trajectories(lg, out_dir / f"fig6_collisions_{_safe(spec)}.png")
+        plots.fig7_collision_map(logs, out_dir / "fig7_collision_map.png")
+        write_json(out_dir / "summary.json", {"scenario": scen.name, "sim_hours_per_seed": sim_hours,
+                                               "seeds": list(seeds), "num_envs": num_envs, "methods": pooled,
+                                               "per_seed": per_seed, "metrics": list(METRICS)})
+        methods_md = "\n".join(f"* `{r['method']}`: {r['description']}" for r in pooled)
+        write_text(out_dir / "table.md",
+                   _table_header(scen.name, sim_hours, seeds) + table + "\n\nMethods:\n\n" + methods_md + "\n")
+    return table
+
+
+def evaluate_methods(methods: list[str], scen: ScenarioConfig, sim_hours: float, seeds: tuple[int, ...],
+                     num_envs: int, device: str | torch.device, log: Callable[[str], None],
+                     baselines: BaselineConfig | None, out_dir: Path | None
+                     ) -> tuple[list[dict], dict[str, EpisodeLog], dict[str, list[dict]]]:
+    """Every method on ``scen`` for every seed: the pooled result row per method (metrics with
+    CIs and the spread over seeds), the pooled episode logs and the per-seed results (written to
+    ``out_dir/runs`` as they finish)."""
     pooled: list[dict] = []
     logs: dict[str, EpisodeLog] = {}
     per_seed: dict[str, list[dict]] = {}
-    out_dir = Path(out) if out is not None else None
     for spec in methods:
         make_policy(spec, scen, seed=0, device=device, baselines=baselines)  # refuse unknown names first
     for spec in methods:
@@ -75,20 +104,7 @@ def run_comparison(methods: list[str], scenario: str = "paper-test", sim_hours: 
                        "n_goals_input": runs[0]["n_goals_input"], **metrics, **spread})
         logs[spec] = pool
         per_seed[spec] = runs
-    table = markdown_table(pooled, with_paper=with_paper)
-    if out_dir is not None:
-        out_dir.mkdir(parents=True, exist_ok=True)
-        plots.fig5_metric_bars(pooled, out_dir / "fig5_metrics.png")
-        for spec, lg in logs.items():
-            plots.fig6_collision_trajectories(lg, out_dir / f"fig6_collisions_{_safe(spec)}.png")
-        plots.fig7_collision_map(logs, out_dir / "fig7_collision_map.png")
-        write_json(out_dir / "summary.json", {"scenario": scen.name, "sim_hours_per_seed": sim_hours,
-                                               "seeds": list(seeds), "num_envs": num_envs, "methods": pooled,
-                                               "per_seed": per_seed, "metrics": list(METRICS)})
-        methods_md = "\n".join(f"* `{r['method']}`: {r['description']}" for r in pooled)
-        write_text(out_dir / "table.md",
-                   _table_header(scen.name, sim_hours, seeds) + table + "\n\nMethods:\n\n" + methods_md + "\n")
-    return table
+    return pooled, logs, per_seed
 
 
 def _safe(spec: str) -> str:

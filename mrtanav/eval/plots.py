@@ -188,6 +188,40 @@ def fig5_metric_bars(results: Sequence[dict], path: str | Path) -> Path:
     return _save(fig, path)
 
 
+def family_metric_lines(rows: Sequence[dict], path: str | Path, panels: Sequence[tuple[str, str, float]]) -> Path:
+    """Each metric (key, title, scale) against the number of robots N, one line per method with
+    95% CI whiskers (``mrtanav compare --scenario FAMILY``)."""
+    methods = list(dict.fromkeys(r["method"] for r in rows))
+    cols = min(3, max(1, len(panels)))
+    n_rows = -(-len(panels) // cols)
+    fig, axes = plt.subplots(n_rows, cols, figsize=(3.6 * cols, 2.9 * n_rows), squeeze=False)
+    for ax in axes.flat[len(panels):]:
+        ax.set_visible(False)
+    for ax, (key, label, scale) in zip(axes.flat, panels):
+        for i, m in enumerate(methods):
+            pts = sorted((r["N"], float(r.get(key, np.nan)) * scale, r.get(f"{key}_ci95") or [np.nan, np.nan])
+                         for r in rows if r["method"] == m)
+            if not pts:
+                continue
+            n = np.array([p[0] for p in pts], dtype=float)
+            v = np.array([p[1] for p in pts])
+            lo = np.array([p[2][0] * scale for p in pts], dtype=float)
+            hi = np.array([p[2][1] * scale for p in pts], dtype=float)
+            err = np.nan_to_num(np.stack((np.clip(v - lo, 0, None), np.clip(hi - v, 0, None))))
+            label = f"{Path(m).parent.name}/{Path(m).stem}" if Path(m).suffix else m  # a policy file: short
+            ax.errorbar(n, v, yerr=err, marker="o", ms=3, capsize=2, lw=1.2, color=_color(i), label=label)
+        ns = sorted({r["N"] for r in rows})
+        ax.set_xscale("log", base=2)
+        ax.set_xticks(ns, [str(x) for x in ns])
+        ax.minorticks_off()
+        ax.set_xlabel("robots N", fontsize=8)
+        ax.set_title(label, fontsize=9)
+        ax.grid(alpha=0.3)
+    axes.flat[0].legend(fontsize=6, loc="best")
+    fig.tight_layout()
+    return _save(fig, path)
+
+
 def _episode_grid(log: EpisodeLog, which: np.ndarray, title: str, path: str | Path, mark: bool,
                   max_episodes: int) -> Path:
     idx = list(which[:max_episodes])

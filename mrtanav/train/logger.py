@@ -31,7 +31,8 @@ def _fmt(v: float | int | None) -> str:
 
 
 class TrainLogger:
-    """Writes one row per iteration. On resume, rows after the checkpoint's iteration (written
+    """Writes one row per iteration (runs with ``env.mix`` also log every group's success rate to
+    TensorBoard, under ``groups/``). On resume, rows after the checkpoint's iteration (written
     by an interrupted session) are dropped from the CSV and purged from TensorBoard, so the logs
     match the resumed run."""
 
@@ -79,10 +80,11 @@ class TrainLogger:
         self._fh.flush()
         it = int(row["iteration"])
         if self.tb is not None:
-            for c in self.columns[1:]:
+            groups = [c for c in row if c.startswith("group")]  # env.mix runs: each group's success rate
+            for c in [*self.columns[1:], *groups]:
                 v = row.get(c)
                 if v is not None and not (isinstance(v, float) and math.isnan(v)):
-                    self.tb.add_scalar(f"train/{c}", v, it)
+                    self.tb.add_scalar(f"train/{c}" if c in self.columns else f"groups/{c}", v, it)
             self.tb.flush()
         if self.bar is not None:
             self.bar.n = min(int(row["robot_steps"]), self.bar.total)
