@@ -19,7 +19,8 @@ sampled trackable velocity set", not NH-ORCA (Alonso-Mora et al.).
 It uses **privileged information**: the true positions, headings and velocities of the other
 robots and the arena bounds (the ``s_*`` keys of the navigation environment), where the learned
 methods see only their lidar. Static obstacles other than the arena walls are not modelled (the
-paper's arena has none).
+paper's arena has none). With more than ``max_neighbors`` other robots, only the nearest ones
+(by effective-centre distance) add half-planes, as RVO2 does with its ``maxNeighbors``.
 """
 
 from __future__ import annotations
@@ -49,6 +50,8 @@ class ORCAConfig:
     k_w: float = spec(2.0, range=(0.0, 100.0), doc="1/s: preferred w = k_w * heading error to the goal")
     w_weight: float = spec(0.01, range=(0.0, 100.0), doc="(m/rad)^2: weight of (w - preferred w)^2 in the choice")
     keep_right: float = spec(0.35, range=(0.0, 1.5), doc="rad: v_pref turned right while not permitted")
+    max_neighbors: int = spec(10, range=(1, 1024), doc="nearest other robots that constrain a robot (RVO2's "
+                                                       "maxNeighbors; all of them while N - 1 <= this)")
 
 
 def det(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
@@ -128,17 +131,26 @@ class ORCAController:
         dist = to_goal.norm(dim=-1, keepdim=True).clamp_min(1e-9)
         ramp = (dist / cfg.slow_radius).clamp(max=1.0) if cfg.slow_radius > 0 else torch.ones_like(dist)
         v_pref = to_goal / dist * self.v_max * ramp
-        # half-planes from every other robot (B, i, j)
-        p_rel = e.unsqueeze(1) - e.unsqueeze(2)  # e_j - e_i at [i, j]
-        v_rel = ve.unsqueeze(2) - ve.unsqueeze(1)
+        # half-planes from every other robot (B, i, j), or from the max_neighbors nearest ones
+        if n - 1 > cfg.max_neighbors:
+            d = (e.unsqueeze(1) - e.unsqueeze(2)).norm(dim=-1)
+            d = d + torch.diag(torch.full((n,), float("inf"), device=pose.device))
+            nb = d.topk(cfg.max_neighbors, dim=-1, largest=False).indices  # (B, i, k)
+            rows = torch.arange(b, device=pose.device).view(b, 1, 1)
+            e_j, ve_j, parked_j = e[rows, nb], ve[rows, nb], parked[rows, nb]  # (B, i, k, ...)
+            eye = torch.zeros(1, n, cfg.max_neighbors, 1, dtype=torch.bool, device=pose.device)
+        else:
+            e_j, ve_j, parked_j = e.unsqueeze(1), ve.unsqueeze(1), parked.unsqueeze(1)
+            eye = torch.eye(n, dtype=torch.bool, device=pose.device).view(1, n, n, 1)
+        p_rel = e_j - e.unsqueeze(2)  # e_j - e_i at [i, j]
+        v_rel = ve.unsqueeze(2) - ve_j
         u, direction = orca_half_planes(p_rel, v_rel, 2 * self.r_eff, cfg.time_horizon, self.dt)
-        resp = torch.where(parked.unsqueeze(1), 1.0, 0.5).unsqueeze(-1)  # all of it when j is parked
+        resp = torch.where(parked_j, 1.0, 0.5).unsqueeze(-1)  # all of it when j is parked
         point = ve.unsqueeze(2) + resp * u
         # candidates (C) as velocities of E for every robot: (B, N, C, 2)
         cmd = self.grid(pose.device)
         cand = cmd[:, :1] * h.unsqueeze(2) + D * cmd[:, 1:] * h_perp.unsqueeze(2)
         viol = det(direction.unsqueeze(3), point.unsqueeze(3) - cand.unsqueeze(2))  # (B, i, j, C)
-        eye = torch.eye(n, dtype=torch.bool, device=pose.device).view(1, n, n, 1)
         viol = viol.masked_fill(eye, float("-inf"))
         worst = viol.max(2).values if n > 1 else torch.full(cand.shape[:3], float("-inf"), device=pose.device)
         worst = torch.maximum(worst, self._wall_violation(e, cand, bounds))
