@@ -31,6 +31,7 @@ bench: venv
 	$(BENCH)/eval_speed.py --out benchmarks/results-eval_speed.json > /dev/null
 	$(BENCH)/decision_latency.py --out benchmarks/results-decision_latency.json > /dev/null
 	$(BENCH)/sim_throughput.py --out benchmarks/results-sim_throughput.json > /dev/null
+	$(BENCH)/scale_throughput.py --out benchmarks/results-scale_throughput.json > /dev/null
 	$(BENCH)/vmas_compare.py --out benchmarks/results-vmas_compare.json > /dev/null
 	$(BENCH)/train_throughput.py --out benchmarks/results-train_throughput.json > /dev/null
 	$(BENCH)/ppo_profile.py --out benchmarks/results-ppo_profile.json > /dev/null

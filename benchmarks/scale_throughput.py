@@ -1,8 +1,8 @@
 """Cost per robot as the team grows: the simulator and the environment at N = 2, 8 and 32 (prints JSON).
 
-    python benchmarks/scale_throughput.py [--repeats 5] [--steps 10] [--threads 2] [--out FILE]
+    python benchmarks/scale_throughput.py [--repeats 5] [--steps 10] [--threads 2] [--robots 4096] [--out FILE]
 
-For (N, envs) = (2, 2048), (8, 512) and (32, 128) (4,096 robots each) on the ``scale-N`` scenarios,
+For (N, envs) = (2, 2048), (8, 512) and (32, 128) (``--robots`` = 4,096 robots each) on the ``scale-N`` scenarios,
 random actions, the default configuration (``compile=None``). Two figures per setting, from
 interleaved runs (medians):
 
@@ -28,7 +28,7 @@ import mrtanav
 from mrtanav.utils.files import write_json
 from mrtanav.utils.perf import cpu_name
 
-SETTINGS = ((2, 2048), (8, 512), (32, 128))
+TEAM_SIZES = (2, 8, 32)
 TARGET = 2.0
 
 
@@ -60,19 +60,22 @@ def main() -> None:
     p.add_argument("--repeats", type=int, default=5)
     p.add_argument("--steps", type=int, default=10)
     p.add_argument("--threads", type=int, default=2)
+    p.add_argument("--robots", type=int, default=4096, help="robots per setting (envs = robots / N)")
     p.add_argument("--out", default=None)
     args = p.parse_args()
     torch.set_num_threads(args.threads)
+    settings = tuple((n, max(1, args.robots // n)) for n in TEAM_SIZES)
     results = {}
     for part in ("simulator", "environment"):
-        runners = {n: _runner(n, envs, part) for n, envs in SETTINGS}
-        rates = {n: [] for n, _ in SETTINGS}
+        runners = {n: _runner(n, envs, part) for n, envs in settings}
+        rates = {n: [] for n, _ in settings}
         for _ in range(args.repeats):  # interleaved: machine noise hits every setting alike
-            for n, _ in SETTINGS:
+            for n, _ in settings:
                 rates[n].append(runners[n][0](args.steps))
-        rows = [{"N": n, "envs": envs, "compile": runners[n][1], "robot_steps_per_s": round(statistics.median(rates[n])),
-                 "us_per_robot_step": round(1e6 / statistics.median(rates[n]), 3),
-                 "runs_robot_steps_per_s": [round(r) for r in rates[n]]} for n, envs in SETTINGS]
+        med = {n: statistics.median(r) for n, r in rates.items()}
+        rows = [{"N": n, "envs": envs, "compile": runners[n][1], "robot_steps_per_s": round(med[n]),
+                 "us_per_robot_step": round(1e6 / med[n], 3),
+                 "runs_robot_steps_per_s": [round(r) for r in rates[n]]} for n, envs in settings]
         ratio = rows[-1]["us_per_robot_step"] / rows[0]["us_per_robot_step"]
         results[part] = {"rows": rows, "cost_ratio_32_vs_2": round(ratio, 2)}
     out = {"benchmark": "scale_throughput", "torch": torch.__version__, "cpu": cpu_name(), "threads": args.threads,

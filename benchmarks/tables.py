@@ -136,9 +136,23 @@ def ppo_table(d: dict) -> list[str]:
             *_table(["micro-batch", "epoch s", "GFLOP/s"], "rrr", rows)]
 
 
+def scale_table(d: dict) -> list[str]:
+    sim, env = d["simulator"]["rows"], d["environment"]["rows"]
+    rows = [[s["N"], s["envs"], f"{s['robot_steps_per_s']:,}", f"{s['us_per_robot_step']:.2f}",
+             f"{e['robot_steps_per_s']:,}", f"{e['us_per_robot_step']:.2f}"] for s, e in zip(sim, env)]
+    return [f"Cost per robot as the team grows (`benchmarks/scale_throughput.py`; `scale-N` arenas, {d['cpu']}, "
+            f"{d['threads']} threads; medians of {d['repeats']} interleaved runs; default configuration):", "",
+            *_table(["N", "envs", "simulator robot-steps/s", "us / robot-step", "environment robot-steps/s",
+                     "us / robot-step"], "rrrrrr", rows),
+            "", f"Simulator (kinematics, contacts, lidar): N = 32 costs {d['simulator']['cost_ratio_32_vs_2']:.1f}x "
+                f"per robot what N = 2 costs; target <= {d['target_simulator_ratio']:g}x: {_yes(d['meets_target'])}. "
+                f"The environment adds the paper's observation, whose o_o holds (N - 1) q 2 G numbers per robot: "
+                f"{d['environment']['cost_ratio_32_vs_2']:.1f}x."]
+
+
 def render() -> str:
     parts = [eval_table(load("eval_speed")), decision_table(load("decision_latency")),
-             sim_table(load("sim_throughput")), vmas_table(load("vmas_compare")),
+             sim_table(load("sim_throughput")), scale_table(load("scale_throughput")), vmas_table(load("vmas_compare")),
              train_table(load("train_throughput")), ppo_table(load("ppo_profile")), [NO_GPU]]
     return "\n\n".join("\n".join(p) for p in parts)
 

@@ -15,6 +15,7 @@ TINY = {
     "eval_speed": ["--policies", "random", "pretrained", "--sim-hours", "0.01", "--envs", "2", "--repeats", "1"],
     "decision_latency": ["--policies", "pretrained", "--repeats", "1", "--calls", "3"],
     "sim_throughput": ["--envs", "1", "4", "--repeats", "1", "--no-compile"],
+    "scale_throughput": ["--robots", "64", "--repeats", "1", "--steps", "2", "--threads", "1"],
 }
 
 
@@ -37,7 +38,7 @@ def test_benchmark_runs_and_its_table_renders(name, tmp_path):
     tables = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(tables)
     render = {"eval_speed": tables.eval_table, "decision_latency": tables.decision_table,
-              "sim_throughput": tables.sim_table}[name]
+              "sim_throughput": tables.sim_table, "scale_throughput": tables.scale_table}[name]
     text = "\n".join(render(data))
     assert text.count("\n|") >= 3  # a header, a rule and at least one row
     if name == "eval_speed":
@@ -45,6 +46,11 @@ def test_benchmark_runs_and_its_table_renders(name, tmp_path):
         assert pre["median_total_s"] >= pre["median_protocol_s"] > 0
         verdict = "**met**" if pre["median_total_s"] <= 10.0 else "**missed**"
         assert f"in all: {verdict}" in text
+    if name == "scale_throughput":
+        assert [r["N"] for r in data["simulator"]["rows"]] == [2, 8, 32]
+        assert [r["envs"] for r in data["environment"]["rows"]] == [32, 8, 2]
+        ratio = data["simulator"]["rows"][2]["us_per_robot_step"] / data["simulator"]["rows"][0]["us_per_robot_step"]
+        assert data["simulator"]["cost_ratio_32_vs_2"] == pytest.approx(ratio, rel=0.01)
     if name == "sim_throughput":
         assert {r["config"] for r in data["results"]} == {"default"}
         assert all(r["compile"] is False for r in data["results"])  # 1 and 4 envs are below the threshold
