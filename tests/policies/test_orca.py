@@ -82,3 +82,23 @@ def test_does_not_drive_into_a_wall_and_parked_robots_stand_still():
     # facing the wall 0.28 m away, goal beyond it: it may turn but must not move forward
     assert a[0, 0, 0].item() == pytest.approx(0.0, abs=1e-6)
     assert a[0, 1].abs().max().item() == 0.0
+
+
+def test_far_robots_beyond_max_neighbors_change_nothing():
+    """With more than max_neighbors other robots only the nearest constrain a robot; robots far away
+    (here 20 m) constrain nothing anyway, so the commands equal those computed with all robots."""
+    g = torch.Generator().manual_seed(0)
+    near = (torch.rand(1, 4, 2, generator=g) * 2 - 1)  # 4 robots within 2 m of each other
+    far = torch.stack((torch.full((8,), 20.0) + torch.arange(8.0), torch.full((8,), 20.0)), -1).unsqueeze(0)
+    xy = torch.cat((near, far), 1)
+    pose = torch.cat((xy, (torch.rand(1, 12, 1, generator=g) * 2 - 1) * math.pi), -1)
+    vel = torch.cat((torch.full((1, 12, 1), 0.2), torch.zeros(1, 12, 1)), -1)
+    goal = pose[..., :2] + torch.tensor([1.0, 0.5])
+    parked = torch.zeros(1, 12, dtype=torch.bool)
+    bounds = torch.tensor([[-40.0, 40.0, -40.0, 40.0]])
+    common = dict(v_max=0.26, w_max=1.82, v_scale=0.26, w_scale=1.8, dt=0.2)
+    everyone = ORCAController(ORCAConfig(max_neighbors=64), **common)(pose, vel, goal, parked, bounds)
+    nearest = ORCAController(ORCAConfig(max_neighbors=3), **common)(pose, vel, goal, parked, bounds)
+    assert torch.equal(everyone[:, :4], nearest[:, :4])
+    alone = ORCAController(ORCAConfig(max_neighbors=1), **common)(pose, vel, goal, parked, bounds)
+    assert not torch.equal(alone[:, :4], everyone[:, :4])  # dropping near robots does change commands

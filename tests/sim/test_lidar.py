@@ -4,6 +4,7 @@ import pytest
 import torch
 
 from mrtanav.sim import GeometryConfig, LidarConfig, MoverConfig, RobotConfig, Simulator
+from mrtanav.sim.config import ArenaConfig
 
 
 def _sim(poses, noise=0.0, **geo):
@@ -115,3 +116,29 @@ def test_chunked_full_scan_is_bit_identical(monkeypatch):
     one_pass = scans(10**9)
     assert torch.equal(scans(2 * 3 * 360), one_pass)  # blocks of 2 envs (the last one holds 1)
     assert torch.equal(scans(1), one_pass)  # one env per block
+
+
+@pytest.mark.parametrize("n, circles", [(32, []), (8, [(0.5, 0.5, 0.2), (-1.0, 0.3, 0.12)]),
+                                        (2, [(1.0, 0.0, 0.15)] * 4)])
+def test_culled_cast_equals_the_full_cast(monkeypatch, n, circles):
+    """Culling circles by range and casting each on a window of beams gives every reading of the
+    full cast exactly (noise-free and with noise), including circles right next to a lidar."""
+    from mrtanav.sim.world import Simulator as Sim
+
+    def scans(cull_from):
+        monkeypatch.setattr(Sim, "CULL_MIN_CIRCLES", cull_from)
+        g = torch.Generator().manual_seed(n)
+        side = 1.85 * math.sqrt(max(n, 2) / 2)
+        geo = GeometryConfig(arena=ArenaConfig(xmin=-side, xmax=side, ymin=-side, ymax=side), circles=circles)
+        s = Simulator(5, n, RobotConfig(), LidarConfig(noise_std=0.01), geo)
+        poses = (torch.rand(5, n, 3, generator=g) * 2 - 1) * torch.tensor([side - 0.3, side - 0.3, math.pi])
+        poses[0, 1, :2] = poses[0, 0, :2] + torch.tensor([0.21, 0.0])  # a housing 0.1 m from a lidar
+        s.reset_envs(torch.ones(5, dtype=torch.bool), poses)
+        return s.scan(torch.Generator().manual_seed(1)), s.scan_hits()
+
+    full_r, full_h = scans(10**9)
+    cull_r, cull_h = scans(1)
+    rmax = LidarConfig().range_max
+    assert torch.equal(cull_r, full_r)
+    assert torch.equal(cull_h.clamp_max(rmax), full_h.clamp_max(rmax))
+    assert (full_h < rmax).any() and (cull_h >= full_h).all()  # culled hits beyond range read larger, never less
