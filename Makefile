@@ -4,7 +4,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 PIP := $(VENV)/bin/pip
 
-.PHONY: venv demo test lint bench comparison clean
+.PHONY: venv demo test lint bench comparison scale clean
 
 $(VENV)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -42,6 +42,14 @@ METHODS := pretrained long long-hungarian long-minmax fan fan-hungarian fan-minm
 comparison: venv
 	$(VENV)/bin/mrtanav compare --methods $(METHODS) --scenario paper-test --sim-hours 2 --seeds 0 1 2 \
 		--out docs/results/comparison
+
+# docs/results/scale: every method on the any-N rows (paper-test, scale-N, dense-N), 2 simulated h x 3 seeds per
+# method and scenario (hours on 2 cores: scale-32 episodes last up to 480 s). The paper network runs at N = 2 only.
+SCALE_METHODS := any-n pretrained hungarian-orca minmax-orca greedy-orca long-hungarian fan-hungarian
+SCALE_ROWS := paper-test,scale-4,scale-8,dense-4,dense-8,scale-16,scale-32
+scale: venv
+	$(VENV)/bin/mrtanav compare --methods $(SCALE_METHODS) --scenario $(SCALE_ROWS) --sim-hours 2 --seeds 0 1 2 \
+		--out docs/results/scale
 
 clean:
 	rm -rf $(VENV) *.egg-info .pytest_cache

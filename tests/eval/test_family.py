@@ -1,0 +1,47 @@
+"""Comparisons over a family of team sizes: scenario lists, skipped methods, the makespan ratio."""
+
+import json
+
+import pytest
+
+from mrtanav.cli import main
+from mrtanav.eval.family import family_scenarios, is_family, run_family
+
+
+def test_family_names_resolve_to_bundled_scenarios_sorted_by_n():
+    assert family_scenarios("scale") == ["scale-2", "scale-4", "scale-8", "scale-16", "scale-32"]
+    assert family_scenarios("dense") == ["dense-3", "dense-4", "dense-6", "dense-8"]
+    assert family_scenarios("paper-test, dense-4") == ["paper-test", "dense-4"]
+    assert is_family("scale") and is_family("paper-test,dense-4") and not is_family("paper-test")
+    with pytest.raises(ValueError, match="neither a scenario family"):
+        family_scenarios("nonsense")
+    with pytest.raises(ValueError, match="unknown scenario"):
+        family_scenarios("paper-test,nonsense-3")
+
+
+def test_run_family_writes_rows_ratios_and_skips(tmp_path):
+    text = run_family(["nearest-goal", "pretrained", "hungarian-orca"], "paper-test,dense-3", sim_hours=0.01,
+                      seeds=(0,), out=tmp_path, num_envs=4, log=lambda s: None)
+    data = json.loads((tmp_path / "family.json").read_text())
+    got = {(r["scenario"], r["method"]) for r in data["rows"]}
+    assert got == {("paper-test", "nearest-goal"), ("paper-test", "pretrained"), ("paper-test", "hungarian-orca"),
+                   ("dense-3", "nearest-goal"), ("dense-3", "hungarian-orca")}
+    assert "n_robots 2 (scenario: 3)" in data["skipped"]["dense-3"]["pretrained"]
+    for r in data["rows"]:
+        ref = next(x for x in data["rows"] if x["scenario"] == r["scenario"] and x["method"] == "hungarian-orca")
+        if r["makespan_s"] is None:  # no successful episode (NaN, written as null)
+            assert r["makespan_vs_hungarian-orca"] is None
+        else:
+            assert r["makespan_vs_hungarian-orca"] == pytest.approx(r["makespan_s"] / ref["makespan_s"])
+        assert r["N"] == (2 if r["scenario"] == "paper-test" else 3)
+    assert (tmp_path / "family_metrics.png").stat().st_size > 10_000
+    assert (tmp_path / "dense-3" / "table.md").exists() and (tmp_path / "paper-test" / "summary.json").exists()
+    assert text == (tmp_path / "family.md").read_text() and "| dense-3 | 3 | `hungarian-orca` |" in text
+    assert "`pretrained` not run on dense-3" in text
+
+
+def test_cli_compare_accepts_a_family(tmp_path, capsys):
+    code = main(["compare", "--methods", "nearest-goal", "--scenario", "dense-3,dense-4", "--sim-hours", "0.005",
+                 "--seeds", "1", "--envs", "2", "--out", str(tmp_path)])
+    assert code == 0 and "family.md" in capsys.readouterr().out
+    assert [r["N"] for r in json.loads((tmp_path / "family.json").read_text())["rows"]] == [3, 4]
