@@ -36,13 +36,9 @@ def _train(args: argparse.Namespace) -> int:
     hook = None
     if args.eval_every:
         from mrtanav.eval.periodic import QuickEval
-        from mrtanav.train.checkpoint import CHECKPOINT_NAME, read_checkpoint
 
-        start = 0
-        if args.resume and (Path(args.out) / CHECKPOINT_NAME).exists():
-            start = read_checkpoint(Path(args.out) / CHECKPOINT_NAME).counters.iteration
-        hook = QuickEval(args.out, args.eval_every, scenario=args.eval_scenario, sim_hours=args.eval_hours,
-                         start_iteration=start)
+        # quick_eval.csv is touched only once train() has checked and locked the folder (QuickEval.begin)
+        hook = QuickEval(args.out, args.eval_every, scenario=args.eval_scenario, sim_hours=args.eval_hours)
     try:
         trainer = train(args.config, args.out, steps=args.steps, seed=args.seed, device=args.device,
                         resume=args.resume, quiet=args.quiet, on_iteration=hook, init_from=args.init_from)

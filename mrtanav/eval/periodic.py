@@ -27,11 +27,15 @@ def fields() -> tuple[str, ...]:
 
 class QuickEval:
     def __init__(self, out: str | Path, every: int, scenario: str = "paper-test", sim_hours: float = 0.25,
-                 num_envs: int = 32, seed: int = 12345, start_iteration: int = 0):
+                 num_envs: int = 32, seed: int = 12345):
         self.path = Path(out) / "quick_eval.csv"
         self.every, self.sim_hours, self.num_envs, self.seed = every, sim_hours, num_envs, seed
         self.scenario = load_scenario(scenario)
         self.fields = fields()
+
+    def begin(self, start_iteration: int) -> None:
+        """Called by ``train`` once the run folder passed its checks (and is locked): keep the rows
+        up to the checkpoint's iteration, drop those an interrupted session wrote after it."""
         self._trim(start_iteration)
 
     def _trim(self, keep_through: int) -> None:

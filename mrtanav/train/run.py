@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import shutil
 import signal
+import sys
 import threading
 from collections.abc import Callable
 from pathlib import Path
@@ -16,7 +18,8 @@ from mrtanav.train.diff import differences
 from mrtanav.train.logger import TrainLogger
 from mrtanav.train.trainer import Snapshot, Trainer
 from mrtanav.utils.config import to_dict
-from mrtanav.utils.files import write_text
+from mrtanav.utils.files import check_out_folder, write_text
+from mrtanav.utils.lock import FolderLock, remove_leftover_temp_files
 
 # run settings that may change when a run is resumed; everything else must match the checkpoint
 RESUMABLE = ("total_steps", "device", "threads", "checkpoint_every", "init_from")
@@ -36,12 +39,13 @@ def prepare(config: str | Path | dict | TrainConfig, out: str | Path, steps: int
     if given.run.init_from and not Path(given.run.init_from).is_file():
         raise TrainError(f"--init-from: no such file {given.run.init_from}")
     if not resume:
-        if ckpt_path.exists() or (out / "progress.csv").exists():
-            raise TrainError(f"{out} already holds a training run; pass --resume to continue it, "
-                             "or choose another --out")
-        return given, None
+        if ckpt_path.exists():
+            raise TrainError(f"{out} already holds a training run (its checkpoint: {ckpt_path}); pass --resume to "
+                             "continue it, or choose another --out")
+        return given, None  # a folder without a checkpoint has nothing to resume: it is (re)started
     if not ckpt_path.exists():
-        raise TrainError(f"--resume: no checkpoint at {ckpt_path}; run without --resume to start a new run")
+        raise TrainError(f"--resume: no checkpoint at {ckpt_path} (no run, or one stopped before its first "
+                         "checkpoint: nothing to resume); run without --resume to start it")
     ckpt = read_checkpoint(ckpt_path)
     a, b = to_dict(ckpt.cfg.resolved()), to_dict(given.resolved())  # resolved values, not names
     for k in RESUMABLE:
@@ -61,15 +65,32 @@ def train(config: str | Path | dict | TrainConfig, out: str | Path, steps: int |
           tensorboard: bool = True,
           on_iteration: Callable[[Trainer, dict], dict[str, Any] | None] | None = None,
           init_from: str | None = None) -> Trainer:
-    """Train until ``run.total_steps`` robot-steps; writes into ``out``:
+    """Train until ``run.total_steps`` robot-steps, holding ``out``'s lock (a second process is
+    refused); writes into ``out``:
     ``checkpoint.safetensors`` (every ``checkpoint_every`` iterations, at the end and on Ctrl-C),
     ``policy.safetensors`` (final weights), ``progress.csv``, ``tb/`` and ``config.yaml``. SIGTERM
     is treated like Ctrl-C (a checkpoint of the last finished iteration, then KeyboardInterrupt).
     ``on_iteration(trainer, row)`` runs after each logged iteration (e.g. a quick evaluation); a
     dict it returns is printed above the progress bar."""
+    out = check_out_folder(out, "--out")  # before Path(): Path("") would be the working folder
+    with FolderLock(out, "train"):
+        return _train_locked(config, out, steps, seed, device, resume, quiet, tensorboard, on_iteration, init_from)
+
+
+# what a run writes into its folder (a restart before the first checkpoint replaces these)
+RUN_FILES = ("progress.csv", "quick_eval.csv", "config.yaml", "policy.safetensors")
+
+
+def _train_locked(config, out: Path, steps, seed, device, resume, quiet, tensorboard, on_iteration,  # noqa: ANN001
+                  init_from) -> Trainer:
+    remove_leftover_temp_files(out)  # an interrupted atomic write's leftovers (we hold the lock)
     cfg, ckpt = prepare(config, out, steps, seed, device, resume, init_from)
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    if ckpt is None and any((out / f).exists() for f in (*RUN_FILES, "tb")):
+        print(f"mrtanav: {out} holds the logs of a run stopped before its first checkpoint; starting it afresh",
+              file=sys.stderr)
+        for f in RUN_FILES:
+            (out / f).unlink(missing_ok=True)
+        shutil.rmtree(out / "tb", ignore_errors=True)
     record = yaml.safe_dump(to_dict(cfg.resolved()), sort_keys=False)
     write_text(out / "config.yaml", record)
     trainer = Trainer(cfg)
@@ -81,6 +102,8 @@ def train(config: str | Path | dict | TrainConfig, out: str | Path, steps: int |
                          c.robot_steps, quiet, record, tensorboard, reward_terms=trainer.env.task.reward_terms)
     saved_at = c.iteration
     snap: Snapshot | None = None
+    if on_iteration is not None and hasattr(on_iteration, "begin"):
+        on_iteration.begin(c.iteration)  # e.g. QuickEval drops rows after the checkpoint, only now
 
     def _terminate(signum, frame):  # SIGTERM (e.g. `kill`, a batch scheduler) is handled like Ctrl-C
         raise KeyboardInterrupt

@@ -68,3 +68,27 @@ def write_csv(path: str | Path, header: Iterable[str], rows: Iterable[Iterable[A
         w.writerows(rows)
 
     atomic_write(path, _write, newline="")
+
+
+def check_out_folder(path: str | Path, what: str = "--out") -> Path:
+    """Refuse, before anything runs, an output folder that cannot be created or written: an empty
+    name, an existing file, a parent that is a file, or a read-only folder (tested by creating
+    and deleting a probe file). Creates the folder."""
+    if str(path).strip() == "":
+        raise ValueError(f"{what}: an empty folder name")
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        raise ValueError(f"{what} {path}: exists and is not a folder")
+    for parent in path.parents:
+        if parent.exists():
+            if not parent.is_dir():
+                raise ValueError(f"{what} {path}: {parent} is a file, not a folder")
+            break
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        probe = path / f".write-test-{os.getpid()}"
+        probe.write_bytes(b"")
+        probe.unlink()
+    except OSError as err:
+        raise ValueError(f"{what} {path}: cannot write there ({err.strerror or err})") from None
+    return path

@@ -32,6 +32,9 @@ def test_rows_equal_a_direct_evaluation_and_trim_on_resume(tmp_path):
         rows = list(reader)
     assert tuple(reader.fieldnames) == fields() and [int(r["iteration"]) for r in rows] == [2, 4]
     assert int(rows[0]["robot_steps"]) == 200 and float(rows[1]["wall_time_s"]) == 6.0
-    QuickEval(tmp_path, every=2, scenario="paper-test", start_iteration=3)  # resumed from iteration 3
+    resumed = QuickEval(tmp_path, every=2, scenario="paper-test")
+    with open(tmp_path / "quick_eval.csv", newline="") as fh:  # nothing is touched before begin()
+        assert [int(r["iteration"]) for r in csv.DictReader(fh)] == [2, 4]
+    resumed.begin(3)  # train() calls it once the folder is checked: resumed from iteration 3
     with open(tmp_path / "quick_eval.csv", newline="") as fh:
         assert [int(r["iteration"]) for r in csv.DictReader(fh)] == [2]
