@@ -20,7 +20,7 @@ def _demo(args: argparse.Namespace) -> int:
         spec = "nearest-goal"
     print(f"mrtanav demo: policy {spec!r} on {args.scenario}, {args.sim_hours} simulated h over {args.envs} envs")
     results = evaluate(spec, args.scenario, args.sim_hours, args.out, num_envs=args.envs, seed=args.seed,
-                       progress=not args.quiet)
+                       progress=not args.quiet, overwrite=True)  # the demo folder is always replaced
     print(markdown_table([results], with_paper=True))
     print(f"{results['episodes']} episodes, {results['sim_seconds'] / 3600:.2f} simulated h in "
           f"{results['wall_s']:.1f} s (95% bootstrap CIs in brackets; the paper's rows are its Table 3)")
@@ -61,7 +61,7 @@ def _eval(args: argparse.Namespace) -> int:
     device = resolve_device(args.device)
     baselines = load_baseline_config(args.baseline_config)
     results = evaluate(args.policy, args.scenario, args.sim_hours, args.out, num_envs=args.envs, seed=args.seed,
-                       device=device, progress=not args.quiet, baselines=baselines)
+                       device=device, progress=not args.quiet, baselines=baselines, overwrite=args.overwrite)
     print(markdown_table([results], with_paper=args.scenario == "paper-test"))
     note = " (interrupted: partial results)" if results["interrupted"] else ""
     print(f"{results['episodes']} episodes, {results['sim_seconds'] / 3600:.2f} simulated h in "
@@ -167,6 +167,8 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--seed", type=_seed, default=0)
     e.add_argument("--device", choices=("cpu", "cuda", "auto"), default="cpu")
     e.add_argument("--quiet", action="store_true", help="no progress bar")
+    e.add_argument("--overwrite", action="store_true",
+                   help="replace an earlier evaluation in --out (its files are removed first)")
     e.add_argument("--baseline-config", default=None, metavar="YAML",
                    help="settings of the fan / orca baselines (sections 'fan' and 'orca'; keys as FanConfig / "
                         "ORCAConfig)")

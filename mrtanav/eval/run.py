@@ -2,8 +2,14 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
+import shutil
+import signal
+import sys
+import threading
+from collections.abc import Iterator
 from pathlib import Path
 
 import torch
@@ -17,7 +23,8 @@ from mrtanav.eval.protocol import ProtocolResult, run_protocol
 from mrtanav.eval.report import write_report
 from mrtanav.policies.base import Policy
 from mrtanav.policies.registry import BaselineConfig, make_policy
-from mrtanav.utils.files import write_json, write_text
+from mrtanav.utils.files import check_out_folder, write_json, write_text
+from mrtanav.utils.lock import LOCK_NAME, FolderLock
 
 # Table 3 and Sec. 5.3 of the paper (2 h test on paper-test): published numbers, for comparison
 PAPER_TABLE3 = {
@@ -77,18 +84,87 @@ def write_outputs(out: Path, results: dict, log: EpisodeLog, description: dict[s
     return figures
 
 
+# what `evaluate` writes into its folder (an --overwrite removes exactly these first)
+EVAL_OUTPUTS = ("results.json", "episodes.csv", "world.json", "trajectories.npz", "report.html", "figures")
+
+
+def prepare_out(out: str | Path, overwrite: bool) -> Path:
+    """Check an evaluation folder before anything runs: writable, and empty unless ``overwrite``
+    (then the previous evaluation's files are removed, so none of them outlives it)."""
+    out = check_out_folder(out, "--out")
+    present = [p.name for p in out.iterdir() if p.name != LOCK_NAME and not p.name.startswith(".write-test-")]
+    if present and not overwrite:
+        raise ValueError(f"--out {out} is not empty ({', '.join(sorted(present)[:4])}"
+                         f"{', ...' if len(present) > 4 else ''}); pass --overwrite to replace an earlier evaluation, "
+                         "or choose another folder")
+    for name in EVAL_OUTPUTS if present else ():
+        target = out / name
+        if target.is_dir():
+            shutil.rmtree(target)
+        elif target.exists():
+            target.unlink()
+    return out
+
+
+@contextlib.contextmanager
+def _interrupt_once(note: str) -> Iterator[None]:
+    """The first Ctrl-C or SIGTERM (``kill``, a batch scheduler) raises KeyboardInterrupt, which
+    stops the protocol with the episodes finished so far; later ones only print ``note`` until the
+    block ends, so the results and the report are still written."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    seen: list[int] = []
+
+    def _handle(signum, frame):  # noqa: ANN001
+        seen.append(signum)
+        if len(seen) == 1:
+            raise KeyboardInterrupt
+        if len(seen) == 2:
+            print(note, file=sys.stderr, flush=True)
+
+    prev = {sig: signal.signal(sig, _handle) for sig in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for sig, handler in prev.items():
+            signal.signal(sig, handler)
+
+
 def evaluate(policy_spec: str | Policy, scenario: str | ScenarioConfig, sim_hours: float, out: str | Path | None,
              num_envs: int = 32, seed: int = 0, device: str | torch.device = "cpu", progress: bool = False,
              n_goals_input: int | None = None, method: str | None = None,
-             baselines: BaselineConfig | None = None) -> dict:
-    """Run the protocol and, if ``out`` is given, write results.json, the logs, figures and report."""
+             baselines: BaselineConfig | None = None, overwrite: bool = False) -> dict:
+    """Run the protocol and, if ``out`` is given, write results.json, the logs, figures and report.
+
+    ``out`` is checked (writable; empty unless ``overwrite``) and locked before anything runs.
+    The first Ctrl-C or SIGTERM stops the protocol and keeps the episodes finished so far
+    (``interrupted``); later ones are ignored until the results and report are written."""
     scen = scenario if isinstance(scenario, ScenarioConfig) else load_scenario(scenario)
     if isinstance(policy_spec, str):
         policy, about = make_policy(policy_spec, scen, seed=seed, device=device, baselines=baselines)
     else:
         policy, about = policy_spec, getattr(policy_spec, "description", policy_spec.name)
+    if out is None:
+        return _evaluate(policy, about, policy_spec, scen, sim_hours, None, num_envs, seed, device, progress,
+                         n_goals_input, method)
+    with FolderLock(check_out_folder(out, "--out"), "eval"):
+        out = prepare_out(out, overwrite)
+        return _evaluate(policy, about, policy_spec, scen, sim_hours, out, num_envs, seed, device, progress,
+                         n_goals_input, method)
+
+
+def _evaluate(policy: Policy, about: str, policy_spec: str | Policy, scen: ScenarioConfig, sim_hours: float,
+              out: Path | None, num_envs: int, seed: int, device: str | torch.device, progress: bool,
+              n_goals_input: int | None, method: str | None) -> dict:
     n_in = n_goals_input or policy.n_goals_input or scen.G
-    res = run_protocol(policy, scen, sim_hours, num_envs=num_envs, seed=seed, device=device, progress=progress)
+    with _interrupt_once("mrtanav: stopping; writing the partial results (Ctrl-C again is ignored until done)"):
+        res = run_protocol(policy, scen, sim_hours, num_envs=num_envs, seed=seed, device=device, progress=progress)
+        return _finish(res, policy, about, policy_spec, scen, sim_hours, out, num_envs, seed, n_in, method)
+
+
+def _finish(res: ProtocolResult, policy: Policy, about: str, policy_spec: str | Policy, scen: ScenarioConfig,
+            sim_hours: float, out: Path | None, num_envs: int, seed: int, n_in: int, method: str | None) -> dict:
     results = summarize(res, scen, method or policy.name, n_in, seed)
     if out is not None:
         description = {"policy": f"{results['method']}: {about}", "scenario": f"{scen.name}: {scen.description}",

@@ -1,0 +1,85 @@
+"""``mrtanav eval --out``: checked before anything runs, never silently mixed with an earlier run,
+and an interrupted evaluation (Ctrl-C, SIGTERM, Ctrl-C twice) still writes its results."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from mrtanav.cli import main
+
+ROOT = Path(__file__).resolve().parents[2]
+QUICK = ["--policy", "nearest-goal", "--scenario", "paper-test", "--sim-hours", "0.005", "--envs", "2", "--quiet"]
+
+
+@pytest.mark.parametrize("kind", ["file", "parent-file", "empty", "unwritable"])
+def test_unusable_out_is_refused_up_front(tmp_path, capsys, monkeypatch, kind):
+    (tmp_path / "f").write_text("x")
+    target = {"file": tmp_path / "f", "parent-file": tmp_path / "f" / "out", "empty": "",
+              "unwritable": tmp_path / "ro"}[kind]
+    if kind == "unwritable":  # root ignores file modes, so the write probe is made to fail as a read-only folder does
+        real = Path.write_bytes
+
+        def refuse(self, data):
+            if self.name.startswith(".write-test-"):
+                raise PermissionError(13, "Permission denied")
+            return real(self, data)
+        monkeypatch.setattr(Path, "write_bytes", refuse)
+    t0 = time.perf_counter()
+    assert main(["eval", *QUICK[:6], "--sim-hours", "1000", "--out", str(target)]) == 2  # would run for minutes
+    err = capsys.readouterr().err
+    assert err.startswith("mrtanav: error: --out") and "Traceback" not in err
+    assert time.perf_counter() - t0 < 20 and not (tmp_path / "ro" / "results.json").exists()
+    if kind == "unwritable":
+        assert "cannot write there (Permission denied)" in err
+
+
+def test_non_empty_out_needs_overwrite_and_overwrite_removes_stale_files(tmp_path, capsys):
+    out = tmp_path / "ev"
+    assert main(["eval", *QUICK, "--out", str(out)]) == 0
+    stale = out / "figures" / "fig99_from_an_older_version.png"
+    stale.write_bytes(b"old")
+    before = json.loads((out / "results.json").read_text())
+    capsys.readouterr()
+    assert main(["eval", *QUICK, "--seed", "3", "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "is not empty" in err and "pass --overwrite" in err
+    assert json.loads((out / "results.json").read_text()) == before  # untouched
+    assert main(["eval", *QUICK, "--seed", "3", "--out", str(out), "--overwrite"]) == 0
+    assert json.loads((out / "results.json").read_text())["seed"] == 3
+    assert not stale.exists() and (out / "report.html").exists()
+
+
+def _start_eval(tmp_path):
+    out = tmp_path / "long"
+    cmd = [sys.executable, "-m", "mrtanav.cli", "eval", "--policy", "random", "--scenario", "paper-test",
+           "--sim-hours", "200", "--envs", "2", "--out", str(out)]
+    env = {**os.environ, "OMP_NUM_THREADS": "1"}
+    proc = subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    t0 = time.perf_counter()
+    while time.perf_counter() - t0 < 90:  # until the protocol is running (its progress bar shows)
+        time.sleep(0.5)
+        if proc.poll() is not None:
+            break
+        if (out / ".mrtanav.lock").exists() and time.perf_counter() - t0 > 6:
+            break
+    return proc, out
+
+
+@pytest.mark.parametrize("signals", [[signal.SIGTERM], [signal.SIGINT, signal.SIGINT]], ids=["sigterm", "ctrl-c-twice"])
+def test_interrupted_evaluation_writes_partial_results(tmp_path, signals):
+    proc, out = _start_eval(tmp_path)
+    assert proc.poll() is None, proc.stderr.read()[-2000:]
+    for sig in signals:
+        proc.send_signal(sig)
+        time.sleep(0.2)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err[-2000:]
+    assert "Traceback" not in err
+    res = json.loads((out / "results.json").read_text())
+    assert res["interrupted"] is True and (out / "report.html").exists() and (out / "episodes.csv").exists()
