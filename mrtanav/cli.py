@@ -98,14 +98,35 @@ def _compare(args: argparse.Namespace) -> int:
     return 0
 
 
-def _hours(text: str) -> float:
+def _hours_for(name: str):
+    """An argparse type: simulated hours in (0, 1e5), refused with a message naming ``name``."""
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be a number, got {text!r}") from None
+        if not (0 < value < 1e5):
+            raise argparse.ArgumentTypeError(f"{name} must be in (0, 1e5), got {value}")
+        return value
+    return parse
+
+
+_hours = _hours_for("--sim-hours")
+
+
+def _scenario_arg(text: str) -> str:
+    """``--scenario``: a bundled name, a YAML path, or (compare) a family / comma-separated list;
+    refused up front with a message naming the option."""
+    from mrtanav.env.config import load_scenario
+    from mrtanav.eval.family import is_family
+
+    if is_family(text):
+        return text
     try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"--sim-hours must be a number, got {text!r}") from None
-    if not (0 < value < 1e5):
-        raise argparse.ArgumentTypeError(f"--sim-hours must be in (0, 1e5), got {value}")
-    return value
+        load_scenario(text)
+    except ValueError as err:
+        raise argparse.ArgumentTypeError(str(err)) from None
+    return text
 
 
 def _int_at_least(name: str, lo: int):
@@ -133,7 +154,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True)
     d = sub.add_parser("demo", help="evaluate the shipped policy on the paper's test protocol and write a report")
     d.add_argument("--policy", default="pretrained")
-    d.add_argument("--scenario", default="paper-test")
+    d.add_argument("--scenario", type=_scenario_arg, default="paper-test")
     d.add_argument("--sim-hours", type=_hours, default=0.6)
     d.add_argument("--envs", type=_positive("--envs"), default=32)
     d.add_argument("--seed", type=_seed, default=0)
@@ -153,14 +174,16 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--quiet", action="store_true", help="no progress bar")
     t.add_argument("--eval-every", type=_int_at_least("--eval-every", 0), default=0,
                    help="quick evaluation every K iterations into quick_eval.csv (0 = off)")
-    t.add_argument("--eval-scenario", default="paper-test")
-    t.add_argument("--eval-hours", type=_hours, default=0.25, help="simulated hours per quick evaluation")
+    t.add_argument("--eval-scenario", type=_scenario_arg, default="paper-test")
+    t.add_argument("--eval-hours", type=_hours_for("--eval-hours"), default=0.25,
+                   help="simulated hours per quick evaluation")
     t.set_defaults(func=_train)
     e = sub.add_parser("eval", help="run the paper's test protocol and write metrics, figures and a report")
     e.add_argument("--policy", required=True,
                    help="a policy or checkpoint file (.safetensors), or a built-in: pretrained, random, nearest-goal, "
                         "long[-MODE], fan[-MODE], MODE-orca (MODE: index, hungarian, minmax, greedy)")
-    e.add_argument("--scenario", default="paper-test", help="scenario name or YAML path (default paper-test)")
+    e.add_argument("--scenario", type=_scenario_arg, default="paper-test",
+                   help="scenario name or YAML path (default paper-test)")
     e.add_argument("--sim-hours", type=_hours, default=2.0, help="simulated hours in total (paper: 2)")
     e.add_argument("--out", required=True, help="folder for results.json, episodes.csv, figures, report.html")
     e.add_argument("--envs", type=_positive("--envs"), default=32, help="parallel environments (default 32)")
@@ -177,11 +200,12 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("runs", nargs="*", help="folders written by `mrtanav eval`")
     c.add_argument("--methods", nargs="+", default=None, metavar="POLICY",
                    help="evaluate these --policy names/files now (e.g. pretrained long fan hungarian-orca)")
-    c.add_argument("--scenario", default="paper-test",
+    c.add_argument("--scenario", type=_scenario_arg, default="paper-test",
                    help="with --methods: a scenario (default paper-test), a family (scale, dense: every <family>-N, "
                         "metrics drawn against N) or a comma-separated list of scenarios")
     c.add_argument("--sim-hours", type=_hours, default=2.0, help="with --methods: simulated hours per seed")
-    c.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2], help="with --methods: seeds (default 0 1 2)")
+    c.add_argument("--seeds", type=_int_at_least("--seeds", 0), nargs="+", default=[0, 1, 2],
+                   help="with --methods: seeds (default 0 1 2)")
     c.add_argument("--envs", type=_positive("--envs"), default=32, help="with --methods: parallel environments")
     c.add_argument("--device", choices=("cpu", "cuda", "auto"), default="cpu", help="with --methods")
     c.add_argument("--out", default=None, help="folder for table.md and the figures")
@@ -195,8 +219,8 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
-    except (ValueError, KeyError) as err:
-        print(f"mrtanav: error: {err}", file=sys.stderr)
+    except ValueError as err:  # every user error is a ValueError (ConfigError, TensorFileError, ...);
+        print(f"mrtanav: error: {err}", file=sys.stderr)  # anything else is a bug and keeps its traceback
         return 2
 
 

@@ -17,10 +17,9 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from mrtanav.sim.config import GeometryConfig, LidarConfig, RobotConfig
 from mrtanav.utils.config import ConfigError, from_dict, spec, to_dict
+from mrtanav.utils.yamlio import parse_yaml, read_yaml_file
 
 
 @dataclass(frozen=True)
@@ -157,6 +156,51 @@ class ScenarioConfig:
             raise ConfigError(f"goals.positions: {len(g.positions)} given, the scenario has G = {n} goals")
         if self.obstacles.radius_min > self.obstacles.radius_max:
             raise ConfigError("obstacles.radius_min must not exceed obstacles.radius_max")
+        if self.task.dt > self.task.T_max:
+            raise ConfigError(f"task.dt ({self.task.dt} s) must not exceed task.T_max ({self.task.T_max} s)")
+        self._check_places()
+
+    def _check_places(self) -> None:
+        """Fixed starts and goals lie inside the free arena, outside static obstacles, and goals that
+        are used together are distinct."""
+        a, geo = self.geometry.arena, self.geometry
+
+        def where(xy: tuple[float, ...]) -> str | None:
+            x, y = float(xy[0]), float(xy[1])
+            if not (a.xmin < x < a.xmax and a.ymin < y < a.ymax):
+                return f"({x:g}, {y:g}) is outside the free arena [{a.xmin:g}, {a.xmax:g}] x [{a.ymin:g}, {a.ymax:g}]"
+            for i, (cx, cy, r) in enumerate(geo.circles):
+                if math.hypot(x - cx, y - cy) <= r:
+                    return f"({x:g}, {y:g}) is inside geometry.circles[{i}]"
+            for i, (cx, cy, hx, hy) in enumerate(geo.boxes):
+                if abs(x - cx) <= hx and abs(y - cy) <= hy:
+                    return f"({x:g}, {y:g}) is inside geometry.boxes[{i}]"
+            return None
+
+        if self.starts.mode == "fixed":
+            for i, p in enumerate(self.starts.poses):
+                if (bad := where(p)) is not None:
+                    raise ConfigError(f"starts.poses[{i}]: {bad}")
+        g = self.goals
+        sets: list[tuple[str, list[tuple[float, float]]]] = []
+        if g.mode == "fixed":
+            for i, p in enumerate(g.positions):
+                if (bad := where(p)) is not None:
+                    raise ConfigError(f"goals.positions[{i}]: {bad}")
+            sets.append(("goals.positions", list(g.positions)))
+        elif g.mode == "table":
+            for k, cands in enumerate(g.candidates):
+                for j, p in enumerate(cands):
+                    if (bad := where(p)) is not None:
+                        raise ConfigError(f"goals.candidates[{k}][{j}]: {bad}")
+            sets += [(f"goals.combos[{c}]", [g.candidates[k][j] for k, j in enumerate(combo)])
+                     for c, combo in enumerate(g.combos)]
+        for name, pts in sets:
+            for i in range(len(pts)):
+                for j in range(i):
+                    if math.hypot(pts[i][0] - pts[j][0], pts[i][1] - pts[j][1]) < 1e-6:
+                        raise ConfigError(f"{name}: goals {j} and {i} are the same point {tuple(pts[i])}; "
+                                          "every goal needs its own place")
 
 
 _SECTION_TYPES = {name: tp for name, tp in typing.get_type_hints(ScenarioConfig).items()
@@ -171,24 +215,23 @@ def scenario_names() -> list[str]:
 
 
 def _read_yaml(name_or_path: str | Path) -> tuple[dict[str, Any], dict[str, Any]]:
-    text, extra = None, {}
+    extra: dict[str, Any] = {}
+    if not isinstance(name_or_path, (str, Path)):
+        raise ConfigError(f"scenario: expected a bundled name, a YAML path, a dict or a ScenarioConfig, got "
+                          f"{type(name_or_path).__name__} {name_or_path!r}")
     path = Path(name_or_path)
     if path.suffix in (".yaml", ".yml") or path.exists():
-        if not path.is_file():
-            raise ConfigError(f"scenario file {str(path)!r} does not exist")
-        text = path.read_text()
-    else:
-        name = str(name_or_path)
-        m = re.fullmatch(r"random-(\d+)", name)
-        if m:
-            name, extra = "random", {"n_robots": int(m.group(1))}
-        res = resources.files("mrtanav.scenarios") / f"{name}.yaml"
-        if not res.is_file():
-            raise ConfigError(f"unknown scenario {str(name_or_path)!r}; bundled: "
-                              f"{[n if n != 'random' else 'random-N' for n in scenario_names()]} "
-                              "or a path to a .yaml file")
-        text = res.read_text()
-    data = yaml.safe_load(text) or {}
+        return read_yaml_file(path, "scenario"), extra
+    name = str(name_or_path)
+    m = re.fullmatch(r"random-(\d+)", name)
+    if m:
+        name, extra = "random", {"n_robots": int(m.group(1))}
+    res = resources.files("mrtanav.scenarios") / f"{name}.yaml"
+    if not res.is_file():
+        raise ConfigError(f"unknown scenario {str(name_or_path)!r}; bundled: "
+                          f"{[n if n != 'random' else 'random-N' for n in scenario_names()]} "
+                          "or a path to a .yaml file")
+    data = parse_yaml(res.read_text(encoding="utf-8"), f"scenario {name}")
     if not isinstance(data, dict):
         raise ConfigError(f"scenario {str(name_or_path)!r}: top level must be a mapping")
     return data, extra

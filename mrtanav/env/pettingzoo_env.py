@@ -58,14 +58,24 @@ class MRTAParallelEnv(ParallelEnv):
     def step(self, actions: dict[str, Any]):
         if not self.agents:
             raise RuntimeError("the episode is over: call reset()")
+        if not isinstance(actions, dict):
+            raise ValueError(f"actions must be a dict {{agent: [linear, angular]}} for the live agents {self.agents}, "
+                             f"got {type(actions).__name__}")
+        missing = [a for a in self.agents if a not in actions]
+        if missing:  # never a silent default: class 0 is full reverse with a full turn
+            raise ValueError(f"no action for live agent(s) {missing}; every live agent acts each step "
+                             f"(live agents: {self.agents})")
         unknown = set(actions) - set(self.agents)
         if unknown:
             raise ValueError(f"actions given for agents that are not live: {sorted(unknown)}; "
                              f"live agents: {self.agents}")
         batch = np.zeros((1, self.cfg.n_robots, 2), dtype=np.int64)
         for agent, act in actions.items():
-            a = np.asarray(act)
-            if a.shape != (2,) or not np.issubdtype(a.dtype, np.integer):
+            try:
+                a = np.asarray(act)
+            except (TypeError, ValueError):  # ragged sequences and other objects numpy cannot hold
+                a = np.asarray(None)
+            if a.shape != (2,) or not np.issubdtype(a.dtype, np.integer) or a.min() < 0 or a.max() >= self.cfg.task.K:
                 raise ValueError(f"action of {agent} must be 2 integers [linear, angular] in "
                                  f"[0, {self.cfg.task.K}), got {act!r}")
             batch[0, self.possible_agents.index(agent)] = a

@@ -21,6 +21,7 @@ from mrtanav.env.task import Task, TaskSpec, task_class
 from mrtanav.env.tasks.mrta import action_values
 from mrtanav.env.tasks.navigation import NavigationRewardConfig
 from mrtanav.sim.world import Simulator
+from mrtanav.utils.args import check_bool, check_device, check_seed
 from mrtanav.utils.state import check_tensors, generator_state, prefixed, section
 
 __all__ = ["BatchedEnv", "MRTAVecEnv", "NavigationVecEnv", "action_values", "make_env"]
@@ -56,8 +57,12 @@ class BatchedEnv:
                  task: str | TaskSpec | Task = "mrta"):
         if not isinstance(num_envs, int) or isinstance(num_envs, bool) or num_envs < 1:
             raise ValueError(f"num_envs must be a positive integer, got {num_envs!r}")
+        seed = check_seed(seed)
+        check_bool(auto_reset, "auto_reset")
+        if compile is not None and not isinstance(compile, bool):
+            raise ValueError(f"compile must be True, False or None (decide by size), got {compile!r}")
         self.cfg, self.B, self.N, self.G = scenario, num_envs, scenario.n_robots, scenario.G
-        self.device = torch.device(device)
+        self.device = check_device(device)
         self.auto_reset = auto_reset
         if isinstance(task, Task):
             self.task = task
@@ -109,6 +114,7 @@ class BatchedEnv:
         follow the goal schedule (new goals only where the last episode was a full success or
         ``E_g`` episodes were played), as auto-reset does.
         """
+        seed = check_seed(seed)
         fresh = seed is not None or not self._started
         if seed is not None:
             self.generator.manual_seed(int(seed))

@@ -205,7 +205,12 @@ def load_results(run_dir: str | Path) -> dict:
     path = Path(run_dir) / "results.json"
     if not path.is_file():
         raise ValueError(f"{run_dir}: no results.json (run `mrtanav eval ... --out {run_dir}` first)")
-    data = json.loads(path.read_text())
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (ValueError, OSError) as err:
+        raise ValueError(f"{run_dir}: results.json cannot be read ({err})") from None
+    if not isinstance(data, dict):
+        raise ValueError(f"{run_dir}: results.json does not hold an evaluation's results")
     for m in METRICS:
         if data.get(m) is None:
             data[m] = float("nan")

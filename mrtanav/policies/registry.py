@@ -6,7 +6,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import torch
-import yaml
 
 from mrtanav.env.assignment import MODES
 from mrtanav.env.config import ScenarioConfig
@@ -17,7 +16,8 @@ from mrtanav.policies.long import LongPolicy, navigation_task
 from mrtanav.policies.orca import AssignmentORCAPolicy, ORCAConfig, ORCAController
 from mrtanav.policies.scripted import NearestGoalPolicy, RandomPolicy
 from mrtanav.policies.set_network import SetActorCritic
-from mrtanav.utils.config import ConfigError, from_dict
+from mrtanav.utils.config import from_dict
+from mrtanav.utils.yamlio import read_yaml_file
 
 BUILTIN = {
     "pretrained": "the shipped end-to-end MRTA policy (mrtanav/pretrained, see its MODEL_CARD.md); argmax",
@@ -59,16 +59,7 @@ def load_baseline_config(source: str | Path | dict | BaselineConfig | None) -> B
         return source or BaselineConfig()
     if isinstance(source, dict):
         return from_dict(BaselineConfig, source)
-    path = Path(source)
-    if not path.is_file():
-        raise ConfigError(f"baseline config {str(path)!r} is not a file")
-    try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except (yaml.YAMLError, UnicodeDecodeError) as err:
-        raise ConfigError(f"{path}: not a valid YAML file ({type(err).__name__})") from None
-    if not isinstance(data, dict):
-        raise ConfigError(f"{path}: expected a mapping with sections 'fan' and/or 'orca'")
-    return from_dict(BaselineConfig, data)
+    return from_dict(BaselineConfig, read_yaml_file(Path(source), "--baseline-config"))
 
 
 def _navigation(spec: str, scenario: ScenarioConfig, seed: int, device: str | torch.device,

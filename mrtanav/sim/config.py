@@ -63,7 +63,7 @@ class ArenaConfig:
 
     def __post_init__(self) -> None:
         if not (self.xmin < self.xmax and self.ymin < self.ymax):
-            raise ConfigError(f"arena: need xmin < xmax and ymin < ymax, got {self}")
+            raise ConfigError(f"need xmin < xmax and ymin < ymax, got {self}")
 
 
 @dataclass(frozen=True)
@@ -80,7 +80,7 @@ class MoverConfig:
 
     def __post_init__(self) -> None:
         if self.mode == "waypoints" and len(self.waypoints) < 2:
-            raise ConfigError("movers[].waypoints: mode 'waypoints' needs at least 2 waypoints")
+            raise ConfigError("waypoints: mode 'waypoints' needs at least 2 waypoints")
 
 
 @dataclass(frozen=True)

@@ -12,8 +12,6 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from mrtanav.env.assignment import MODES
 from mrtanav.env.config import ScenarioConfig, load_scenario
 from mrtanav.env.tasks.navigation import NavigationRewardConfig
@@ -22,6 +20,7 @@ from mrtanav.policies.networks import NetworkConfig
 from mrtanav.policies.set_network import SetNetworkConfig
 from mrtanav.sim.accel import resolve_compile
 from mrtanav.utils.config import ConfigError, from_dict, spec, to_dict
+from mrtanav.utils.yamlio import read_yaml_file
 
 CONFIG_DIR = Path(__file__).resolve().parent.parent / "configs"
 
@@ -124,24 +123,12 @@ class TrainConfig:
 
     def scenario(self) -> ScenarioConfig:
         """The validated scenario with ``env.overrides`` applied."""
-        try:
-            return load_scenario(self.env.scenario, **self.env.overrides)
-        except ConfigError as err:
-            raise ConfigError(f"env: {err}") from None
-        except FileNotFoundError as err:
-            raise ConfigError(f"env.scenario: {err}") from None
+        return _scenario_with(self.env.scenario, self.env.overrides, "env")
 
     def mix_scenarios(self) -> list[ScenarioConfig]:
         """The validated scenario of every ``env.mix`` group (``env.overrides``, then its own)."""
-        out = []
-        for i, g in enumerate(self.env.mix):
-            try:
-                out.append(load_scenario(g.scenario, **{**self.env.overrides, **g.overrides}))
-            except ConfigError as err:
-                raise ConfigError(f"env.mix[{i}]: {err}") from None
-            except FileNotFoundError as err:
-                raise ConfigError(f"env.mix[{i}].scenario: {err}") from None
-        return out
+        return [_scenario_with(g.scenario, {**self.env.overrides, **g.overrides}, f"env.mix[{i}]")
+                for i, g in enumerate(self.env.mix)]
 
     def groups(self) -> list[tuple[ScenarioConfig, int]]:
         """(scenario, environments) of every group the trainer runs: the main one, then ``env.mix``."""
@@ -165,6 +152,18 @@ class TrainConfig:
         return from_dict(TrainConfig, {**to_dict(self), "run": {**to_dict(self.run), **run}})
 
 
+def _scenario_with(name: str, overrides: dict[str, Any], where: str) -> ScenarioConfig:
+    """Scenario ``name`` with ``overrides``; an error names ``<where>.scenario`` or ``<where>.overrides``."""
+    try:
+        base = load_scenario(name)
+    except ConfigError as err:
+        raise ConfigError(f"{where}.scenario: {err}") from None
+    try:
+        return load_scenario(base, **overrides)
+    except ConfigError as err:
+        raise ConfigError(f"{where}.overrides: {err}") from None
+
+
 def config_names() -> list[str]:
     return sorted(p.stem for p in CONFIG_DIR.glob("*.yaml"))
 
@@ -184,9 +183,7 @@ def load_train_config(config: str | Path | dict | TrainConfig) -> TrainConfig:
             if not path.exists():
                 raise ConfigError(f"training config {str(config)!r} is neither a file nor a bundled name; "
                                   f"bundled: {config_names()}")
-            data = yaml.safe_load(path.read_text()) or {}
-            if not isinstance(data, dict):
-                raise ConfigError(f"{path}: expected a mapping at the top level")
+            data = read_yaml_file(path, "training config")
             data.setdefault("name", path.stem)
         cfg = from_dict(TrainConfig, data)
     scen = cfg.scenario()  # validate the scenario and overrides now, not at the first step

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 import types
 import typing
 from collections.abc import Mapping
@@ -133,7 +134,14 @@ def from_dict(cls: type[T], data: Mapping[str, Any] | None, prefix: str = "") ->
         if name not in kwargs and f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING:
             key = f"{prefix}.{name}" if prefix else name
             raise ConfigError(f"missing required key {key!r}")
-    obj = cls(**kwargs)
+    try:
+        obj = cls(**kwargs)
+    except ValueError as err:  # a cross-field check of the section: name the section (and field)
+        if not prefix:
+            raise
+        msg = str(err)
+        head = re.match(r"[A-Za-z_]\w*", msg)
+        raise ConfigError(f"{prefix}.{msg}" if head and head.group(0) in fields else f"{prefix}: {msg}") from None
     for name, f in fields.items():  # defaults are validated too (cheap, catches bad code defaults)
         if name not in kwargs:
             key = f"{prefix}.{name}" if prefix else name
