@@ -20,9 +20,12 @@ from mrtanav.policies.set_network import SetActorCritic, SetNetworkConfig
 from mrtanav.utils.config import from_dict, to_dict
 from mrtanav.utils.tensorfile import TensorFileError, read_tensors, write_tensors
 
-POLICY_FORMAT = "mrtanav-policy-v1"
-CHECKPOINT_FORMAT = "mrtanav-checkpoint-v2"  # v2: the task seam (environment state by task)
-OLD_CHECKPOINT_FORMATS = ("mrtanav-checkpoint-v1",)  # their weights still load as policies
+# v2 / v3: the checksum covers the header too (mrtanav.utils.tensorfile)
+POLICY_FORMAT = "mrtanav-policy-v2"
+CHECKPOINT_FORMAT = "mrtanav-checkpoint-v3"
+LEGACY_POLICY_FORMATS = ("mrtanav-policy-v1",)  # payload checksum only; still loaded
+LEGACY_CHECKPOINT_FORMATS = ("mrtanav-checkpoint-v2",)  # payload checksum only; still resumed
+OLD_CHECKPOINT_FORMATS = ("mrtanav-checkpoint-v1",)  # before the task seam: their weights still load as policies
 
 
 Net = PaperActorCritic | LongActorCritic | SetActorCritic
@@ -41,30 +44,47 @@ def policy_tensors(net: Net, weights: dict[str, torch.Tensor] | None = None
     return {f"model/{k}": v for k, v in weights.items()}, {"policy": json.dumps(meta)}
 
 
+def _construct(info: dict) -> Net:
+    kind = info.get("kind", "mrta")
+    if kind == "long":
+        return LongActorCritic(int(info["beams"]), int(info["frames"]), float(info["log_std_init"]),
+                               squash=bool(info.get("squash", True)))
+    if kind == "mrta":
+        return PaperActorCritic(int(info["n_robots"]), int(info["q"]), int(info["beams"]), int(info["K"]),
+                                from_dict(NetworkConfig, info["network"], "network"),
+                                n_goals=int(info.get("n_goals", info["n_robots"])))  # older files: G = N
+    if kind == "set":
+        return SetActorCritic(int(info["q"]), int(info["beams"]), int(info["K"]),
+                              from_dict(SetNetworkConfig, info["network"], "network"))
+    raise ValueError(f"unknown policy kind {kind!r} (known: 'mrta', 'long', 'set')")
+
+
 def build_from(tensors: dict[str, torch.Tensor], meta: dict[str, str], path: Path | str,
                device: str | torch.device = "cpu") -> Net:
-    try:
-        info = json.loads(meta["policy"])
-        kind = info.get("kind", "mrta")
-        if kind == "long":
-            net: Net = LongActorCritic(int(info["beams"]), int(info["frames"]), float(info["log_std_init"]),
-                                       squash=bool(info.get("squash", True)))
-        elif kind == "mrta":
-            net = PaperActorCritic(int(info["n_robots"]), int(info["q"]), int(info["beams"]), int(info["K"]),
-                                   from_dict(NetworkConfig, info["network"], "network"),
-                                   n_goals=int(info.get("n_goals", info["n_robots"])))  # older files: G = N
-        elif kind == "set":
-            net = SetActorCritic(int(info["q"]), int(info["beams"]), int(info["K"]),
-                                 from_dict(SetNetworkConfig, info["network"], "network"))
-        else:
-            raise ValueError(f"unknown policy kind {kind!r} (known: 'mrta', 'long', 'set')")
-    except (KeyError, ValueError, TypeError) as err:
-        raise TensorFileError(f"{path}: policy description missing or invalid ({err})") from None
+    """The network a file describes, with its weights. The description is checked against the
+    file's tensors on torch's ``meta`` device first (no memory), so a file that declares other
+    dimensions than its tensors have (e.g. huge ones) is refused before anything is allocated."""
     weights = {k[len("model/"):]: v for k, v in tensors.items() if k.startswith("model/")}
     try:
-        net.load_state_dict(weights, strict=True)
-    except RuntimeError as err:
-        raise TensorFileError(f"{path}: weights do not fit the network ({err})") from None
+        info = json.loads(meta["policy"])
+        if not isinstance(info, dict):
+            raise ValueError("not a JSON object")
+        with torch.device("meta"):
+            shapes = {k: tuple(v.shape) for k, v in _construct(info).state_dict().items()}
+    except (KeyError, ValueError, TypeError, RuntimeError, OverflowError) as err:
+        raise TensorFileError(f"{path}: policy description missing or invalid ({err})") from None
+    missing = sorted(set(shapes) - set(weights))
+    if missing:
+        raise TensorFileError(f"{path}: tensor model/{missing[0]} is missing ({len(missing)} missing in all)")
+    extra = sorted(set(weights) - set(shapes))
+    if extra:
+        raise TensorFileError(f"{path}: unexpected tensor model/{extra[0]} for this network")
+    bad = [k for k in shapes if tuple(weights[k].shape) != shapes[k]]
+    if bad:
+        raise TensorFileError(f"{path}: tensor model/{bad[0]} has shape {tuple(weights[bad[0]].shape)}, the described "
+                              f"network needs {shapes[bad[0]]}")
+    net = _construct(info)
+    net.load_state_dict(weights, strict=True)
     return net.to(device)
 
 
@@ -98,7 +118,8 @@ def load_policy(path: str | Path, device: str | torch.device = "cpu", seed: int 
                 ) -> ActorCriticPolicy | LongPolicy:
     """An :class:`ActorCriticPolicy` (a :class:`SetPolicy` for the any-N network, a
     :class:`LongPolicy` for Long et al.'s) from a policy file or a checkpoint."""
-    tensors, meta = read_tensors(path, (POLICY_FORMAT, CHECKPOINT_FORMAT, *OLD_CHECKPOINT_FORMATS))
+    tensors, meta = read_tensors(path, (POLICY_FORMAT, CHECKPOINT_FORMAT),
+                                 legacy=(*LEGACY_POLICY_FORMATS, *LEGACY_CHECKPOINT_FORMATS, *OLD_CHECKPOINT_FORMATS))
     net = build_from(tensors, meta, path, device)
     task = read_task(meta, path)
     gen = torch.Generator(device=device)

@@ -18,7 +18,13 @@ from typing import Any
 import torch
 import yaml
 
-from mrtanav.policies.io import CHECKPOINT_FORMAT, OLD_CHECKPOINT_FORMATS, Net, policy_tensors
+from mrtanav.policies.io import (
+    CHECKPOINT_FORMAT,
+    LEGACY_CHECKPOINT_FORMATS,
+    OLD_CHECKPOINT_FORMATS,
+    Net,
+    policy_tensors,
+)
 from mrtanav.train.config import TrainConfig, load_train_config
 from mrtanav.utils.config import ConfigError, to_dict
 from mrtanav.utils.tensorfile import TensorFileError, read_tensors, write_tensors
@@ -47,9 +53,20 @@ def load_optimizer(opt: torch.optim.Optimizer, tensors: dict[str, torch.Tensor],
     for key, value in tensors.items():
         i, k = key.split("/", 1)
         state.setdefault(int(i), {})[k] = value
-    n_params = sum(len(g["params"]) for g in opt.param_groups)
+    params = [p for g in opt.param_groups for p in g["params"]]
+    n_params = len(params)
     if state and len(state) != n_params:
         raise ValueError(f"optimizer state covers {len(state)} parameters, the network has {n_params}")
+    need = ("step", "exp_avg", "exp_avg_sq") if isinstance(opt, torch.optim.Adam) else ()
+    for i, st in sorted(state.items()):
+        gone = [k for k in need if k not in st]
+        if gone or not 0 <= i < n_params:
+            what = f"tensor optim/{i}/{gone[0]} is missing" if gone else f"optim/{i} names no parameter"
+            raise ValueError(f"optimizer state: {what}")
+        for k in ("exp_avg", "exp_avg_sq"):
+            if k in st and tuple(st[k].shape) != tuple(params[i].shape):
+                raise ValueError(f"optimizer state: optim/{i}/{k} has shape {tuple(st[k].shape)}, its parameter "
+                                 f"{tuple(params[i].shape)}")
     groups = json.loads(groups_json)
     for g in groups:
         g["betas"] = tuple(g.get("betas", (0.9, 0.999)))
@@ -75,6 +92,7 @@ class Checkpoint:
     tensors: dict[str, torch.Tensor]
     meta: dict[str, str]
     counters: Counters
+    path: str = ""
 
     def section(self, prefix: str) -> dict[str, torch.Tensor]:
         return {k[len(prefix) + 1:]: v for k, v in self.tensors.items() if k.startswith(prefix + "/")}
@@ -87,7 +105,7 @@ def read_checkpoint(path: str | Path) -> Checkpoint:
     refused with a message: their environment state cannot be restored exactly, but their
     weights still load as a policy (``--init-from`` or ``mrtanav eval --policy``).
     """
-    tensors, meta = read_tensors(path, (CHECKPOINT_FORMAT, *OLD_CHECKPOINT_FORMATS))
+    tensors, meta = read_tensors(path, CHECKPOINT_FORMAT, legacy=(*LEGACY_CHECKPOINT_FORMATS, *OLD_CHECKPOINT_FORMATS))
     if meta.get("format") in OLD_CHECKPOINT_FORMATS:
         raise TensorFileError(f"{path}: a {meta['format']} checkpoint from an older mrtanav; its environment state "
                               "cannot be resumed by this version. Start a new run, optionally from its weights "
@@ -98,4 +116,4 @@ def read_checkpoint(path: str | Path) -> Checkpoint:
         json.loads(meta["param_groups"])
     except (KeyError, TypeError, ValueError, ConfigError, yaml.YAMLError) as err:
         raise TensorFileError(f"{path}: checkpoint metadata missing or invalid ({err})") from None
-    return Checkpoint(cfg, tensors, meta, counters)
+    return Checkpoint(cfg, tensors, meta, counters, str(path))

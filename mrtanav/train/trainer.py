@@ -187,7 +187,9 @@ class Trainer:
             self.policy.generator.set_state(rng["policy"])
             self.shuffle.set_state(rng["shuffle"])
         except (RuntimeError, ValueError, KeyError) as err:
-            raise TensorFileError(f"checkpoint does not fit this configuration ({err})") from None
+            where = f"{ckpt.path}: " if ckpt.path else ""
+            detail = f"tensor {err.args[0]!r} is missing" if isinstance(err, KeyError) else str(err)
+            raise TensorFileError(f"{where}checkpoint does not fit this configuration ({detail})") from None
         self.obs_groups = [env.observe() for env in self.envs]
         self.counters = Counters(**vars(ckpt.counters))
 

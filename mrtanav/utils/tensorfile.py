@@ -1,8 +1,11 @@
 """Safe, atomic, checksummed tensor files (safetensors; nothing is ever unpickled).
 
-A file holds named tensors plus string metadata. Two metadata keys are reserved: ``format``
-(what kind of file it is) and ``sha256`` (of the tensor payload), so that a truncated or
-bit-flipped file is refused with a clear message instead of loading garbage.
+A file holds named tensors plus string metadata. Three metadata keys are reserved: ``format``
+(what kind of file it is), ``sha256`` (of the tensor payload) and ``sha256_file`` (of the whole
+header, tensor names, shapes and metadata included, plus the payload), so that a truncated,
+bit-flipped or edited file (say, a counter changed by hand in valid JSON) is refused with a clear
+message instead of loading garbage. Files of the formats in ``legacy`` (written before
+``sha256_file`` existed) are accepted with their payload checksum only.
 """
 
 from __future__ import annotations
@@ -43,8 +46,11 @@ def write_tensors(path: str | Path, tensors: dict[str, torch.Tensor], metadata: 
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     data = {k: v.detach().to("cpu").contiguous().clone() for k, v in tensors.items()}
-    payload_hash = hashlib.sha256(_split(st_save(data), path)[1]).hexdigest()
-    blob = st_save(data, metadata={**metadata, "format": fmt, "sha256": payload_hash})
+    meta = {**metadata, "format": fmt}
+    header, payload = _split(st_save(data, metadata=meta), path)
+    meta["sha256"] = hashlib.sha256(payload).hexdigest()
+    meta["sha256_file"] = _file_hash(header, payload)
+    blob = st_save(data, metadata=meta)
     tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
     try:
         with open(tmp, "wb") as fh:
@@ -65,19 +71,34 @@ def write_tensors(path: str | Path, tensors: dict[str, torch.Tensor], metadata: 
         pass  # some filesystems cannot fsync a directory; the rename is still atomic
 
 
-def read_tensors(path: str | Path, fmt: str | tuple[str, ...]) -> tuple[dict[str, torch.Tensor], dict[str, str]]:
-    """Read and verify a file written by :func:`write_tensors` whose ``format`` is ``fmt``."""
+def _file_hash(header: dict, payload: bytes) -> str:
+    """sha256 of the header (without the two checksum keys; canonical JSON) and the payload."""
+    head = {k: v for k, v in header.items() if k != "__metadata__"}
+    head["__metadata__"] = {k: v for k, v in (header.get("__metadata__") or {}).items()
+                            if k not in ("sha256", "sha256_file")}
+    canon = json.dumps(head, sort_keys=True, separators=(",", ":")).encode()
+    return hashlib.sha256(len(canon).to_bytes(8, "little") + canon + payload).hexdigest()
+
+
+def read_tensors(path: str | Path, fmt: str | tuple[str, ...], legacy: tuple[str, ...] = ()
+                 ) -> tuple[dict[str, torch.Tensor], dict[str, str]]:
+    """Read and verify a file written by :func:`write_tensors` whose ``format`` is ``fmt`` (or one
+    of the ``legacy`` formats, whose header is not covered by a checksum)."""
     path = Path(path)
     if not path.is_file():
         raise TensorFileError(f"{path}: no such file")
     blob = path.read_bytes()
     header, payload = _split(blob, path)
     meta = header.get("__metadata__") or {}
-    formats = (fmt,) if isinstance(fmt, str) else fmt
+    formats = ((fmt,) if isinstance(fmt, str) else tuple(fmt)) + tuple(legacy)
     if meta.get("format") not in formats:
         raise TensorFileError(f"{path}: not a {' or '.join(formats)} file (format {meta.get('format')!r})")
     if hashlib.sha256(payload).hexdigest() != meta.get("sha256"):
         raise TensorFileError(f"{path}: corrupt (checksum mismatch); the file was truncated or modified")
+    if "sha256_file" in meta or meta.get("format") not in legacy:
+        if meta.get("sha256_file") != _file_hash(header, payload):
+            raise TensorFileError(f"{path}: its header (tensor names, shapes or metadata) was modified or damaged "
+                                  "(header checksum mismatch)")
     try:
         tensors = st_load(blob)
     except Exception as err:  # safetensors raises its own error types

@@ -90,7 +90,7 @@ def test_missing_and_wrong_kind(tmp_path):
         read_checkpoint(tmp_path / "nope.safetensors")
     t = Trainer(load_train_config(SMALL))
     t.save_policy(tmp_path / "p.safetensors")
-    with pytest.raises(TensorFileError, match="not a mrtanav-checkpoint-v2 or mrtanav-checkpoint-v1 file"):
+    with pytest.raises(TensorFileError, match="not a mrtanav-checkpoint-v3 or mrtanav-checkpoint-v2 or mrtanav-ch"):
         read_checkpoint(tmp_path / "p.safetensors")
 
 

@@ -24,7 +24,7 @@ def test_config_yaml_holds_the_resolved_scenario(tmp_path):
     want = to_dict(load_scenario("paper", T_max=30))
     assert rec["resolved_scenario"] == want and rec["resolved_scenario"]["task"]["T_max"] == 30.0
     assert load_train_config(rec).resolved_scenario == want  # the record loads back as a config
-    policy_cfg = yaml.safe_load(read_tensors(tmp_path / "r" / "policy.safetensors", "mrtanav-policy-v1")[1]["config"])
+    policy_cfg = yaml.safe_load(read_tensors(tmp_path / "r" / "policy.safetensors", "mrtanav-policy-v2")[1]["config"])
     assert policy_cfg["resolved_scenario"] == want
 
 
@@ -45,7 +45,7 @@ def test_resume_compares_resolved_values(tmp_path):
 
 def test_an_old_checkpoint_is_refused_with_a_clear_message(tmp_path):
     train(TINY, tmp_path / "r", quiet=True, tensorboard=False)
-    tensors, meta = read_tensors(tmp_path / "r" / CHECKPOINT_NAME, "mrtanav-checkpoint-v2")
+    tensors, meta = read_tensors(tmp_path / "r" / CHECKPOINT_NAME, "mrtanav-checkpoint-v3")
     meta = {k: v for k, v in meta.items() if k not in ("format", "sha256")}
     write_tensors(tmp_path / "old.safetensors", tensors, meta, "mrtanav-checkpoint-v1")
     with pytest.raises(TensorFileError, match="older mrtanav.*--init-from"):
