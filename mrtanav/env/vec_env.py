@@ -22,6 +22,7 @@ from mrtanav.env.tasks.mrta import action_values
 from mrtanav.env.tasks.navigation import NavigationRewardConfig
 from mrtanav.sim.world import Simulator
 from mrtanav.utils.args import check_bool, check_device, check_seed
+from mrtanav.utils.memory import check_fits, env_bytes
 from mrtanav.utils.state import check_tensors, generator_state, prefixed, section
 
 __all__ = ["BatchedEnv", "MRTAVecEnv", "NavigationVecEnv", "action_values", "make_env"]
@@ -63,6 +64,8 @@ class BatchedEnv:
             raise ValueError(f"compile must be True, False or None (decide by size), got {compile!r}")
         self.cfg, self.B, self.N, self.G = scenario, num_envs, scenario.n_robots, scenario.G
         self.device = check_device(device)
+        check_fits(env_bytes(num_envs, self.N, self.G, scenario.observation.q, scenario.lidar.beams),
+                   f"num_envs {num_envs}", f"{num_envs} envs x {self.N} robots, their lidar and goal frames")
         self.auto_reset = auto_reset
         if isinstance(task, Task):
             self.task = task

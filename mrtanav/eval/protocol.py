@@ -62,12 +62,15 @@ def _run(policy: Policy, scenario: ScenarioConfig, sim_hours: float, num_envs: i
     B, N = num_envs, env.N
     budget = max(1, math.ceil(sim_hours * 3600.0 / (env.dt * B)))
     cap = budget + env.max_steps + 1
-    poses = np.zeros((cap + 1, B, N, 3), np.float32)  # poses[s] = poses after global step s (0 = start)
+    # the current episode of each env only (streamed out when it ends): memory does not grow with
+    # sim_hours. poses[k, e] = pose after step k of env e's episode (0 = its start)
+    length = env.max_steps + 2
+    poses = np.zeros((length, B, N, 3), np.float32)
     term_names = env.task.reward_terms
-    terms = np.zeros((cap, B, N, len(term_names)), np.float32)
+    terms = np.zeros((length, B, N, len(term_names)), np.float32)
     poses[0] = env.poses.cpu().numpy()
     ep_start = np.zeros(B, np.int64)  # global step at which each env's current episode began
-    start_pose = poses[0].copy()
+    every = np.arange(B)
     records: list[dict[str, np.ndarray]] = []
     bar = None
     if progress:
@@ -85,24 +88,22 @@ def _run(policy: Policy, scenario: ScenarioConfig, sim_hours: float, num_envs: i
             actions = policy.act(obs, deterministic=True).to_env()
             obs, _, _, _, info = env.step(actions)
             step += 1
+            k = step - ep_start  # (B,) steps into each env's episode, <= max_steps
             now = env.poses.cpu().numpy()
-            terms[step - 1] = torch.stack([info["reward_terms"][k] for k in term_names], -1).cpu().numpy()
+            terms[k - 1, every] = torch.stack([info["reward_terms"][n] for n in term_names], -1).cpu().numpy()
             if "done_envs" in info:
                 idx = info["done_envs"].cpu().numpy()
                 now[idx] = info["final_poses"].cpu().numpy()
-                poses[step] = now
-                ep = {k: v.cpu().numpy() for k, v in info["episode"].items()}
+                poses[k, every] = now
+                ep = {n: v.cpu().numpy() for n, v in info["episode"].items()}
                 for j, e in enumerate(idx):
                     if ep_start[e] < budget:
-                        records.append(_record(ep, j, e, ep_start[e], start_pose[e],
-                                               poses[ep_start[e]:step + 1, e], terms[ep_start[e]:step, e],
+                        records.append(_record(ep, j, e, ep_start[e], poses[:k[e] + 1, e], terms[:k[e], e],
                                                term_names))
                 ep_start[idx] = step
-                fresh = env.poses.cpu().numpy()
-                start_pose[idx] = fresh[idx]
-                poses[step, idx] = fresh[idx]  # the next episode's path starts at its start pose
+                poses[0, idx] = env.poses.cpu().numpy()[idx]  # the next episode's path starts at its start pose
             else:
-                poses[step] = now
+                poses[k, every] = now
             if bar is not None and step <= budget:
                 bar.update(1)
     except KeyboardInterrupt:
@@ -114,10 +115,9 @@ def _run(policy: Policy, scenario: ScenarioConfig, sim_hours: float, num_envs: i
     return ProtocolResult(log, float(log.time_s.sum()), time.perf_counter() - t0, step, B, interrupted)
 
 
-def _record(ep: dict[str, np.ndarray], j: int, e: int, start_step: int, start_pose: np.ndarray,
-            path: np.ndarray, terms: np.ndarray, term_names: tuple[str, ...]) -> dict[str, np.ndarray]:
+def _record(ep: dict[str, np.ndarray], j: int, e: int, start_step: int, path: np.ndarray, terms: np.ndarray,
+            term_names: tuple[str, ...]) -> dict[str, np.ndarray]:
     path = path.copy()
-    path[0] = start_pose
     return {
         "env": np.int64(e), "start_step": np.int64(start_step), "length": ep["length"][j],
         "time_s": ep["time_s"][j], "outcome": ep["outcome"][j], "category": ep["category"][j],

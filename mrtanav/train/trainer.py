@@ -18,6 +18,7 @@ from mrtanav.train.config import TrainConfig
 from mrtanav.train.ppo import compute_gae, iterations_for, learning_rate, ppo_update
 from mrtanav.train.rollout import EpisodeStats, RolloutBuffer, collect
 from mrtanav.utils.config import to_dict
+from mrtanav.utils.memory import check_fits, rollout_bytes
 from mrtanav.utils.state import generator_state
 from mrtanav.utils.tensorfile import TensorFileError
 
@@ -65,6 +66,10 @@ class Trainer:
         self.device = resolve_device(cfg.run.device)
         groups = cfg.groups()
         scenario = groups[0][0]
+        need = sum(rollout_bytes(cfg.ppo.rollout_steps, b, s.n_robots, s.G, s.observation.q, s.lidar.beams)
+                   for s, b in groups)
+        check_fits(need, f"ppo.rollout_steps {cfg.ppo.rollout_steps} with env.num_envs {cfg.env.num_envs}",
+                   "the rollout buffer holds every observation of an iteration")
         seed = cfg.run.seed
         self.method = cfg.method_object()
         self.task = self.method.task(cfg)
