@@ -136,6 +136,8 @@ BAD_UTF8 = b"name: \xff\xfe\xfa broken\nenv: {num_envs: 1}\n"
 BAD_YAML = "env: {scenario: paper, num_envs: [1\nppo: {lr: 0.1\n"
 PY_TAG = "!!python/object:collections.OrderedDict {}\n"
 DUP_KEY = TRAIN_YAML + "ppo: {epochs: 2}\n"  # 'ppo' appears twice at the top level
+# "billion laughs": nine levels of aliases, each ten times the previous (10^9 strings if expanded)
+BOMB = "a0: &a0 [lol]\n" + "".join(f"a{i}: &a{i} [{', '.join([f'*a{i - 1}'] * 10)}]\n" for i in range(1, 10))
 
 CLI_CASES = [
     # --------------------------------------------------------------- train: the config file itself
@@ -148,6 +150,7 @@ CLI_CASES = [
     train_text("train-config-invalid-yaml", BAD_YAML),
     train_text("train-config-python-tag", PY_TAG),
     train_text("train-config-duplicate-top-key", DUP_KEY, "ppo"),
+    train_text("train-config-alias-bomb", BOMB, "aliases"),
     train_text("train-config-top-level-list", "- env\n- ppo\n"),
     train_text("train-config-top-level-scalar", "42\n"),
     # --------------------------------------------------------------- train: keys and values

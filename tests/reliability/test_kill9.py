@@ -52,7 +52,7 @@ def test_kill9_campaign_resumes_bitwise(tmp_path):
     out = tmp_path / "killed"
     rng = random.Random(3)
     kills, inside_write, last_iteration = 0, False, 0
-    for attempt in range(12):
+    for _attempt in range(12):
         slow = not inside_write and kills >= 1  # the second kill targets a checkpoint write
         proc = _launch(cfg, out, slow)
         t0 = time.perf_counter()
