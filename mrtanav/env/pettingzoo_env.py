@@ -61,14 +61,14 @@ class MRTAParallelEnv(ParallelEnv):
         if not isinstance(actions, dict):
             raise ValueError(f"actions must be a dict {{agent: [linear, angular]}} for the live agents {self.agents}, "
                              f"got {type(actions).__name__}")
-        missing = [a for a in self.agents if a not in actions]
-        if missing:  # never a silent default: class 0 is full reverse with a full turn
-            raise ValueError(f"no action for live agent(s) {missing}; every live agent acts each step "
-                             f"(live agents: {self.agents})")
         unknown = set(actions) - set(self.agents)
         if unknown:
             raise ValueError(f"actions given for agents that are not live: {sorted(unknown)}; "
                              f"live agents: {self.agents}")
+        missing = [a for a in self.agents if a not in actions]
+        if missing:  # never a silent default: class 0 is full reverse with a full turn
+            raise ValueError(f"no action for live agent(s) {missing}; every live agent acts each step "
+                             f"(live agents: {self.agents})")
         batch = np.zeros((1, self.cfg.n_robots, 2), dtype=np.int64)
         for agent, act in actions.items():
             try:

@@ -40,6 +40,13 @@ ASSIGNMENT_TEXT = {"index": "robot i -> goal i (index; the paper does not say ho
                    "minmax": "by minimum largest distance (minmax, Eq. 2)", "greedy": "greedily, cheapest pair first"}
 
 
+def _shipped_files() -> dict[str, tuple[Path, str]]:
+    """The shipped learned policies by name: their file and the config that trains one."""
+    from mrtanav.pretrained import ANY_N_POLICY_FILE, POLICY_FILE
+
+    return {"pretrained": (POLICY_FILE, "fast"), "any-n": (ANY_N_POLICY_FILE, "any-n")}
+
+
 def policy_names() -> list[str]:
     return sorted(BUILTIN)
 
@@ -110,24 +117,15 @@ def make_policy(spec: str, scenario: ScenarioConfig, seed: int = 0, device: str 
         return RandomPolicy(K, seed=seed, device=device), BUILTIN["random"]
     if spec == "nearest-goal":
         return NearestGoalPolicy(K, heading_norm=scenario.observation.heading_norm), BUILTIN["nearest-goal"]
-    if spec == "pretrained":
-        from mrtanav.pretrained import POLICY_FILE
-
-        if not POLICY_FILE.exists():
-            raise ValueError(f"no shipped policy at {POLICY_FILE}; train one (`mrtanav train fast ...`) "
+    shipped = _shipped_files()
+    if spec in shipped:
+        file, config = shipped[spec]
+        if not file.exists():
+            raise ValueError(f"no shipped {spec} policy at {file}; train one (`mrtanav train {config} ...`) "
                              "and pass its policy.safetensors")
-        policy, _ = make_policy(str(POLICY_FILE), scenario, seed, device, baselines)
-        policy.name = "pretrained"
-        return policy, BUILTIN["pretrained"]
-    if spec == "any-n":
-        from mrtanav.pretrained import ANY_N_POLICY_FILE
-
-        if not ANY_N_POLICY_FILE.exists():
-            raise ValueError(f"no shipped any-N policy at {ANY_N_POLICY_FILE}; train one (`mrtanav train any-n ...`) "
-                             "and pass its policy.safetensors")
-        policy, _ = make_policy(str(ANY_N_POLICY_FILE), scenario, seed, device, baselines)
-        policy.name = "any-n"
-        return policy, BUILTIN["any-n"]
+        policy, _ = make_policy(str(file), scenario, seed, device, baselines)
+        policy.name = spec
+        return policy, BUILTIN[spec]
     path = Path(spec)
     if not path.exists():
         raise ValueError(f"--policy {spec!r} is neither a built-in name {policy_names()} nor an existing file")
