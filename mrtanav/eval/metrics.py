@@ -80,6 +80,17 @@ def _straight(log: EpisodeLog, ctx: MetricContext) -> np.ndarray:
     return np.maximum(centre - ctx.goal_radius, 0.0)
 
 
+def _extra_literal(kind: str):
+    """The paper's literal extra time / distance: against the straight line to the goal's centre,
+    |g - p| (ours subtract the goal radius: the episode counts a goal reached at its disc)."""
+    def per_episode(log: EpisodeLog, ctx: MetricContext):
+        r = log.reached
+        centre = np.linalg.norm(log.reached_goal_xy() - log.start[..., :2], axis=-1)
+        extra = (log.arrival_time_s - centre / ctx.v_max) if kind == "time" else (log.distance_m - centre)
+        return np.where(r, extra, 0.0).sum(1), r.sum(1).astype(np.float64)
+    return per_episode
+
+
 def _success(log: EpisodeLog, ctx: MetricContext):
     return log.reached.astype(np.float64).sum(1), np.ones(log.n_episodes) * log.n_robots
 
@@ -144,6 +155,10 @@ for _m in (  # in table order
            doc="arrival time minus straight-line time at v_max, per robot that reached a goal"),
     Metric("extra_distance_m", "extra dist.", "m", _extra_distance, figure=True, quick=False,
            doc="path length minus the straight-line reference, per robot that reached a goal"),
+    Metric("extra_time_paper_s", "extra time (paper's def.)", "s", _extra_literal("time"), quick=False,
+           doc="as extra_time_s, against |goal - start| / v_max: the paper's literal definition"),
+    Metric("extra_distance_paper_m", "extra dist. (paper's def.)", "m", _extra_literal("distance"), quick=False,
+           doc="as extra_distance_m, against |goal - start|: the paper's literal definition"),
     Metric("average_speed_ratio", "avg speed / v_max", "", _speed, figure=True, quick=False,
            doc="path length / arrival time / v_max, per robot that reached a goal"),
     Metric("makespan_s", "makespan", "s", _makespan, quick=False,

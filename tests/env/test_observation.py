@@ -60,3 +60,27 @@ def test_single_robot_has_empty_other_view():
     assert obs["o_o"].shape == (3, 1, 0, 5, 2, 1)
     _, r, _, _, info = env.step(torch.full((3, 1, 2), 8))
     assert torch.all(info["reward_terms"]["r_o"] == 0)
+
+
+def test_parked_robot_frames_collapse_to_its_current_view(make_env):
+    """Pins a deliberate deviation (docs/fidelity.md, "parking"): after a robot parks, the others
+    keep seeing its goal frames computed from its (fixed) pose, so within q steps all q frames of
+    it in their o_o are copies of its current view; the authors froze the frames from before."""
+    from tests.conftest import idx_for
+
+    env = make_env([(0.0, 0.0, 0.0), (-1.0, 1.2, 0.0)], [(0.35, 0.0), (-1.5, -1.2)], lidar_noise_std=0.0)
+    go, spin = torch.tensor([[[16, idx_for(0.0)], [idx_for(0.0), 16]]]), torch.tensor([[[8, 8], [8, 16]]])
+    obs = None
+    for _ in range(10):  # robot 0 drives into its goal disc; robot 1 turns on the spot
+        obs, _, _, _, info = env.step(go)
+        if bool(info["reached"][0, 0]):
+            break
+    assert bool(info["reached"][0, 0]) and not bool(info["reached"][0, 1])
+    approach = obs["o_o"][0, 1, 0].clone()  # robot 1's view of robot 0: (q, 2, G), newest last
+    assert not torch.equal(approach[0], approach[-1])  # the frames still show the approach
+    for _ in range(5):  # q = 5 more steps
+        obs, _, _, _, info = env.step(spin)
+    view = obs["o_o"][0, 1, 0]
+    assert all(torch.equal(view[k], view[-1]) for k in range(5))
+    d = math.hypot(env.sim.poses[0, 0, 0].item() - 0.35, env.sim.poses[0, 0, 1].item())
+    assert view[-1, 0, 0].item() == pytest.approx(d / D, abs=1e-6) and d < 0.2

@@ -15,6 +15,10 @@ EXPECTED = {
     "success_rate": 3 / 10,
     "extra_time_s": (1 + 2 + 0) / 3,
     "extra_distance_m": (0.5 + 0.2 + 0.1) / 3,
+    # the paper's literal reference is the goal's centre, 1.2 m (4.8 s at v_max): a robot stopping at
+    # the disc's edge can come out negative
+    "extra_time_paper_s": ((5 - 4.8) + (6 - 4.8) + (4 - 4.8)) / 3,
+    "extra_distance_paper_m": ((1.5 - 1.2) + (1.2 - 1.2) + (1.1 - 1.2)) / 3,
     "average_speed_ratio": (1.2 + 0.8 + 1.1) / 3,
     "collision_pct": 60.0, "category_a_pct": 20.0, "category_b_pct": 20.0, "category_c_pct": 20.0,
     "timeout_pct": 20.0,
