@@ -63,6 +63,9 @@ def _eval(args: argparse.Namespace) -> int:
     results = evaluate(args.policy, args.scenario, args.sim_hours, args.out, num_envs=args.envs, seed=args.seed,
                        device=device, progress=not args.quiet, baselines=baselines, overwrite=args.overwrite)
     print(markdown_table([results], with_paper=args.scenario == "paper-test"))
+    if results.get("success_rate", 1.0) < 0.5 and results.get("tai") is not None:
+        print(f"mrtanav: warning: success is {100 * results['success_rate']:.1f}%; TAI (Eq. 14) counts only "
+              "Category B and must be read with it", file=sys.stderr)
     note = " (interrupted: partial results)" if results["interrupted"] else ""
     print(f"{results['episodes']} episodes, {results['sim_seconds'] / 3600:.2f} simulated h in "
           f"{results['wall_s']:.1f} s{note}; results, episode log, figures and report.html in {args.out}")
@@ -174,7 +177,9 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--quiet", action="store_true", help="no progress bar")
     t.add_argument("--eval-every", type=_int_at_least("--eval-every", 0), default=0,
                    help="quick evaluation every K iterations into quick_eval.csv (0 = off)")
-    t.add_argument("--eval-scenario", type=_scenario_arg, default="paper-test")
+    t.add_argument("--eval-scenario", type=_scenario_arg, default="paper-random-goals",
+                   help="validation scenario of the quick evaluations (test-only scenarios are refused; "
+                        "docs/splits.md)")
     t.add_argument("--eval-hours", type=_hours_for("--eval-hours"), default=0.25,
                    help="simulated hours per quick evaluation")
     t.set_defaults(func=_train)

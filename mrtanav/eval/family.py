@@ -110,8 +110,10 @@ def _cell(r: dict, key: str, scale: float, unit: str) -> str:
     ci = r.get(f"{key}_ci95")
     digits = 3 if key == "tai" else (1 if scale == 100.0 or key == "makespan_s" else 2)
     txt = f"{v * scale:.{digits}f}{unit}"
-    if ci and all(np.isfinite(ci)):
+    if ci and all(c is not None and np.isfinite(c) for c in ci):
         txt += f" [{ci[0] * scale:.{digits}f}, {ci[1] * scale:.{digits}f}]"
+    if key == "tai" and float(r.get("success_rate", 1.0)) < 0.5:
+        txt += " (success < 50%: misleads)"
     return txt
 
 

@@ -2,7 +2,8 @@
 
 ``QuickEval`` is a callback for ``mrtanav.train.run.train(on_iteration=...)``: every ``every``
 iterations it runs the test protocol (argmax actions) for ``sim_hours`` on ``scenario`` with the
-current policy and appends a row to ``quick_eval.csv`` in the run folder. It only needs the
+current policy (a validation setting: a test-only scenario or a non-validation seed is refused,
+``mrtanav.eval.splits``) and appends a row to ``quick_eval.csv`` in the run folder. It only needs the
 trainer's ``policy`` and ``counters``, never the trainer itself.
 """
 
@@ -15,6 +16,7 @@ from typing import Any
 from mrtanav.env.config import load_scenario
 from mrtanav.eval.metrics import METRICS, compute_metrics
 from mrtanav.eval.protocol import run_protocol
+from mrtanav.eval.splits import check_validation
 from mrtanav.policies.inference import training_forward
 from mrtanav.utils.files import atomic_write
 
@@ -26,11 +28,12 @@ def fields() -> tuple[str, ...]:
 
 
 class QuickEval:
-    def __init__(self, out: str | Path, every: int, scenario: str = "paper-test", sim_hours: float = 0.25,
+    def __init__(self, out: str | Path, every: int, scenario: str = "paper-random-goals", sim_hours: float = 0.25,
                  num_envs: int = 32, seed: int = 12345):
         self.path = Path(out) / "quick_eval.csv"
         self.every, self.sim_hours, self.num_envs, self.seed = every, sim_hours, num_envs, seed
         self.scenario = load_scenario(scenario)
+        check_validation(self.scenario.name, seed, "train --eval-every")  # never a test setting
         self.fields = fields()
 
     def begin(self, start_iteration: int) -> None:

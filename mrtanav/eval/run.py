@@ -21,6 +21,7 @@ from mrtanav.eval.log import EpisodeLog, read_episode_csv
 from mrtanav.eval.metrics import METRICS, compute_metrics
 from mrtanav.eval.protocol import ProtocolResult, run_protocol
 from mrtanav.eval.report import write_report
+from mrtanav.eval.splits import split_of
 from mrtanav.policies.base import Policy
 from mrtanav.policies.registry import BaselineConfig, make_policy
 from mrtanav.utils.files import check_out_folder, write_json, write_text
@@ -49,7 +50,8 @@ def summarize(res: ProtocolResult, scenario: ScenarioConfig, method: str, n_goal
     """results.json content: metadata, every metric and its 95% CI."""
     metrics = compute_metrics(res.log, scenario.robot.v_max, n_goals_input, n_boot=n_boot, seed=seed,
                               goal_radius=scenario.task.goal_radius)
-    return {"method": method, "scenario": scenario.name, "episodes": res.log.n_episodes,
+    return {"method": method, "scenario": scenario.name, "split": split_of(scenario.name, seed),
+            "episodes": res.log.n_episodes,
             "sim_seconds": res.sim_seconds, "n_goals_input": n_goals_input, "n_goals": scenario.G,
             "n_robots": scenario.n_robots, "num_envs": res.num_envs, "seed": seed, "wall_s": res.wall_s,
             "steps_per_env": res.steps, "v_max": scenario.robot.v_max, "interrupted": res.interrupted, **metrics}
@@ -177,6 +179,16 @@ def _finish(res: ProtocolResult, policy: Policy, about: str, policy_spec: str | 
     return results
 
 
+def tai_note(success: float | None) -> str:
+    """What a TAI figure must be read with: Eq. 14 counts only Category B, so it stays near 1 for a
+    policy that mostly crashes into walls or times out. The success rate goes next to it, with a
+    warning below 50%."""
+    if success is None or not math.isfinite(success):
+        return ""
+    warn = "; **success < 50%: TAI alone misleads**" if success < 0.5 else ""
+    return f" (at {100 * success:.3g}% success{warn})"
+
+
 def markdown_table(results: list[dict], with_paper: bool = False) -> str:
     rows = list(results)
     if with_paper:
@@ -196,6 +208,8 @@ def markdown_table(results: list[dict], with_paper: bool = False) -> str:
             ci = r.get(f"{key}_ci95")
             if ci and all(c is not None and math.isfinite(c) for c in ci) and key != "episodes":
                 text += f" [{ci[0] * scale:.3g}, {ci[1] * scale:.3g}]"
+            if key == "tai":
+                text += tai_note(r.get("success_rate"))
             cells.append(text)
         lines.append(f"| {r.get('method')} | " + " | ".join(cells) + " |")
     return "\n".join(lines)

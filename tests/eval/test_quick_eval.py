@@ -19,11 +19,11 @@ def _trainer(it):
 
 
 def test_rows_equal_a_direct_evaluation_and_trim_on_resume(tmp_path):
-    q = QuickEval(tmp_path, every=2, scenario="paper-test", sim_hours=0.02, num_envs=4, seed=7)
+    q = QuickEval(tmp_path, every=2, scenario="paper-random-goals", sim_hours=0.02, num_envs=4, seed=100)
     assert q(_trainer(1), {}) is None  # not an evaluation iteration
     row = q(_trainer(2), {})
     q(_trainer(4), {})
-    direct = evaluate(NearestGoalPolicy(17), "paper-test", 0.02, None, num_envs=4, seed=7)
+    direct = evaluate(NearestGoalPolicy(17), "paper-random-goals", 0.02, None, num_envs=4, seed=100)
     assert row["episodes"] == direct["episodes"] > 0
     assert row["success_rate"] == pytest.approx(direct["success_rate"], abs=1e-5)
     assert row["collision_pct"] == pytest.approx(direct["collision_pct"], abs=1e-5)
@@ -32,9 +32,20 @@ def test_rows_equal_a_direct_evaluation_and_trim_on_resume(tmp_path):
         rows = list(reader)
     assert tuple(reader.fieldnames) == fields() and [int(r["iteration"]) for r in rows] == [2, 4]
     assert int(rows[0]["robot_steps"]) == 200 and float(rows[1]["wall_time_s"]) == 6.0
-    resumed = QuickEval(tmp_path, every=2, scenario="paper-test")
+    resumed = QuickEval(tmp_path, every=2, scenario="paper-random-goals")
     with open(tmp_path / "quick_eval.csv", newline="") as fh:  # nothing is touched before begin()
         assert [int(r["iteration"]) for r in csv.DictReader(fh)] == [2, 4]
     resumed.begin(3)  # train() calls it once the folder is checked: resumed from iteration 3
     with open(tmp_path / "quick_eval.csv", newline="") as fh:
         assert [int(r["iteration"]) for r in csv.DictReader(fh)] == [2]
+
+
+def test_quick_evaluations_refuse_test_settings(tmp_path):
+    """Quick evaluations steer training (and model selection): never on a test-only scenario or a
+    test seed (mrtanav/eval/splits.yaml)."""
+    with pytest.raises(ValueError, match="'paper-test': it is a test-only scenario of the 'paper' family"):
+        QuickEval(tmp_path, every=2, scenario="paper-test")
+    with pytest.raises(ValueError, match=r"must use a validation seed .*not 1 \(a test seed\)"):
+        QuickEval(tmp_path, every=2, scenario="dense-4", seed=1)
+    QuickEval(tmp_path, every=2, scenario="dense-4", seed=101)  # a validation seed of a trained family
+    assert not (tmp_path / "quick_eval.csv").exists()

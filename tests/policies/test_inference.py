@@ -122,7 +122,7 @@ def test_training_checkpoint_and_quick_evals_are_unchanged(tmp_path):
     rows = {}
     for enabled in (False, True):
         out = tmp_path / str(enabled)
-        quick = QuickEval(out, every=1, scenario="paper-test", sim_hours=0.01, num_envs=2, seed=1)
+        quick = QuickEval(out, every=1, scenario="paper-random-goals", sim_hours=0.01, num_envs=2, seed=101)
         with fast(enabled):
             train(cfg, out, quiet=True, tensorboard=False, on_iteration=quick)
         with open(out / "quick_eval.csv", newline="") as fh:
