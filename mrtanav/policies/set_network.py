@@ -10,7 +10,10 @@ observe of that goal, so one set of weights runs for every N and G (model card:
   cos(pi h_k^q), sin(pi h_k^q), log(d_k^q + 0.05)], 2q + 3 values (h is heading / pi);
 * the other robots' view of goal k: u_jk = ReLU(W_u [x_jk, x_k] + b_u) for every other robot j
   (x_jk: robot j's frames of goal k, from o_o), pooled over j by max and mean (zeros for N = 1);
-* goal token t_k = ReLU(W_t [x_k, max_j u_jk, mean_j u_jk] + b_t);
+* who holds or is closer to goal k (current frame, distances normalised): o_k = [min_j d_jk,
+  1[min_j d_jk < r_occ], d_k - min_j d_jk] (r_occ = 0.25 / 3.5355: a robot parked on the goal;
+  zeros for N = 1);
+* goal token t_k = ReLU(W_t [x_k, o_k, max_j u_jk, mean_j u_jk] + b_t);
 * one self-attention block over the goal tokens (single head, residual):
   t'_k = t_k + W_o sum_l softmax_l(<W_q t_k, W_k t_l> / sqrt(d)) W_v t_l,
   t''_k = t'_k + W_2 ReLU(W_1 t'_k + b_1) + b_2;
@@ -50,6 +53,8 @@ from mrtanav.policies.networks import (
     paired_conv_laser,
 )
 from mrtanav.utils.config import spec
+
+OCCUPIED = 0.25 / 3.5355  # normalised distance under which another robot holds a goal (radius 0.2 m + margin)
 
 
 @dataclass(frozen=True)
@@ -91,7 +96,7 @@ class SetActorCritic(nn.Module):
         shapes = {  # name: (in, out, gain, bias); stored as (2, in, out) and (2, 1, out)
             "conv1": (q * CONV1_K, CONV_CH, relu_gain, True), "conv2": (CONV_CH * CONV2_K, CONV_CH, relu_gain, True),
             "laser_fc": (CONV_CH * self.L2, lw, relu_gain, True),
-            "pair_fc": (2 * f, d, relu_gain, True), "token_fc": (f + 2 * d, d, relu_gain, True),
+            "pair_fc": (2 * f, d, relu_gain, True), "token_fc": (f + 3 + 2 * d, d, relu_gain, True),
             "att_q": (d, d, lin_gain, False), "att_k": (d, d, lin_gain, False), "att_v": (d, d, lin_gain, False),
             "att_o": (d, d, lin_gain, False), "ff1": (d, 2 * d, relu_gain, True), "ff2": (2 * d, d, lin_gain, True),
             "query_fc": (lw + 3, d, lin_gain, False), "pool_k": (d, d, lin_gain, False),
@@ -137,9 +142,13 @@ class SetActorCritic(nn.Module):
             pair = torch.cat((y, x.unsqueeze(1).expand_as(y)), -1)
             u = F.relu(self._lin("pair_fc", pair.unsqueeze(0).expand(s, *pair.shape), nets))  # (S, M, N-1, G, d)
             pooled = torch.cat((u.amax(2), u.mean(2)), -1)
+            nearest = obs["o_o"][:, :, -1, 0, :].amin(1)  # (M, G): the closest other robot's distance
+            mine = o_e[:, -1, 0, :]
+            held = torch.stack((nearest, (nearest < OCCUPIED).to(x.dtype), mine - nearest), -1)  # (M, G, 3)
         else:
             pooled = x.new_zeros(s, m, g, 2 * self.cfg.width)
-        xs = x.unsqueeze(0).expand(s, *x.shape)
+            held = x.new_zeros(m, g, 3)
+        xs = torch.cat((x, held), -1).unsqueeze(0).expand(s, m, g, x.shape[-1] + 3)
         t = F.relu(self._lin("token_fc", torch.cat((xs, pooled), -1), nets))  # (S, M, G, d)
         t = t + self._lin("att_o", self._attend(self._lin("att_q", t, nets), self._lin("att_k", t, nets),
                                                  self._lin("att_v", t, nets)), nets)
