@@ -42,6 +42,8 @@ def prepare(config: str | Path | dict | TrainConfig, out: str | Path, steps: int
         if ckpt_path.exists():
             raise TrainError(f"{out} already holds a training run (its checkpoint: {ckpt_path}); pass --resume to "
                              "continue it, or choose another --out")
+        if (out / "policy.safetensors").exists():  # a finished run whose checkpoint is gone: never delete it
+            raise TrainError(f"{out} holds a trained policy ({out / 'policy.safetensors'}); choose another --out")
         return given, None  # a folder without a checkpoint has nothing to resume: it is (re)started
     if not ckpt_path.exists():
         raise TrainError(f"--resume: no checkpoint at {ckpt_path} (no run, or one stopped before its first "
@@ -78,7 +80,7 @@ def train(config: str | Path | dict | TrainConfig, out: str | Path, steps: int |
 
 
 # what a run writes into its folder (a restart before the first checkpoint replaces these)
-RUN_FILES = ("progress.csv", "quick_eval.csv", "config.yaml", "policy.safetensors")
+RUN_FILES = ("progress.csv", "quick_eval.csv", "config.yaml")
 
 
 def _train_locked(config, out: Path, steps, seed, device, resume, quiet, tensorboard, on_iteration,  # noqa: ANN001

@@ -101,3 +101,15 @@ def test_unusable_out_is_refused_before_anything_runs(tmp_path, capsys, kind):
     assert main(["train", _cfg(tmp_path), "--out", str(target), "--quiet"]) == 2
     err = capsys.readouterr().err
     assert "--out" in err and "Traceback" not in err and time.perf_counter() - t0 < 30
+
+
+def test_a_trained_policy_is_never_replaced(tmp_path, capsys):
+    """A folder whose checkpoint was deleted but whose policy remains is refused, not restarted."""
+    out = tmp_path / "run"
+    cfg = _cfg(tmp_path)
+    assert main(["train", cfg, "--out", str(out), "--quiet", "--steps", "32"]) == 0
+    (out / "checkpoint.safetensors").unlink()
+    before = (out / "policy.safetensors").read_bytes()
+    assert main(["train", cfg, "--out", str(out), "--quiet"]) == 2
+    assert "holds a trained policy" in capsys.readouterr().err
+    assert (out / "policy.safetensors").read_bytes() == before
