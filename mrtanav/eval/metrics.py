@@ -185,6 +185,29 @@ def _ratio(num: np.ndarray, den: np.ndarray) -> np.ndarray:
         return np.where(den > 0, num / np.where(den > 0, den, 1.0), np.nan)
 
 
+def sequence_ids(log: EpisodeLog) -> np.ndarray:
+    """Goal sequence (E,) of every episode: the episodes of one world that repeat one goal set
+    (the E_g rule, Sec. 5.1) form a sequence; numbered in the order of their first episode in the
+    log, so with no repeats sequence e is episode e. Repeats of a failing goal set are strongly
+    correlated, so the bootstrap resamples sequences, not episodes. (A new draw of the very same
+    goal set right after the old one is merged with it: a slightly wider interval, never a
+    narrower one.)"""
+    E = log.n_episodes
+    order = np.lexsort((log.start_step, log.env))
+    raw = np.empty(E, np.int64)
+    c, prev = -1, None
+    for i in order:
+        key = (int(log.env[i]), log.goals[i].tobytes())
+        if key != prev:
+            c += 1
+        raw[i], prev = c, key
+    first = np.full(c + 1, E, np.int64)
+    np.minimum.at(first, raw, np.arange(E))
+    rank = np.empty(c + 1, np.int64)
+    rank[np.argsort(first, kind="stable")] = np.arange(c + 1)
+    return rank[raw]
+
+
 def compute_metrics(log: EpisodeLog, v_max: float, n_goals_input: int, n_boot: int = 2000, seed: int = 0,
                     goal_radius: float = 0.2) -> dict[str, float | list[float]]:
     """Every registered metric and its ``<name>_ci95`` interval (see module doc). ``v_max`` in m/s."""
@@ -196,11 +219,14 @@ def compute_metrics(log: EpisodeLog, v_max: float, n_goals_input: int, n_boot: i
         return out
     ctx = MetricContext(v_max, goal_radius, n_goals_input, log.n_goals)
     rng = np.random.default_rng(seed)
-    weights = rng.multinomial(E, np.full(E, 1.0 / E), size=n_boot).astype(np.float64)  # (R, E)
+    seq = sequence_ids(log)
+    C = int(seq.max()) + 1
+    weights = rng.multinomial(C, np.full(C, 1.0 / C), size=n_boot).astype(np.float64)  # (R, C)
     for name, metric in METRICS.items():
         num, den = metric.per_episode(log, ctx)
         point = _ratio(np.array(num.sum()), np.array(den.sum()))
-        boot = _ratio(weights @ num, weights @ den)
+        num_c, den_c = np.bincount(seq, num, C), np.bincount(seq, den, C)  # sums per goal sequence
+        boot = _ratio(weights @ num_c, weights @ den_c)
         if metric.finish is not None:
             point, boot = metric.finish(point, ctx), metric.finish(boot, ctx)
         point = float(point)

@@ -71,3 +71,24 @@ def test_empty_log_gives_nan():
                          "paths": [], "terms": []})
     m = compute_metrics(empty, 0.25, 2)
     assert all(math.isnan(m[k]) for k in METRICS)
+
+
+def test_bootstrap_resamples_goal_sequences():
+    """Repeats of one goal set (the E_g rule) form one sequence: the bootstrap draws sequences, so
+    six correlated repeats do not count as six independent episodes."""
+    from dataclasses import replace
+
+    from mrtanav.eval.metrics import sequence_ids
+
+    log = synthetic_log()
+    assert sequence_ids(log).tolist() == [0, 1, 2, 3, 4]  # five worlds, one episode each
+    # world 0 plays episodes 0-2 on one goal set, then new goals; world 1 plays 3-4 on one set
+    goals = log.goals.copy()
+    goals[2] += 0.5
+    rep = replace(log, env=np.array([0, 0, 0, 1, 1]), start_step=np.array([0, 30, 70, 0, 50]), goals=goals)
+    assert sequence_ids(rep).tolist() == [0, 0, 1, 2, 2]
+    lone = compute_metrics(log, v_max=0.25, n_goals_input=2, n_boot=2000, seed=0)
+    grouped = compute_metrics(rep, v_max=0.25, n_goals_input=2, n_boot=2000, seed=0)
+    assert grouped["success_rate"] == lone["success_rate"]  # the point estimate is unchanged
+    width = lambda m: m["success_rate_ci95"][1] - m["success_rate_ci95"][0]  # noqa: E731
+    assert width(grouped) > width(lone)
