@@ -58,6 +58,9 @@ class RewardConfig:
     r_o_normalized: bool = spec(True)
     d_oth_min: float = spec(0.01, range=(1e-9, 1e3))
     r_o_max: float | None = spec(None, range=(-1e6, 1e6), doc="cap on r_o per step; null = none (paper)")
+    progress_goal: str = spec("nearest", choices=("nearest", "nearest_free"),
+                              doc="goal of r_d's progress: the nearest goal (paper), or the nearest goal no "
+                                  "parked robot holds (any-N recipe; docs/fidelity.md)")
 
 
 @dataclass(frozen=True)

@@ -187,16 +187,25 @@ def load_train_config(config: str | Path | dict | TrainConfig) -> TrainConfig:
             data.setdefault("name", path.stem)
         cfg = from_dict(TrainConfig, data)
     scen = cfg.scenario()  # validate the scenario and overrides now, not at the first step
-    if cfg.resolved_scenario is not None and cfg.resolved_scenario != to_dict(scen):
+    if cfg.resolved_scenario is not None and _filled(cfg.resolved_scenario) != to_dict(scen):
         from mrtanav.train.diff import differences
 
-        diff = differences(cfg.resolved_scenario, to_dict(scen), "resolved_scenario.", ("recorded", "now"))
+        diff = differences(_filled(cfg.resolved_scenario), to_dict(scen), "resolved_scenario.", ("recorded", "now"))
         raise ConfigError(f"env.scenario {cfg.env.scenario!r} no longer resolves to the recorded resolved_scenario: "
                           + "; ".join(diff[:4]))
     _check_mix(cfg, scen)
     if cfg.ppo.microbatch_size > cfg.ppo.minibatch_size:
         cfg = replace(cfg, ppo=replace(cfg.ppo, microbatch_size=cfg.ppo.minibatch_size))
     return cfg
+
+
+def _filled(recorded: dict[str, Any]) -> dict[str, Any]:
+    """A recorded resolved scenario with the keys added to scenarios since it was written set to
+    their defaults (each new key's default keeps the earlier behaviour), so old records still match."""
+    try:
+        return to_dict(from_dict(ScenarioConfig, recorded))
+    except ConfigError as err:
+        raise ConfigError(f"resolved_scenario: {err}") from None
 
 
 def _check_mix(cfg: TrainConfig, main: ScenarioConfig) -> None:
@@ -214,5 +223,5 @@ def _check_mix(cfg: TrainConfig, main: ScenarioConfig) -> None:
         if (scen.observation.q, scen.lidar.beams, scen.task.K) != key:
             raise ConfigError(f"env.mix[{i}]: scenario {scen.name!r} has (q, beams, K) = "
                               f"{(scen.observation.q, scen.lidar.beams, scen.task.K)}; the main scenario has {key}")
-    if cfg.resolved_mix is not None and cfg.resolved_mix != [to_dict(s) for s in mix]:
+    if cfg.resolved_mix is not None and [_filled(r) for r in cfg.resolved_mix] != [to_dict(s) for s in mix]:
         raise ConfigError("env.mix no longer resolves to the recorded resolved_mix (a scenario file changed)")

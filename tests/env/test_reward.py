@@ -7,6 +7,7 @@ import torch
 
 from mrtanav.env.config import RewardConfig
 from mrtanav.env.reward import collision_reward, other_robot_reward, progress_reward, time_reward
+from tests.conftest import idx_for
 
 D = 3.5355
 
@@ -81,3 +82,20 @@ def test_rewards_never_nan_under_random_play():
     for _ in range(200):
         _, r, _, _, info = env.step(torch.randint(0, 17, (16, 3, 2), generator=g))
         assert torch.isfinite(r).all()
+
+
+@pytest.mark.parametrize("progress_goal, sign", [("nearest", 1.0), ("nearest_free", -1.0)])
+def test_progress_toward_the_nearest_free_goal(make_env, progress_goal, sign):
+    """Robot 1 parks on goal 0 at once; robot 0 then drives toward goal 0. The paper's r_d pays that
+    progress (goal 0 is the nearest); ``nearest_free`` measures progress toward goal 1, the nearest
+    goal nobody holds, which robot 0 is leaving: r_d < 0. The step of the switch has no jump."""
+    env = make_env([(0.0, 0.0, 0.0), (0.55, 0.0, math.pi)], [(0.5, 0.0), (-1.0, 0.0)],
+                   reward_progress_goal=progress_goal)
+    stay = idx_for(0.0)
+    _, r1, _, _, info = env.step(torch.tensor([[[16, stay], [stay, stay]]]))
+    assert bool(info["reached"][0, 1])
+    d = 0.052  # v_max x dt: robot 0 moved this far along +x, toward goal 0 and away from goal 1
+    want = sign * 200 * d / (3.5355 * 0.2)
+    assert info["reward_terms"]["r_d"][0, 0].item() == pytest.approx(max(-10.0, min(10.0, want)), rel=1e-3)
+    _, _, _, _, info = env.step(torch.tensor([[[16, stay], [stay, stay]]]))
+    assert info["reward_terms"]["r_d"][0, 0].item() == pytest.approx(max(-10.0, min(10.0, want)), rel=1e-3)

@@ -51,3 +51,18 @@ def test_with_run_overrides_and_validates():
     assert (cfg.run.total_steps, cfg.run.seed) == (1000, 7)
     with pytest.raises(ConfigError, match="run.seed"):
         cfg.with_run(seed=-1)
+
+
+def test_records_written_before_a_scenario_key_existed_still_load():
+    """A run record lacks keys added to scenarios later (e.g. reward.progress_goal); they take their
+    defaults, which keep the earlier behaviour, so old checkpoints and shipped configs still load."""
+    from mrtanav.utils.config import to_dict
+
+    cfg = load_train_config("fast").resolved()
+    data = to_dict(cfg)
+    del data["resolved_scenario"]["reward"]["progress_goal"]
+    assert load_train_config(data).resolved_scenario["reward"] == {
+        k: v for k, v in cfg.resolved_scenario["reward"].items() if k != "progress_goal"}
+    data["resolved_scenario"]["reward"]["w_g"] = 1.0  # a recorded value that differs is still refused
+    with pytest.raises(ConfigError, match="reward.w_g"):
+        load_train_config(data)

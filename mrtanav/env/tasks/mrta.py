@@ -56,6 +56,9 @@ class MRTATask(Task):
         super().__init__(scenario, num_envs, device)
         self.K = scenario.task.K
         self.d_min = torch.zeros(num_envs, self.N, device=device)  # nearest-goal distance before the step
+        self.free_progress = scenario.reward.progress_goal == "nearest_free"
+        if self.free_progress:  # every goal's distance before the step (B, N, G)
+            self.prev_dist = torch.zeros(num_envs, self.N, self.G, device=device)
 
     def spaces(self) -> tuple[spaces.Dict, spaces.Space]:
         return observation_space(self.cfg), action_space(self.cfg)
@@ -80,12 +83,29 @@ class MRTATask(Task):
     def reset(self, env: BatchedEnv, mask: torch.Tensor) -> None:
         dist, _ = obs_mod.goal_polar(env.sim.poses, env.schedule.goals)
         self.d_min = torch.where(mask.unsqueeze(-1), dist.amin(-1), self.d_min)
+        if self.free_progress:
+            self.prev_dist = torch.where(mask.view(-1, 1, 1), dist, self.prev_dist)
+
+    def _progress(self, env: BatchedEnv, rules: StepRules) -> torch.Tensor:
+        """r_d (Eq. 6-7). ``progress_goal: nearest_free``: toward the nearest goal that no parked
+        robot holds, measured on that goal's own distance before and after the step (so a goal
+        taken by another robot changes the target without a jump in the reward)."""
+        cfg = self.cfg.reward
+        if not self.free_progress:
+            return progress_reward(rules.dist.amin(-1), self.d_min, rules.reached, env.dt, cfg)
+        held = torch.nn.functional.one_hot(env.parked_goal.clamp_min(0), self.G).bool()
+        held = (held & (env.parked_goal >= 0).unsqueeze(-1)).any(1)  # (B, G)
+        target = rules.dist.masked_fill(held.unsqueeze(1), float("inf")).argmin(-1, keepdim=True)  # (B, N, 1)
+        d_now = rules.dist.gather(-1, target).squeeze(-1)
+        d_prev = self.prev_dist.gather(-1, target).squeeze(-1)
+        self.prev_dist = rules.dist
+        return progress_reward(d_now, d_prev, rules.reached, env.dt, cfg)
 
     def reward(self, env: BatchedEnv, rules: StepRules, commands: torch.Tensor) -> dict[str, torch.Tensor]:
         cfg = self.cfg
         d_min = rules.dist.amin(-1)
         terms = {
-            "r_d": progress_reward(d_min, self.d_min, rules.reached, env.dt, cfg.reward),
+            "r_d": self._progress(env, rules),
             "r_col": collision_reward(rules.collided, cfg.reward),
             "r_o": other_robot_reward(env.sim.poses, env.schedule.goals, rules.dist, cfg.reward),
             "r_t": time_reward(env.time_s, env.T_max, cfg.reward).unsqueeze(-1).expand(self.B, self.N),
@@ -109,10 +129,13 @@ class MRTATask(Task):
             obs[k][idx] = v
         return obs
 
+    def _state_keys(self) -> tuple[str, ...]:
+        return ("d_min", "prev_dist") if self.free_progress else ("d_min",)
+
     def state_dict(self) -> dict[str, torch.Tensor]:
-        return {"d_min": self.d_min.clone()}
+        return {k: getattr(self, k).clone() for k in self._state_keys()}
 
     def load_state_dict(self, state: dict[str, torch.Tensor]) -> None:
         from mrtanav.utils.state import load_tensors
 
-        load_tensors(self, "task", ("d_min",), state)
+        load_tensors(self, "task", self._state_keys(), state)
