@@ -97,6 +97,7 @@ resolved_scenario:
     r_o_normalized: true
     d_oth_min: 0.01
     r_o_max: null
+    progress_goal: nearest
   observation:
     q: 5
     dist_norm: 3.5355
