@@ -17,6 +17,7 @@ from pathlib import Path
 
 from mrtanav.train.config import load_train_config
 from mrtanav.utils.config import to_dict
+from mrtanav.utils.files import splice_marked
 
 ROOT = Path(__file__).resolve().parent.parent
 CARD = ROOT / "mrtanav" / "pretrained" / "MODEL_CARD.md"
@@ -60,10 +61,7 @@ def render() -> str:
 
 
 def splice(text: str, block: str) -> str:
-    if BEGIN not in text or END not in text:
-        raise SystemExit(f"{CARD}: the markers {BEGIN!r} ... {END!r} are missing")
-    head, rest = text.split(BEGIN, 1)
-    return f"{head}{BEGIN}\n{block}\n{END}{rest.split(END, 1)[1]}"
+    return splice_marked(text, block, BEGIN, END, CARD)
 
 
 def main() -> None:

@@ -92,3 +92,12 @@ def check_out_folder(path: str | Path, what: str = "--out") -> Path:
     except OSError as err:
         raise ValueError(f"{what} {path}: cannot write there ({err.strerror or err})") from None
     return path
+
+
+def splice_marked(text: str, block: str, begin: str, end: str, where: str | Path) -> str:
+    """``text`` with the part between the marker lines ``begin`` and ``end`` replaced by ``block``
+    (generated tables in READMEs and model cards); ``ValueError`` naming ``where`` if a marker is missing."""
+    if begin not in text or end not in text:
+        raise ValueError(f"{where}: the markers {begin!r} ... {end!r} are missing")
+    head, rest = text.split(begin, 1)
+    return f"{head}{begin}\n{block}\n{end}{rest.split(end, 1)[1]}"
