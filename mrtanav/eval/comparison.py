@@ -86,7 +86,7 @@ def evaluate_methods(methods: list[str], scen: ScenarioConfig, sim_hours: float,
             res = run_protocol(policy, scen, sim_hours, num_envs=num_envs, seed=seed, device=device)
             if res.interrupted:
                 raise KeyboardInterrupt
-            r = summarize(res, scen, spec, n_in, seed)
+            r = summarize(res, scen, spec, n_in, seed, policy_spec=spec)
             r["description"] = about
             runs.append(r)
             seed_logs.append(res.log)
@@ -101,7 +101,7 @@ def evaluate_methods(methods: list[str], scen: ScenarioConfig, sim_hours: float,
         spread = {f"{k}_seed_std": float(np.std([r[k] for r in runs])) for k in METRICS if k != "tai"}
         pooled.append({"method": spec, "description": runs[0]["description"], "scenario": scen.name,
                        "seeds": list(seeds), "sim_hours_per_seed": sim_hours, "episodes": pool.n_episodes,
-                       "n_goals_input": runs[0]["n_goals_input"], **metrics, **spread})
+                       "n_goals_input": runs[0]["n_goals_input"], "split": runs[0]["split"], **metrics, **spread})
         logs[spec] = pool
         per_seed[spec] = runs
     return pooled, logs, per_seed

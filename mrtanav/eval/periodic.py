@@ -22,9 +22,10 @@ from mrtanav.utils.files import atomic_write
 
 
 def fields() -> tuple[str, ...]:
-    """quick_eval.csv columns: counters, then every registered metric marked ``quick``."""
+    """quick_eval.csv columns: counters, then every registered metric marked ``quick``, the wall
+    time, and the setting it ran on (the record of which validation runs chose anything)."""
     return ("iteration", "robot_steps", "wall_time_s", "episodes",
-            *(m.name for m in METRICS.values() if m.quick), "eval_wall_s")
+            *(m.name for m in METRICS.values() if m.quick), "eval_wall_s", "scenario", "seed", "sim_hours")
 
 
 class QuickEval:
@@ -75,6 +76,7 @@ class QuickEval:
                             goal_radius=self.scenario.task.goal_radius)
         out = {"iteration": it, "robot_steps": trainer.counters.robot_steps,
                "wall_time_s": round(trainer.counters.wall_time_s, 2), "episodes": res.log.n_episodes,
-               **{k: round(float(m[k]), 5) for k in self.fields[4:-1]}, "eval_wall_s": round(res.wall_s, 2)}
+               **{k: round(float(m[k]), 5) for k in self.fields[4:-4]}, "eval_wall_s": round(res.wall_s, 2),
+               "scenario": self.scenario.name, "seed": self.seed, "sim_hours": self.sim_hours}
         self._write([out], "a")
         return out

@@ -2,11 +2,12 @@
 
 The paper ran one world for 2 h of simulated time on the 43 ``paper-test`` goal pairs, changing
 the goals when every robot reached a unique goal or after E_g = 5 episodes, with deterministic
-(argmax) actions. Here B worlds run in parallel and the duration is shared among them: each world
-runs ``ceil(H x 3600 / (dt x B))`` steps and every episode that *started* within that budget is
-played to its end and counted (episodes starting later are not). Counting by start time keeps
-long episodes (time-outs) from being under-counted, as they would be if the run were simply cut.
-``sim_seconds`` is then the summed duration of the counted episodes.
+(argmax) actions. Here B worlds run in parallel, and their episodes are counted as that one world
+would have played them (:mod:`mrtanav.eval.sequences`): goal sequences (a goal set and its
+repeats) in the order they started, laid end to end; an episode counts if it starts within the
+``sim_hours`` budget on that timeline, and is then played to its end (counting by start time keeps
+long episodes, time-outs, from being under-counted). The result does not depend on B beyond
+sampling noise (tested). ``sim_seconds`` is the summed duration of the counted episodes.
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ import torch
 from mrtanav.env.config import ScenarioConfig
 from mrtanav.env.vec_env import BatchedEnv
 from mrtanav.eval.log import EpisodeLog, world_of
+from mrtanav.eval.sequences import SequenceBook
 from mrtanav.policies.base import Policy
 
 
@@ -60,8 +62,9 @@ def _run(policy: Policy, scenario: ScenarioConfig, sim_hours: float, num_envs: i
     env = make_eval_env(policy, scenario, num_envs, device, seed)
     obs, _ = env.reset(seed=seed)
     B, N = num_envs, env.N
-    budget = max(1, math.ceil(sim_hours * 3600.0 / (env.dt * B)))
-    cap = budget + env.max_steps + 1
+    budget_s = sim_hours * 3600.0
+    budget = max(1, math.ceil(budget_s / (env.dt * B)))  # steps per world if every world played its share
+    cap = budget + (scenario.goals.E_g + 1) * (env.max_steps + 1) + 1  # plus the longest sequence
     # the current episode of each env only (streamed out when it ends): memory does not grow with
     # sim_hours. poses[k, e] = pose after step k of env e's episode (0 = its start)
     length = env.max_steps + 2
@@ -71,6 +74,7 @@ def _run(policy: Policy, scenario: ScenarioConfig, sim_hours: float, num_envs: i
     poses[0] = env.poses.cpu().numpy()
     ep_start = np.zeros(B, np.int64)  # global step at which each env's current episode began
     every = np.arange(B)
+    book = SequenceBook(B, budget_s)
     records: list[dict[str, np.ndarray]] = []
     bar = None
     if progress:
@@ -80,9 +84,9 @@ def _run(policy: Policy, scenario: ScenarioConfig, sim_hours: float, num_envs: i
     t0, step, interrupted = time.perf_counter(), 0, False
     try:
         while True:
-            counting = ep_start < budget  # envs whose current episode counts
-            if step >= budget and not counting.any():
-                break
+            elapsed = (step - ep_start) * env.dt
+            if step > 0 and (book.starts_lower_bound(elapsed) >= budget_s).all():
+                break  # no world's current (or later) episode can start within the budget
             if step >= cap:
                 raise RuntimeError("evaluation exceeded its step budget; an episode did not end by T_max")
             actions = policy.act(obs, deterministic=True).to_env()
@@ -96,10 +100,15 @@ def _run(policy: Policy, scenario: ScenarioConfig, sim_hours: float, num_envs: i
                 now[idx] = info["final_poses"].cpu().numpy()
                 poses[k, every] = now
                 ep = {n: v.cpu().numpy() for n, v in info["episode"].items()}
+                fresh_goals = (env.schedule.episodes_with_goals == 0).cpu().numpy()  # a new sequence began
+                bound = book.starts_lower_bound((step - ep_start) * env.dt)  # before booking this step's ends
                 for j, e in enumerate(idx):
-                    if ep_start[e] < budget:
+                    keep = bound[e] < budget_s  # only an episode that may still count is kept
+                    if keep:
                         records.append(_record(ep, j, e, ep_start[e], poses[:k[e] + 1, e], terms[:k[e], e],
                                                term_names))
+                    book.end_episode(int(e), float(ep["time_s"][j]), bool(fresh_goals[e]),
+                                     len(records) - 1 if keep else -1)
                 ep_start[idx] = step
                 poses[0, idx] = env.poses.cpu().numpy()[idx]  # the next episode's path starts at its start pose
             else:
@@ -111,6 +120,7 @@ def _run(policy: Policy, scenario: ScenarioConfig, sim_hours: float, num_envs: i
     finally:
         if bar is not None:
             bar.close()
+    records = [records[i] for i in book.counted()]
     log = _assemble(records, N, env.dt, term_names, world_of(scenario), env.G)
     return ProtocolResult(log, float(log.time_s.sum()), time.perf_counter() - t0, step, B, interrupted)
 

@@ -21,7 +21,7 @@ from mrtanav.eval.log import EpisodeLog, read_episode_csv
 from mrtanav.eval.metrics import METRICS, compute_metrics
 from mrtanav.eval.protocol import ProtocolResult, run_protocol
 from mrtanav.eval.report import write_report
-from mrtanav.eval.splits import split_of
+from mrtanav.eval.splits import split_label, split_of
 from mrtanav.policies.base import Policy
 from mrtanav.policies.registry import BaselineConfig, make_policy
 from mrtanav.utils.files import check_out_folder, write_json, write_text
@@ -46,11 +46,12 @@ def table_columns() -> tuple[tuple[str, str, float], ...]:
 
 
 def summarize(res: ProtocolResult, scenario: ScenarioConfig, method: str, n_goals_input: int, seed: int,
-              n_boot: int = 2000) -> dict:
-    """results.json content: metadata, every metric and its 95% CI."""
+              n_boot: int = 2000, policy_spec: str | None = None) -> dict:
+    """results.json content: metadata, the split (for ``policy_spec``, a ``--policy`` name or file:
+    what the policy saw there, ``eval.splits``), every metric and its 95% CI."""
     metrics = compute_metrics(res.log, scenario.robot.v_max, n_goals_input, n_boot=n_boot, seed=seed,
                               goal_radius=scenario.task.goal_radius)
-    return {"method": method, "scenario": scenario.name, "split": split_of(scenario.name, seed),
+    return {"method": method, "scenario": scenario.name, "split": split_of(scenario.name, seed, policy_spec),
             "episodes": res.log.n_episodes,
             "sim_seconds": res.sim_seconds, "n_goals_input": n_goals_input, "n_goals": scenario.G,
             "n_robots": scenario.n_robots, "num_envs": res.num_envs, "seed": seed, "wall_s": res.wall_s,
@@ -167,12 +168,14 @@ def _evaluate(policy: Policy, about: str, policy_spec: str | Policy, scen: Scena
 
 def _finish(res: ProtocolResult, policy: Policy, about: str, policy_spec: str | Policy, scen: ScenarioConfig,
             sim_hours: float, out: Path | None, num_envs: int, seed: int, n_in: int, method: str | None) -> dict:
-    results = summarize(res, scen, method or policy.name, n_in, seed)
+    results = summarize(res, scen, method or policy.name, n_in, seed,
+                        policy_spec=policy_spec if isinstance(policy_spec, str) else None)
     if out is not None:
         description = {"policy": f"{results['method']}: {about}", "scenario": f"{scen.name}: {scen.description}",
                        "robots / goals": f"{scen.n_robots} / {scen.G}",
-                       "protocol": f"{sim_hours} simulated h over {num_envs} envs; every episode started within "
-                                   "the budget is counted; argmax actions",
+                       "protocol": f"{sim_hours} simulated h over {num_envs} envs, counted as one world's "
+                                   "timeline (goal sequences end to end; every episode started within the "
+                                   "budget is counted); argmax actions",
                        "goals input N_i": str(n_in), "v_max for the metrics": f"{scen.robot.v_max} m/s"}
         training_csv = Path(policy_spec).parent / "progress.csv" if isinstance(policy_spec, str) else None
         write_outputs(Path(out), results, res.log, description, training_csv)
@@ -194,8 +197,9 @@ def markdown_table(results: list[dict], with_paper: bool = False) -> str:
     if with_paper:
         rows += [{"method": k, **v} for k, v in PAPER_TABLE3.items()]
     columns = table_columns()
-    head = "| method | " + " | ".join(label for _, label, _ in columns) + " |"
-    sep = "|---|" + "---:|" * len(columns)
+    with_split = any("split" in r for r in rows)  # what the numbers may be read as (docs/splits.md)
+    head = "| method | " + " | ".join(label for _, label, _ in columns) + " |" + (" split |" if with_split else "")
+    sep = "|---|" + "---:|" * len(columns) + ("---|" if with_split else "")
     lines = [head, sep]
     for r in rows:
         cells = []
@@ -211,6 +215,8 @@ def markdown_table(results: list[dict], with_paper: bool = False) -> str:
             if key == "tai":
                 text += tai_note(r.get("success_rate"))
             cells.append(text)
+        if with_split:
+            cells.append(split_label(r["split"]) if "split" in r else "-")
         lines.append(f"| {r.get('method')} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 

@@ -24,3 +24,21 @@ families:
     train: [nav-train]
     validation: []
     test_only: [stage2, dynamic]
+# What each shipped policy saw while it was developed (its training record in docs/results).
+# trained: the scenarios it trained on. chosen: scenarios whose evaluations chose anything for it
+# (quick evaluations, a stopping point, a recipe change). Its numbers on either are not held out; for
+# `pretrained` and `long` that includes the test-only paper-test, which steered them before this file
+# existed. `long` covers fan-* (it runs Long's policy).
+shipped:
+  pretrained:
+    trained: [paper-random-goals, paper-train]
+    chosen: [paper-test]
+    note: "quick evaluations on paper-test chose the stage-1 stopping point; a paper-test evaluation led to the corner-goal fix (edge_bias)"
+  long:
+    trained: [paper-train, nav-train]
+    chosen: [paper-test]
+    note: "quick evaluations on paper-test chose when to stop each stage"
+  any-n:
+    trained: [paper-train, scale-2, dense-3, scale-4, dense-4, dense-6, scale-8, dense-8]
+    chosen: [dense-4]
+    note: "quick evaluations on dense-4, validation seed 12345 (quick_eval.csv)"

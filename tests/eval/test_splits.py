@@ -2,7 +2,7 @@
 
 from mrtanav.env.config import load_scenario
 from mrtanav.eval.run import evaluate, markdown_table
-from mrtanav.eval.splits import split_of, splits
+from mrtanav.eval.splits import split_label, split_of, splits
 
 
 def test_every_family_scenario_exists_and_seeds_are_disjoint():
@@ -15,15 +15,51 @@ def test_every_family_scenario_exists_and_seeds_are_disjoint():
 
 
 def test_split_labels():
-    assert split_of("paper-test", 2) == {"family": "paper", "split": "test", "training_distribution": False}
+    assert split_of("paper-test", 2) == {"family": "paper", "split": "test", "training_distribution": False,
+                                         "policy_saw": None}
     assert split_of("paper-random-goals", 0)["training_distribution"]  # stage 1 of the shipped policy trained on it
-    assert split_of("scale-32", 1) == {"family": "scale", "split": "test", "training_distribution": False}
+    assert split_of("scale-32", 1) == {"family": "scale", "split": "test", "training_distribution": False,
+                                       "policy_saw": None}
     assert split_of("dense-4", 100)["split"] == "validation" and split_of("random-3", 5)["split"] == "other"
+
+
+def test_what_each_shipped_policy_saw():
+    s = splits()
+    for dev in s.shipped.values():
+        for name in (*dev.trained, *dev.chosen):
+            load_scenario(name)
+    # paper-test steered the shipped 2-robot policy and Long's (quick evaluations, stopping points)
+    assert split_of("paper-test", 0, "pretrained")["policy_saw"] == "development"
+    assert split_of("paper-test", 0, "fan-hungarian")["policy_saw"] == "development"
+    assert split_of("paper-random-goals", 0, "pretrained")["policy_saw"] == "training"
+    # scale-2 is a training distribution of the scale family, but the 2-robot policy never saw it
+    assert split_of("scale-2", 1, "pretrained")["policy_saw"] == "nothing"
+    assert split_of("scale-2", 1, "any-n")["policy_saw"] == "training"
+    assert split_of("paper-test", 0, "hungarian-orca")["policy_saw"] == "nothing"
+    assert split_of("paper-test", 0, "runs/none/policy.safetensors")["policy_saw"] is None
+    assert split_label(split_of("paper-test", 0, "pretrained")) == \
+        "test seeds; scenario used in development (not held out)"
+    assert split_label(split_of("scale-2", 0, "pretrained")) == "test seeds; held out"
+
+
+def test_a_run_folder_tells_what_its_policy_saw(tmp_path):
+    run = tmp_path / "run"
+    run.mkdir()
+    (run / "config.yaml").write_text("env: {scenario: paper-train, num_envs: 2}\n")  # the run's record
+    policy = str(run / "policy.safetensors")
+    assert split_of("paper-train", 0, policy)["policy_saw"] == "training"
+    assert split_of("paper-test", 0, policy)["policy_saw"] == "nothing"  # no quick evaluation ran
+    fields = "iteration,scenario,seed"
+    (run / "quick_eval.csv").write_text(f"{fields}\n1,paper-random-goals,12345\n")
+    assert split_of("paper-random-goals", 1, policy)["policy_saw"] == "development"
+    (run / "quick_eval.csv").write_text(f"{fields}\n1,,\n")  # an older record: unknown
+    assert split_of("paper-random-goals", 1, policy)["policy_saw"] is None
 
 
 def test_results_record_their_split(tmp_path):
     res = evaluate("nearest-goal", "paper-test", 0.01, tmp_path / "ev", num_envs=2, seed=1)
-    assert res["split"] == {"family": "paper", "split": "test", "training_distribution": False}
+    assert res["split"] == {"family": "paper", "split": "test", "training_distribution": False,
+                            "policy_saw": "nothing"}
 
 
 def test_tai_is_shown_with_the_success_rate():

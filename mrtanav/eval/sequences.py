@@ -1,0 +1,75 @@
+"""Goal sequences of B parallel worlds, ordered as the paper's single world would play them.
+
+The paper's protocol (Sec. 5.3) is one world that plays goal *sequences*: a goal set repeated
+until every robot reached a unique goal or E_g episodes were played, then a new set; for 2 h. B
+worlds in parallel would change what is counted if each world simply played its share of the time:
+a world whose share ends in the middle of a sequence cuts its repeats short, so hard goal sets
+weigh less (results then depend on B; measured: `nearest-goal` on `paper-test`, success 68.7%
+[67.0, 70.3] with 8 worlds and 73.7% [72.1, 75.4] with 64 before this).
+
+Here every sequence gets an index when it starts (world e starts sequence e; later ones number on
+in order of start), and the episodes are laid end to end in (sequence, position) order, as one
+world would have played them: an episode counts if its start on that virtual timeline is before
+the budget (the same start-time rule as before, now per sequence). Sequences are i.i.d. draws, so
+the counted set is distributed as in the paper's single world for every B. A world stops adding
+episodes once its current episode cannot start before the budget any more (the lower bound of its
+virtual start only grows), and the protocol ends when no world can.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+class SequenceBook:
+    """Books every finished episode as (sequence, position, duration), and which world is where."""
+
+    def __init__(self, num_envs: int, budget_s: float):
+        self.budget = budget_s
+        self.seq = np.arange(num_envs)  # each world's current sequence
+        self.pos = np.zeros(num_envs, np.int64)  # its current episode's place in that sequence
+        self.done_s = np.zeros(num_envs, np.float64)  # finished episodes' time, per sequence
+        self.next = num_envs
+        self.episodes: list[tuple[int, int, float, int]] = []  # (sequence, position, duration, record or -1)
+
+    def starts_lower_bound(self, elapsed_s: np.ndarray) -> np.ndarray:
+        """Lower bound (B,) of the virtual start of each world's current episode, given the time
+        ``elapsed_s`` (B,) it has run so far (finished sequences count exactly, running ones at least
+        what they have played). It only grows as the worlds play on."""
+        total = self.done_s.copy()
+        np.add.at(total, self.seq, elapsed_s)
+        seq_start = np.cumsum(total) - total
+        return seq_start[self.seq] + self.done_s[self.seq]
+
+    def end_episode(self, env: int, duration_s: float, new_sequence: bool, record: int) -> None:
+        """Book a finished episode of world ``env`` (``record``: its index in the protocol's records,
+        -1 if it was not kept because it cannot count)."""
+        s, p = int(self.seq[env]), int(self.pos[env])
+        self.episodes.append((s, p, float(duration_s), record))
+        self.done_s[s] += duration_s
+        if new_sequence:
+            self.seq[env], self.pos[env] = self.next, 0
+            self.next += 1
+            self.done_s = np.append(self.done_s, 0.0)
+        else:
+            self.pos[env] = p + 1
+
+    def counted(self) -> list[int]:
+        """Record indices of the counted episodes: those whose start on the virtual timeline (every
+        booked episode laid end to end in (sequence, position) order) is before the budget. After an
+        interruption, the timeline stops at the first episode still being played."""
+        if not self.episodes:
+            return []
+        ep = np.array([(s, p, d, r) for s, p, d, r in self.episodes], dtype=np.float64)
+        first_missing = min((int(s), int(p)) for s, p in zip(self.seq, self.pos))
+        order = np.lexsort((ep[:, 1], ep[:, 0]))
+        out, t = [], 0.0
+        for i in order:
+            s, p, d, r = int(ep[i, 0]), int(ep[i, 1]), ep[i, 2], int(ep[i, 3])
+            if t >= self.budget or (s, p) > first_missing:
+                break
+            if r < 0:
+                raise RuntimeError("an episode that counts was not recorded")  # the lower bound rules this out
+            out.append(r)
+            t += d
+        return out
