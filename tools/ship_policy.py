@@ -4,10 +4,12 @@
                                 [--hours 2] [--seeds 0 1 2] [--envs 32]
 
 1. copies the run's ``policy.safetensors`` and ``config.yaml`` into ``mrtanav/pretrained/``;
-2. evaluates it (argmax) on ``paper-test`` and on ``paper-random-goals`` (goals anywhere free, not
-   from the 43 pairs) for ``--hours`` simulated hours per seed, into ``docs/results/eval-*``;
+2. evaluates it (argmax) on every reported setting (``tools/eval_shipped.py``: ``paper-test``,
+   ``paper-random-goals``, the held-out ``scale-2`` and ``stage2``) for ``--hours`` simulated hours
+   per seed, into ``docs/results/eval-*``;
 3. writes ``docs/results/``: the run's ``progress.csv`` and ``quick_eval.csv``, Fig. 4, the
-   time-to-quality figure and ``summary.json``; and ``mrtanav/pretrained/MODEL_CARD.md``.
+   time-to-quality figure and ``summary.json``; then ``tools/results_tables.py --write`` renders the
+   model card's and README's tables from them.
 """
 
 from __future__ import annotations
@@ -26,9 +28,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import torch  # noqa: E402
+from eval_shipped import evaluate_shipped  # noqa: E402  (tools/, next to this script)
 
 from mrtanav.eval import plots  # noqa: E402
-from mrtanav.eval.run import PAPER_TABLE3, evaluate, markdown_table  # noqa: E402
+from mrtanav.eval.run import PAPER_TABLE3  # noqa: E402
 from mrtanav.pretrained import PRETRAINED_DIR  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -71,17 +74,6 @@ def time_to_quality_figure(rows: list[dict], path: Path) -> None:
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
-
-
-def aggregate(runs: list[dict]) -> dict:
-    keys = ("success_rate", "collision_pct", "category_a_pct", "category_b_pct", "category_c_pct", "timeout_pct",
-            "episodes_per_2h", "tai", "extra_time_s", "extra_distance_m", "average_speed_ratio", "makespan_s")
-    out = {"episodes": sum(r["episodes"] for r in runs), "sim_seconds": sum(r["sim_seconds"] for r in runs)}
-    for k in keys:
-        vals = [r[k] for r in runs if r.get(k) is not None]
-        out[k] = float(np.mean(vals)) if vals else None
-        out[f"{k}_per_seed"] = vals
-    return out
 
 
 def main() -> None:
@@ -127,16 +119,7 @@ def main() -> None:
             w = csv.DictWriter(fh, list(qe[0]))
             w.writeheader()
             w.writerows(qe)
-    evals: dict[str, list[dict]] = {"paper-test": [], "paper-random-goals": []}
-    for scen in evals:
-        for s in args.seeds:
-            out = RESULTS / f"eval-{scen}-seed{s}"
-            evals[scen].append(evaluate("pretrained", scen, args.hours, out, num_envs=args.envs, seed=s))
-            (out / "trajectories.npz").unlink()  # keep the repository small: results, episode log, figures
-            if s != args.seeds[0]:
-                shutil.rmtree(out / "figures")
-                (out / "report.html").unlink()
-            print(scen, s, {k: evals[scen][-1][k] for k in ("episodes", "success_rate", "collision_pct", "tai")})
+    evals = evaluate_shipped(args.hours, tuple(args.seeds), args.envs)  # docs/results/eval-*, table.md
     last = list(csv_rows(run / "progress.csv"))[-1]
     summary = {
         "run": str(run), "commit": subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True,
@@ -148,13 +131,9 @@ def main() -> None:
                      "wall_time_s": float(last["wall_time_s"]) + offset["wall_time_s"],
                      "stage1": offset if args.stage1 else None},
         "time_to_paper_level": first_time(qe, PAPER_LEVEL), "time_to_targets": first_time(qe, TARGETS),
-        "paper_test": aggregate(evals["paper-test"]), "random_goals": aggregate(evals["paper-random-goals"]),
-        "targets": {k: f"{op} {v}" for k, (op, v) in TARGETS.items()},
+        **evals, "targets": {k: f"{op} {v}" for k, (op, v) in TARGETS.items()},
     }
     (RESULTS / "summary.json").write_text(json.dumps(summary, indent=2, default=float))
-    (RESULTS / "table.md").write_text(
-        "## paper-test\n\n" + markdown_table(evals["paper-test"], with_paper=True) +
-        "\n\n## paper-random-goals\n\n" + markdown_table(evals["paper-random-goals"]) + "\n")
     print(json.dumps(summary, indent=2, default=float))
     print("PAPER_TABLE3 rows:", list(PAPER_TABLE3))
 

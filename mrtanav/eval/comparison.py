@@ -3,7 +3,7 @@
 Each method runs the test protocol (:func:`~mrtanav.eval.protocol.run_protocol`) for ``sim_hours``
 once per seed (the seed fixes the goal sequence and the sensor noise, so every method sees the
 same goals in the same order); the episodes of all seeds are pooled for the table (95% bootstrap
-CIs over episodes) and the figures, and the per-seed results and their spread (mean +- std over
+CIs over goal sequences) and the figures, and the per-seed results and their spread (mean +- std over
 seeds) are kept in ``summary.json``. Written into ``out``:
 
 * ``table.md``: the Table 3 layout plus success, extra time, extra distance, average speed,
@@ -115,6 +115,6 @@ def _safe(spec: str) -> str:
 def _table_header(scenario: str, hours: float, seeds: tuple[int, ...]) -> str:
     return (f"## {scenario}: {hours:g} simulated h x {len(seeds)} seeds ({', '.join(map(str, seeds))}) per method, "
             f"pooled ({hours * len(seeds):g} h)\n\n"
-            "95% bootstrap CIs over episodes in brackets; `episodes` is the pooled count. "
+            "95% bootstrap CIs (resampling goal sequences) in brackets; `episodes` is the pooled count. "
             "Navigation-only methods see one pre-assigned goal, so their TAI is 0 by Eq. 14; compare their "
             "Category B rate and makespan instead.\n\n")

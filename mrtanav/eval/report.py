@@ -125,7 +125,7 @@ canvas {{ border: 1px solid #ccc; background: #fafafa; }}
 {int(results.get('num_envs', 0))} parallel environments, seed {results.get('seed')}.
 {'<b>Interrupted: partial results.</b>' if results.get('interrupted') else ''}</p>
 <h2>Setting</h2><table>{desc}</table>
-<h2>Results (Table 3 metrics, 95% bootstrap CIs over episodes)</h2>
+<h2>Results (Table 3 metrics, 95% bootstrap CIs over goal sequences)</h2>
 {results_table(results)}
 <h2>Replay</h2>
 <canvas id="replay" width="420" height="420"></canvas><div id="replay-caption"></div>

@@ -35,7 +35,7 @@ shipped:
     chosen: [paper-test]
     note: "quick evaluations on paper-test chose the stage-1 stopping point; a paper-test evaluation led to the corner-goal fix (edge_bias)"
   long:
-    trained: [paper-train, nav-train]
+    trained: [paper-train, nav-train, paper-random-goals]  # nav-train's random starts and goals cover it
     chosen: [paper-test]
     note: "quick evaluations on paper-test chose when to stop each stage"
   any-n:
