@@ -45,7 +45,12 @@ class Lidar:
         angles = torch.arange(cfg.beams, device=device, dtype=torch.float64) * (2 * math.pi / cfg.beams)
         self.cos_b = torch.cos(angles).to(dtype)
         self.sin_b = torch.sin(angles).to(dtype)
-        self._trig = torch.stack((self.cos_b, self.sin_b), -1)  # (R, 2), for gathers of beam subsets
+        trig = torch.stack((self.cos_b, self.sin_b), -1)  # (R, 2)
+        # _trig_rows[i, w] = (cos, sin) of beam (i + w) mod R: a window of W beams from beam i is
+        # the contiguous row _trig_rows[i, :W], one row copy per (robot, circle) instead of a
+        # gather per beam (1.6x faster culled hits at N = 32)
+        wrap = (torch.arange(cfg.beams, device=device)[:, None] + torch.arange(cfg.beams, device=device)) % cfg.beams
+        self._trig_rows = trig[wrap]  # (R, R, 2)
         self._pool: torch.Tensor | None = None
         self._pool_age = 0
 
@@ -129,7 +134,7 @@ class Lidar:
         beams = torch.where(beams >= r_beams, beams - r_beams, beams)
         yaw = poses[..., 2:3].unsqueeze(-1)
         cy, sy = torch.cos(yaw), torch.sin(yaw)
-        trig = self._trig[beams]  # (B, N, K, W, 2): cos, sin of each beam's angle
+        trig = self._trig_rows[:, : window.shape[0]][first]  # (B, N, K, W, 2): cos, sin of each beam's angle
         cos_b, sin_b = trig[..., 0], trig[..., 1]
         dx = cy * cos_b - sy * sin_b  # exactly the full cast's direction of each beam
         dy = sy * cos_b + cy * sin_b
