@@ -88,60 +88,75 @@ class Lidar:
         within ``range_max`` and a circle of radius r at distance d spans only the beams within
         asin(r / d) of its bearing. So: (1) circles whose near surface is beyond ``range_max``,
         padding (r = 0) and circles around the lidar (never seen, as in :func:`ray_circles`) are
-        culled, and the rest are packed into K = the largest count per robot; (2) each kept circle
-        is tested on a window of W beams around its bearing, W = floor(2 max asin(r / d) / dθ) + 3
-        (one spare beam on each side); (3) the hits are min-scattered into ``t``. Every tested
-        (beam, circle) pair uses the arithmetic of :func:`ray_circles`, so each hit below
-        ``range_max`` is bit-identical to the full cast's; beams and circles that are not tested
-        could not hit within range, where both read ``range_max``. Cost: B N K W tests.
+        culled, and the P kept (robot, circle) pairs of the whole batch are listed flat; (2) each
+        pair is tested on a window of W beams around its bearing, W = floor(2 asin(r / d) / dθ) + 4
+        (spare beams on both sides), in two buckets: pairs that fit ``FAR_WINDOW`` beams (most of
+        them: far circles), and the rest on the widest window they need; (3) the hits are
+        min-scattered into ``t``. Every tested (beam, circle) pair uses the arithmetic of
+        :func:`ray_circles`, so each hit below ``range_max`` is bit-identical to the full cast's;
+        beams and circles that are not tested could not hit within range, where both read
+        ``range_max``. Cost: about P x ``FAR_WINDOW`` tests instead of B N M R.
         """
-        picked = self.cull_circles(poses, circles)
-        return t if picked is None else self.culled_hits(poses, t, *picked)
+        for bucket in self.cull_circles(poses, circles):
+            t = self.culled_hits(poses, t, *bucket)
+        return t
 
-    def cull_circles(self, poses: torch.Tensor, circles: torch.Tensor) -> tuple[torch.Tensor, ...] | None:
-        """Step (1) of :meth:`cast_circles_culled`: the kept circles (B, N, K, 3), whether each is
-        real (B, N, K), their offsets from the lidar (B, N, K, 2) and distances (B, N, K), and the
-        window offsets ``arange(W)``; None when no circle is within range."""
+    FAR_WINDOW = 8  # beams per far pair: a 0.055 m housing beyond ~1.3 m, a 0.15 m cylinder beyond ~3.4 m
+
+    def cull_circles(self, poses: torch.Tensor, circles: torch.Tensor) -> list[tuple[torch.Tensor, ...]]:
+        """Steps (1)-(2) of :meth:`cast_circles_culled`: per non-empty bucket, the kept pairs' rows
+        into (B N) (P,), their circles (P, 3), offsets from the lidar (P, 2), distances (P,) and the
+        window offsets ``arange(W)``."""
+        b, n, m = circles.shape[:3]
         o = self.origins(poses)
         rel = circles[..., :2] - o.unsqueeze(2)  # (B, N, M, 2)
-        dist = rel.norm(dim=-1)
+        d_sq = rel[..., 0].square() + rel[..., 1].square()
         radius = circles[..., 2]
-        keep = (radius > 0) & (dist > radius) & (dist - radius < self.cfg.range_max)
-        k = int(keep.sum(-1).amax()) if keep.numel() else 0
-        if k == 0:
-            return None
-        if k < circles.shape[2]:  # pack the kept circles first (their order does not matter: a min)
-            order = torch.topk(keep.to(torch.float32), k, dim=-1, sorted=False).indices
-            circles = torch.gather(circles, 2, order.unsqueeze(-1).expand(-1, -1, -1, 3))
-            keep, dist, rel = (torch.gather(keep, 2, order), torch.gather(dist, 2, order),
-                               torch.gather(rel, 2, order.unsqueeze(-1).expand(-1, -1, -1, 2)))
+        # kept: real (r > 0), not around the lidar (d > r), near surface within range (d - r < range_max)
+        keep = (radius > 0) & (d_sq > radius.square()) & (d_sq < (radius + self.cfg.range_max).square())
+        flat = keep.reshape(-1).nonzero().squeeze(-1)  # (P,) into (B N M)
+        if flat.numel() == 0:
+            return []
+        rows = torch.div(flat, m, rounding_mode="floor")
+        circ = circles.reshape(-1, 3).index_select(0, flat)
+        rel = rel.reshape(-1, 2).index_select(0, flat)
+        dist = rel.norm(dim=-1)
         r_beams = self.cos_b.shape[0]
-        half_max = float(torch.asin((circles[..., 2] / dist).clamp(max=1.0)).where(keep, 0.0).amax())
-        w = min(r_beams, int(half_max * r_beams / math.pi) + 3)
-        return circles, keep, rel, dist, torch.arange(w, device=poses.device)
+        # beams spanned, + 1 on each side, + 1 against float rounding of the bound
+        need = (torch.asin((circ[:, 2] / dist).clamp(max=1.0)) * (r_beams / math.pi)).floor().long() + 4
+        far = need <= self.FAR_WINDOW
+        out = []
+        for sel, w in ((far, self.FAR_WINDOW), (~far, None)):
+            if not bool(sel.any()):
+                continue
+            if w is None:
+                w = min(r_beams, int(need[sel].amax()))
+            idx = sel.nonzero().squeeze(-1)
+            out.append((rows[idx], circ[idx], rel[idx], dist[idx], torch.arange(w, device=poses.device)))
+        return out
 
-    def culled_hits(self, poses: torch.Tensor, t: torch.Tensor, circles: torch.Tensor, keep: torch.Tensor,
+    def culled_hits(self, poses: torch.Tensor, t: torch.Tensor, rows: torch.Tensor, circles: torch.Tensor,
                     rel: torch.Tensor, dist: torch.Tensor, window: torch.Tensor) -> torch.Tensor:
-        """Steps (2)-(3) of :meth:`cast_circles_culled` (tensors only: this is what compiles)."""
+        """Step (3) of :meth:`cast_circles_culled` for one bucket of P pairs (tensors only: this is
+        what compiles)."""
         b, n, r_beams = t.shape
-        o = self.origins(poses)
-        ox, oy = o[..., 0:1].unsqueeze(-1), o[..., 1:2].unsqueeze(-1)  # (B, N, 1, 1)
+        o = self.origins(poses).reshape(b * n, 2)[rows]  # (P, 2)
+        ox, oy = o[:, 0:1], o[:, 1:2]
+        yaw = poses.reshape(b * n, 3)[rows, 2:3]  # (P, 1)
         step = 2 * math.pi / r_beams
-        half = torch.asin((circles[..., 2] / dist).clamp(max=1.0)).where(keep, torch.zeros_like(dist))
-        bearing = torch.atan2(rel[..., 1], rel[..., 0]) - poses[..., 2:3]
+        half = torch.asin((circles[:, 2] / dist).clamp(max=1.0))
+        bearing = torch.atan2(rel[:, 1], rel[:, 0]) - yaw[:, 0]
         first = torch.remainder(torch.floor((bearing - half) / step).long() - 1, r_beams)  # one spare beam
-        beams = first.unsqueeze(-1) + window  # (B, N, K, W), < 2 R
+        beams = first.unsqueeze(-1) + window  # (P, W), < 2 R
         beams = torch.where(beams >= r_beams, beams - r_beams, beams)
-        yaw = poses[..., 2:3].unsqueeze(-1)
         cy, sy = torch.cos(yaw), torch.sin(yaw)
-        trig = self._trig_rows[:, : window.shape[0]][first]  # (B, N, K, W, 2): cos, sin of each beam's angle
+        trig = self._trig_rows[:, : window.shape[0]][first]  # (P, W, 2): cos, sin of each beam's angle
         cos_b, sin_b = trig[..., 0], trig[..., 1]
         dx = cy * cos_b - sy * sin_b  # exactly the full cast's direction of each beam
         dy = sy * cos_b + cy * sin_b
         hit = circle_hits(ox, oy, dx, dy, circles)
-        hit = torch.where(keep.unsqueeze(-1), hit, torch.full_like(hit, float("inf")))
-        flat = t.reshape(b * n, r_beams).clone()
-        flat.scatter_reduce_(1, beams.reshape(b * n, -1), hit.reshape(b * n, -1), "amin")
+        flat = t.reshape(-1).clone()
+        flat.scatter_reduce_(0, (rows.unsqueeze(-1) * r_beams + beams).reshape(-1), hit.reshape(-1), "amin")
         return flat.view(b, n, r_beams)
 
     def noise(self, shape: tuple[int, ...], like: torch.Tensor, generator: torch.Generator | None) -> torch.Tensor:

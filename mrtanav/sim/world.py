@@ -164,9 +164,10 @@ class Simulator:
         cast = self._cast_full if env_idx is None else self.lidar.cast
         if circles is not None and circles.shape[2] >= self.CULL_MIN_CIRCLES:  # many robots / obstacles
             t = cast(poses, self.bounds, self.boxes, None)
-            picked = self.lidar.cull_circles(poses, circles)
             hits = self._culled_full if env_idx is None else self.lidar.culled_hits
-            return t if picked is None else hits(poses, t, *picked)
+            for bucket in self.lidar.cull_circles(poses, circles):  # far pairs, then near ones
+                t = hits(poses, t, *bucket)
+            return t
         return cast(poses, self.bounds, self.boxes, circles)
 
     def scan(self, generator: torch.Generator | None = None, env_idx: torch.Tensor | None = None
