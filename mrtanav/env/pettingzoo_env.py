@@ -93,7 +93,7 @@ class MRTAParallelEnv(ParallelEnv):
             infos[agent] = {"collision": int(info["collision"][0, i]), "goal": int(info["goal"][0, i]),
                             **{k: float(v[0, i]) for k, v in info["reward_terms"].items()}}
             if "episode" in info:
-                infos[agent]["episode"] = {k: v[0].tolist() for k, v in info["episode"].items()
+                infos[agent]["episode"] = {k: _no_nan(v[0].tolist()) for k, v in info["episode"].items()
                                            if isinstance(v, torch.Tensor)}
         self.agents = [a for a in live if not (terminations[a] or truncations[a])]
         return self._split(obs, live), rewards, terminations, truncations, infos
@@ -116,3 +116,11 @@ class MRTAParallelEnv(ParallelEnv):
         import matplotlib.pyplot as plt
 
         plt.close("all")
+
+
+def _no_nan(value):  # noqa: ANN001, ANN202 - nested lists of floats from tolist()
+    """``None`` where the batched record holds NaN (``arrival_time_s`` of a robot that did not
+    arrive): NaN != NaN would make two identical runs compare unequal (PettingZoo's seed test)."""
+    if isinstance(value, list):
+        return [_no_nan(v) for v in value]
+    return None if isinstance(value, float) and value != value else value

@@ -31,3 +31,21 @@ def test_rgb_render():
     assert img.shape == (480, 480, 3) and img.dtype == np.uint8
     assert img.std() > 10  # not a blank canvas
     env.close()
+
+
+def test_official_seed_test_passes():
+    # two environments, same seed, same sampled actions: identical observations, rewards and infos
+    # (an episode record with "no arrival" as NaN would compare unequal to itself)
+    from pettingzoo.test import parallel_seed_test
+
+    parallel_seed_test(lambda: mrtanav.make_parallel_env("paper", seed=0), num_cycles=300)
+
+
+def test_no_arrival_is_none_not_nan():
+    env = mrtanav.make_parallel_env("paper", seed=0, T_max=2.0)  # the episode times out before any arrival
+    env.reset(seed=0)
+    episode = None
+    while episode is None:
+        _, _, _, _, infos = env.step({a: np.array([8, 8]) for a in env.agents})
+        episode = next((i["episode"] for i in infos.values() if "episode" in i), None)
+    assert episode["arrival_time_s"] == [None, None]
