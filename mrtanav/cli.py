@@ -1,8 +1,9 @@
-"""Command line: ``mrtanav train | eval | compare | demo``."""
+"""Command line: ``mrtanav train | eval | compare | demo | list``."""
 
 from __future__ import annotations
 
 import argparse
+import re
 import sys
 from pathlib import Path
 
@@ -117,6 +118,45 @@ def _hours_for(name: str):
 _hours = _hours_for("--sim-hours")
 
 
+def _list(args: argparse.Namespace) -> int:
+    """Bundled scenarios, training configs and built-in policies, one line each."""
+    for what in (args.what,) if args.what else ("scenarios", "configs", "policies"):
+        print(f"{what}:")
+        for name, text in _catalogue(what):
+            print(f"  {name:<20} {text}")
+    return 0
+
+
+def _catalogue(what: str) -> list[tuple[str, str]]:
+    from importlib import resources
+
+    from mrtanav.utils.yamlio import parse_yaml
+
+    if what == "policies":
+        from mrtanav.policies.registry import BUILTIN
+
+        return [*sorted(BUILTIN.items()), ("long-MODE, fan-MODE", "with goals pre-assigned by MODE: index, "
+                                           "hungarian, minmax or greedy"), ("FILE.safetensors", "a policy or "
+                                                                            "checkpoint file written by train")]
+    pkg = "mrtanav.scenarios" if what == "scenarios" else "mrtanav.configs"
+    out = []
+    for f in sorted(resources.files(pkg).iterdir(), key=lambda f: f.name):
+        if not f.name.endswith(".yaml"):
+            continue
+        text = f.read_text(encoding="utf-8")
+        if what == "scenarios":
+            desc = str(parse_yaml(text, f.name).get("description", ""))
+        else:  # a config's opening comment says what it is for: its first sentence
+            head = []
+            for ln in text.splitlines():
+                if not ln.startswith("#"):
+                    break
+                head.append(ln.lstrip("#").strip())
+            desc = re.split(r"(?<! al)(?<! Sec)\. (?=[A-Z`(])", " ".join(head))[0].rstrip(".") + "."
+        out.append((f.name[:-5], desc))
+    return out
+
+
 def _scenario_arg(text: str) -> str:
     """``--scenario``: a bundled name, a YAML path, or (compare) a family / comma-separated list;
     refused up front with a message naming the option."""
@@ -153,8 +193,15 @@ _seed = _int_at_least("--seed", 0)
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from mrtanav import __version__
+
     p = argparse.ArgumentParser(prog="mrtanav", description="Multi-robot task allocation and navigation")
+    p.add_argument("--version", action="version", version=f"mrtanav {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
+    ls = sub.add_parser("list", help="bundled scenarios, training configs and built-in policies, one line each")
+    ls.add_argument("what", nargs="?", choices=("scenarios", "configs", "policies"), default=None,
+                    help="only this kind (default: all three)")
+    ls.set_defaults(func=_list)
     d = sub.add_parser("demo", help="evaluate the shipped policy on the paper's test protocol and write a report")
     d.add_argument("--policy", default="pretrained")
     d.add_argument("--scenario", type=_scenario_arg, default="paper-test")
@@ -165,7 +212,8 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--quiet", action="store_true")
     d.set_defaults(func=_demo)
     t = sub.add_parser("train", help="train the paper's policy with PPO (Algorithm 1)")
-    t.add_argument("config", help="training config: a YAML path or a bundled name (paper, fast)")
+    t.add_argument("config", help="training config: a YAML path or a bundled name ("
+                   + ", ".join(name for name, _ in _catalogue("configs")) + "; `mrtanav list configs`)")
     t.add_argument("--out", required=True, help="run folder: checkpoint, policy, progress.csv, tb/")
     t.add_argument("--steps", type=_positive("--steps"), default=None,
                    help="robot-steps to train in total (default: the config's run.total_steps)")

@@ -1,0 +1,39 @@
+"""mrtanav --version and mrtanav list: what is bundled, one line each."""
+
+import pytest
+
+import mrtanav
+from mrtanav.cli import main
+
+
+def test_version(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["--version"])
+    assert exc.value.code == 0 and capsys.readouterr().out.strip() == f"mrtanav {mrtanav.__version__}"
+
+
+def test_list_names_every_bundled_item_with_a_description(capsys):
+    assert main(["list"]) == 0
+    out = capsys.readouterr().out
+    lines = {ln.split()[0]: ln for ln in out.splitlines() if ln.startswith("  ")}
+    assert "43 goal pairs" in lines["paper-test"]  # the scenario's own description
+    assert lines["fast"].endswith("Our settings for the quickest time-to-quality on a 2-core CPU.")
+    assert "Long et al. policy" in lines["long-stage2"]  # "et al." does not end the sentence
+    assert "PRIVILEGED" in lines["hungarian-orca"] and "any-n" in lines
+    assert main(["list", "configs"]) == 0
+    only = capsys.readouterr().out
+    assert "paper-test" not in only and "any-n" in only
+
+
+def test_list_refuses_an_unknown_kind(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["list", "robots"])
+    assert exc.value.code == 2 and "invalid choice" in capsys.readouterr().err
+
+
+def test_train_help_names_every_bundled_config(capsys):
+    with pytest.raises(SystemExit):
+        main(["train", "--help"])
+    out = capsys.readouterr().out
+    for name in ("paper", "fast", "any-n", "long", "long-stage2", "long-stage3"):
+        assert name in out
