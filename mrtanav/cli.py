@@ -40,8 +40,13 @@ def _train(args: argparse.Namespace) -> int:
 
         # quick_eval.csv is touched only once train() has checked and locked the folder (QuickEval.begin)
         hook = QuickEval(args.out, args.eval_every, scenario=args.eval_scenario, sim_hours=args.eval_hours)
+    config = args.config
+    if args.set:
+        from mrtanav.train.config import apply_sets, read_train_config_data
+
+        config = apply_sets(read_train_config_data(args.config), args.set)
     try:
-        trainer = train(args.config, args.out, steps=args.steps, seed=args.seed, device=args.device,
+        trainer = train(config, args.out, steps=args.steps, seed=args.seed, device=args.device,
                         resume=args.resume, quiet=args.quiet, on_iteration=hook, init_from=args.init_from)
     except KeyboardInterrupt:
         return 130
@@ -61,9 +66,12 @@ def _eval(args: argparse.Namespace) -> int:
 
     device = resolve_device(args.device)
     baselines = load_baseline_config(args.baseline_config)
-    results = evaluate(args.policy, args.scenario, args.sim_hours, args.out, num_envs=args.envs, seed=args.seed,
+    scenario = args.scenario
+    if args.set:
+        scenario = _scenario_with_sets(args.scenario, args.set)
+    results = evaluate(args.policy, scenario, args.sim_hours, args.out, num_envs=args.envs, seed=args.seed,
                        device=device, progress=not args.quiet, baselines=baselines, overwrite=args.overwrite)
-    print(markdown_table([results], with_paper=args.scenario == "paper-test"))
+    print(markdown_table([results], with_paper=results["scenario"] == "paper-test"))
     if results.get("success_rate", 1.0) < 0.5 and results.get("tai") is not None:
         print(f"mrtanav: warning: success is {100 * results['success_rate']:.1f}%; TAI (Eq. 14) counts only "
               "Category B and must be read with it", file=sys.stderr)
@@ -157,6 +165,20 @@ def _catalogue(what: str) -> list[tuple[str, str]]:
     return out
 
 
+def _scenario_with_sets(name: str, items: list[str]):  # noqa: ANN202
+    """``eval --set key=value``: flat scenario overrides (``T_max=60``, ``lidar_noise_std=0``), validated
+    like the YAML's. The scenario is renamed ``name[key=value,...]``: a changed setting is not the
+    bundled one, so its results are not labelled with the bundled scenario's split."""
+    from dataclasses import replace
+
+    from mrtanav.env.config import load_scenario
+    from mrtanav.train.config import parse_set
+
+    overrides = dict(parse_set(item) for item in items)
+    scen = load_scenario(name, **overrides)
+    return replace(scen, name=f"{scen.name}[{','.join(f'{k}={v}' for k, v in overrides.items())}]")
+
+
 def _scenario_arg(text: str) -> str:
     """``--scenario``: a bundled name, a YAML path, or (compare) a family / comma-separated list;
     refused up front with a message naming the option."""
@@ -223,6 +245,9 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--init-from", default=None,
                    help="start from these weights (policy or checkpoint file; fresh optimizer), e.g. to fine-tune")
     t.add_argument("--quiet", action="store_true", help="no progress bar")
+    t.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="change one config value, e.g. --set ppo.lr=3e-4 --set env.num_envs=16 (repeatable; "
+                        "validated like the YAML)")
     t.add_argument("--eval-every", type=_int_at_least("--eval-every", 0), default=0,
                    help="quick evaluation every K iterations into quick_eval.csv (0 = off)")
     t.add_argument("--eval-scenario", type=_scenario_arg, default="paper-random-goals",
@@ -243,6 +268,9 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--seed", type=_seed, default=0)
     e.add_argument("--device", choices=("cpu", "cuda", "auto"), default="cpu")
     e.add_argument("--quiet", action="store_true", help="no progress bar")
+    e.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="override one scenario value, e.g. --set T_max=60 --set lidar_noise_std=0 (repeatable; "
+                        "the results then name the changed scenario)")
     e.add_argument("--overwrite", action="store_true",
                    help="replace an earlier evaluation in --out (its files are removed first)")
     e.add_argument("--baseline-config", default=None, metavar="YAML",

@@ -8,6 +8,7 @@ Table 2 (q, T_max, E_g, r_terminal, w_g, w_oth1, w_oth2, w_t, R) are scenario va
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -20,7 +21,7 @@ from mrtanav.policies.networks import NetworkConfig
 from mrtanav.policies.set_network import SetNetworkConfig
 from mrtanav.sim.accel import resolve_compile
 from mrtanav.utils.config import ConfigError, from_dict, spec, to_dict
-from mrtanav.utils.yamlio import read_yaml_file
+from mrtanav.utils.yamlio import parse_yaml, read_yaml_file
 
 CONFIG_DIR = Path(__file__).resolve().parent.parent / "configs"
 
@@ -168,24 +169,55 @@ def config_names() -> list[str]:
     return sorted(p.stem for p in CONFIG_DIR.glob("*.yaml"))
 
 
+def read_train_config_data(config: str | Path) -> dict[str, Any]:
+    """The raw mapping of a bundled config name or YAML path (``name`` defaults to the file's stem)."""
+    path = Path(config)
+    if not path.suffix and (CONFIG_DIR / f"{config}.yaml").exists():
+        path = CONFIG_DIR / f"{config}.yaml"
+    if not path.exists():
+        raise ConfigError(f"training config {str(config)!r} is neither a file nor a bundled name; "
+                          f"bundled: {config_names()}")
+    data = read_yaml_file(path, "training config")
+    data.setdefault("name", path.stem)
+    return data
+
+
+def parse_set(item: str) -> tuple[str, Any]:
+    """``--set key=value``: the key and the value read as YAML (numbers such as ``3e-4`` included)."""
+    key, sep, text = item.partition("=")
+    key = key.strip()
+    if not sep or not key:
+        raise ConfigError(f"--set {item!r}: expected key=value, e.g. ppo.lr=3e-4")
+    for number in (int, float):
+        try:
+            return key, number(text)
+        except ValueError:
+            pass
+    return key, parse_yaml(text, f"--set {key}") if text.strip() else text
+
+
+def apply_sets(data: dict[str, Any], items: list[str]) -> dict[str, Any]:
+    """``data`` (a config mapping) with each ``--set a.b.c=value`` applied; the keys and values
+    are validated afterwards like the YAML's (an unknown key is refused naming it)."""
+    out = copy.deepcopy(data)
+    for item in items:
+        key, value = parse_set(item)
+        node, parts = out, key.split(".")
+        for i, part in enumerate(parts[:-1]):
+            node = node.setdefault(part, {})
+            if not isinstance(node, dict):
+                raise ConfigError(f"--set {key}: {'.'.join(parts[:i + 1])} is not a section")
+        node[parts[-1]] = value
+    return out
+
+
 def load_train_config(config: str | Path | dict | TrainConfig) -> TrainConfig:
     """Load a training config by bundled name (``paper``, ``fast``), YAML path or dict; the
     scenario and its overrides are validated too."""
     if isinstance(config, TrainConfig):
         cfg = config
     else:
-        if isinstance(config, dict):
-            data = config
-        else:
-            path = Path(config)
-            if not path.suffix and (CONFIG_DIR / f"{config}.yaml").exists():
-                path = CONFIG_DIR / f"{config}.yaml"
-            if not path.exists():
-                raise ConfigError(f"training config {str(config)!r} is neither a file nor a bundled name; "
-                                  f"bundled: {config_names()}")
-            data = read_yaml_file(path, "training config")
-            data.setdefault("name", path.stem)
-        cfg = from_dict(TrainConfig, data)
+        cfg = from_dict(TrainConfig, config if isinstance(config, dict) else read_train_config_data(config))
     scen = cfg.scenario()  # validate the scenario and overrides now, not at the first step
     if cfg.resolved_scenario is not None and _filled(cfg.resolved_scenario) != to_dict(scen):
         from mrtanav.train.diff import differences

@@ -59,6 +59,11 @@ def prepare(config: str | Path | dict | TrainConfig, out: str | Path, steps: int
         raise TrainError("--resume: the given config differs from the checkpoint's: " + "; ".join(diff[:6]))
     cfg = ckpt.cfg.with_run(total_steps=steps if steps is not None else given.run.total_steps, device=device,
                             threads=given.run.threads, checkpoint_every=given.run.checkpoint_every)
+    done = ckpt.counters.robot_steps
+    if cfg.run.total_steps <= done:  # say so instead of silently training nothing
+        what = f"--steps {steps:,}" if steps is not None else f"run.total_steps {cfg.run.total_steps:,}"
+        raise TrainError(f"--resume: the run in {out} is already at {done:,} robot-steps, at or past {what}; "
+                         "pass a larger --steps to train on")
     return cfg, ckpt
 
 
