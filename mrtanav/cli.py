@@ -225,13 +225,15 @@ def build_parser() -> argparse.ArgumentParser:
                     help="only this kind (default: all three)")
     ls.set_defaults(func=_list)
     d = sub.add_parser("demo", help="evaluate the shipped policy on the paper's test protocol and write a report")
-    d.add_argument("--policy", default="pretrained")
-    d.add_argument("--scenario", type=_scenario_arg, default="paper-test")
-    d.add_argument("--sim-hours", type=_hours, default=0.6)
-    d.add_argument("--envs", type=_positive("--envs"), default=32)
-    d.add_argument("--seed", type=_seed, default=0)
-    d.add_argument("--out", default="demo-output")
-    d.add_argument("--quiet", action="store_true")
+    d.add_argument("--policy", default="pretrained", help="policy to show (default: the shipped one; "
+                   "`mrtanav list policies`)")
+    d.add_argument("--scenario", type=_scenario_arg, default="paper-test", help="scenario (default paper-test)")
+    d.add_argument("--sim-hours", type=_hours, default=0.6,
+                   help="simulated hours in which episodes start (default 0.6; the paper's protocol: 2)")
+    d.add_argument("--envs", type=_positive("--envs"), default=32, help="parallel environments (default 32)")
+    d.add_argument("--seed", type=_seed, default=0, help="evaluation seed (0-2 are the test seeds)")
+    d.add_argument("--out", default="demo-output", help="folder for the report (replaced; default demo-output)")
+    d.add_argument("--quiet", action="store_true", help="no progress bar")
     d.set_defaults(func=_demo)
     t = sub.add_parser("train", help="train the paper's policy with PPO (Algorithm 1)")
     t.add_argument("config", help="training config: a YAML path or a bundled name ("
@@ -240,7 +242,8 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--steps", type=_positive("--steps"), default=None,
                    help="robot-steps to train in total (default: the config's run.total_steps)")
     t.add_argument("--seed", type=_seed, default=None, help="seed (default: the config's run.seed)")
-    t.add_argument("--device", choices=("cpu", "cuda", "auto"), default=None)
+    t.add_argument("--device", choices=("cpu", "cuda", "auto"), default=None,
+                   help="where to train (default: the config's run.device; auto = cuda if available)")
     t.add_argument("--resume", action="store_true", help="continue the run in --out from its checkpoint")
     t.add_argument("--init-from", default=None,
                    help="start from these weights (policy or checkpoint file; fresh optimizer), e.g. to fine-tune")
@@ -262,11 +265,14 @@ def build_parser() -> argparse.ArgumentParser:
                         "long[-MODE], fan[-MODE], MODE-orca (MODE: index, hungarian, minmax, greedy)")
     e.add_argument("--scenario", type=_scenario_arg, default="paper-test",
                    help="scenario name or YAML path (default paper-test)")
-    e.add_argument("--sim-hours", type=_hours, default=2.0, help="simulated hours in total (paper: 2)")
+    e.add_argument("--sim-hours", type=_hours, default=2.0,
+                   help="simulated hours in which episodes start, as one world's timeline; each is played to its "
+                        "end (paper: 2)")
     e.add_argument("--out", required=True, help="folder for results.json, episodes.csv, figures, report.html")
     e.add_argument("--envs", type=_positive("--envs"), default=32, help="parallel environments (default 32)")
-    e.add_argument("--seed", type=_seed, default=0)
-    e.add_argument("--device", choices=("cpu", "cuda", "auto"), default="cpu")
+    e.add_argument("--seed", type=_seed, default=0, help="evaluation seed (0-2 are the test seeds, docs/splits.md)")
+    e.add_argument("--device", choices=("cpu", "cuda", "auto"), default="cpu",
+                   help="where to run (default cpu; auto = cuda if available)")
     e.add_argument("--quiet", action="store_true", help="no progress bar")
     e.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="override one scenario value, e.g. --set T_max=60 --set lidar_noise_std=0 (repeatable; "

@@ -37,3 +37,16 @@ def test_train_help_names_every_bundled_config(capsys):
     out = capsys.readouterr().out
     for name in ("paper", "fast", "any-n", "long", "long-stage2", "long-stage3"):
         assert name in out
+
+
+def test_every_option_has_help_text():
+    import argparse
+
+    from mrtanav.cli import build_parser
+
+    parser = build_parser()
+    subs = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    for name, sub in subs.choices.items():
+        for action in sub._actions:
+            if not isinstance(action, argparse._HelpAction):
+                assert action.help, f"mrtanav {name} {action.option_strings or action.dest}: no help text"
