@@ -60,10 +60,12 @@ def prepare(config: str | Path | dict | TrainConfig, out: str | Path, steps: int
     cfg = ckpt.cfg.with_run(total_steps=steps if steps is not None else given.run.total_steps, device=device,
                             threads=given.run.threads, checkpoint_every=given.run.checkpoint_every)
     done = ckpt.counters.robot_steps
-    if cfg.run.total_steps <= done:  # say so instead of silently training nothing
-        what = f"--steps {steps:,}" if steps is not None else f"run.total_steps {cfg.run.total_steps:,}"
-        raise TrainError(f"--resume: the run in {out} is already at {done:,} robot-steps, at or past {what}; "
+    if steps is not None and steps < done:  # say so instead of silently training nothing
+        raise TrainError(f"--resume: the run in {out} is already at {done:,} robot-steps, past --steps {steps:,}; "
                          "pass a larger --steps to train on")
+    if cfg.run.total_steps <= done:  # e.g. killed after its last checkpoint: only the final files are written
+        print(f"mrtanav: the run in {out} is already at {done:,} robot-steps (of {cfg.run.total_steps:,}); nothing "
+              "to train, writing its final files", file=sys.stderr)
     return cfg, ckpt
 
 

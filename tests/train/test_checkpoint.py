@@ -103,9 +103,9 @@ def test_resume_refusals(tmp_path):
     other = {**SMALL, "ppo": {**SMALL["ppo"], "lr": 5e-4}}
     with pytest.raises(TrainError, match="ppo.lr: checkpoint 0.001 vs given 0.0005"):
         train(other, tmp_path / "b", resume=True, quiet=True, tensorboard=False)
-    # --steps at or below where the run is: said, not a silent run of zero iterations
-    with pytest.raises(TrainError, match=f"already at {PER_IT:,} robot-steps, at or past --steps {PER_IT:,}"):
-        train(SMALL, tmp_path / "b", steps=PER_IT, resume=True, quiet=True, tensorboard=False)
+    # --steps below where the run is: said, not a silent run of zero iterations
+    with pytest.raises(TrainError, match=f"already at {PER_IT:,} robot-steps, past --steps {PER_IT - 1:,}"):
+        train(SMALL, tmp_path / "b", steps=PER_IT - 1, resume=True, quiet=True, tensorboard=False)
     (tmp_path / "b" / CHECKPOINT_NAME).write_bytes(b"12345678")
     with pytest.raises(TensorFileError):
         train(SMALL, tmp_path / "b", resume=True, quiet=True, tensorboard=False)
