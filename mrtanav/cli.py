@@ -136,32 +136,31 @@ def _list(args: argparse.Namespace) -> int:
 
 
 def _catalogue(what: str) -> list[tuple[str, str]]:
-    from importlib import resources
-
-    from mrtanav.utils.yamlio import parse_yaml
-
     if what == "policies":
         from mrtanav.policies.registry import BUILTIN
 
         return [*sorted(BUILTIN.items()), ("long-MODE, fan-MODE", "with goals pre-assigned by MODE: index, "
                                            "hungarian, minmax or greedy"), ("FILE.safetensors", "a policy or "
                                                                             "checkpoint file written by train")]
-    pkg = "mrtanav.scenarios" if what == "scenarios" else "mrtanav.configs"
+    if what == "scenarios":
+        from importlib import resources
+
+        from mrtanav.env.config import scenario_names
+        from mrtanav.utils.yamlio import parse_yaml
+
+        files = resources.files("mrtanav.scenarios")
+        return [(name, str(parse_yaml((files / f"{name}.yaml").read_text(encoding="utf-8"), name)
+                           .get("description", ""))) for name in scenario_names()]
+    from mrtanav.train.config import CONFIG_DIR, config_names
+
     out = []
-    for f in sorted(resources.files(pkg).iterdir(), key=lambda f: f.name):
-        if not f.name.endswith(".yaml"):
-            continue
-        text = f.read_text(encoding="utf-8")
-        if what == "scenarios":
-            desc = str(parse_yaml(text, f.name).get("description", ""))
-        else:  # a config's opening comment says what it is for: its first sentence
-            head = []
-            for ln in text.splitlines():
-                if not ln.startswith("#"):
-                    break
-                head.append(ln.lstrip("#").strip())
-            desc = re.split(r"(?<! al)(?<! Sec)\. (?=[A-Z`(])", " ".join(head))[0].rstrip(".") + "."
-        out.append((f.name[:-5], desc))
+    for name in config_names():  # a config's opening comment says what it is for: its first sentence
+        head = []
+        for ln in (CONFIG_DIR / f"{name}.yaml").read_text(encoding="utf-8").splitlines():
+            if not ln.startswith("#"):
+                break
+            head.append(ln.lstrip("#").strip())
+        out.append((name, re.split(r"(?<! al)(?<! Sec)\. (?=[A-Z`(])", " ".join(head))[0].rstrip(".") + "."))
     return out
 
 
@@ -215,7 +214,12 @@ _seed = _int_at_least("--seed", 0)
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from importlib import resources
+
     from mrtanav import __version__
+
+    # the bundled config names without importing the trainer (help and --version stay fast)
+    configs = sorted(f.name[:-5] for f in resources.files("mrtanav.configs").iterdir() if f.name.endswith(".yaml"))
 
     p = argparse.ArgumentParser(prog="mrtanav", description="Multi-robot task allocation and navigation")
     p.add_argument("--version", action="version", version=f"mrtanav {__version__}")
@@ -237,7 +241,7 @@ def build_parser() -> argparse.ArgumentParser:
     d.set_defaults(func=_demo)
     t = sub.add_parser("train", help="train the paper's policy with PPO (Algorithm 1)")
     t.add_argument("config", help="training config: a YAML path or a bundled name ("
-                   + ", ".join(name for name, _ in _catalogue("configs")) + "; `mrtanav list configs`)")
+                   + ", ".join(configs) + "; `mrtanav list configs`)")
     t.add_argument("--out", required=True, help="run folder: checkpoint, policy, progress.csv, tb/")
     t.add_argument("--steps", type=_positive("--steps"), default=None,
                    help="robot-steps to train in total (default: the config's run.total_steps)")

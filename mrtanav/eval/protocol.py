@@ -84,8 +84,9 @@ def _run(policy: Policy, scenario: ScenarioConfig, sim_hours: float, num_envs: i
     t0, step, interrupted = time.perf_counter(), 0, False
     try:
         while True:
-            elapsed = (step - ep_start) * env.dt
-            if step > 0 and (book.starts_lower_bound(elapsed) >= budget_s).all():
+            # a lower bound is at most the time all worlds have played, B x step x dt < budget_s before step `budget`
+            late = step >= budget
+            if late and (book.starts_lower_bound((step - ep_start) * env.dt) >= budget_s).all():
                 break  # no world's current (or later) episode can start within the budget
             if step >= cap:
                 raise RuntimeError("evaluation exceeded its step budget; an episode did not end by T_max")
@@ -101,9 +102,9 @@ def _run(policy: Policy, scenario: ScenarioConfig, sim_hours: float, num_envs: i
                 poses[k, every] = now
                 ep = {n: v.cpu().numpy() for n, v in info["episode"].items()}
                 fresh_goals = (env.schedule.episodes_with_goals == 0).cpu().numpy()  # a new sequence began
-                bound = book.starts_lower_bound((step - ep_start) * env.dt)  # before booking this step's ends
+                bound = book.starts_lower_bound((step - ep_start) * env.dt) if late else None  # before booking
                 for j, e in enumerate(idx):
-                    keep = bound[e] < budget_s  # only an episode that may still count is kept
+                    keep = bound is None or bound[e] < budget_s  # only an episode that may still count is kept
                     if keep:
                         records.append(_record(ep, j, e, ep_start[e], poses[:k[e] + 1, e], terms[:k[e], e],
                                                term_names))

@@ -4,8 +4,9 @@ The paper's protocol (Sec. 5.3) is one world that plays goal *sequences*: a goal
 until every robot reached a unique goal or E_g episodes were played, then a new set; for 2 h. B
 worlds in parallel would change what is counted if each world simply played its share of the time:
 a world whose share ends in the middle of a sequence cuts its repeats short, so hard goal sets
-weigh less (results then depend on B; measured: `nearest-goal` on `paper-test`, success 68.7%
-[67.0, 70.3] with 8 worlds and 73.7% [72.1, 75.4] with 64 before this).
+weigh less, and results depend on B. Measured over 16 seeds (`tools/protocol_worlds.py`,
+`docs/results/protocol-worlds.json`): `nearest-goal` on `paper-test`, success 71.5% with 8 worlds
+and 73.3% with 64 under that rule, 71.3% and 71.3% with this one.
 
 Here every sequence gets an index when it starts (world e starts sequence e; later ones number on
 in order of start), and the episodes are laid end to end in (sequence, position) order, as one

@@ -66,9 +66,10 @@ def family_of(scenario: str) -> str | None:
 
 
 def development_of(policy: str | None) -> Development | None:
-    """What the built-in ``policy`` (a ``--policy`` name) saw while it was developed: the shipped
+    """What ``policy`` (a ``--policy`` name or a policy file) saw while it was developed: the shipped
     record for ``pretrained``, ``any-n`` and Long's policy (``long*``, ``fan*``), nothing for the
-    controllers without learned parameters; ``None`` (unknown) for anything else, such as a file."""
+    controllers without learned parameters, a file's run folder (:func:`_development_of_run`);
+    ``None`` (unknown) for anything else."""
     if policy is None:
         return None
     if policy.endswith(".safetensors"):
@@ -84,7 +85,8 @@ def development_of(policy: str | None) -> Development | None:
 
 def _development_of_run(folder: Path) -> Development | None:
     """A policy file's run folder: trained on its config's scenarios; ``quick_eval.csv`` rows name
-    the scenario they ran on (older records without that column: unknown)."""
+    the scenario they ran on. Unknown (``None``) for older records without that column, and for a
+    run started from other weights (``run.init_from``), which inherits whatever those saw."""
     if not (folder / "config.yaml").is_file():
         return None
     from mrtanav.train.config import load_train_config  # eval sits above train: a lazy, one-way import
@@ -92,6 +94,8 @@ def _development_of_run(folder: Path) -> Development | None:
     try:
         cfg = load_train_config(folder / "config.yaml")
     except (ConfigError, OSError):
+        return None
+    if cfg.run.init_from:
         return None
     trained = [cfg.env.scenario, *(g.scenario for g in cfg.env.mix)]
     qe = folder / "quick_eval.csv"
@@ -120,8 +124,8 @@ def split_of(scenario: str, seed: int, policy: str | None = None) -> dict[str, s
 
 
 def split_label(record: dict | None) -> str:
-    """Short label of a ``split_of`` record for tables: ``test, held out``, ``test, trained on``,
-    ``test scenario, used in development``, ``validation``, ... ."""
+    """Short label of a ``split_of`` record for tables, e.g. ``test seeds; held out``, ``test seeds;
+    training distribution``, ``test seeds; scenario used in development (not held out)``."""
     if not record:
         return "unknown"
     saw, split = record.get("policy_saw"), record.get("split", "other")

@@ -40,5 +40,5 @@ shipped:
     note: "quick evaluations on paper-test chose when to stop each stage"
   any-n:
     trained: [paper-train, scale-2, dense-3, scale-4, dense-4, dense-6, scale-8, dense-8]
-    chosen: [dense-4]
-    note: "quick evaluations on dense-4, validation seed 12345 (quick_eval.csv)"
+    chosen: [dense-4, paper-test]
+    note: "quick evaluations on dense-4, validation seed 12345 (quick_eval.csv); its lidar encoder starts from pretrained's, which paper-test steered"

@@ -54,6 +54,10 @@ def test_a_run_folder_tells_what_its_policy_saw(tmp_path):
     assert split_of("paper-random-goals", 1, policy)["policy_saw"] == "development"
     (run / "quick_eval.csv").write_text(f"{fields}\n1,,\n")  # an older record: unknown
     assert split_of("paper-random-goals", 1, policy)["policy_saw"] is None
+    (run / "quick_eval.csv").unlink()
+    (run / "config.yaml").write_text("env: {scenario: paper-train, num_envs: 2}\n"
+                                     "run: {init_from: mrtanav/pretrained/policy.safetensors}\n")
+    assert split_of("paper-test", 0, policy)["policy_saw"] is None  # inherits what its start weights saw
 
 
 def test_results_record_their_split(tmp_path):
