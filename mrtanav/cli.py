@@ -10,7 +10,7 @@ from pathlib import Path
 
 def _demo(args: argparse.Namespace) -> int:
     """The shipped policy on the paper's test protocol: Table 3 next to the paper, and a report."""
-    from mrtanav.eval.run import evaluate, markdown_table
+    from mrtanav.eval.run import budget_line, evaluate, markdown_table
     from mrtanav.pretrained import POLICY_FILE
     from mrtanav.utils.perf import tune_malloc
 
@@ -23,8 +23,7 @@ def _demo(args: argparse.Namespace) -> int:
     results = evaluate(spec, args.scenario, args.sim_hours, args.out, num_envs=args.envs, seed=args.seed,
                        progress=not args.quiet, overwrite=True)  # the demo folder is always replaced
     print(markdown_table([results], with_paper=True))
-    print(f"{results['episodes']} episodes, {results['sim_seconds'] / 3600:.2f} simulated h in "
-          f"{results['wall_s']:.1f} s (95% bootstrap CIs in brackets; the paper's rows are its Table 3)")
+    print(f"{budget_line(results)} (95% bootstrap CIs in brackets; the paper's rows are its Table 3)")
     print(f"report: {Path(args.out).resolve() / 'report.html'}")
     return 0
 
@@ -47,7 +46,8 @@ def _train(args: argparse.Namespace) -> int:
         config = apply_sets(read_train_config_data(args.config), args.set)
     try:
         trainer = train(config, args.out, steps=args.steps, seed=args.seed, device=args.device,
-                        resume=args.resume, quiet=args.quiet, on_iteration=hook, init_from=args.init_from)
+                        resume=args.resume, quiet=args.quiet, on_iteration=hook, init_from=args.init_from,
+                        threads=args.threads)
     except KeyboardInterrupt:
         return 130
     c = trainer.counters
@@ -57,7 +57,7 @@ def _train(args: argparse.Namespace) -> int:
 
 
 def _eval(args: argparse.Namespace) -> int:
-    from mrtanav.eval.run import evaluate, markdown_table
+    from mrtanav.eval.run import budget_line, evaluate, markdown_table
     from mrtanav.train.trainer import resolve_device
     from mrtanav.utils.perf import tune_malloc
 
@@ -76,8 +76,7 @@ def _eval(args: argparse.Namespace) -> int:
         print(f"mrtanav: warning: success is {100 * results['success_rate']:.1f}%; TAI (Eq. 14) counts only "
               "Category B and must be read with it", file=sys.stderr)
     note = " (interrupted: partial results)" if results["interrupted"] else ""
-    print(f"{results['episodes']} episodes, {results['sim_seconds'] / 3600:.2f} simulated h in "
-          f"{results['wall_s']:.1f} s{note}; results, episode log, figures and report.html in {args.out}")
+    print(f"{budget_line(results)}{note}; results, episode log, figures and report.html in {args.out}")
     return 130 if results["interrupted"] else 0
 
 
@@ -213,6 +212,14 @@ def _positive(name: str):
 _seed = _int_at_least("--seed", 0)
 
 
+def _common(p: argparse.ArgumentParser) -> None:
+    """``--threads`` and ``--quiet``, on every command that computes."""
+    p.add_argument("--threads", type=_int_at_least("--threads", 1), default=None, metavar="N",
+                   help="torch CPU threads (default 1, or $MRTANAV_THREADS; for train also the config's run.threads: "
+                        "one thread is fastest on small shared machines, docs/threads.md)")
+    p.add_argument("--quiet", action="store_true", help="no progress bars or status lines")
+
+
 def build_parser() -> argparse.ArgumentParser:
     from importlib import resources
 
@@ -237,7 +244,7 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--envs", type=_positive("--envs"), default=32, help="parallel environments (default 32)")
     d.add_argument("--seed", type=_seed, default=0, help="evaluation seed (0-2 are the test seeds)")
     d.add_argument("--out", default="demo-output", help="folder for the report (replaced; default demo-output)")
-    d.add_argument("--quiet", action="store_true", help="no progress bar")
+    _common(d)
     d.set_defaults(func=_demo)
     t = sub.add_parser("train", help="train the paper's policy with PPO (Algorithm 1)")
     t.add_argument("config", help="training config: a YAML path or a bundled name ("
@@ -251,7 +258,7 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--resume", action="store_true", help="continue the run in --out from its checkpoint")
     t.add_argument("--init-from", default=None,
                    help="start from these weights (policy or checkpoint file; fresh optimizer), e.g. to fine-tune")
-    t.add_argument("--quiet", action="store_true", help="no progress bar")
+    _common(t)
     t.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="change one config value, e.g. --set ppo.lr=3e-4 --set env.num_envs=16 (repeatable; "
                         "validated like the YAML)")
@@ -277,7 +284,7 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--seed", type=_seed, default=0, help="evaluation seed (0-2 are the test seeds, docs/splits.md)")
     e.add_argument("--device", choices=("cpu", "cuda", "auto"), default="cpu",
                    help="where to run (default cpu; auto = cuda if available)")
-    e.add_argument("--quiet", action="store_true", help="no progress bar")
+    _common(e)
     e.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="override one scenario value, e.g. --set T_max=60 --set lidar_noise_std=0 (repeatable; "
                         "the results then name the changed scenario)")
@@ -302,13 +309,21 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--out", default=None, help="folder for table.md and the figures")
     c.add_argument("--no-paper", action="store_true", help="leave out the paper's published numbers")
     c.add_argument("--baseline-config", default=None, metavar="YAML", help="with --methods: fan / orca settings")
+    _common(c)
     c.set_defaults(func=_compare)
     return p
 
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    from mrtanav.utils.progress import set_quiet
+
+    set_quiet(getattr(args, "quiet", False))
     try:
+        if hasattr(args, "threads"):
+            from mrtanav.utils.threads import apply_threads
+
+            apply_threads(args.threads)  # train: its config's run.threads applies unless --threads is given
         return args.func(args)
     except ValueError as err:  # every user error is a ValueError (ConfigError, TensorFileError, ...);
         print(f"mrtanav: error: {err}", file=sys.stderr)  # anything else is a bug and keeps its traceback

@@ -12,7 +12,7 @@ import multiprocessing as mp
 import os
 import warnings
 from collections.abc import Callable, Sequence
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 
@@ -42,14 +42,16 @@ def _run(i: int) -> Path:
     return fn(*args)
 
 
-def render(jobs: Sequence[Job], workers: int | None = None) -> dict[str, Path]:
+def render(jobs: Sequence[Job], workers: int | None = None, done: Callable[[], None] | None = None
+           ) -> dict[str, Path]:
     """Draw the figure jobs; returns {label: path} in job order.
 
     With two or more CPU cores (and ``fork`` available) the figures are drawn by forked worker
     processes, which inherit the jobs (the episode log is not copied or pickled) and start with
     the costliest; matplotlib work is single-threaded Python, so threads would not help.
-    ``workers=1`` draws them here.
+    ``workers=1`` draws them here. ``done()`` is called as each figure is finished (progress).
     """
+    tick = done or (lambda: None)
     global _JOBS
     n = min(len(jobs), workers if workers is not None else (os.cpu_count() or 1))
     paths: dict[int, Path] | None = None
@@ -60,13 +62,20 @@ def render(jobs: Sequence[Job], workers: int | None = None) -> dict[str, Path]:
             with warnings.catch_warnings():  # Python >= 3.12 warns on fork() in a threaded process;
                 warnings.filterwarnings("ignore", message=".*fork", category=DeprecationWarning)  # workers only plot
                 with ProcessPoolExecutor(max_workers=n, mp_context=mp.get_context("fork")) as pool:
-                    paths = dict(zip(order, pool.map(_run, order)))
+                    futures = {pool.submit(_run, i): i for i in order}
+                    paths = {}
+                    for fut in as_completed(futures):
+                        paths[futures[fut]] = fut.result()
+                        tick()
         except (BrokenProcessPool, OSError):  # no workers here (e.g. a sandbox without fork): draw in-process
             paths = None
         finally:
             _JOBS = ()
     if paths is None:
-        paths = {i: fn(*args) for i, (_, fn, args, _) in enumerate(jobs)}
+        paths = {}
+        for i, (_, fn, args, _) in enumerate(jobs):
+            paths[i] = fn(*args)
+            tick()
     return {jobs[i][0]: paths[i] for i in range(len(jobs))}
 
 

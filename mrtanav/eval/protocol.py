@@ -24,6 +24,8 @@ from mrtanav.env.vec_env import BatchedEnv
 from mrtanav.eval.log import EpisodeLog, world_of
 from mrtanav.eval.sequences import SequenceBook
 from mrtanav.policies.base import Policy
+from mrtanav.utils.progress import bar as progress_bar
+from mrtanav.utils.progress import is_quiet
 
 
 @dataclass
@@ -34,6 +36,7 @@ class ProtocolResult:
     steps: int  # env steps taken (per env)
     num_envs: int
     interrupted: bool = False
+    budget_s: float = 0.0  # the start budget (--sim-hours x 3600)
 
 
 def make_eval_env(policy: Policy, scenario: ScenarioConfig, num_envs: int, device: str | torch.device,
@@ -76,11 +79,7 @@ def _run(policy: Policy, scenario: ScenarioConfig, sim_hours: float, num_envs: i
     every = np.arange(B)
     book = SequenceBook(B, budget_s)
     records: list[dict[str, np.ndarray]] = []
-    bar = None
-    if progress:
-        from tqdm import tqdm
-
-        bar = tqdm(total=budget, unit="step", desc="eval", dynamic_ncols=True)
+    bar = progress_bar("eval", total=budget, unit="step", quiet=not progress or is_quiet())
     t0, step, interrupted = time.perf_counter(), 0, False
     try:
         while True:
@@ -114,16 +113,17 @@ def _run(policy: Policy, scenario: ScenarioConfig, sim_hours: float, num_envs: i
                 poses[0, idx] = env.poses.cpu().numpy()[idx]  # the next episode's path starts at its start pose
             else:
                 poses[k, every] = now
-            if bar is not None and step <= budget:
+            if step <= budget:
                 bar.update(1)
+            elif step % 25 == 0:  # past the start budget: the episodes started within it are played to their end
+                bar.set_postfix_str(f"+{step - budget} steps finishing the episodes started within the budget")
     except KeyboardInterrupt:
         interrupted = True
     finally:
-        if bar is not None:
-            bar.close()
+        bar.close()
     records = [records[i] for i in book.counted()]
     log = _assemble(records, N, env.dt, term_names, world_of(scenario), env.G)
-    return ProtocolResult(log, float(log.time_s.sum()), time.perf_counter() - t0, step, B, interrupted)
+    return ProtocolResult(log, float(log.time_s.sum()), time.perf_counter() - t0, step, B, interrupted, budget_s)
 
 
 def _record(ep: dict[str, np.ndarray], j: int, e: int, start_step: int, path: np.ndarray, terms: np.ndarray,

@@ -26,6 +26,7 @@ from mrtanav.policies.base import Policy
 from mrtanav.policies.registry import BaselineConfig, make_policy
 from mrtanav.utils.files import check_out_folder, write_json, write_text
 from mrtanav.utils.lock import LOCK_NAME, FolderLock
+from mrtanav.utils.progress import is_quiet, phase
 
 # Table 3 and Sec. 5.3 of the paper (2 h test on paper-test): published numbers, for comparison
 PAPER_TABLE3 = {
@@ -53,18 +54,23 @@ def summarize(res: ProtocolResult, scenario: ScenarioConfig, method: str, n_goal
                               goal_radius=scenario.task.goal_radius)
     return {"method": method, "scenario": scenario.name, "split": split_of(scenario.name, seed, policy_spec),
             "episodes": res.log.n_episodes,
-            "sim_seconds": res.sim_seconds, "n_goals_input": n_goals_input, "n_goals": scenario.G,
+            "sim_seconds": res.sim_seconds, "sim_hours_budget": res.budget_s / 3600,
+            "simulated_s": res.steps * res.num_envs * scenario.task.dt, "n_goals_input": n_goals_input,
+            "n_goals": scenario.G,
             "n_robots": scenario.n_robots, "num_envs": res.num_envs, "seed": seed, "wall_s": res.wall_s,
             "steps_per_env": res.steps, "v_max": scenario.robot.v_max, "interrupted": res.interrupted, **metrics}
 
 
 def write_outputs(out: Path, results: dict, log: EpisodeLog, description: dict[str, str],
-                  training_csv: Path | None = None) -> dict[str, Path]:
+                  training_csv: Path | None = None, progress: bool = False) -> dict[str, Path]:
+    """results.json, the episode log, figures and report.html; with ``progress``, a bar per phase."""
+    quiet = not progress or is_quiet()
     out.mkdir(parents=True, exist_ok=True)
-    write_json(out / "results.json", results)
-    log.write_csv(out / "episodes.csv")
-    log.write_world(out / "world.json")
-    log.write_trajectories(out / "trajectories.npz")
+    with phase(f"writing results.json, episodes.csv, trajectories ({log.n_episodes} episodes)", quiet=quiet):
+        write_json(out / "results.json", results)
+        log.write_csv(out / "episodes.csv")
+        log.write_world(out / "world.json")
+        log.write_trajectories(out / "trajectories.npz")
     fig = out / "figures"
     jobs = [  # (label, figure, args, relative cost: the workers start with the slowest)
         ("Fig. 5: metrics", plots.fig5_metric_bars, ([results], fig / "fig5_metrics.png"), 2.0),
@@ -79,11 +85,15 @@ def write_outputs(out: Path, results: dict, log: EpisodeLog, description: dict[s
         ("Fig. 11: reward terms, a collision episode", plots.fig_reward_terms,
          (log, COLLISION, fig / "fig11_rewards_collision.png"), 1.1),
     ]
-    figures = plots.render(jobs)
-    if training_csv is not None and training_csv.is_file():
-        figures = {"Fig. 4: reward during training": plots.fig4_training_curve(
-            training_csv, fig / "fig4_training.png", labels=[results["method"]]), **figures}
-    write_report(out / "report.html", results, log, figures, description)
+    with_fig4 = training_csv is not None and training_csv.is_file()
+    with phase("figures", total=len(jobs) + with_fig4, unit="fig", quiet=quiet) as bar:
+        figures = plots.render(jobs, done=bar.update)
+        if with_fig4:
+            figures = {"Fig. 4: reward during training": plots.fig4_training_curve(
+                training_csv, fig / "fig4_training.png", labels=[results["method"]]), **figures}
+            bar.update()
+    with phase("report.html", quiet=quiet):
+        write_report(out / "report.html", results, log, figures, description)
     return figures
 
 
@@ -163,11 +173,12 @@ def _evaluate(policy: Policy, about: str, policy_spec: str | Policy, scen: Scena
     n_in = n_goals_input or policy.n_goals_input or scen.G
     with _interrupt_once("mrtanav: stopping; writing the partial results (Ctrl-C again is ignored until done)"):
         res = run_protocol(policy, scen, sim_hours, num_envs=num_envs, seed=seed, device=device, progress=progress)
-        return _finish(res, policy, about, policy_spec, scen, sim_hours, out, num_envs, seed, n_in, method)
+        return _finish(res, policy, about, policy_spec, scen, sim_hours, out, num_envs, seed, n_in, method, progress)
 
 
 def _finish(res: ProtocolResult, policy: Policy, about: str, policy_spec: str | Policy, scen: ScenarioConfig,
-            sim_hours: float, out: Path | None, num_envs: int, seed: int, n_in: int, method: str | None) -> dict:
+            sim_hours: float, out: Path | None, num_envs: int, seed: int, n_in: int, method: str | None,
+            progress: bool = False) -> dict:
     results = summarize(res, scen, method or policy.name, n_in, seed,
                         policy_spec=policy_spec if isinstance(policy_spec, str) else None)
     if out is not None:
@@ -178,8 +189,20 @@ def _finish(res: ProtocolResult, policy: Policy, about: str, policy_spec: str | 
                                    "budget is counted); argmax actions",
                        "goals input N_i": str(n_in), "v_max for the metrics": f"{scen.robot.v_max} m/s"}
         training_csv = Path(policy_spec).parent / "progress.csv" if isinstance(policy_spec, str) else None
-        write_outputs(Path(out), results, res.log, description, training_csv)
+        write_outputs(Path(out), results, res.log, description, training_csv, progress)
     return results
+
+
+def budget_line(results: dict) -> str:
+    """What was simulated: ``--sim-hours`` is a start budget (episodes that start within it, on one
+    world's timeline, are played to their end), so the counted hours can exceed it, and the worlds
+    simulate a little more than they count (the episodes started past the budget are dropped)."""
+    budget = results.get("sim_hours_budget")
+    head = f"{results['episodes']} episodes started within the {budget:g} h budget" if budget else \
+        f"{results['episodes']} episodes"
+    total = results.get("simulated_s")
+    more = f"; {total / 3600:.2f} simulated h in all over {results['num_envs']} envs" if total else ""
+    return f"{head}: {results['sim_seconds'] / 3600:.2f} simulated h counted{more}, in {results['wall_s']:.1f} s"
 
 
 def tai_note(success: float | None) -> str:

@@ -82,7 +82,8 @@ class RunConfig:
     total_steps: int = spec(20_000_000, range=(1, 10**13), doc="robot-steps (samples) to collect")
     seed: int = spec(0, range=(0, 2**63 - 1))
     device: str = spec("cpu", choices=("cpu", "cuda", "auto"))
-    threads: int | None = spec(None, range=(1, 1024), doc="torch CPU threads; null = torch default")
+    threads: int | None = spec(None, range=(1, 1024),
+                               doc="CPU threads; null = mrtanav's default (1 or $MRTANAV_THREADS, docs/threads.md)")
     checkpoint_every: int = spec(10, range=(1, 10**9), doc="iterations between checkpoints")
     init_from: str | None = spec(None, doc="start from these weights (a policy or checkpoint file); optimizer fresh")
     init_exclude: list[str] = spec(default_factory=list,

@@ -7,6 +7,7 @@ import math
 from pathlib import Path
 
 from mrtanav.utils.files import write_csv
+from mrtanav.utils.progress import is_quiet
 
 HEAD = ("iteration", "robot_steps", "samples", "wall_time_s", "episodes", "episode_reward")
 TAIL = (
@@ -57,11 +58,17 @@ class TrainLogger:
             if hparams_text:
                 self.tb.add_text("hyperparameters", "```\n" + hparams_text + "\n```", start_iteration)
         self.bar = None
-        if not quiet:
+        if not (quiet or is_quiet()):
             from tqdm import tqdm
 
             self.bar = tqdm(total=total_steps, initial=min(start_steps, total_steps), unit="step",
                             unit_scale=True, dynamic_ncols=True, desc="train")
+
+    def advance(self, robot_steps: int) -> None:
+        """Move the bar during a rollout (every step, so the first iteration is not silent); the
+        exact count is set again when the iteration is logged."""
+        if self.bar is not None:
+            self.bar.update(min(robot_steps, self.bar.total - self.bar.n))
 
     def _trim_csv(self, keep_through: int) -> None:
         if not self.csv_path.exists():

@@ -13,6 +13,7 @@ are inactive and carry no loss (``active`` False). For each step we also record
 from __future__ import annotations
 
 from collections import defaultdict
+from collections.abc import Callable
 from typing import Any
 
 import torch
@@ -83,9 +84,11 @@ class EpisodeStats:
 @torch.no_grad()
 def collect(env: BatchedEnv, policy: LearnedPolicy, buf: RolloutBuffer,
             obs: Observation, reward_scale: float = 1.0, bootstrap_truncated: bool = True,
-            stats: tuple[EpisodeStats, ...] | None = None) -> tuple[Observation, EpisodeStats]:
+            stats: tuple[EpisodeStats, ...] | None = None,
+            on_step: Callable[[int], None] | None = None) -> tuple[Observation, EpisodeStats]:
     """Run ``policy`` (sampling) for ``buf.T`` steps from ``obs``; returns the next obs and the
-    finished episodes' stats (added to every collector in ``stats`` when given, else a new one)."""
+    finished episodes' stats (added to every collector in ``stats`` when given, else a new one).
+    ``on_step(B * N)`` runs after every step (a progress bar)."""
     sinks = stats or (EpisodeStats(),)
     for t in range(buf.T):
         for k, v in obs.items():
@@ -105,6 +108,8 @@ def collect(env: BatchedEnv, policy: LearnedPolicy, buf: RolloutBuffer,
             cut = info["robot_done"][idx] & ~terminal[idx]  # streams cut by the time limit
             if bootstrap_truncated and bool(cut.any()):
                 buf.boot_value[t, idx] = policy.value(info["final_obs"]) * cut
+        if on_step is not None:
+            on_step(buf.B * buf.N)
     buf.last_value = policy.value(obs)
     return obs, sinks[0]
 

@@ -20,6 +20,8 @@ from mrtanav.train.trainer import Snapshot, Trainer
 from mrtanav.utils.config import to_dict
 from mrtanav.utils.files import check_out_folder, write_text
 from mrtanav.utils.lock import FolderLock, remove_leftover_temp_files
+from mrtanav.utils.progress import phase
+from mrtanav.utils.threads import resolve_threads
 
 # run settings that may change when a run is resumed; everything else must match the checkpoint
 RESUMABLE = ("total_steps", "device", "threads", "checkpoint_every", "init_from")
@@ -31,11 +33,14 @@ class TrainError(ValueError):
 
 def prepare(config: str | Path | dict | TrainConfig, out: str | Path, steps: int | None = None,
             seed: int | None = None, device: str | None = None, resume: bool = False,
-            init_from: str | None = None):
-    """Resolve the config and the checkpoint to resume from (or refuse, with the reason)."""
+            init_from: str | None = None, threads: int | None = None):
+    """Resolve the config and the checkpoint to resume from (or refuse, with the reason). The
+    thread count is recorded resolved (``--threads``, else ``run.threads``, else the default)."""
     out = Path(out)
     ckpt_path = out / CHECKPOINT_NAME
-    given = load_train_config(config).with_run(total_steps=steps, seed=seed, device=device, init_from=init_from)
+    given = load_train_config(config).with_run(total_steps=steps, seed=seed, device=device, init_from=init_from,
+                                               threads=threads)
+    given = given.with_run(threads=resolve_threads(given.run.threads))
     if given.run.init_from and not Path(given.run.init_from).is_file():
         raise TrainError(f"--init-from: no such file {given.run.init_from}")
     if not resume:
@@ -73,7 +78,7 @@ def train(config: str | Path | dict | TrainConfig, out: str | Path, steps: int |
           seed: int | None = None, device: str | None = None, resume: bool = False, quiet: bool = False,
           tensorboard: bool = True,
           on_iteration: Callable[[Trainer, dict], dict[str, Any] | None] | None = None,
-          init_from: str | None = None) -> Trainer:
+          init_from: str | None = None, threads: int | None = None) -> Trainer:
     """Train until ``run.total_steps`` robot-steps, holding ``out``'s lock (a second process is
     refused); writes into ``out``:
     ``checkpoint.safetensors`` (every ``checkpoint_every`` iterations, at the end and on Ctrl-C),
@@ -83,7 +88,8 @@ def train(config: str | Path | dict | TrainConfig, out: str | Path, steps: int |
     dict it returns is printed above the progress bar."""
     out = check_out_folder(out, "--out")  # before Path(): Path("") would be the working folder
     with FolderLock(out, "train"):
-        return _train_locked(config, out, steps, seed, device, resume, quiet, tensorboard, on_iteration, init_from)
+        return _train_locked(config, out, steps, seed, device, resume, quiet, tensorboard, on_iteration, init_from,
+                             threads)
 
 
 # what a run writes into its folder (a restart before the first checkpoint replaces these)
@@ -91,9 +97,9 @@ RUN_FILES = ("progress.csv", "quick_eval.csv", "config.yaml")
 
 
 def _train_locked(config, out: Path, steps, seed, device, resume, quiet, tensorboard, on_iteration,  # noqa: ANN001
-                  init_from) -> Trainer:
+                  init_from, threads) -> Trainer:
     remove_leftover_temp_files(out)  # an interrupted atomic write's leftovers (we hold the lock)
-    cfg, ckpt = prepare(config, out, steps, seed, device, resume, init_from)
+    cfg, ckpt = prepare(config, out, steps, seed, device, resume, init_from, threads)
     if ckpt is None and any((out / f).exists() for f in (*RUN_FILES, "tb")):
         print(f"mrtanav: {out} holds the logs of a run stopped before its first checkpoint; starting it afresh",
               file=sys.stderr)
@@ -102,9 +108,10 @@ def _train_locked(config, out: Path, steps, seed, device, resume, quiet, tensorb
         shutil.rmtree(out / "tb", ignore_errors=True)
     record = yaml.safe_dump(to_dict(cfg.resolved()), sort_keys=False)
     write_text(out / "config.yaml", record)
-    trainer = Trainer(cfg)
-    if ckpt is not None:
-        trainer.restore(ckpt)
+    with phase("start-up: environments, networks" + (", checkpoint" if ckpt is not None else ""), quiet=quiet):
+        trainer = Trainer(cfg)
+        if ckpt is not None:
+            trainer.restore(ckpt)
     ckpt_path = out / CHECKPOINT_NAME
     c = trainer.counters
     logger = TrainLogger(out, trainer.n_iterations * trainer.robot_steps_per_iteration, c.iteration,
@@ -121,7 +128,7 @@ def _train_locked(config, out: Path, steps, seed, device, resume, quiet, tensorb
         else None
     try:
         while trainer.counters.iteration < trainer.n_iterations:
-            row = trainer.train_iteration()
+            row = trainer.train_iteration(on_step=logger.advance)
             logger.log(row)
             if on_iteration is not None:
                 extra = on_iteration(trainer, row)

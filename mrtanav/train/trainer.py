@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -21,6 +22,7 @@ from mrtanav.utils.config import to_dict
 from mrtanav.utils.memory import check_fits, rollout_bytes
 from mrtanav.utils.state import generator_state
 from mrtanav.utils.tensorfile import TensorFileError
+from mrtanav.utils.threads import apply_threads
 
 
 def resolve_device(name: str) -> torch.device:
@@ -61,8 +63,7 @@ class Trainer:
 
     def __init__(self, cfg: TrainConfig):
         self.cfg = cfg
-        if cfg.run.threads is not None:
-            torch.set_num_threads(cfg.run.threads)
+        apply_threads(cfg.run.threads)
         self.device = resolve_device(cfg.run.device)
         groups = cfg.groups()
         scenario = groups[0][0]
@@ -131,7 +132,8 @@ class Trainer:
         return iterations_for(self.cfg.run.total_steps, self.robot_steps_per_iteration)
 
     # ---------------------------------------------------------------- the loop
-    def train_iteration(self) -> dict[str, float | int]:
+    def train_iteration(self, on_step: Callable[[int], None] | None = None) -> dict[str, float | int]:
+        """One PPO iteration; ``on_step(robot_steps)`` is called after every rollout step (progress)."""
         cfg = self.cfg.ppo
         it = self.counters.iteration
         lr = learning_rate(cfg, it, self.n_iterations)
@@ -143,7 +145,7 @@ class Trainer:
         for g, (env, buf) in enumerate(zip(self.envs, self.buffers)):
             own = EpisodeStats()
             self.obs_groups[g], _ = collect(env, self.policy, buf, self.obs_groups[g], cfg.reward_scale,
-                                            cfg.bootstrap_truncated, stats=(episodes, own))
+                                            cfg.bootstrap_truncated, stats=(episodes, own), on_step=on_step)
             per_group.append(own)
         t1 = time.perf_counter()
         gae = [compute_gae(buf.reward, buf.value, buf.active, buf.done, buf.boot_value, buf.last_value,
