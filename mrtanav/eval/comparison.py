@@ -18,6 +18,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import torch
@@ -30,6 +31,7 @@ from mrtanav.eval.protocol import run_protocol
 from mrtanav.eval.run import markdown_table, summarize
 from mrtanav.policies.registry import BaselineConfig, make_policy
 from mrtanav.utils.files import write_json, write_text
+from mrtanav.utils.progress import is_quiet, phase
 
 
 def run_comparison(methods: list[str], scenario: str = "paper-test", sim_hours: float = 2.0,
@@ -52,10 +54,14 @@ def run_comparison(methods: list[str], scenario: str = "paper-test", sim_hours: 
     table = markdown_table(pooled, with_paper=with_paper)
     if out_dir is not None:
         out_dir.mkdir(parents=True, exist_ok=True)
-        plots.fig5_metric_bars(pooled, out_dir / "fig5_metrics.png")
-        for spec, lg in logs.items():
-            plots.fig6_collision_trajectories(lg, out_dir / f"fig6_collisions_{_safe(spec)}.png")
-        plots.fig7_collision_map(logs, out_dir / "fig7_collision_map.png")
+        with phase("comparison figures", total=len(logs) + 2, unit="fig") as bar:
+            plots.fig5_metric_bars(pooled, out_dir / "fig5_metrics.png")
+            bar.update()
+            for spec, lg in logs.items():
+                plots.fig6_collision_trajectories(lg, out_dir / f"fig6_collisions_{_safe(spec)}.png")
+                bar.update()
+            plots.fig7_collision_map(logs, out_dir / "fig7_collision_map.png")
+            bar.update()
         write_json(out_dir / "summary.json", {"scenario": scen.name, "sim_hours_per_seed": sim_hours,
                                                "seeds": list(seeds), "num_envs": num_envs, "methods": pooled,
                                                "per_seed": per_seed, "metrics": list(METRICS)})
@@ -72,25 +78,37 @@ def evaluate_methods(methods: list[str], scen: ScenarioConfig, sim_hours: float,
     """Every method on ``scen`` for every seed: the pooled result row per method (metrics with
     CIs and the spread over seeds), the pooled episode logs and the per-seed results (written to
     ``out_dir/runs`` as they finish)."""
+    for spec in methods:
+        make_policy(spec, scen, seed=0, device=device, baselines=baselines)  # refuse unknown names first
+    with phase(f"compare on {scen.name}", total=len(methods) * len(seeds), unit="run") as bar:
+        return _evaluate_all(methods, scen, sim_hours, seeds, num_envs, device, bar, log, baselines, out_dir)
+
+
+def _evaluate_all(methods: list[str], scen: ScenarioConfig, sim_hours: float, seeds: tuple[int, ...],
+                  num_envs: int, device: str | torch.device, bar: Any, log: Callable[[str], None],
+                  baselines: BaselineConfig | None, out_dir: Path | None
+                  ) -> tuple[list[dict], dict[str, EpisodeLog], dict[str, list[dict]]]:
     pooled: list[dict] = []
     logs: dict[str, EpisodeLog] = {}
     per_seed: dict[str, list[dict]] = {}
-    for spec in methods:
-        make_policy(spec, scen, seed=0, device=device, baselines=baselines)  # refuse unknown names first
+    say = bar.write if log is print and not is_quiet() else log  # above the bar
     for spec in methods:
         runs, seed_logs = [], []
         for seed in seeds:
             policy, about = make_policy(spec, scen, seed=seed, device=device, baselines=baselines)
             n_in = policy.n_goals_input or scen.G
             t0 = time.perf_counter()
-            res = run_protocol(policy, scen, sim_hours, num_envs=num_envs, seed=seed, device=device)
+            bar.set_postfix_str(f"{spec} seed {seed}")
+            res = run_protocol(policy, scen, sim_hours, num_envs=num_envs, seed=seed, device=device,
+                               progress=not is_quiet())
             if res.interrupted:
                 raise KeyboardInterrupt
             r = summarize(res, scen, spec, n_in, seed, policy_spec=spec)
             r["description"] = about
             runs.append(r)
             seed_logs.append(res.log)
-            log(f"{spec} seed {seed}: {r['episodes']} episodes, success {100 * r['success_rate']:.1f}%, "
+            bar.update()
+            say(f"{spec} seed {seed}: {r['episodes']} episodes, success {100 * r['success_rate']:.1f}%, "
                 f"collisions {r['collision_pct']:.2f}% ({time.perf_counter() - t0:.0f} s)")
             if out_dir is not None:
                 (out_dir / "runs").mkdir(parents=True, exist_ok=True)

@@ -79,7 +79,7 @@ def _run(policy: Policy, scenario: ScenarioConfig, sim_hours: float, num_envs: i
     every = np.arange(B)
     book = SequenceBook(B, budget_s)
     records: list[dict[str, np.ndarray]] = []
-    bar = progress_bar("eval", total=budget, unit="step", quiet=not progress or is_quiet())
+    bar = progress_bar("eval", total=budget, unit="step", leave=False, quiet=not progress or is_quiet())
     t0, step, interrupted = time.perf_counter(), 0, False
     try:
         while True:
