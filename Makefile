@@ -18,8 +18,9 @@ venv: $(VENV)/.installed
 demo: venv
 	$(VENV)/bin/mrtanav demo
 
+# one thread per process (docs/threads.md): the suite runs in ~5 min on 2 cores, not 20
 test: venv
-	$(PY) -m pytest
+	OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 MRTANAV_THREADS=1 $(PY) -m pytest
 
 lint: venv
 	$(VENV)/bin/ruff check mrtanav tests benchmarks tools
@@ -35,6 +36,7 @@ bench: venv
 	$(BENCH)/vmas_compare.py --out benchmarks/results-vmas_compare.json > /dev/null
 	$(BENCH)/train_throughput.py --out benchmarks/results-train_throughput.json > /dev/null
 	$(BENCH)/ppo_profile.py --out benchmarks/results-ppo_profile.json > /dev/null
+	$(BENCH)/threads.py --out benchmarks/results-threads.json > /dev/null
 	$(BENCH)/tables.py --write
 
 # docs/results/comparison: every method on paper-test, 2 simulated h x 3 seeds (about 15 min on 2 cores)

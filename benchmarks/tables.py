@@ -152,10 +152,27 @@ def scale_table(d: dict) -> list[str]:
                 f"{d['environment']['cost_ratio_32_vs_2']:.1f}x."]
 
 
+def threads_table(d: dict) -> list[str]:
+    m = str(d["many"])
+    rows = [[r["load"], f"{r['eval_protocol_s']['1']:.2f}", f"{r['eval_protocol_s'][m]:.2f}",
+             f"{r['eval_slowdown_many_vs_1']:.2f}x", f"{r['train_samples_per_s']['1']:.0f}",
+             f"{r['train_samples_per_s'][m]:.0f}", f"{r['train_speedup_many_vs_1']:.2f}x"] for r in d["rows"]]
+    best = ("one thread is fastest in every row, so it is the default of `--threads`" if d["best_default"] == 1
+            else "one thread is not fastest in every row")
+    return [f"Threads: 1 against {m} (all cores), idle and with one busy process per core beside it "
+            f"(`benchmarks/threads.py`; {d['cpu']}, torch {d['torch']}; medians of {d['repeats']}, interleaved; "
+            f"evaluation {d['sim_hours']:g} simulated h over {d['envs']} envs, training `fast` for "
+            f"{d['iterations']} iterations):", "",
+            *_table(["machine", "eval s, 1 thread", f"eval s, {m} threads", "eval slowdown",
+                     "train samples/s, 1 thread", f"train samples/s, {m} threads", "train speed-up"],
+                    "lrrrrrr", rows), "", f"On this machine {best} (docs/threads.md)."]
+
+
 def render() -> str:
     parts = [eval_table(load("eval_speed")), decision_table(load("decision_latency")),
              sim_table(load("sim_throughput")), scale_table(load("scale_throughput")), vmas_table(load("vmas_compare")),
-             train_table(load("train_throughput")), ppo_table(load("ppo_profile")), [NO_GPU]]
+             train_table(load("train_throughput")), ppo_table(load("ppo_profile")), threads_table(load("threads")),
+             [NO_GPU]]
     return "\n\n".join("\n".join(p) for p in parts)
 
 

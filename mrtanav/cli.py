@@ -57,7 +57,7 @@ def _train(args: argparse.Namespace) -> int:
 
 
 def _eval(args: argparse.Namespace) -> int:
-    from mrtanav.eval.run import budget_line, evaluate, markdown_table
+    from mrtanav.eval.run import budget_line, evaluate, markdown_table, tai_warning
     from mrtanav.train.trainer import resolve_device
     from mrtanav.utils.perf import tune_malloc
 
@@ -72,9 +72,11 @@ def _eval(args: argparse.Namespace) -> int:
     results = evaluate(args.policy, scenario, args.sim_hours, args.out, num_envs=args.envs, seed=args.seed,
                        device=device, progress=not args.quiet, baselines=baselines, overwrite=args.overwrite)
     print(markdown_table([results], with_paper=results["scenario"] == "paper-test"))
-    if results.get("success_rate", 1.0) < 0.5 and results.get("tai") is not None:
-        print(f"mrtanav: warning: success is {100 * results['success_rate']:.1f}%; TAI (Eq. 14) counts only "
-              "Category B and must be read with it", file=sys.stderr)
+    why = tai_warning(results) if results.get("tai") is not None else None
+    if why:
+        print(f"mrtanav: warning: {why} (success {100 * results['success_rate']:.1f}%, time-outs "
+              f"{results['timeout_pct']:.1f}%); TAI (Eq. 14) counts only Category B and must be read with them",
+              file=sys.stderr)
     note = " (interrupted: partial results)" if results["interrupted"] else ""
     print(f"{budget_line(results)}{note}; results, episode log, figures and report.html in {args.out}")
     return 130 if results["interrupted"] else 0

@@ -3,6 +3,8 @@ import torch
 
 from mrtanav.env import MRTAVecEnv, load_scenario
 
+torch.set_num_threads(1)  # a fixed small thread count, as `make test` sets (docs/threads.md)
+
 
 def fixed_scenario(starts, goals, **overrides):
     """A paper-arena scenario with hand-placed starts and goals and noise-free lidar."""

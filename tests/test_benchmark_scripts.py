@@ -16,6 +16,7 @@ TINY = {
     "decision_latency": ["--policies", "pretrained", "--repeats", "1", "--calls", "3"],
     "sim_throughput": ["--envs", "1", "4", "--repeats", "1", "--no-compile"],
     "scale_throughput": ["--robots", "64", "--repeats", "1", "--steps", "2", "--threads", "1"],
+    "threads": ["--repeats", "1", "--sim-hours", "0.005", "--envs", "2", "--iterations", "1", "--loads", "idle"],
 }
 
 
@@ -38,7 +39,8 @@ def test_benchmark_runs_and_its_table_renders(name, tmp_path):
     tables = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(tables)
     render = {"eval_speed": tables.eval_table, "decision_latency": tables.decision_table,
-              "sim_throughput": tables.sim_table, "scale_throughput": tables.scale_table}[name]
+              "sim_throughput": tables.sim_table, "scale_throughput": tables.scale_table,
+              "threads": tables.threads_table}[name]
     text = "\n".join(render(data))
     assert text.count("\n|") >= 3  # a header, a rule and at least one row
     if name == "eval_speed":
@@ -51,6 +53,13 @@ def test_benchmark_runs_and_its_table_renders(name, tmp_path):
         assert [r["envs"] for r in data["environment"]["rows"]] == [32, 8, 2]
         ratio = data["simulator"]["rows"][2]["us_per_robot_step"] / data["simulator"]["rows"][0]["us_per_robot_step"]
         assert data["simulator"]["cost_ratio_32_vs_2"] == pytest.approx(ratio, rel=0.01)
+    if name == "threads":
+        row = data["rows"][0]
+        e, t = row["eval_protocol_s"], row["train_samples_per_s"]
+        m = str(data["many"])
+        assert row["eval_slowdown_many_vs_1"] == pytest.approx(e[m] / e["1"])  # the ratio of the medians
+        assert row["train_speedup_many_vs_1"] == pytest.approx(t[m] / t["1"])
+        assert data["best_default"] in (1, None)
     if name == "sim_throughput":
         assert {r["config"] for r in data["results"]} == {"default"}
         assert all(r["compile"] is False for r in data["results"])  # 1 and 4 envs are below the threshold

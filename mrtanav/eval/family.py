@@ -26,6 +26,7 @@ import torch
 from mrtanav.env.config import load_scenario
 from mrtanav.eval import plots
 from mrtanav.eval.comparison import run_comparison
+from mrtanav.eval.run import tai_warning
 from mrtanav.policies.registry import BaselineConfig, make_policy
 from mrtanav.utils.files import write_json, write_text
 
@@ -112,8 +113,9 @@ def _cell(r: dict, key: str, scale: float, unit: str) -> str:
     txt = f"{v * scale:.{digits}f}{unit}"
     if ci and all(c is not None and np.isfinite(c) for c in ci):
         txt += f" [{ci[0] * scale:.{digits}f}, {ci[1] * scale:.{digits}f}]"
-    if key == "tai" and float(r.get("success_rate", 1.0)) < 0.5:
-        txt += " (success < 50%: misleads)"
+    why = tai_warning(r) if key == "tai" else None
+    if why:
+        txt += f" ({why}: misleads)"
     return txt
 
 

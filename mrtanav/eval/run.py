@@ -205,13 +205,25 @@ def budget_line(results: dict) -> str:
     return f"{head}: {results['sim_seconds'] / 3600:.2f} simulated h counted{more}, in {results['wall_s']:.1f} s"
 
 
-def tai_note(success: float | None) -> str:
-    """What a TAI figure must be read with: Eq. 14 counts only Category B, so it stays near 1 for a
-    policy that mostly crashes into walls or times out. The success rate goes next to it, with a
-    warning below 50%."""
+def tai_warning(row: dict) -> str | None:
+    """Why a TAI figure misleads on its own, or None: Eq. 14 counts only Category B, so TAI stays
+    near 1 for a policy whose episodes mostly time out or end in wall (A) / moving-obstacle (C)
+    collisions. Warned when success is below 50% or more than half the episodes time out."""
+    success, timeouts = row.get("success_rate"), row.get("timeout_pct")
+    if success is not None and math.isfinite(success) and success < 0.5:
+        return "success < 50%"
+    if timeouts is not None and math.isfinite(timeouts) and timeouts > 50.0:
+        return "most episodes time out"
+    return None
+
+
+def tai_note(row: dict) -> str:
+    """What a TAI figure must be read with: the success rate, and a warning (:func:`tai_warning`)."""
+    success = row.get("success_rate")
     if success is None or not math.isfinite(success):
         return ""
-    warn = "; **success < 50%: TAI alone misleads**" if success < 0.5 else ""
+    why = tai_warning(row)
+    warn = f"; **{why}: TAI alone misleads**" if why else ""
     return f" (at {100 * success:.3g}% success{warn})"
 
 
@@ -236,7 +248,7 @@ def markdown_table(results: list[dict], with_paper: bool = False) -> str:
             if ci and all(c is not None and math.isfinite(c) for c in ci) and key != "episodes":
                 text += f" [{ci[0] * scale:.3g}, {ci[1] * scale:.3g}]"
             if key == "tai":
-                text += tai_note(r.get("success_rate"))
+                text += tai_note(r)
             cells.append(text)
         if with_split:
             cells.append(split_label(r["split"]) if "split" in r else "-")

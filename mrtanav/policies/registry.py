@@ -126,6 +126,15 @@ def make_policy(spec: str, scenario: ScenarioConfig, seed: int = 0, device: str 
         policy, _ = make_policy(str(file), scenario, seed, device, baselines)
         policy.name = spec
         return policy, BUILTIN[spec]
+    if spec.startswith("sb3:"):  # a Stable-Baselines3 zip (the [sb3] extra); never unpickled
+        try:
+            from mrtanav.policies.sb3 import load_sb3_zip
+        except ImportError:
+            raise ValueError("--policy sb3:...: Stable-Baselines3 is missing (pip install 'mrtanav[sb3]')") from None
+        if not Path(spec[4:]).is_file():
+            raise ValueError(f"--policy {spec!r}: no such file {spec[4:]!r}")
+        policy = load_sb3_zip(spec[4:], scenario, device)
+        return policy, policy.description
     path = Path(spec)
     if not path.exists():
         raise ValueError(f"--policy {spec!r} is neither a built-in name {policy_names()} nor an existing file")

@@ -1,0 +1,74 @@
+"""Stable-Baselines3 on the adapter: SB3's checker, a seeded PPO run that learns, dead steps
+dropped from the update, and the trained model evaluated by mrtanav (Python and ``sb3:`` spec)."""
+
+import numpy as np
+import pytest
+import torch
+from stable_baselines3 import PPO
+from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+from mrtanav.env.config import load_scenario
+from mrtanav.env.gym_vector import MRTAJointEnv, MRTAVectorEnv
+from mrtanav.env.sb3_vec import ActiveRolloutBuffer, SB3VecEnv
+from mrtanav.eval.run import evaluate
+from mrtanav.policies.registry import make_policy
+from mrtanav.policies.sb3 import SB3Policy, load_sb3_zip
+from tests.conftest import fixed_scenario
+
+
+def _ppo(venv, seed=0):
+    return PPO("MlpPolicy", venv, n_steps=32, batch_size=128, n_epochs=2, seed=seed, device="cpu",
+               rollout_buffer_class=ActiveRolloutBuffer, rollout_buffer_kwargs={"venv": venv},
+               policy_kwargs={"net_arch": [32]})
+
+
+def test_sb3_checker_passes_on_the_joint_view():
+    sb3_check_env(MRTAJointEnv("paper", seed=0), warn=False)
+
+
+def test_ppo_learns_and_its_model_evaluates(tmp_path):
+    venv = SB3VecEnv(MRTAVectorEnv("paper-random-goals", num_worlds=4, seed=0))
+    model = _ppo(venv)
+    before = {k: v.clone() for k, v in model.policy.state_dict().items()}
+    losses = []
+    for _ in range(3):
+        model.learn(total_timesteps=32 * 8, reset_num_timesteps=False)
+        losses.append(model.logger.name_to_value["train/value_loss"])
+    assert all(np.isfinite(losses)) and len(set(losses)) == 3  # the loss moves
+    moved = [k for k, v in model.policy.state_dict().items() if not torch.equal(v, before[k])]
+    assert "action_net.weight" in moved and "value_net.weight" in moved
+    scen = load_scenario("paper-test")
+    res = evaluate(SB3Policy(model, scen, name="sb3-ppo"), scen, 0.01, tmp_path / "py", num_envs=2, seed=0)
+    assert res["method"] == "sb3-ppo" and res["episodes"] >= 1 and (tmp_path / "py" / "report.html").is_file()
+    model.save(tmp_path / "model.zip")
+    loaded = load_sb3_zip(tmp_path / "model.zip", scen)  # never unpickled: weights_only + plain JSON
+    obs = np.random.default_rng(0).uniform(-1, 1, (16, venv.observation_space.shape[0])).astype(np.float32)
+    np.testing.assert_array_equal(loaded.policy.predict(obs, deterministic=True)[0],
+                                  model.predict(obs, deterministic=True)[0])
+    policy, about = make_policy(f"sb3:{tmp_path / 'model.zip'}", scen)
+    assert isinstance(policy, SB3Policy) and "Stable-Baselines3" in about
+
+
+def test_dead_steps_never_reach_the_update():
+    # robot 0 parks at once; robot 1 drives: every step after the first, robot 0's slot is dead
+    scen = fixed_scenario([(-1.0, 0.0, 0.0), (1.5, 1.5, 0.0)], [(-0.9, 0.0), (-1.5, -1.5)], T_max=20.0)
+    venv = SB3VecEnv(MRTAVectorEnv(scen, num_worlds=2, seed=0))
+    model = _ppo(venv)
+    model.learn(total_timesteps=32 * 4)
+    buf = model.rollout_buffer
+    assert buf.active.shape == (32, 4)
+    assert buf.active_samples < 32 * 4  # some samples are dead
+    n = sum(len(batch.actions) for batch in buf.get(batch_size=16))
+    assert n == buf.active_samples
+    flat_active = buf.active.swapaxes(0, 1).reshape(-1)  # the order of swap_and_flatten (env-major)
+    assert not flat_active.all()
+
+
+def test_sb3_spec_errors_are_clear(tmp_path):
+    scen = load_scenario("paper-test")
+    with pytest.raises(ValueError, match="no such file"):
+        make_policy(f"sb3:{tmp_path / 'missing.zip'}", scen)
+    bad = tmp_path / "bad.zip"
+    bad.write_bytes(b"not a zip")
+    with pytest.raises(ValueError, match="not a Stable-Baselines3 model zip"):
+        make_policy(f"sb3:{bad}", scen)
