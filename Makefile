@@ -18,8 +18,14 @@ venv: $(VENV)/.installed
 demo: venv
 	$(VENV)/bin/mrtanav demo
 
+# the extras the suite tests (adapters: SB3, TorchRL, BenchMARL; videos: imageio)
+TEST_EXTRAS := dev,sb3,torchrl,benchmarl
+$(VENV)/.test-extras: $(VENV)/.installed pyproject.toml
+	$(PIP) install -q -e ".[$(TEST_EXTRAS)]"
+	touch $@
+
 # one thread per process (docs/threads.md): the suite runs in ~5 min on 2 cores, not 20
-test: venv
+test: venv $(VENV)/.test-extras
 	OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 MRTANAV_THREADS=1 $(PY) -m pytest
 
 lint: venv

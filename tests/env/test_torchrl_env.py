@@ -1,0 +1,49 @@
+"""The TorchRL adapter: TorchRL's own spec checker, and every step against the batched env."""
+
+import pytest
+import torch
+from tensordict import TensorDict
+from torchrl.envs.utils import check_env_specs
+
+from mrtanav.env.config import load_scenario
+from mrtanav.env.gym_vector import flatten_obs
+from mrtanav.env.torchrl_env import MRTATorchRLEnv
+from mrtanav.env.vec_env import BatchedEnv
+
+
+def test_check_env_specs_passes():
+    check_env_specs(MRTATorchRLEnv("paper", num_envs=3, seed=0))
+    check_env_specs(MRTATorchRLEnv("scale-4", num_envs=2, seed=1))
+
+
+def test_steps_match_the_batched_env_and_finished_worlds_restart():
+    env = MRTATorchRLEnv("paper", num_envs=3, seed=5)
+    twin = BatchedEnv(load_scenario("paper"), 3, seed=5)  # the oracle: the same worlds driven directly
+    td = env.reset()
+    obs, _ = twin.reset(seed=5)
+    torch.testing.assert_close(td["agents", "observation"], flatten_obs(obs, twin.single_observation_space))
+    g = torch.Generator().manual_seed(0)
+    ends = 0
+    for _ in range(250):
+        a = torch.randint(0, 17 * 17, (3, 2), generator=g)
+        td.set(("agents", "action"), a)
+        out, td = env.step_and_maybe_reset(td)
+        obs, reward, term, trunc, info = twin.step(torch.stack([a // 17, a % 17], -1))
+        nxt = out["next"]
+        torch.testing.assert_close(nxt["agents", "reward"][..., 0], reward)
+        assert nxt["terminated"][:, 0].tolist() == term.tolist() and nxt["truncated"][:, 0].tolist() == trunc.tolist()
+        want = flatten_obs(obs, twin.single_observation_space)
+        if "done_envs" in info:  # the step reports the last observation; the reset hands out the first
+            ends += len(info["done_envs"])
+            last = want.clone()
+            last[info["done_envs"]] = flatten_obs(info["final_obs"], twin.single_observation_space)
+            torch.testing.assert_close(nxt["agents", "observation"], last)
+        torch.testing.assert_close(td["agents", "observation"], want)
+    assert ends > 0
+
+
+def test_running_worlds_cannot_be_reset_alone():
+    env = MRTATorchRLEnv("paper", num_envs=2, seed=0)
+    env.reset()
+    with pytest.raises(ValueError, match="only finished worlds"):
+        env.reset(TensorDict({"_reset": torch.tensor([[True], [False]])}, batch_size=[2]))
