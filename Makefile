@@ -19,7 +19,7 @@ demo: venv
 	$(VENV)/bin/mrtanav demo
 
 # the extras the suite tests (adapters: SB3, TorchRL, BenchMARL; videos: imageio)
-TEST_EXTRAS := dev,sb3,torchrl,benchmarl
+TEST_EXTRAS := dev,sb3,torchrl,benchmarl,video
 $(VENV)/.test-extras: $(VENV)/.installed pyproject.toml
 	$(PIP) install -q -e ".[$(TEST_EXTRAS)]"
 	touch $@

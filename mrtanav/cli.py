@@ -1,4 +1,4 @@
-"""Command line: ``mrtanav train | eval | compare | demo | list``."""
+"""Command line: ``mrtanav train | eval | compare | play | demo | list``."""
 
 from __future__ import annotations
 
@@ -108,6 +108,19 @@ def _compare(args: argparse.Namespace) -> int:
     print(compare(args.runs, out=args.out, with_paper=not args.no_paper))
     if args.out:
         print(f"table.md, fig5_metrics.png and fig7_collision_map.png in {args.out}")
+    return 0
+
+
+def _play(args: argparse.Namespace) -> int:
+    from mrtanav.eval.play import play
+    from mrtanav.policies.registry import load_baseline_config
+    from mrtanav.train.trainer import resolve_device
+
+    res = play(args.policy, args.scenario, args.out, episodes=args.episodes, seed=args.seed, fps=args.fps,
+               lidar=args.lidar, size_px=args.size, device=resolve_device(args.device),
+               baselines=load_baseline_config(args.baseline_config), progress=not args.quiet)
+    print(f"{res['policy']} on {res['scenario']}: {res['episodes']} episodes ({', '.join(res['outcomes'])}), "
+          f"{res['frames']} frames at {res['fps']} fps in {res['out']}")
     return 0
 
 
@@ -296,6 +309,20 @@ def build_parser() -> argparse.ArgumentParser:
                    help="settings of the fan / orca baselines (sections 'fan' and 'orca'; keys as FanConfig / "
                         "ORCAConfig)")
     e.set_defaults(func=_eval)
+    v = sub.add_parser("play", help="write a GIF or MP4 of a policy's episodes (the whole world, lidar optional)")
+    v.add_argument("--policy", required=True, help="as for eval (a built-in name, a .safetensors file, sb3:FILE.zip)")
+    v.add_argument("--scenario", type=_scenario_arg, default="paper-test", help="scenario (default paper-test)")
+    v.add_argument("--out", required=True, help="the video file: NAME.gif (Pillow) or NAME.mp4 (imageio-ffmpeg)")
+    v.add_argument("--episodes", type=_int_at_least("--episodes", 1), default=3, help="episodes to play (default 3)")
+    v.add_argument("--seed", type=_seed, default=0, help="seed of the goals, starts and noise (default 0)")
+    v.add_argument("--fps", type=_int_at_least("--fps", 1), default=10, help="frames per second (default 10: "
+                   "the control rate of 5 Hz played twice as fast)")
+    v.add_argument("--lidar", action="store_true", help="draw every robot's lidar returns")
+    v.add_argument("--size", type=_int_at_least("--size", 64), default=480, help="frame size in pixels (default 480)")
+    v.add_argument("--device", choices=("cpu", "cuda", "auto"), default="cpu", help="where the policy runs")
+    v.add_argument("--baseline-config", default=None, metavar="YAML", help="fan / orca settings")
+    _common(v)
+    v.set_defaults(func=_play)
     c = sub.add_parser("compare", help="Table 3 of several evaluations side by side, plus Fig. 5 and 7")
     c.add_argument("runs", nargs="*", help="folders written by `mrtanav eval`")
     c.add_argument("--methods", nargs="+", default=None, metavar="POLICY",

@@ -11,9 +11,14 @@ ROBOT_COLOURS = [(1.0, 0.0, 0.0), (0.1, 0.8, 0.1), (0.1, 0.3, 1.0), (0.9, 0.6, 0
 
 
 def render_frame(cfg: ScenarioConfig, poses: np.ndarray, goals: np.ndarray, parked: np.ndarray,
-                 scan: np.ndarray, trails: np.ndarray, lidar_offset: float, time_s: float,
-                 size_px: int = 480) -> np.ndarray:
-    """An RGB image (H, W, 3) uint8 of the world (Agg backend, no display needed)."""
+                 scan: np.ndarray | None, trails: np.ndarray, lidar_offset: float, time_s: float,
+                 size_px: int = 480, circles: np.ndarray | None = None, movers: np.ndarray | None = None,
+                 caption: str | None = None) -> np.ndarray:
+    """An RGB image (H, W, 3) uint8 of the world (Agg backend, no display needed).
+
+    ``circles`` (M, 3) are this world's static circles (the scenario's and its random obstacles;
+    default: the scenario's), ``movers`` (Mm, 3) the moving obstacles' centres and radii (drawn
+    hatched), ``scan`` the robots' last lidar ranges (None: no rays drawn)."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
     from matplotlib.patches import Circle, Rectangle
@@ -28,25 +33,29 @@ def render_frame(cfg: ScenarioConfig, poses: np.ndarray, goals: np.ndarray, park
     ax.add_patch(Rectangle((a.xmin, a.ymin), a.xmax - a.xmin, a.ymax - a.ymin, color="white"))
     for cx, cy, hx, hy in cfg.geometry.boxes:
         ax.add_patch(Rectangle((cx - hx, cy - hy), 2 * hx, 2 * hy, color="0.35"))
-    for cx, cy, r in cfg.geometry.circles:
+    for cx, cy, r in (cfg.geometry.circles if circles is None else circles):
         ax.add_patch(Circle((cx, cy), r, color="0.35"))
+    for cx, cy, r in ([] if movers is None else movers):
+        ax.add_patch(Circle((cx, cy), r, facecolor=(1.0, 0.85, 0.6), edgecolor="0.3", hatch="///", lw=1))
     for k, (gx, gy) in enumerate(goals):
         ax.add_patch(Circle((gx, gy), cfg.task.goal_radius, fill=False, lw=1.5, ls="--", color="0.2"))
         ax.text(gx, gy, f"g{k}", ha="center", va="center", fontsize=8)
-    beams = len(scan[0]) if len(scan) else 0
+    beams = len(scan[0]) if scan is not None and len(scan) else 0
     ang = np.arange(beams) * 2 * np.pi / max(beams, 1)
     for i, (x, y, yaw) in enumerate(poses):
         col = ROBOT_COLOURS[i % len(ROBOT_COLOURS)]
         if len(trails) > 1:
             ax.plot(trails[:, i, 0], trails[:, i, 1], color=col, lw=1, alpha=0.6)
         lx, ly = x - lidar_offset * np.cos(yaw), y - lidar_offset * np.sin(yaw)
-        ret = scan[i] < cfg.lidar.range_max - 1e-6  # draw real returns only
-        hx = lx + scan[i][ret] * np.cos(yaw + ang[ret])
-        hy = ly + scan[i][ret] * np.sin(yaw + ang[ret])
-        ax.scatter(hx, hy, s=1, color=col, alpha=0.5)
+        if beams:
+            ret = scan[i] < cfg.lidar.range_max - 1e-6  # draw real returns only
+            hx = lx + scan[i][ret] * np.cos(yaw + ang[ret])
+            hy = ly + scan[i][ret] * np.sin(yaw + ang[ret])
+            ax.scatter(hx, hy, s=1, color=col, alpha=0.5)
         ax.add_patch(Circle((x, y), cfg.task.R, color=col, alpha=0.35 if parked[i] else 0.8))
         ax.plot([x, x + cfg.task.R * np.cos(yaw)], [y, y + cfg.task.R * np.sin(yaw)], color="k", lw=1.5)
-    ax.text(a.xmin, a.ymax + 0.02, f"t = {time_s:.1f} s", fontsize=8, va="bottom")
+    ax.text(a.xmin, a.ymax + 0.02, f"t = {time_s:.1f} s" + (f"  {caption}" if caption else ""), fontsize=8,
+            va="bottom")
     ax.set_xlim(a.xmin - w - 0.05, a.xmax + w + 0.05)
     ax.set_ylim(a.ymin - w - 0.05, a.ymax + w + 0.05)
     ax.set_aspect("equal")

@@ -1,0 +1,123 @@
+"""``mrtanav play``: a video (GIF or MP4) of a policy's episodes in one world.
+
+The whole world is drawn every step (:func:`mrtanav.env.render.render_frame`): the fence, boxes,
+static circles and this episode's random obstacles, moving obstacles (hatched), goals, robots
+with their trails, and optionally each robot's lidar returns. Actions are the policy's
+deterministic ones (as in evaluation). Each episode's last frame is held for a second and
+captioned with its outcome. Frames are streamed to the file (not kept in memory), which is
+written atomically. GIF needs only Pillow; MP4 needs ``imageio-ffmpeg`` (``pip install
+mrtanav[video]``).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from mrtanav.env.config import ScenarioConfig, load_scenario
+from mrtanav.env.episode import OUTCOME_NAMES
+from mrtanav.env.render import render_frame
+from mrtanav.eval.protocol import make_eval_env
+from mrtanav.policies.base import Policy
+from mrtanav.policies.registry import BaselineConfig, make_policy
+from mrtanav.utils.files import atomic_path
+from mrtanav.utils.progress import phase
+
+FORMATS = (".gif", ".mp4")
+
+
+def _writer(path: Path, fps: int):  # noqa: ANN202
+    try:
+        import imageio.v2 as imageio
+    except ImportError:
+        raise ValueError("play needs imageio (pip install 'mrtanav[video]')") from None
+    if path.suffix == ".mp4":
+        try:
+            import imageio_ffmpeg  # noqa: F401
+        except ImportError:
+            raise ValueError("MP4 needs imageio-ffmpeg (pip install 'mrtanav[video]'), or write a .gif") from None
+        return imageio.get_writer(path, fps=fps, codec="libx264", macro_block_size=8)
+    return imageio.get_writer(path, mode="I", duration=1000 / fps, loop=0)
+
+
+def play(policy_spec: str | Policy, scenario: str | ScenarioConfig, out: str | Path, episodes: int = 3,
+         seed: int = 0, fps: int = 10, lidar: bool = False, size_px: int = 480, device: str | torch.device = "cpu",
+         baselines: BaselineConfig | None = None, progress: bool = True) -> dict:
+    """Write ``out`` (.gif or .mp4) with ``episodes`` episodes; returns what was played."""
+    out = Path(out)
+    if out.suffix.lower() not in FORMATS:
+        raise ValueError(f"--out must end in {' or '.join(FORMATS)}, got {out.name!r}")
+    if not isinstance(episodes, int) or not 1 <= episodes <= 100:
+        raise ValueError(f"--episodes must be an integer in [1, 100], got {episodes!r}")
+    if not isinstance(fps, int) or not 1 <= fps <= 60:
+        raise ValueError(f"--fps must be an integer in [1, 60], got {fps!r}")
+    if not out.parent.is_dir():
+        raise ValueError(f"--out {out}: no such folder {out.parent}")
+    scen = scenario if isinstance(scenario, ScenarioConfig) else load_scenario(scenario)
+    if isinstance(policy_spec, str):
+        policy, _ = make_policy(policy_spec, scen, seed=seed, device=device, baselines=baselines)
+    else:
+        policy = policy_spec
+    env = make_eval_env(policy, scen, 1, device, seed)
+    obs, _ = env.reset(seed=seed)
+    offset = env.sim.lidar.cfg.offset
+    outcomes: list[str] = []
+    frames = 0
+
+    static = np.asarray(scen.geometry.circles, np.float32).reshape(-1, 3)
+
+    def frame(poses: np.ndarray, trails: list[np.ndarray], caption: str | None, ended: dict | None = None
+              ) -> np.ndarray:
+        """The world now, or (``ended``: the finished episode's summary) as that episode ended."""
+        scan = None
+        if lidar and "lidar" in env.stacks:
+            scan = (env.stacks["lidar"][0, :, -1] * scen.observation.lidar_norm).cpu().numpy()
+        if ended is None:
+            goals, time_s = env.goals[0].cpu().numpy(), float(env.time_s[0])
+            circles = env.sim.circles[0][env.sim.circle_valid[0]].cpu().numpy()
+            parked = env.parked[0].cpu().numpy()
+        else:  # the world was already reset for the next episode: draw the one that ended
+            goals, time_s = ended["goals"][0].cpu().numpy(), float(ended["time_s"][0])
+            extra = ended["obstacles"][0].cpu().numpy() if "obstacles" in ended else np.zeros((0, 3), np.float32)
+            circles = np.concatenate([static, extra[extra[:, 2] > 0]], 0)
+            parked = ended["reached"][0].cpu().numpy()
+        movers = None
+        if env.sim.mover_pos.shape[1]:
+            movers = torch.cat([env.sim.mover_pos[0], env.sim.mover_radius.unsqueeze(-1)], -1).cpu().numpy()
+        return render_frame(scen, poses, goals, parked, scan, np.stack(trails, 0), offset, time_s, size_px,
+                            circles, movers, caption)
+
+    with atomic_path(out, suffix=out.suffix.lower()) as tmp, phase("play", total=episodes, unit="episode",
+                                                                   quiet=None if progress else True) as bar:
+        writer = _writer(tmp, fps)
+
+        def emit(img: np.ndarray, times: int = 1) -> None:
+            nonlocal frames
+            for _ in range(times):
+                writer.append_data(img)
+            frames += times
+
+        try:
+            trails = [env.poses[0].cpu().numpy()]
+            emit(frame(trails[0], trails, f"episode 1/{episodes}"))
+            while len(outcomes) < episodes:
+                obs, _, _, _, info = env.step(policy.act(obs, deterministic=True).to_env())
+                if "done_envs" in info:
+                    last = info["final_poses"][0].cpu().numpy()
+                    outcome = OUTCOME_NAMES[int(info["episode"]["outcome"][0])]
+                    outcomes.append(outcome)
+                    # the last frame, held for a second
+                    emit(frame(last, [*trails, last], f"episode {len(outcomes)}: {outcome}", info["episode"]), fps)
+                    bar.update()
+                    trails = [env.poses[0].cpu().numpy()]
+                    if len(outcomes) < episodes:
+                        emit(frame(trails[0], trails, f"episode {len(outcomes) + 1}/{episodes}"))
+                else:
+                    trails.append(env.poses[0].cpu().numpy())
+                    emit(frame(trails[-1], trails, f"episode {len(outcomes) + 1}/{episodes}"))
+        finally:
+            writer.close()
+    return {"out": str(out), "episodes": episodes, "outcomes": outcomes, "frames": frames, "fps": fps,
+            "policy": policy.name, "scenario": scen.name}
