@@ -45,19 +45,23 @@ bench: venv
 	$(BENCH)/threads.py --out benchmarks/results-threads.json > /dev/null
 	$(BENCH)/tables.py --write
 
-# docs/results/comparison: every method on paper-test, 2 simulated h x 3 seeds (about 15 min on 2 cores)
+# every method on paper-test, 2 simulated h x 3 seeds (about 15 min on 2 cores)
 METHODS := pretrained long long-hungarian long-minmax fan fan-hungarian fan-minmax hungarian-orca minmax-orca greedy-orca
+# A fresh folder (runs/comparison-<time>) unless REFRESH=1, which rewrites the shipped docs/results/comparison.
+STAMP := $(shell date -u +%Y%m%d-%H%M%S)
+COMPARISON_OUT := $(if $(REFRESH),docs/results/comparison,runs/comparison-$(STAMP))
 comparison: venv
 	$(VENV)/bin/mrtanav compare --methods $(METHODS) --scenario paper-test --sim-hours 2 --seeds 0 1 2 \
-		--out docs/results/comparison
+		--out $(COMPARISON_OUT) $(if $(REFRESH),--overwrite,)
 
 # docs/results/scale: every method on the any-N rows (paper-test, scale-N, dense-N), 2 simulated h x 3 seeds per
 # method and scenario (hours on 2 cores: scale-32 episodes last up to 480 s). The paper network runs at N = 2 only.
 SCALE_METHODS := any-n pretrained hungarian-orca minmax-orca greedy-orca long-hungarian fan-hungarian
 SCALE_ROWS := paper-test,scale-4,scale-8,dense-4,dense-8,scale-16,scale-32
+SCALE_OUT := $(if $(REFRESH),docs/results/scale,runs/scale-$(STAMP))
 scale: venv
 	$(VENV)/bin/mrtanav compare --methods $(SCALE_METHODS) --scenario $(SCALE_ROWS) --sim-hours 2 --seeds 0 1 2 \
-		--out docs/results/scale
+		--out $(SCALE_OUT) $(if $(REFRESH),--overwrite,)
 
 clean:
 	rm -rf $(VENV) *.egg-info .pytest_cache

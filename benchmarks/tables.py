@@ -157,15 +157,20 @@ def threads_table(d: dict) -> list[str]:
     rows = [[r["load"], f"{r['eval_protocol_s']['1']:.2f}", f"{r['eval_protocol_s'][m]:.2f}",
              f"{r['eval_slowdown_many_vs_1']:.2f}x", f"{r['train_samples_per_s']['1']:.0f}",
              f"{r['train_samples_per_s'][m]:.0f}", f"{r['train_speedup_many_vs_1']:.2f}x"] for r in d["rows"]]
-    best = ("one thread is fastest in every row, so it is the default of `--threads`" if d["best_default"] == 1
-            else "one thread is not fastest in every row")
+    def verdict(r: dict) -> str:
+        e, t = r["eval_slowdown_many_vs_1"], r["train_speedup_many_vs_1"]
+        ev = f"evaluation {e:.2f}x slower" if e >= 1 else f"evaluation {1 / e:.2f}x faster"
+        tr = f"training {1 / t:.2f}x slower" if t <= 1 else f"training {t:.2f}x faster"
+        return f"{r['load']}: {m} threads make {ev} and {tr} than 1"
+
     return [f"Threads: 1 against {m} (all cores), idle and with one busy process per core beside it "
             f"(`benchmarks/threads.py`; {d['cpu']}, torch {d['torch']}; medians of {d['repeats']}, interleaved; "
             f"evaluation {d['sim_hours']:g} simulated h over {d['envs']} envs, training `fast` for "
             f"{d['iterations']} iterations):", "",
             *_table(["machine", "eval s, 1 thread", f"eval s, {m} threads", "eval slowdown",
                      "train samples/s, 1 thread", f"train samples/s, {m} threads", "train speed-up"],
-                    "lrrrrrr", rows), "", f"On this machine {best} (docs/threads.md)."]
+                    "lrrrrrr", rows), "", "; ".join(verdict(r) for r in d["rows"]) +
+            ". The default stays 1 thread (docs/threads.md: why, and when to pass `--threads`)."]
 
 
 def render() -> str:

@@ -89,8 +89,8 @@ def main() -> None:
     data = {"benchmark": "threads", "cpu": cpu_name(), "cores": os.cpu_count(), "many": args.many,
             "torch": torch.__version__, "repeats": args.repeats, "sim_hours": args.sim_hours, "envs": args.envs,
             "iterations": args.iterations, "rows": rows,
-            "best_default": 1 if all(r["eval_slowdown_many_vs_1"] >= 1 and r["train_speedup_many_vs_1"] <= 1
-                                     for r in rows) else None,
+            "one_thread_fastest": {r["load"]: {"eval": r["eval_slowdown_many_vs_1"] >= 1,
+                                               "train": r["train_speedup_many_vs_1"] <= 1} for r in rows},
             "raw": {w: {ld: {str(k): v for k, v in d.items()} for ld, d in x.items()} for w, x in times.items()}}
     text = json.dumps(data, indent=1)
     if args.out:

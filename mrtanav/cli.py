@@ -85,6 +85,9 @@ def _eval(args: argparse.Namespace) -> int:
 def _compare(args: argparse.Namespace) -> int:
     if bool(args.runs) == bool(args.methods):
         raise ValueError("give either evaluation folders or --methods NAME ... (not both)")
+    if args.methods and args.out and Path(args.out).is_dir() and any(Path(args.out).iterdir()) and not args.overwrite:
+        raise ValueError(f"--out {args.out} is not empty; pass --overwrite to refresh the results in it, or choose a "
+                         "new folder")
     if args.methods:
         from mrtanav.eval.comparison import run_comparison
         from mrtanav.eval.family import is_family, run_family
@@ -337,6 +340,8 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--device", choices=("cpu", "cuda", "auto"), default="cpu", help="with --methods")
     c.add_argument("--out", default=None, help="folder for table.md and the figures")
     c.add_argument("--no-paper", action="store_true", help="leave out the paper's published numbers")
+    c.add_argument("--overwrite", action="store_true", help="with --methods: write into a non-empty --out "
+                   "(refreshing earlier results there)")
     c.add_argument("--baseline-config", default=None, metavar="YAML", help="with --methods: fan / orca settings")
     _common(c)
     c.set_defaults(func=_compare)

@@ -59,7 +59,7 @@ def test_benchmark_runs_and_its_table_renders(name, tmp_path):
         m = str(data["many"])
         assert row["eval_slowdown_many_vs_1"] == pytest.approx(e[m] / e["1"])  # the ratio of the medians
         assert row["train_speedup_many_vs_1"] == pytest.approx(t[m] / t["1"])
-        assert data["best_default"] in (1, None)
+        assert data["one_thread_fastest"]["idle"]["eval"] == (row["eval_slowdown_many_vs_1"] >= 1)
     if name == "sim_throughput":
         assert {r["config"] for r in data["results"]} == {"default"}
         assert all(r["compile"] is False for r in data["results"])  # 1 and 4 envs are below the threshold

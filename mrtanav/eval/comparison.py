@@ -24,6 +24,7 @@ import numpy as np
 import torch
 
 from mrtanav.env.config import ScenarioConfig, load_scenario
+from mrtanav.env.episode import COLLISION
 from mrtanav.eval import plots
 from mrtanav.eval.log import EpisodeLog, concat_logs
 from mrtanav.eval.metrics import METRICS, compute_metrics
@@ -54,20 +55,25 @@ def run_comparison(methods: list[str], scenario: str = "paper-test", sim_hours: 
     table = markdown_table(pooled, with_paper=with_paper)
     if out_dir is not None:
         out_dir.mkdir(parents=True, exist_ok=True)
-        with phase("comparison figures", total=len(logs) + 2, unit="fig") as bar:
+        crashed = {spec: lg for spec, lg in logs.items() if bool((lg.outcome == COLLISION).any())}
+        with phase("comparison figures", total=len(crashed) + 2, unit="fig") as bar:
             plots.fig5_metric_bars(pooled, out_dir / "fig5_metrics.png")
             bar.update()
-            for spec, lg in logs.items():
+            for spec, lg in crashed.items():  # no blank charts: methods without collisions are named below
                 plots.fig6_collision_trajectories(lg, out_dir / f"fig6_collisions_{_safe(spec)}.png")
                 bar.update()
-            plots.fig7_collision_map(logs, out_dir / "fig7_collision_map.png")
+            if crashed:
+                plots.fig7_collision_map(crashed, out_dir / "fig7_collision_map.png")
             bar.update()
+        clean = [spec for spec in logs if spec not in crashed]
         write_json(out_dir / "summary.json", {"scenario": scen.name, "sim_hours_per_seed": sim_hours,
                                                "seeds": list(seeds), "num_envs": num_envs, "methods": pooled,
                                                "per_seed": per_seed, "metrics": list(METRICS)})
         methods_md = "\n".join(f"* `{r['method']}`: {r['description']}" for r in pooled)
-        write_text(out_dir / "table.md",
-                   _table_header(scen.name, sim_hours, seeds) + table + "\n\nMethods:\n\n" + methods_md + "\n")
+        none = (f"\n\nFigs. 6-7: none for {', '.join(f'`{m}`' for m in clean)} (no episode ended in a collision)."
+                if clean else "")
+        write_text(out_dir / "table.md", _table_header(scen.name, sim_hours, seeds) + table + "\n\nMethods:\n\n"
+                   + methods_md + none + "\n")
     return table
 
 

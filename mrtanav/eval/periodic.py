@@ -3,8 +3,9 @@
 ``QuickEval`` is a callback for ``mrtanav.train.run.train(on_iteration=...)``: every ``every``
 iterations it runs the test protocol (argmax actions) for ``sim_hours`` on ``scenario`` with the
 current policy (a validation setting: a test-only scenario or a non-validation seed is refused,
-``mrtanav.eval.splits``) and appends a row to ``quick_eval.csv`` in the run folder. It only needs the
-trainer's ``policy`` and ``counters``, never the trainer itself.
+``mrtanav.eval.splits``) and appends a row to ``quick_eval.csv`` in the run folder, and the same
+metrics to TensorBoard (``tb/quick_eval``, tags ``quick_eval/<scenario>/<metric>``) with robot-steps as
+the x axis. It only needs the trainer's ``policy`` and ``counters``, never the trainer itself.
 """
 
 from __future__ import annotations
@@ -30,17 +31,29 @@ def fields() -> tuple[str, ...]:
 
 class QuickEval:
     def __init__(self, out: str | Path, every: int, scenario: str = "paper-random-goals", sim_hours: float = 0.25,
-                 num_envs: int = 32, seed: int = 12345):
+                 num_envs: int = 32, seed: int = 12345, tensorboard: bool = True):
         self.path = Path(out) / "quick_eval.csv"
+        self.tensorboard, self.tb = tensorboard, None
         self.every, self.sim_hours, self.num_envs, self.seed = every, sim_hours, num_envs, seed
         self.scenario = load_scenario(scenario)
         check_validation(self.scenario.name, seed, "train --eval-every")  # never a test setting
         self.fields = fields()
 
-    def begin(self, start_iteration: int) -> None:
+    def begin(self, start_iteration: int, start_steps: int = 0) -> None:
         """Called by ``train`` once the run folder passed its checks (and is locked): keep the rows
-        up to the checkpoint's iteration, drop those an interrupted session wrote after it."""
+        up to the checkpoint's iteration, drop those an interrupted session wrote after it (from
+        TensorBoard too: events past ``start_steps`` robot-steps are purged)."""
         self._trim(start_iteration)
+        if self.tensorboard:
+            from torch.utils.tensorboard import SummaryWriter
+
+            self.tb = SummaryWriter(str(self.path.parent / "tb" / "quick_eval"),
+                                    purge_step=start_steps + 1 if start_steps else None)
+
+    def close(self) -> None:
+        if self.tb is not None:
+            self.tb.close()
+            self.tb = None
 
     def _trim(self, keep_through: int) -> None:
         if not self.path.exists():
@@ -79,4 +92,8 @@ class QuickEval:
                **{k: round(float(m[k]), 5) for k in self.fields[4:-4]}, "eval_wall_s": round(res.wall_s, 2),
                "scenario": self.scenario.name, "seed": self.seed, "sim_hours": self.sim_hours}
         self._write([out], "a")
+        if self.tb is not None:
+            for k in ("episodes", *self.fields[4:-4]):
+                self.tb.add_scalar(f"quick_eval/{self.scenario.name}/{k}", float(out[k]), out["robot_steps"])
+            self.tb.flush()
         return out

@@ -85,7 +85,27 @@ def bar_metrics() -> list[tuple[str, str, float]]:
 
 
 def _color(i: int) -> str:
+    """Robot i's colour (the robot palette, as in the paper's Fig. 6)."""
     return ROBOT_COLORS[i % len(ROBOT_COLORS)]
+
+
+def method_colors(n: int) -> list[tuple[float, float, float, float]]:
+    """n distinct colours, one per method of a comparison (the same method keeps its colour in every
+    figure of that comparison; no colour repeats: tab10, tab20, then evenly spaced hues)."""
+    if n <= 10:
+        return [plt.get_cmap("tab10")(i) for i in range(n)]
+    if n <= 20:
+        return [plt.get_cmap("tab20")(i) for i in range(n)]
+    return [plt.get_cmap("hsv")(i / n) for i in range(n)]
+
+
+def _robot_legend(fig: plt.Figure, n: int, extra: Sequence[tuple[str, dict]] = ()) -> None:
+    """A legend under the panels: robot colours, then ``extra`` (label, Line2D style)."""
+    from matplotlib.lines import Line2D
+
+    handles = [Line2D([], [], color=_color(i), marker="o", lw=0, label=f"robot {i}") for i in range(n)]
+    handles += [Line2D([], [], label=label, **style) for label, style in extra]
+    fig.legend(handles=handles, loc="lower center", ncol=min(len(handles), 6), fontsize=7, frameon=False)
 
 
 def _save(fig: plt.Figure, path: str | Path) -> Path:
@@ -150,22 +170,42 @@ def _trajectory(ax: plt.Axes, log: EpisodeLog, e: int, mark_collision: bool) -> 
             ax.plot(*log.final[e, i, :2], marker="x", ms=10, mew=2.5, color=_color(i))
 
 
+def _training_rows(f: str | Path) -> list[dict]:
+    with open(f, newline="") as fh:
+        return [r for r in csv.DictReader(fh) if r.get("episode_reward")]
+
+
+def stage_offsets(files: Sequence[str | Path]) -> list[float]:
+    """Robot-steps at which each training stage starts when the stages are drawn in sequence."""
+    out, at = [], 0.0
+    for f in files:
+        out.append(at)
+        rows = _training_rows(f)
+        at += float(rows[-1]["robot_steps"]) if rows else 0.0
+    return out
+
+
 def fig4_training_curve(progress_csv: str | Path | Sequence[str | Path], path: str | Path,
                         labels: Sequence[str] | None = None) -> Path:
-    """Fig. 4: mean episode reward (over robots) against training wall time."""
+    """Fig. 4: mean episode reward (over robots) against robot-steps. Several ``progress.csv``
+    files are stages of one training, drawn in sequence: each continues where the previous ended
+    (a dotted line marks the boundary), one colour per stage."""
     files = [progress_csv] if isinstance(progress_csv, (str, Path)) else list(progress_csv)
+    colors = method_colors(len(files))
     fig, ax = plt.subplots(figsize=(6, 3.5))
-    for k, f in enumerate(files):
-        with open(f, newline="") as fh:
-            rows = [r for r in csv.DictReader(fh) if r.get("episode_reward")]
-        t = np.array([float(r["wall_time_s"]) for r in rows]) / 3600
+    for k, (f, offset) in enumerate(zip(files, stage_offsets(files))):
+        rows = _training_rows(f)
+        steps = np.array([float(r["robot_steps"]) for r in rows])
+        x = (offset + steps) / 1e6
         y = np.array([float(r["episode_reward"]) for r in rows])
-        ax.plot(t, y, lw=0.8, alpha=0.35, color=_color(k))
+        label = labels[k] if labels else Path(f).parent.name
+        ax.plot(x, y, lw=0.8, alpha=0.35, color=colors[k], label=None if len(y) >= 5 else label)
         if len(y) >= 5:
             w = max(1, len(y) // 25)
-            ax.plot(t[w - 1:], np.convolve(y, np.ones(w) / w, mode="valid"), lw=1.8, color=_color(k),
-                    label=(labels[k] if labels else Path(f).parent.name))
-    ax.set_xlabel("training wall time [h]")
+            ax.plot(x[w - 1:], np.convolve(y, np.ones(w) / w, mode="valid"), lw=1.8, color=colors[k], label=label)
+        if k and len(x):
+            ax.axvline(offset / 1e6, color="0.5", ls=":", lw=1)
+    ax.set_xlabel("robot-steps [millions]" + (" (stages in sequence)" if len(files) > 1 else ""))
     ax.set_ylabel("average episode reward per robot")
     ax.grid(alpha=0.3)
     if ax.get_legend_handles_labels()[0]:
@@ -189,7 +229,7 @@ def fig5_metric_bars(results: Sequence[dict], path: str | Path) -> Path:
         hi = [max(0.0, c[1] * scale - v) if np.isfinite(v) else 0 for v, c in zip(vals, cis)]
         x = np.arange(len(results))
         ax.bar(x, np.nan_to_num(vals), yerr=[np.nan_to_num(lo), np.nan_to_num(hi)], capsize=3,
-               color=[_color(i) for i in range(len(results))])
+               color=method_colors(len(results)))
         ax.set_xticks(x, [r.get("method", "?") for r in results], rotation=30, ha="right", fontsize=7)
         ax.set_title(label, fontsize=9)
         ax.grid(axis="y", alpha=0.3)
@@ -201,6 +241,7 @@ def family_metric_lines(rows: Sequence[dict], path: str | Path, panels: Sequence
     """Each metric (key, title, scale) against the number of robots N, one line per method with
     95% CI whiskers (``mrtanav compare --scenario FAMILY``)."""
     methods = list(dict.fromkeys(r["method"] for r in rows))
+    colors = method_colors(len(methods))
     cols = min(3, max(1, len(panels)))
     n_rows = -(-len(panels) // cols)
     fig, axes = plt.subplots(n_rows, cols, figsize=(3.6 * cols, 2.9 * n_rows), squeeze=False)
@@ -218,7 +259,7 @@ def family_metric_lines(rows: Sequence[dict], path: str | Path, panels: Sequence
             hi = np.array([p[2][1] * scale for p in pts], dtype=float)
             err = np.nan_to_num(np.stack((np.clip(v - lo, 0, None), np.clip(hi - v, 0, None))))
             label = f"{Path(m).parent.name}/{Path(m).stem}" if Path(m).suffix else m  # a policy file: short
-            ax.errorbar(n, v, yerr=err, marker="o", ms=3, capsize=2, lw=1.2, color=_color(i), label=label)
+            ax.errorbar(n, v, yerr=err, marker="o", ms=3, capsize=2, lw=1.2, color=colors[i], label=label)
         ns = sorted({r["N"] for r in rows})
         ax.set_xscale("log", base=2)
         ax.set_xticks(ns, [str(x) for x in ns])
@@ -249,6 +290,13 @@ def _episode_grid(log: EpisodeLog, which: np.ndarray, title: str, path: str | Pa
         _arena(axes[0, 0], "no such episodes", log.world)
     fig.suptitle(title, fontsize=10)
     _arena_layout(fig, rows, cols, 3.3, suptitle=True)
+    extra = [("start", {"marker": "s", "mfc": "none", "mec": "0.3", "lw": 0}),
+             ("goal (radius)", {"marker": "o", "mfc": "none", "mec": "k", "lw": 0, "ms": 9}),
+             ("path (fainter = earlier)", {"color": "0.4", "lw": 2})]
+    if mark:
+        extra.append(("collision", {"marker": "x", "color": "0.3", "lw": 0, "mew": 2}))
+    _robot_legend(fig, log.n_robots, extra)
+    fig.subplots_adjust(bottom=fig.subplotpars.bottom + 0.3 / (3.3 * rows))
     return _save(fig, path)
 
 
@@ -297,6 +345,9 @@ def fig9_goal_distribution(log: EpisodeLog, path: str | Path) -> Path:
         if log.n_episodes:
             ax.plot(*log.start[0, i, :2], marker="s", ms=7, mfc="none", mec=_color(i))
     _arena_layout(fig, 1, n, 3.4)
+    _robot_legend(fig, n, [("goal reached (area ~ count)", {"marker": "o", "color": "0.5", "alpha": 0.6, "lw": 0}),
+                           ("first episode's start", {"marker": "s", "mfc": "none", "mec": "0.3", "lw": 0})])
+    fig.subplots_adjust(bottom=fig.subplotpars.bottom + 0.3 / 3.4)
     return _save(fig, path)
 
 

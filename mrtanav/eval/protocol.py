@@ -25,7 +25,7 @@ from mrtanav.eval.log import EpisodeLog, world_of
 from mrtanav.eval.sequences import SequenceBook
 from mrtanav.policies.base import Policy
 from mrtanav.utils.progress import bar as progress_bar
-from mrtanav.utils.progress import is_quiet
+from mrtanav.utils.progress import is_quiet, phase
 
 
 @dataclass
@@ -62,8 +62,9 @@ def run_protocol(policy: Policy, scenario: ScenarioConfig, sim_hours: float, num
 
 def _run(policy: Policy, scenario: ScenarioConfig, sim_hours: float, num_envs: int, seed: int,
          device: str | torch.device, progress: bool) -> ProtocolResult:
-    env = make_eval_env(policy, scenario, num_envs, device, seed)
-    obs, _ = env.reset(seed=seed)
+    with phase(f"start-up: {num_envs} worlds of {scenario.name}", leave=False, quiet=not progress or is_quiet()):
+        env = make_eval_env(policy, scenario, num_envs, device, seed)
+        obs, _ = env.reset(seed=seed)
     B, N = num_envs, env.N
     budget_s = sim_hours * 3600.0
     budget = max(1, math.ceil(budget_s / (env.dt * B)))  # steps per world if every world played its share

@@ -28,7 +28,22 @@ const W = data.world, A = W.arena, th = A.wall_thickness || 0;
 const x0 = A.xmin - th - 0.1, y0 = A.ymin - th - 0.1;
 const S = Math.min(cv.width / (A.xmax - A.xmin + 2 * th + 0.2), cv.height / (A.ymax - A.ymin + 2 * th + 0.2));
 const X = x => (x - x0) * S, Y = y => cv.height - (y - y0) * S;
-let ep = 0, k = 0;
+let ep = 0, k = 0, playing = true;
+const sel = document.getElementById('replay-episode'), btn = document.getElementById('replay-play');
+const slider = document.getElementById('replay-time');
+data.episodes.forEach((e, i) => { const o = document.createElement('option'); o.value = String(i);
+  o.textContent = 'episode ' + e.id + ' (' + e.outcome + ', ' + (e.len * data.dt).toFixed(1) + ' s)';
+  sel.appendChild(o); });
+function choose(i, step) {
+  ep = i; k = Math.min(step || 0, data.episodes[i].len); sel.value = String(i);
+  slider.max = String(data.episodes[i].len); draw(); }
+function pause(p) { playing = !p; btn.textContent = playing ? 'pause' : 'play'; }
+sel.onchange = () => choose(+sel.value, 0);
+btn.onclick = () => pause(playing);
+document.getElementById('replay-step').onclick = () => {
+  pause(true); k = Math.min(k + 1, data.episodes[ep].len); draw(); };
+document.getElementById('replay-back').onclick = () => { pause(true); k = Math.max(k - 1, 0); draw(); };
+slider.oninput = () => { pause(true); k = +slider.value; draw(); };
 function disc(c, fill) { ctx.beginPath(); ctx.arc(X(c[0]), Y(c[1]), c[2] * S, 0, 7);
   ctx.fillStyle = fill; ctx.fill(); ctx.strokeStyle = '#666'; ctx.lineWidth = 1; ctx.stroke(); }
 function draw() {
@@ -57,10 +72,22 @@ function draw() {
   });
   document.getElementById('replay-caption').textContent =
     'episode ' + e.id + ' (' + e.outcome + '), t = ' + (Math.min(k, e.len) * data.dt).toFixed(1) + ' s';
-  k += 1;
-  if (k > e.len + 10) { k = 0; ep = (ep + 1) % data.episodes.length; }
+  slider.value = String(Math.min(k, e.len));
 }
-if (data.episodes.length) { draw(); setInterval(draw, 60); }
+function tick() {
+  if (!playing) return;
+  k += 1;
+  if (k > data.episodes[ep].len + 10) { choose((ep + 1) % data.episodes.length, 0); return; }
+  draw();
+}
+// a link can open an episode at a step, paused: report.html#episode=2&step=15
+const h = new URLSearchParams(location.hash.slice(1));
+if (data.episodes.length) {
+  const i = Math.min(Math.max(parseInt(h.get('episode') || '0', 10) || 0, 0), data.episodes.length - 1);
+  choose(i, Math.max(parseInt(h.get('step') || '0', 10) || 0, 0));
+  if (h.has('step')) pause(true);
+  setInterval(tick, 60);
+}
 document.body.dataset.replay = 'ready';
 """
 
@@ -96,20 +123,57 @@ def _replay_episodes(log: EpisodeLog, n: int) -> list[dict]:
     return out
 
 
+def _paper_table(results: dict) -> str:
+    """Table 3's rows: ours next to the paper's published ones (paper-test only)."""
+    from mrtanav.eval.paper_table import PAPER_TABLE3, table_columns
+
+    cols = table_columns()
+    head = "".join(f"<th>{html.escape(label)}</th>" for _, label, _ in cols)
+    rows = []
+    for name, r in [(str(results.get("method")) + " (this run)", results), *PAPER_TABLE3.items()]:
+        cells = "".join(f"<td>{_fmt(r.get(k), scale) if k != 'episodes' else int(r.get(k, 0))}</td>"
+                        for k, _, scale in cols)
+        rows.append(f"<tr><th>{html.escape(name)}</th>{cells}</tr>")
+    return f"<table><tr><th>method</th>{head}</tr>{''.join(rows)}</table>"
+
+
+def _provenance(results: dict) -> str:
+    p = results.get("provenance") or {}
+    commit = p.get("git_commit") or "unknown (not a git checkout)"
+    return (f"mrtanav {html.escape(str(p.get('mrtanav', '?')))}, commit <code>{html.escape(commit)}</code>, "
+            f"torch {html.escape(str(p.get('torch', '?')))}, Python {html.escape(str(p.get('python', '?')))}, "
+            f"{html.escape(str(p.get('machine', '?')))}, {html.escape(str(p.get('threads', '?')))} threads")
+
+
 def write_report(path: str | Path, results: dict, log: EpisodeLog, figures: dict[str, Path],
-                 description: dict[str, str], replay_episodes: int = 6) -> Path:
-    """Write ``report.html`` (atomically) and return its path."""
+                 description: dict[str, str], replay_episodes: int = 6, empty: dict[str, str] | None = None) -> Path:
+    """Write ``report.html`` (atomically) and return its path. ``empty`` names the figures left out
+    because they would show nothing (figure -> why), listed as "none" instead of a blank chart."""
+    import yaml
+
     path = Path(path)
     imgs = []
     for title, fig in figures.items():
         b64 = base64.b64encode(Path(fig).read_bytes()).decode()
         imgs.append(f"<figure><img alt='{html.escape(title)}' src='data:image/png;base64,{b64}'>"
                     f"<figcaption>{html.escape(title)}</figcaption></figure>")
+    none = "".join(f"<tr><td>{html.escape(t)}</td><td>none: {html.escape(why)}</td></tr>"
+                   for t, why in (empty or {}).items())
+    none_table = f"<table><tr><th>figure</th><th>not drawn</th></tr>{none}</table>" if none else ""
     desc = "".join(f"<tr><th>{html.escape(k)}</th><td>{html.escape(str(v))}</td></tr>" for k, v in description.items())
     colors = [to_hex(c) for c in ROBOT_COLORS]
     world = {"boxes": [], "circles": [], "movers": [], "goal_radius": 0.2, **log.world}
     data = json.dumps({"dt": log.dt, "colors": colors, "world": world,
                        "episodes": _replay_episodes(log, replay_episodes)})
+    paper = ""
+    if results.get("scenario") == "paper-test":
+        paper = ("<h2>Table 3: this run next to the paper's</h2><p>The paper's rows are its published Table 3 "
+                 "(2 simulated h); n/a where it reports no such figure.</p>" + _paper_table(results))
+    config = results.get("scenario_config")
+    config_html = ("<details><summary>resolved scenario (every value this run used)</summary><pre>"
+                   + html.escape(yaml.safe_dump(config, sort_keys=False)) + "</pre></details>") if config else ""
+    files = " · ".join(f"<a href='{f}'>{f}</a>" for f in ("results.json", "episodes.csv", "world.json",
+                                                          "trajectories.npz") if (path.parent / f).exists())
     page = f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>mrtanav evaluation: {html.escape(str(results.get('method')))}</title>
 <style>
@@ -117,19 +181,29 @@ body {{ font-family: sans-serif; margin: 2em; max-width: 1100px; color: #222; }}
 table {{ border-collapse: collapse; margin: 1em 0; }}
 td, th {{ border: 1px solid #ccc; padding: 4px 10px; text-align: left; }}
 figure {{ margin: 1.5em 0; }} img {{ max-width: 100%; }} figcaption {{ color: #555; font-size: 90%; }}
-canvas {{ border: 1px solid #ccc; background: #fafafa; }}
+canvas {{ border: 1px solid #ccc; background: #fafafa; }} .small {{ color: #555; font-size: 90%; }}
 </style></head>
 <body data-replay="pending">
 <h1>Evaluation: {html.escape(str(results.get('method')))} on {html.escape(str(results.get('scenario')))}</h1>
 <p>{int(results.get('episodes', 0))} episodes, {float(results.get('sim_seconds', 0)) / 3600:.2f} simulated hours,
 {int(results.get('num_envs', 0))} parallel environments, seed {results.get('seed')}.
 {'<b>Interrupted: partial results.</b>' if results.get('interrupted') else ''}</p>
+<p class="small">{_provenance(results)}</p>
+<p class="small">Files: {files}</p>
 <h2>Setting</h2><table>{desc}</table>
+{config_html}
 <h2>Results (Table 3 metrics, 95% bootstrap CIs over goal sequences)</h2>
 {results_table(results)}
+{paper}
 <h2>Replay</h2>
+<div><select id="replay-episode" aria-label="episode"></select>
+<button id="replay-back" type="button">&#9664; step</button>
+<button id="replay-play" type="button">pause</button>
+<button id="replay-step" type="button">step &#9654;</button>
+<input id="replay-time" type="range" min="0" max="0" value="0" aria-label="time step"></div>
 <canvas id="replay" width="420" height="420"></canvas><div id="replay-caption"></div>
 <h2>Figures</h2>
+{none_table}
 {''.join(imgs)}
 <script type="application/json" id="replay-data">{data}</script>
 <script>{_SCRIPT}</script>

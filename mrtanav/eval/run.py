@@ -19,31 +19,17 @@ from mrtanav.env.episode import COLLISION, SUCCESS
 from mrtanav.eval import plots
 from mrtanav.eval.log import EpisodeLog, read_episode_csv
 from mrtanav.eval.metrics import METRICS, compute_metrics
+from mrtanav.eval.paper_table import PAPER_TABLE3, table_columns
 from mrtanav.eval.protocol import ProtocolResult, run_protocol
 from mrtanav.eval.report import write_report
 from mrtanav.eval.splits import split_label, split_of
 from mrtanav.policies.base import Policy
 from mrtanav.policies.registry import BaselineConfig, make_policy
+from mrtanav.utils.config import to_dict
 from mrtanav.utils.files import check_out_folder, write_json, write_text
 from mrtanav.utils.lock import LOCK_NAME, FolderLock
 from mrtanav.utils.progress import is_quiet, phase
-
-# Table 3 and Sec. 5.3 of the paper (2 h test on paper-test): published numbers, for comparison
-PAPER_TABLE3 = {
-    "paper: ours (Elfakharany & Ismail)": {"episodes": 268, "collision_pct": 8.955, "category_a_pct": 1.522,
-                                           "category_b_pct": 7.433, "category_c_pct": 0.0, "timeout_pct": 0.746,
-                                           "episodes_per_2h": 268, "tai": 0.926},
-    "paper: Long et al.": {"episodes": 402, "collision_pct": 2.239, "category_a_pct": 1.254, "category_b_pct": 0.985,
-                           "category_c_pct": 0.0, "timeout_pct": 0.0, "episodes_per_2h": 402, "tai": 0.0},
-    "paper: Fan et al.": {"episodes": 425, "collision_pct": 2.118, "category_a_pct": 2.118, "category_b_pct": 0.0,
-                          "category_c_pct": 0.0, "timeout_pct": 0.0, "episodes_per_2h": 425, "tai": 0.0},
-}
-
-
-def table_columns() -> tuple[tuple[str, str, float], ...]:
-    """(key, heading, display scale) of the results table: the episode count, then every metric
-    of the registry marked ``table``."""
-    return (("episodes", "episodes", 1),) + tuple((m.name, m.heading, m.scale) for m in METRICS.values() if m.table)
+from mrtanav.utils.provenance import provenance
 
 
 def summarize(res: ProtocolResult, scenario: ScenarioConfig, method: str, n_goals_input: int, seed: int,
@@ -58,7 +44,8 @@ def summarize(res: ProtocolResult, scenario: ScenarioConfig, method: str, n_goal
             "simulated_s": res.steps * res.num_envs * scenario.task.dt, "n_goals_input": n_goals_input,
             "n_goals": scenario.G,
             "n_robots": scenario.n_robots, "num_envs": res.num_envs, "seed": seed, "wall_s": res.wall_s,
-            "steps_per_env": res.steps, "v_max": scenario.robot.v_max, "interrupted": res.interrupted, **metrics}
+            "steps_per_env": res.steps, "v_max": scenario.robot.v_max, "interrupted": res.interrupted, **metrics,
+            "provenance": provenance(), "scenario_config": to_dict(scenario)}
 
 
 def write_outputs(out: Path, results: dict, log: EpisodeLog, description: dict[str, str],
@@ -85,6 +72,8 @@ def write_outputs(out: Path, results: dict, log: EpisodeLog, description: dict[s
         ("Fig. 11: reward terms, a collision episode", plots.fig_reward_terms,
          (log, COLLISION, fig / "fig11_rewards_collision.png"), 1.1),
     ]
+    empty = empty_figures(log)
+    jobs = [j for j in jobs if j[0] not in empty]  # no blank charts: the report says "none" instead
     with_fig4 = training_csv is not None and training_csv.is_file()
     with phase("figures", total=len(jobs) + with_fig4, unit="fig", quiet=quiet) as bar:
         figures = plots.render(jobs, done=bar.update)
@@ -93,8 +82,25 @@ def write_outputs(out: Path, results: dict, log: EpisodeLog, description: dict[s
                 training_csv, fig / "fig4_training.png", labels=[results["method"]]), **figures}
             bar.update()
     with phase("report.html", quiet=quiet):
-        write_report(out / "report.html", results, log, figures, description)
+        write_report(out / "report.html", results, log, figures, description, empty=empty)
     return figures
+
+
+def empty_figures(log: EpisodeLog) -> dict[str, str]:
+    """The per-evaluation figures that would have nothing to draw, and why."""
+    collisions = bool((log.outcome == COLLISION).any())
+    successes = bool((log.outcome == SUCCESS).any())
+    out = {}
+    if not collisions:
+        why = "no episode ended in a collision"
+        out.update({"Fig. 6: episodes ending in collisions": why, "Fig. 7: collision locations": why,
+                    "Fig. 11: reward terms, a collision episode": why})
+    if not successes:
+        why = "no episode was a full success"
+        out.update({"Fig. 8: successful episodes": why, "Fig. 10: reward terms, a successful episode": why})
+    if log.n_episodes == 0 or not bool(log.reached.any()):
+        out["Fig. 9: goals reached per robot"] = "no robot reached a goal"
+    return out
 
 
 # what `evaluate` writes into its folder (an --overwrite removes exactly these first)
@@ -155,7 +161,8 @@ def evaluate(policy_spec: str | Policy, scenario: str | ScenarioConfig, sim_hour
     (``interrupted``); later ones are ignored until the results and report are written."""
     scen = scenario if isinstance(scenario, ScenarioConfig) else load_scenario(scenario)
     if isinstance(policy_spec, str):
-        policy, about = make_policy(policy_spec, scen, seed=seed, device=device, baselines=baselines)
+        with phase(f"start-up: loading {policy_spec}", quiet=not progress or is_quiet()):
+            policy, about = make_policy(policy_spec, scen, seed=seed, device=device, baselines=baselines)
     else:
         policy, about = policy_spec, getattr(policy_spec, "description", policy_spec.name)
     if out is None:

@@ -119,7 +119,7 @@ def _train_locked(config, out: Path, steps, seed, device, resume, quiet, tensorb
     saved_at = c.iteration
     snap: Snapshot | None = None
     if on_iteration is not None and hasattr(on_iteration, "begin"):
-        on_iteration.begin(c.iteration)  # e.g. QuickEval drops rows after the checkpoint, only now
+        on_iteration.begin(c.iteration, c.robot_steps)  # e.g. QuickEval drops rows after the checkpoint, only now
 
     def _terminate(signum, frame):  # SIGTERM (e.g. `kill`, a batch scheduler) is handled like Ctrl-C
         raise KeyboardInterrupt
@@ -147,6 +147,8 @@ def _train_locked(config, out: Path, steps, seed, device, resume, quiet, tensorb
         raise
     finally:
         logger.close()
+        if on_iteration is not None and hasattr(on_iteration, "close"):
+            on_iteration.close()
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)
     if saved_at < trainer.counters.iteration or not ckpt_path.exists():

@@ -13,10 +13,15 @@ def test_comparison_pools_seeds_and_writes_everything(tmp_path):
                            log=lambda _: None)
     assert "| hungarian-orca |" in table and "| nearest-goal |" in table and "paper: Long et al." in table
     for name in ("table.md", "summary.json", "fig5_metrics.png", "fig7_collision_map.png",
-                 "fig6_collisions_hungarian-orca.png", "runs/hungarian-orca-seed0.json",
+                 "fig6_collisions_nearest-goal.png", "runs/hungarian-orca-seed0.json",
                  "runs/nearest-goal-seed1.json"):
         assert (out / name).is_file(), name
     summary = json.loads((out / "summary.json").read_text())
+    crashed = {r["method"]: r["collision_pct"] > 0 for r in summary["methods"]}
+    assert crashed == {"hungarian-orca": False, "nearest-goal": True}  # in these 0.04 h
+    # no blank chart for a method without collisions: named in table.md instead
+    assert not (out / "fig6_collisions_hungarian-orca.png").exists()
+    assert "Figs. 6-7: none for `hungarian-orca`" in (out / "table.md").read_text()
     orca = summary["methods"][0]
     runs = summary["per_seed"]["hungarian-orca"]
     assert orca["episodes"] == sum(r["episodes"] for r in runs) > 0

@@ -37,13 +37,18 @@ def test_bar_and_training_figures(tmp_path):
             "collision_pct_ci95": [1.0, 5.0], "tai": t, "tai_ci95": [t, t]}
            for m, s, t in (("x", 0.9, 0.9), ("y", 0.5, 0))]
     _check_png(plots.fig5_metric_bars(res, tmp_path / "f5.png"))
-    progress = tmp_path / "progress.csv"
-    with open(progress, "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(["iteration", "wall_time_s", "episode_reward"])
-        for i in range(40):
-            w.writerow([i + 1, 60.0 * i, 10 * np.log1p(i)])
-    _check_png(plots.fig4_training_curve(progress, tmp_path / "f4.png"))
+    stages = []
+    for k, n in enumerate((40, 25)):
+        progress = tmp_path / f"stage{k}.csv"
+        with open(progress, "w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(["iteration", "robot_steps", "wall_time_s", "episode_reward"])
+            for i in range(n):
+                w.writerow([i + 1, 4096 * (i + 1), 60.0 * i, 10 * np.log1p(i)])
+        stages.append(progress)
+    _check_png(plots.fig4_training_curve(stages[0], tmp_path / "f4.png"))
+    _check_png(plots.fig4_training_curve(stages, tmp_path / "f4s.png", labels=["stage 1", "stage 2"]))
+    assert plots.stage_offsets(stages) == [0.0, 40 * 4096.0]  # stage 2 continues where stage 1 ended
 
 
 @pytest.mark.parametrize("outcome", [SUCCESS, COLLISION])

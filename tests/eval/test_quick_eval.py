@@ -49,3 +49,17 @@ def test_quick_evaluations_refuse_test_settings(tmp_path):
         QuickEval(tmp_path, every=2, scenario="dense-4", seed=1)
     QuickEval(tmp_path, every=2, scenario="dense-4", seed=101)  # a validation seed of a trained family
     assert not (tmp_path / "quick_eval.csv").exists()
+
+
+def test_quick_evaluations_reach_tensorboard_against_robot_steps(tmp_path):
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    q = QuickEval(tmp_path, every=2, scenario="paper-random-goals", sim_hours=0.01, num_envs=2, seed=100)
+    q.begin(0, 0)
+    rows = [q(_trainer(it), {}) for it in (2, 4)]
+    q.close()
+    acc = EventAccumulator(str(tmp_path / "tb" / "quick_eval"))
+    acc.Reload()
+    events = acc.Scalars("quick_eval/paper-random-goals/success_rate")
+    assert [e.step for e in events] == [200, 400]  # robot-steps, not iterations
+    assert [e.value for e in events] == pytest.approx([r["success_rate"] for r in rows])

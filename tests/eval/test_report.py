@@ -40,3 +40,19 @@ def test_report_renders_in_headless_chromium(report, tmp_path):
     run = subprocess.run([*base, f"--screenshot={shot}", report.as_uri()], capture_output=True, text=True, timeout=120)
     assert run.returncode == 0, run.stderr[-2000:]
     assert shot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and shot.stat().st_size > 20_000
+
+
+@pytest.mark.skipif(CHROMIUM is None, reason="chromium not installed (Debian package `chromium`; .ci/run installs it)")
+def test_replay_link_opens_an_episode_at_a_step_paused(report, tmp_path):
+    import json
+
+    data = json.loads(re.search(r'id="replay-data">(.*?)</script>', report.read_text(), re.S).group(1))
+    assert len(data["episodes"]) >= 2
+    second = data["episodes"][1]
+    base = [CHROMIUM, *FLAGS, f"--user-data-dir={tmp_path / 'profile'}", "--virtual-time-budget=3000"]
+    dom = subprocess.run([*base, "--dump-dom", report.as_uri() + "#episode=1&step=3"], capture_output=True,
+                         text=True, timeout=120)
+    assert dom.returncode == 0, dom.stderr[-2000:]
+    # paused at step 3 of the second episode: 3 x dt after 3 s of (virtual) time
+    assert f'id="replay-caption">episode {second["id"]} ({second["outcome"]}), t = {3 * data["dt"]:.1f} s' in dom.stdout
+    assert dom.stdout.count("<option") == len(data["episodes"])
