@@ -107,7 +107,7 @@ def empty_figures(log: EpisodeLog) -> dict[str, str]:
 EVAL_OUTPUTS = ("results.json", "episodes.csv", "world.json", "trajectories.npz", "report.html", "figures")
 
 
-def prepare_out(out: str | Path, overwrite: bool) -> Path:
+def prepare_out(out: str | Path, overwrite: bool, remove: bool = True) -> Path:
     """Check an evaluation folder before anything runs: writable, and empty unless ``overwrite``
     (then the previous evaluation's files are removed, so none of them outlives it)."""
     out = check_out_folder(out, "--out")
@@ -116,7 +116,7 @@ def prepare_out(out: str | Path, overwrite: bool) -> Path:
         raise ValueError(f"--out {out} is not empty ({', '.join(sorted(present)[:4])}"
                          f"{', ...' if len(present) > 4 else ''}); pass --overwrite to replace an earlier evaluation, "
                          "or choose another folder")
-    for name in EVAL_OUTPUTS if present else ():
+    for name in EVAL_OUTPUTS if present and remove else ():
         target = out / name
         if target.is_dir():
             shutil.rmtree(target)
@@ -160,15 +160,20 @@ def evaluate(policy_spec: str | Policy, scenario: str | ScenarioConfig, sim_hour
     The first Ctrl-C or SIGTERM stops the protocol and keeps the episodes finished so far
     (``interrupted``); later ones are ignored until the results and report are written."""
     scen = scenario if isinstance(scenario, ScenarioConfig) else load_scenario(scenario)
-    if isinstance(policy_spec, str):
+
+    def load() -> tuple[Policy, str]:
+        if not isinstance(policy_spec, str):
+            return policy_spec, getattr(policy_spec, "description", policy_spec.name)
         with phase(f"start-up: loading {policy_spec}", quiet=not progress or is_quiet()):
-            policy, about = make_policy(policy_spec, scen, seed=seed, device=device, baselines=baselines)
-    else:
-        policy, about = policy_spec, getattr(policy_spec, "description", policy_spec.name)
+            return make_policy(policy_spec, scen, seed=seed, device=device, baselines=baselines)
+
     if out is None:
+        policy, about = load()
         return _evaluate(policy, about, policy_spec, scen, sim_hours, None, num_envs, seed, device, progress,
                          n_goals_input, method)
-    with FolderLock(check_out_folder(out, "--out"), "eval"):
+    with FolderLock(check_out_folder(out, "--out"), "eval"):  # an unusable --out is refused before anything loads
+        prepare_out(out, overwrite, remove=False)  # so is a non-empty one without --overwrite
+        policy, about = load()  # and a bad --policy before --overwrite removes anything
         out = prepare_out(out, overwrite)
         return _evaluate(policy, about, policy_spec, scen, sim_hours, out, num_envs, seed, device, progress,
                          n_goals_input, method)

@@ -83,3 +83,12 @@ def test_interrupted_evaluation_writes_partial_results(tmp_path, signals):
     assert "Traceback" not in err
     res = json.loads((out / "results.json").read_text())
     assert res["interrupted"] is True and (out / "report.html").exists() and (out / "episodes.csv").exists()
+
+
+def test_bad_policy_with_overwrite_keeps_the_earlier_evaluation(tmp_path, capsys):
+    out = tmp_path / "ev"
+    assert main(["eval", *QUICK, "--out", str(out)]) == 0
+    before = (out / "results.json").read_bytes()
+    assert main(["eval", "--policy", "no-such-policy", "--out", str(out), "--overwrite", "--quiet"]) == 2
+    assert "no-such-policy" in capsys.readouterr().err
+    assert (out / "results.json").read_bytes() == before and (out / "report.html").exists()

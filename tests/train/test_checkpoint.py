@@ -115,11 +115,11 @@ def test_interrupt_writes_the_last_finished_iteration(tmp_path, monkeypatch):
     calls = {"n": 0}
     original = Trainer.train_iteration
 
-    def flaky(self):
+    def flaky(self, **kwargs):
         calls["n"] += 1
         if calls["n"] == 4:
             raise KeyboardInterrupt
-        return original(self)
+        return original(self, **kwargs)
 
     monkeypatch.setattr(Trainer, "train_iteration", flaky)
     with pytest.raises(KeyboardInterrupt):
@@ -152,11 +152,11 @@ def test_sigterm_is_handled_like_ctrl_c(tmp_path, monkeypatch):
     original = Trainer.train_iteration
     calls = {"n": 0}
 
-    def terminated(self):
+    def terminated(self, **kwargs):
         calls["n"] += 1
         if calls["n"] == 3:
             os.kill(os.getpid(), signal.SIGTERM)
-        return original(self)
+        return original(self, **kwargs)
 
     monkeypatch.setattr(Trainer, "train_iteration", terminated)
     with pytest.raises(KeyboardInterrupt):
