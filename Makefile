@@ -20,8 +20,10 @@ demo: venv
 
 # the extras the suite tests (adapters: SB3, TorchRL, BenchMARL; videos: imageio)
 TEST_EXTRAS := dev,sb3,torchrl,benchmarl,video
+# the torch already installed is pinned: an extra must never pull another (CUDA) build of it
 $(VENV)/.test-extras: $(VENV)/.installed pyproject.toml
-	$(PIP) install -q -e ".[$(TEST_EXTRAS)]"
+	$(PY) -c "import torch; print('torch==' + torch.__version__.split('+')[0])" > $(VENV)/torch-constraint.txt
+	$(PIP) install -q -e ".[$(TEST_EXTRAS)]" -c $(VENV)/torch-constraint.txt
 	touch $@
 
 # one thread per process (docs/threads.md): the suite runs in ~5 min on 2 cores, not 20
