@@ -60,10 +60,11 @@ comparison: venv
 # method and scenario (hours on 2 cores: scale-32 episodes last up to 480 s). The paper network runs at N = 2 only.
 SCALE_METHODS := any-n pretrained hungarian-orca minmax-orca greedy-orca long-hungarian fan-hungarian
 SCALE_ROWS := paper-test,scale-4,scale-8,dense-4,dense-8,scale-16,scale-32
+# RESUME=1 (with REFRESH=1 or SCALE_OUT=...) continues a stopped run: finished scenarios are kept
 SCALE_OUT := $(if $(REFRESH),docs/results/scale,runs/scale-$(STAMP))
 scale: venv
 	$(VENV)/bin/mrtanav compare --methods $(SCALE_METHODS) --scenario $(SCALE_ROWS) --sim-hours 2 --seeds 0 1 2 \
-		--out $(SCALE_OUT) $(if $(REFRESH),--overwrite,)
+		--out $(SCALE_OUT) $(if $(RESUME),--resume,$(if $(REFRESH),--overwrite,))
 
 clean:
 	rm -rf $(VENV) *.egg-info .pytest_cache

@@ -85,7 +85,10 @@ def _eval(args: argparse.Namespace) -> int:
 def _compare(args: argparse.Namespace) -> int:
     if bool(args.runs) == bool(args.methods):
         raise ValueError("give either evaluation folders or --methods NAME ... (not both)")
-    if args.methods and args.out and Path(args.out).is_dir() and any(Path(args.out).iterdir()) and not args.overwrite:
+    if args.resume and not (args.methods and args.out):
+        raise ValueError("--resume continues a family comparison: give --methods, a family --scenario and --out")
+    if args.methods and args.out and Path(args.out).is_dir() and any(Path(args.out).iterdir()) and not (
+            args.overwrite or args.resume):
         raise ValueError(f"--out {args.out} is not empty; pass --overwrite to refresh the results in it, or choose a "
                          "new folder")
     if args.methods:
@@ -97,7 +100,7 @@ def _compare(args: argparse.Namespace) -> int:
         device, baselines = resolve_device(args.device), load_baseline_config(args.baseline_config)
         if is_family(args.scenario):
             print(run_family(args.methods, args.scenario, args.sim_hours, tuple(args.seeds), args.out,
-                             num_envs=args.envs, device=device, baselines=baselines))
+                             num_envs=args.envs, device=device, baselines=baselines, resume=args.resume))
             if args.out:
                 print(f"family.md, family.json, family_metrics.png and one comparison per scenario in {args.out}")
             return 0
@@ -342,6 +345,8 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--no-paper", action="store_true", help="leave out the paper's published numbers")
     c.add_argument("--overwrite", action="store_true", help="with --methods: write into a non-empty --out "
                    "(refreshing earlier results there)")
+    c.add_argument("--resume", action="store_true", help="with --methods and a family: keep the scenarios a stopped "
+                   "run in --out finished (same methods, seeds, hours, envs) and run the rest")
     c.add_argument("--baseline-config", default=None, metavar="YAML", help="with --methods: fan / orca settings")
     _common(c)
     c.set_defaults(func=_compare)

@@ -15,6 +15,7 @@ exists for one N) is left out of that scenario and says why. On top, in ``out``:
 
 from __future__ import annotations
 
+import json
 import re
 from collections.abc import Callable
 from importlib import resources
@@ -74,8 +75,12 @@ def _fits(spec: str, scenario: str, device: str | torch.device, baselines: Basel
 def run_family(methods: list[str], family: str, sim_hours: float = 2.0, seeds: tuple[int, ...] = (0, 1, 2),
                out: str | Path | None = None, num_envs: int = 32, device: str | torch.device = "cpu",
                log: Callable[[str], None] = print, baselines: BaselineConfig | None = None,
-               reference: str = REFERENCE) -> str:
-    """Compare ``methods`` on every scenario of ``family``; returns the markdown of ``family.md``."""
+               reference: str = REFERENCE, resume: bool = False) -> str:
+    """Compare ``methods`` on every scenario of ``family``; returns the markdown of ``family.md``.
+
+    With ``resume``, a scenario whose folder in ``out`` already holds a finished comparison of the
+    same methods, seeds, hours and envs (its ``summary.json``) is read back instead of run again,
+    so a long family run that was stopped continues with the scenarios it had not finished."""
     scenarios = family_scenarios(family)
     plan = {s: [m for m in methods if _fits(m, s, device, baselines) is None] for s in scenarios}
     skipped = {s: {m: _fits(m, s, device, baselines) for m in methods if m not in plan[s]} for s in scenarios}
@@ -84,8 +89,13 @@ def run_family(methods: list[str], family: str, sim_hours: float = 2.0, seeds: t
     for scen in scenarios:
         if not plan[scen]:
             continue
-        log(f"== {scen}: {', '.join(plan[scen])}")
         sub = out_dir / scen if out_dir is not None else None
+        done = _finished(sub, plan[scen], seeds, sim_hours, num_envs) if resume and sub is not None else None
+        if done is not None:
+            log(f"== {scen}: reusing the finished comparison in {sub}")
+            rows.extend(done)
+            continue
+        log(f"== {scen}: {', '.join(plan[scen])}")
         run_comparison(plan[scen], scen, sim_hours, seeds, sub, num_envs=num_envs, device=device,
                        with_paper=scen == "paper-test", log=log, baselines=baselines, rows_out=rows)
     for r in rows:
@@ -102,6 +112,23 @@ def run_family(methods: list[str], family: str, sim_hours: float = 2.0, seeds: t
                                              "skipped": skipped, "rows": rows})
         write_text(out_dir / "family.md", text)
     return text
+
+
+def _finished(sub: Path, methods: list[str], seeds: tuple[int, ...], sim_hours: float, num_envs: int
+              ) -> list[dict] | None:
+    """The pooled rows of a finished comparison in ``sub`` with exactly these settings, else None."""
+    path = sub / "summary.json"
+    try:
+        s = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    if not isinstance(s, dict) or s.get("seeds") != list(seeds) or s.get("sim_hours_per_seed") != sim_hours \
+            or s.get("num_envs") != num_envs:
+        return None
+    rows = s.get("methods")
+    if not isinstance(rows, list) or [r.get("method") for r in rows if isinstance(r, dict)] != list(methods):
+        return None
+    return rows
 
 
 def _cell(r: dict, key: str, scale: float, unit: str) -> str:

@@ -45,3 +45,27 @@ def test_cli_compare_accepts_a_family(tmp_path, capsys):
                  "--seeds", "1", "--envs", "2", "--out", str(tmp_path)])
     assert code == 0 and "family.md" in capsys.readouterr().out
     assert [r["N"] for r in json.loads((tmp_path / "family.json").read_text())["rows"]] == [3, 4]
+
+
+def test_resume_keeps_finished_scenarios_and_runs_the_rest(tmp_path, monkeypatch, capsys):
+    import mrtanav.eval.family as family
+
+    args = ["compare", "--methods", "nearest-goal", "--scenario", "dense-3,dense-4", "--sim-hours", "0.005",
+            "--seeds", "1", "--envs", "2", "--out", str(tmp_path), "--quiet"]
+    assert main(args) == 0
+    first = json.loads((tmp_path / "family.json").read_text())["rows"]
+    (tmp_path / "dense-4" / "summary.json").unlink()  # as if stopped during dense-4
+    (tmp_path / "family.json").unlink()
+    ran = []
+    real = family.run_comparison
+    monkeypatch.setattr(family, "run_comparison", lambda methods, scen, *a, **k: ran.append(scen) or real(
+        methods, scen, *a, **k))
+    assert main(args) == 2 and "pass --overwrite" in capsys.readouterr().err  # a non-empty --out needs a choice
+    assert main([*args, "--resume"]) == 0
+    assert ran == ["dense-4"]  # dense-3 was read back, not run again
+    again = json.loads((tmp_path / "family.json").read_text())["rows"]
+    assert [r["scenario"] for r in again] == ["dense-3", "dense-4"]
+    assert again[0]["success_rate"] == first[0]["success_rate"] and again[1]["episodes"] == first[1]["episodes"]
+    other = [*args, "--resume", "--seeds", "2"]  # other settings: nothing is reused
+    ran.clear()
+    assert main(other) == 0 and ran == ["dense-3", "dense-4"]
