@@ -52,9 +52,20 @@ METHODS := pretrained long long-hungarian long-minmax fan fan-hungarian fan-minm
 # A fresh folder (runs/comparison-<time>) unless REFRESH=1, which rewrites the shipped docs/results/comparison.
 STAMP := $(shell date -u +%Y%m%d-%H%M%S)
 COMPARISON_OUT := $(if $(REFRESH),docs/results/comparison,runs/comparison-$(STAMP))
+RANDOM_GOALS_METHODS := pretrained long long-hungarian fan fan-hungarian hungarian-orca minmax-orca
 comparison: venv
 	$(VENV)/bin/mrtanav compare --methods $(METHODS) --scenario paper-test --sim-hours 2 --seeds 0 1 2 \
 		--out $(COMPARISON_OUT) $(if $(REFRESH),--overwrite,)
+	$(VENV)/bin/mrtanav compare --methods $(RANDOM_GOALS_METHODS) --scenario paper-random-goals --sim-hours 2 \
+		--seeds 0 1 2 --out $(COMPARISON_OUT)/random-goals --overwrite
+	$(if $(REFRESH),$(PY) tools/results_tables.py --write,)
+
+# the shipped policy on every setting of its model card (test seeds, 2 h each: docs/results/eval-*, about 7 min),
+# then every generated table of the README and the model cards
+results: venv
+	$(PY) tools/eval_shipped.py
+	$(PY) tools/results_tables.py --write
+	$(PY) tools/any_n_card.py --write
 
 # docs/results/scale: every method on the any-N rows (paper-test, scale-N, dense-N), 2 simulated h x 3 seeds per
 # method and scenario (hours on 2 cores: scale-32 episodes last up to 480 s). The paper network runs at N = 2 only.
