@@ -1,4 +1,4 @@
-"""Command line: ``mrtanav train | eval | compare | play | demo | list``."""
+"""Command line: ``mrtanav train | eval | compare | play | export | demo | list``."""
 
 from __future__ import annotations
 
@@ -127,6 +127,14 @@ def _play(args: argparse.Namespace) -> int:
                baselines=load_baseline_config(args.baseline_config), progress=not args.quiet)
     print(f"{res['policy']} on {res['scenario']}: {res['episodes']} episodes ({', '.join(res['outcomes'])}), "
           f"{res['frames']} frames at {res['fps']} fps in {res['out']}")
+    return 0
+
+
+def _export(args: argparse.Namespace) -> int:
+    from mrtanav.deploy.export import export, main_record
+
+    print(main_record(export(args.policy, args.scenario, args.out, check=args.check, seed=args.seed)))
+    print(f"graph in {args.out}; inputs, outputs and parity in {args.out}.json")
     return 0
 
 
@@ -329,6 +337,16 @@ def build_parser() -> argparse.ArgumentParser:
     v.add_argument("--baseline-config", default=None, metavar="YAML", help="fan / orca settings")
     _common(v)
     v.set_defaults(func=_play)
+    x = sub.add_parser("export", help="a learned policy's actor as an ONNX graph, checked against PyTorch")
+    x.add_argument("--policy", required=True, help="a learned policy: pretrained, any-n, long, or a .safetensors file")
+    x.add_argument("--scenario", type=_scenario_arg, default="paper-test",
+                   help="sets the observation sizes (N, G, q, beams) and records the parity observations")
+    x.add_argument("--out", required=True, help="FILE.onnx (its inputs, outputs and parity go to FILE.onnx.json)")
+    x.add_argument("--check", type=_int_at_least("--check", 0), default=1000,
+                   help="recorded observations for the ONNX Runtime vs PyTorch parity check (0 = none)")
+    x.add_argument("--seed", type=_seed, default=0, help="seed of the episodes the observations come from")
+    _common(x)
+    x.set_defaults(func=_export)
     c = sub.add_parser("compare", help="Table 3 of several evaluations side by side, plus Fig. 5 and 7")
     c.add_argument("runs", nargs="*", help="folders written by `mrtanav eval`")
     c.add_argument("--methods", nargs="+", default=None, metavar="POLICY",

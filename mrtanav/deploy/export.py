@@ -1,0 +1,156 @@
+"""``mrtanav export``: a learned policy's actor as an ONNX graph (``pip install mrtanav[deploy]``).
+
+The graph takes flat per-robot observations (a leading batch axis M, dynamic: one robot or many)
+and returns the action and what it came from:
+
+* MRTA policies (the paper's network, ``any-n``): inputs ``o_e`` (M, q, 2, G), ``o_o``
+  (M, N-1, q, 2, G), ``o_l`` (M, q, beams), ``o_aux`` (M, 3); outputs ``actions`` (M, 2) int64
+  (argmax of each head, Eq. 3-4) and ``logits`` (M, 2, K). For ``any-n`` the robot and goal axes
+  (N-1 and G) are dynamic too: one file serves every team size;
+* Long et al.: inputs ``o_z`` (M, frames, beams), ``o_g`` (M, 2), ``o_v`` (M, 2); outputs
+  ``actions`` (M, 2), the mean clipped to the action box as the simulator applies it, and ``means``.
+
+Parity (:func:`parity`): the exported graph is run with ONNX Runtime on observations recorded from
+evaluation episodes and compared with PyTorch (max abs difference of logits / means, identical
+argmax). The export writes ``FILE.onnx`` atomically and ``FILE.onnx.json``: the policy, its inputs,
+and the parity figures.
+"""
+
+from __future__ import annotations
+
+import json
+import warnings
+from pathlib import Path
+
+import numpy as np
+import torch
+from torch import nn
+
+from mrtanav.env.config import ScenarioConfig, load_scenario
+from mrtanav.env.vec_env import make_env
+from mrtanav.policies.base import Policy, flatten_obs
+from mrtanav.policies.long import LOW, LongPolicy
+from mrtanav.policies.registry import make_policy
+from mrtanav.policies.set_network import SetActorCritic
+from mrtanav.utils.files import atomic_path, write_json
+
+OPSET = 17
+
+
+class _MRTAActor(nn.Module):
+    def __init__(self, policy: Policy):
+        super().__init__()
+        self.net = policy.net
+        self.logits = policy.net.actor_logits if isinstance(policy.net, SetActorCritic) else policy.actor
+
+    def forward(self, o_e: torch.Tensor, o_o: torch.Tensor, o_l: torch.Tensor, o_aux: torch.Tensor):  # noqa: ANN201
+        logits = self.logits({"o_e": o_e, "o_o": o_o, "o_l": o_l, "o_aux": o_aux})
+        return logits.argmax(-1), logits
+
+
+class _LongActor(nn.Module):
+    def __init__(self, policy: LongPolicy):
+        super().__init__()
+        self.net = policy.net
+        self.register_buffer("low", torch.tensor(LOW))
+
+    def forward(self, o_z: torch.Tensor, o_g: torch.Tensor, o_v: torch.Tensor):  # noqa: ANN201
+        mean = self.net.mean_action({"o_z": o_z, "o_g": o_g, "o_v": o_v})
+        return torch.minimum(torch.maximum(mean, self.low), torch.ones_like(self.low)), mean
+
+
+def graph_of(policy: Policy) -> tuple[nn.Module, list[str], list[str], dict[str, dict[int, str]]]:
+    """The module to export, its input and output names and dynamic axes; ValueError for a policy
+    without a network (scripted, classical)."""
+    net = getattr(policy, "net", None)
+    if net is None or not isinstance(net, nn.Module):
+        raise ValueError(f"--policy {policy.name!r} has no network to export (only learned policies can be)")
+    if isinstance(policy, LongPolicy):
+        names, outs = ["o_z", "o_g", "o_v"], ["actions", "means"]
+        module: nn.Module = _LongActor(policy)
+        axes = {k: {0: "batch"} for k in names + outs}
+    else:
+        names, outs = ["o_e", "o_o", "o_l", "o_aux"], ["actions", "logits"]
+        module = _MRTAActor(policy)
+        axes = {k: {0: "batch"} for k in names + outs}
+        if isinstance(net, SetActorCritic):  # any N and G
+            axes["o_e"][3] = "goals"
+            axes["o_o"].update({1: "others", 4: "goals"})
+    return module.eval(), names, outs, axes
+
+
+def record_observations(policy: Policy, scenario: ScenarioConfig, count: int = 1000, num_envs: int = 16,
+                        seed: int = 0) -> dict[str, torch.Tensor]:
+    """At least ``count`` flat robot observations from the policy's own evaluation episodes."""
+    env = make_env(policy.task, scenario, num_envs=num_envs, seed=seed)
+    obs, _ = env.reset(seed=seed)
+    parts: list[dict[str, torch.Tensor]] = []
+    total = 0
+    while total < count:
+        flat = flatten_obs(obs)
+        parts.append({k: v.clone() for k, v in flat.items()})
+        total += next(iter(flat.values())).shape[0]
+        with torch.no_grad():
+            obs, *_ = env.step(policy.act(obs, deterministic=True).to_env())
+    return {k: torch.cat([p[k] for p in parts]) for k in parts[0]}
+
+
+def parity(path: str | Path, policy: Policy, obs: dict[str, torch.Tensor]) -> dict:
+    """ONNX Runtime against PyTorch on ``obs``: max abs difference of the second output (logits or
+    means), and whether every action is identical (argmax classes; clipped means within 1e-5)."""
+    import onnxruntime as ort
+
+    module, names, _, _ = graph_of(policy)
+    opts = ort.SessionOptions()
+    opts.intra_op_num_threads = 1
+    sess = ort.InferenceSession(str(path), opts, providers=["CPUExecutionProvider"])
+    got = sess.run(None, {k: obs[k].cpu().numpy() for k in names})
+    with torch.no_grad():
+        ref = [t.cpu().numpy() for t in module(*(obs[k] for k in names))]
+    diff = float(np.abs(got[1] - ref[1]).max())
+    same = bool(np.array_equal(got[0], ref[0])) if got[0].dtype.kind == "i" else \
+        bool(np.abs(got[0] - ref[0]).max() <= 1e-5)
+    return {"observations": int(ref[0].shape[0]), "max_abs_diff": diff, "actions_identical": same}
+
+
+def export(policy_spec: str, scenario: str | ScenarioConfig, out: str | Path, check: int = 1000, seed: int = 0
+           ) -> dict:
+    """Export ``policy_spec`` (sized for ``scenario``) to ``out`` and check parity on ``check``
+    recorded observations (0: no check); returns the record written next to it."""
+    out = Path(out)
+    if out.suffix != ".onnx":
+        raise ValueError(f"--out must end in .onnx, got {out.name!r}")
+    if not out.parent.is_dir():
+        raise ValueError(f"--out {out}: no such folder {out.parent}")
+    try:
+        import onnx  # noqa: F401
+    except ImportError:
+        raise ValueError("export needs onnx and onnxruntime (pip install 'mrtanav[deploy]')") from None
+    scen = scenario if isinstance(scenario, ScenarioConfig) else load_scenario(scenario)
+    policy, about = make_policy(policy_spec, scen, seed=seed)
+    module, names, outs, axes = graph_of(policy)
+    for p in module.parameters():
+        p.requires_grad_(False)
+    obs = record_observations(policy, scen, max(check, 1), seed=seed)
+    example = tuple(obs[k][:2] for k in names)
+    with atomic_path(out, suffix=".onnx") as tmp, warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the TorchScript exporter's deprecation notices
+        torch.onnx.export(module, example, str(tmp), input_names=names, output_names=outs, dynamic_axes=axes,
+                          opset_version=OPSET, dynamo=False)
+    record = {"policy": policy_spec, "description": about, "scenario": scen.name, "opset": OPSET,
+              "inputs": {k: ["batch" if i == 0 else axes[k].get(i, int(s)) for i, s in enumerate(obs[k].shape)]
+                         for k in names}, "outputs": outs,
+              "parity": parity(out, policy, obs) if check else None}
+    write_json(Path(str(out) + ".json"), record)
+    return record
+
+
+def main_record(record: dict) -> str:
+    p = record["parity"]
+    check = "" if p is None else (f"; parity on {p['observations']} recorded observations: max |ONNX - torch| = "
+                                  f"{p['max_abs_diff']:.2e}, actions identical: {p['actions_identical']}")
+    return f"exported {record['policy']} ({', '.join(record['inputs'])} -> {', '.join(record['outputs'])}){check}"
+
+
+def describe(path: str | Path) -> dict:
+    return json.loads(Path(str(path) + ".json").read_text(encoding="utf-8"))
