@@ -1,4 +1,4 @@
-"""Command line: ``mrtanav train | eval | compare | play | export | demo | list``."""
+"""Command line: ``mrtanav train | eval | compare | play | export | replay | demo | list``."""
 
 from __future__ import annotations
 
@@ -135,6 +135,33 @@ def _export(args: argparse.Namespace) -> int:
 
     print(main_record(export(args.policy, args.scenario, args.out, check=args.check, seed=args.seed)))
     print(f"graph in {args.out}; inputs, outputs and parity in {args.out}.json")
+    return 0
+
+
+def _replay(args: argparse.Namespace) -> int:
+    import csv
+
+    from mrtanav.deploy.bags import replay_bag
+    from mrtanav.deploy.controller import onnx_actor
+    from mrtanav.utils.files import atomic_write
+
+    if not str(args.policy).endswith(".onnx") or not Path(args.policy).is_file():
+        raise ValueError(f"--policy must be an exported graph FILE.onnx (mrtanav export), got {args.policy!r}")
+    if not Path(args.bag).exists():
+        raise ValueError(f"no such bag {args.bag!r}")
+    rows = replay_bag(args.bag, args.scenario, onnx_actor(args.policy), timeout_s=args.timeout)
+
+    def write(fh) -> None:  # noqa: ANN001
+        w = csv.writer(fh)
+        w.writerow(["stamp_ns", "robot", "v", "w", "claimed_goal", "stale", "recorded_v", "recorded_w"])
+        for r in rows:
+            rec = r.get("recorded", ("", ""))
+            w.writerow([r["stamp_ns"], r["robot"], r["v"], r["w"], r["claimed"], r["stale"], *rec])
+    atomic_write(Path(args.out), write, newline="")
+    rec = [r for r in rows if "recorded" in r]
+    same = sum(abs(r["v"] - r["recorded"][0]) < 1e-9 and abs(r["w"] - r["recorded"][1]) < 1e-9 for r in rec)
+    note = f"; equal to the bag's cmd_vel: {same} of {len(rec)}" if rec else ""
+    print(f"{len(rows)} commands{note}; written to {args.out}")
     return 0
 
 
@@ -347,6 +374,15 @@ def build_parser() -> argparse.ArgumentParser:
     x.add_argument("--seed", type=_seed, default=0, help="seed of the episodes the observations come from")
     _common(x)
     x.set_defaults(func=_export)
+    r = sub.add_parser("replay", help="run the deployment core on a ROS 2 bag (scan, odom, goals); write its commands")
+    r.add_argument("bag", help="a ROS 2 bag folder (sensor_msgs/LaserScan on /tb3_<i>/scan, nav_msgs/Odometry on "
+                   "/tb3_<i>/odom, geometry_msgs/PoseArray on /goals)")
+    r.add_argument("--policy", required=True, help="the exported graph, FILE.onnx (mrtanav export)")
+    r.add_argument("--scenario", type=_scenario_arg, default="paper-test", help="team size, goals and sensor model")
+    r.add_argument("--out", required=True, help="CSV of every robot's command at every scan")
+    r.add_argument("--timeout", type=float, default=0.5, help="inputs older than this (s) stop the robot")
+    _common(r)
+    r.set_defaults(func=_replay)
     c = sub.add_parser("compare", help="Table 3 of several evaluations side by side, plus Fig. 5 and 7")
     c.add_argument("runs", nargs="*", help="folders written by `mrtanav eval`")
     c.add_argument("--methods", nargs="+", default=None, metavar="POLICY",

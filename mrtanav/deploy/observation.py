@@ -112,12 +112,13 @@ class ObservationBuilder:
         self.goal_stack = torch.cat((self.goal_stack[:, :, 1:], goal.unsqueeze(2)), 2)
         self.lidar_stack = torch.cat((self.lidar_stack[:, :, 1:], lidar.unsqueeze(2)), 2)
 
-    def observation(self, time_s: float, prev_action: Sequence[float]) -> dict[str, torch.Tensor]:
-        """Robot i's observation with leading dims (1, 1): ``time_s`` since the episode started and the
-        previous normalised action (c_v, c_w) in [-1, 1] (zeros at the start)."""
+    def observation(self, step: int, prev_action: Sequence[float]) -> dict[str, torch.Tensor]:
+        """Robot i's observation with leading dims (1, 1): ``step`` control periods since the episode
+        started (t = step x dt, computed as the simulator does) and the previous normalised action
+        (c_v, c_w) in [-1, 1] (zeros at the start)."""
         if self.goal_stack is None or self.lidar_stack is None:
             raise RuntimeError("call reset() before observation()")
-        t_norm = torch.tensor([float(time_s) / self.cfg.task.T_max])
+        t_norm = torch.tensor([int(step)]).float() * self.cfg.task.dt / self.cfg.task.T_max
         prev = torch.zeros(1, self.N, 2)
         prev[0, self.robot] = torch.as_tensor(prev_action, dtype=torch.float32)
         full = obs_mod.build_observation(self.goal_stack, self.lidar_stack, t_norm, prev, self.other_idx)

@@ -30,9 +30,9 @@ def test_builder_equals_the_simulators_observation_step_by_step():
             readings = (env.stacks["lidar"][0, i, -1] * scen.observation.lidar_norm).numpy()
             beams = scan_to_beams(_scan(readings), 360, 0.12, 3.5)
             (b.reset if t == 0 else b.push)(poses, goals, beams)
-            got = b.observation(float(env.t[0]) * env.dt, prev[i])
+            got = b.observation(int(env.t[0]), prev[i])
             for k, v in got.items():
-                torch.testing.assert_close(v, obs[k][:, i:i + 1], rtol=0, atol=1e-6, msg=f"step {t} robot {i} {k}")
+                torch.testing.assert_close(v, obs[k][:, i:i + 1], rtol=0, atol=0, msg=f"step {t} robot {i} {k}")
         actions = torch.randint(0, 17, (1, scen.n_robots, 2), generator=g)
         actions[..., 0] = 12  # forward, so that episodes last
         obs, _, term, trunc, info = env.step(actions)
@@ -74,7 +74,7 @@ def test_twist_and_bad_inputs():
         twist([17, 0], scen)
     b = ObservationBuilder(scen, 0)
     with pytest.raises(RuntimeError, match="reset"):
-        b.observation(0.0, (0, 0))
+        b.observation(0, (0, 0))
     with pytest.raises(ValueError, match="poses must be 2 finite"):
         b.reset(np.zeros((3, 3)), np.zeros((2, 2)), np.full(360, 3.5))
     with pytest.raises(ValueError, match="finite"):

@@ -1,0 +1,161 @@
+"""ROS 2 bags of simulator episodes, and replaying any bag through the deployment core.
+
+:func:`record_bag` writes what N robots running a policy in the simulator would publish, with the
+standard message types (``rosbags``, pure Python, no ROS install): ``/goals``
+(geometry_msgs/PoseArray, once per episode), and per robot ``/tb3_<i>/scan`` (sensor_msgs/LaserScan),
+``/tb3_<i>/odom`` (nav_msgs/Odometry, poses in the shared ``map`` frame) and ``/tb3_<i>/cmd_vel``
+(geometry_msgs/Twist: the velocity the simulator applied) at the control rate.
+
+:func:`replay_bag` feeds a bag's scans, poses and goals to one
+:class:`~mrtanav.deploy.controller.RobotController` per robot, ticking at every stamp that holds a
+scan, and returns what each commanded (and, where the bag holds ``cmd_vel``, whether it equals
+the recorded command).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from mrtanav.deploy.controller import Actor, RobotController
+from mrtanav.deploy.observation import Scan, twist
+from mrtanav.env.config import ScenarioConfig, load_scenario
+from mrtanav.env.vec_env import make_env
+from mrtanav.policies.registry import make_policy
+
+DT_NS = 200_000_000  # 5 Hz
+
+
+def _typestore():  # noqa: ANN202
+    try:
+        from rosbags.typesys import Stores, get_typestore
+    except ImportError:
+        raise ValueError("bags need rosbags (pip install 'mrtanav[deploy]')") from None
+    return get_typestore(Stores.ROS2_HUMBLE)
+
+
+def _header(ts, stamp_ns: int, frame: str):  # noqa: ANN001, ANN202
+    t = ts.types
+    return t["std_msgs/msg/Header"](stamp=t["builtin_interfaces/msg/Time"](sec=stamp_ns // 10**9,
+                                                                          nanosec=stamp_ns % 10**9), frame_id=frame)
+
+
+def record_bag(policy_spec: str, scenario: str | ScenarioConfig, out: str | Path, episodes: int = 5,
+               seed: int = 0) -> dict:
+    """Run ``policy_spec`` for ``episodes`` episodes of one world and write them as a ROS 2 bag."""
+    from rosbags.rosbag2 import Writer
+
+    ts = _typestore()
+    t = ts.types
+    scen = scenario if isinstance(scenario, ScenarioConfig) else load_scenario(scenario)
+    policy, _ = make_policy(policy_spec, scen, seed=seed)
+    env = make_env(policy.task, scen, 1, seed=seed)
+    obs, _ = env.reset(seed=seed)
+    n, lid = scen.n_robots, scen.lidar
+    inc = 2 * math.pi / lid.beams
+    stamp, done, steps = 10**9, 0, 0
+    with Writer(Path(out), version=8) as w:
+        goals_c = w.add_connection("/goals", "geometry_msgs/msg/PoseArray", typestore=ts)
+        conns = [{k: w.add_connection(f"/tb3_{i}/{k}", m, typestore=ts)
+                  for k, m in (("scan", "sensor_msgs/msg/LaserScan"), ("odom", "nav_msgs/msg/Odometry"),
+                               ("cmd_vel", "geometry_msgs/msg/Twist"))} for i in range(n)]
+
+        def put(conn, msg) -> None:  # noqa: ANN001
+            w.write(conn, stamp, ts.serialize_cdr(msg, msg.__msgtype__))
+
+        def vec(x: float = 0.0, y: float = 0.0, z: float = 0.0):  # noqa: ANN202
+            return t["geometry_msgs/msg/Vector3"](x=x, y=y, z=z)
+
+        new_episode = True
+        while done < episodes:
+            poses, goals = env.poses[0].numpy(), env.goals[0].numpy()
+            if new_episode:
+                put(goals_c, t["geometry_msgs/msg/PoseArray"](header=_header(ts, stamp, "map"), poses=[
+                    t["geometry_msgs/msg/Pose"](position=t["geometry_msgs/msg/Point"](x=float(x), y=float(y), z=0.0),
+                                                orientation=t["geometry_msgs/msg/Quaternion"](x=0.0, y=0.0, z=0.0,
+                                                                                              w=1.0))
+                    for x, y in goals]))
+                new_episode = False
+            readings = (env.stacks["lidar"][0, :, -1] * scen.observation.lidar_norm).numpy()
+            for i in range(n):
+                put(conns[i]["scan"], t["sensor_msgs/msg/LaserScan"](
+                    header=_header(ts, stamp, f"tb3_{i}/base_scan"), angle_min=0.0, angle_max=2 * math.pi - inc,
+                    angle_increment=inc, time_increment=0.0, scan_time=0.2, range_min=lid.range_min,
+                    range_max=lid.range_max, ranges=readings[i].astype(np.float32),
+                    intensities=np.zeros(0, np.float32)))
+                x, y, yaw = (float(v) for v in poses[i])
+                pose = t["geometry_msgs/msg/Pose"](position=t["geometry_msgs/msg/Point"](x=x, y=y, z=0.0),
+                                                   orientation=t["geometry_msgs/msg/Quaternion"](
+                                                       x=0.0, y=0.0, z=math.sin(yaw / 2), w=math.cos(yaw / 2)))
+                put(conns[i]["odom"], t["nav_msgs/msg/Odometry"](
+                    header=_header(ts, stamp, "map"), child_frame_id=f"tb3_{i}/base_footprint",
+                    pose=t["geometry_msgs/msg/PoseWithCovariance"](pose=pose, covariance=np.zeros(36)),
+                    twist=t["geometry_msgs/msg/TwistWithCovariance"](
+                        twist=t["geometry_msgs/msg/Twist"](linear=vec(), angular=vec()), covariance=np.zeros(36))))
+            actions = policy.act(obs, deterministic=True).to_env()
+            parked = env.parked[0]
+            for i in range(n):
+                v, wz = (0.0, 0.0) if bool(parked[i]) else twist(actions[0, i].tolist(), scen)[:2]
+                put(conns[i]["cmd_vel"], t["geometry_msgs/msg/Twist"](linear=vec(x=v), angular=vec(z=wz)))
+            with torch.no_grad():
+                obs, _, _, _, info = env.step(actions)
+            steps += 1
+            stamp += DT_NS
+            if "done_envs" in info:
+                done += 1
+                new_episode = True
+    return {"out": str(out), "episodes": episodes, "steps": steps, "robots": n, "scenario": scen.name}
+
+
+def _yaw(q) -> float:  # noqa: ANN001
+    return math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z))
+
+
+def replay_bag(bag: str | Path, scenario: str | ScenarioConfig, actor: Actor, timeout_s: float = 0.5) -> list[dict]:
+    """Every robot's command at every stamp with a scan: ``stamp_ns``, ``robot``, ``v``, ``w``,
+    ``claimed``, ``stale`` and, where the bag holds ``cmd_vel`` at that stamp, ``recorded`` (v, w)."""
+    from rosbags.rosbag2 import Reader
+
+    ts = _typestore()
+    scen = scenario if isinstance(scenario, ScenarioConfig) else load_scenario(scenario)
+    n = scen.n_robots
+    ctrl = [RobotController(scen, i, actor, timeout_s) for i in range(n)]
+    by_stamp: dict[int, list[tuple[str, object]]] = {}
+    with Reader(Path(bag)) as r:
+        for conn, stamp, raw in r.messages():
+            by_stamp.setdefault(stamp, []).append((conn.topic, ts.deserialize_cdr(raw, conn.msgtype)))
+    out = []
+    for stamp in sorted(by_stamp):
+        now = stamp / 1e9
+        scanned, recorded = set(), {}
+        for topic, msg in by_stamp[stamp]:
+            if topic == "/goals":
+                g = np.array([[p.position.x, p.position.y] for p in msg.poses], np.float32)
+                for c in ctrl:
+                    c.on_goals(g, now)
+                continue
+            name, kind = topic.strip("/").split("/")[0], topic.rsplit("/", 1)[-1]
+            if not name.startswith("tb3_"):
+                continue
+            i = int(name[4:])
+            if kind == "odom":
+                p = msg.pose.pose
+                for c in ctrl:
+                    c.on_pose(i, (p.position.x, p.position.y, _yaw(p.orientation)), now)
+            elif kind == "scan":
+                ctrl[i].on_scan(Scan(msg.ranges, msg.angle_min, msg.angle_increment, msg.range_min, msg.range_max),
+                                now)
+                scanned.add(i)
+            elif kind == "cmd_vel":
+                recorded[i] = (msg.linear.x, msg.angular.z)
+        for i in sorted(scanned):
+            cmd = ctrl[i].tick(now)
+            row = {"stamp_ns": stamp, "robot": i, "v": cmd.v, "w": cmd.w, "claimed": cmd.claimed,
+                   "stale": ";".join(cmd.stale)}
+            if i in recorded:
+                row["recorded"] = recorded[i]
+            out.append(row)
+    return out

@@ -1,0 +1,121 @@
+"""One robot's controller, as the ROS 2 node runs it (no ROS import: the node only wires messages).
+
+:class:`RobotController` keeps the latest scan, every robot's pose and the goal list with their
+stamps, and on every control tick (1 / dt, 5 Hz in the paper) either stops the robot, when an
+input is missing or older than ``timeout_s`` (a stale sensor must never leave the last command
+running), or builds the observation (:class:`~mrtanav.deploy.observation.ObservationBuilder`),
+runs the policy and returns the velocity command. Every goal-list message starts a new episode
+(the frame stacks restart, as at a simulator reset). A robot within the goal radius of a goal no
+other robot stands on parks (Eq. 7): it stands still until the next goal list, as in the
+simulator. It also reports the goal it has claimed: the goal it stands on, else the nearest goal
+no other robot stands on (the policy does not output a claim; this is the estimate the node
+publishes).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+import torch
+
+from mrtanav.deploy.observation import ObservationBuilder, Scan, scan_to_beams, twist
+from mrtanav.env.config import ScenarioConfig
+
+Actor = Callable[[dict[str, torch.Tensor]], np.ndarray]  # observation (1, 1, ...) -> classes (2,)
+
+
+@dataclass
+class Command:
+    """A tick's output: velocities, the claimed goal, and what was stale (a stop) if anything."""
+
+    v: float
+    w: float
+    claimed: int | None
+    stale: list[str] = field(default_factory=list)
+
+
+def onnx_actor(path: str) -> Actor:
+    """The exported graph (``mrtanav export``) run by ONNX Runtime on one thread."""
+    import onnxruntime as ort
+
+    opts = ort.SessionOptions()
+    opts.intra_op_num_threads = 1
+    sess = ort.InferenceSession(path, opts, providers=["CPUExecutionProvider"])
+    names = [i.name for i in sess.get_inputs()]
+
+    def act(obs: dict[str, torch.Tensor]) -> np.ndarray:
+        feed = {k: obs[k].reshape((1,) + tuple(obs[k].shape[2:])).numpy() for k in names}
+        return sess.run(["actions"], feed)[0][0]
+    return act
+
+
+class RobotController:
+    def __init__(self, scenario: ScenarioConfig, robot: int, actor: Actor, timeout_s: float = 0.5):
+        if not timeout_s > 0:
+            raise ValueError(f"timeout_s must be > 0, got {timeout_s}")
+        self.cfg, self.robot, self.actor, self.timeout_s = scenario, robot, actor, float(timeout_s)
+        self.builder = ObservationBuilder(scenario, robot)
+        self.scan: tuple[np.ndarray, float] | None = None
+        self.poses: dict[int, tuple[np.ndarray, float]] = {}
+        self.goals: tuple[np.ndarray, float] | None = None
+        self._new_episode = False
+        self.step = 0
+        self.prev = (0.0, 0.0)
+        self.parked = False
+
+    def on_scan(self, scan: Scan, stamp: float) -> None:
+        lid = self.cfg.lidar
+        self.scan = (scan_to_beams(scan, lid.beams, lid.range_min, lid.range_max), float(stamp))
+
+    def on_pose(self, robot: int, pose: tuple[float, float, float], stamp: float) -> None:
+        if not 0 <= robot < self.cfg.n_robots:
+            raise ValueError(f"pose of robot {robot}: the team has robots 0..{self.cfg.n_robots - 1}")
+        self.poses[robot] = (np.asarray(pose, np.float32), float(stamp))
+
+    def on_goals(self, goals: np.ndarray, stamp: float) -> None:
+        g = np.asarray(goals, np.float32)
+        if g.shape != (self.cfg.G, 2) or not np.isfinite(g).all():
+            raise ValueError(f"goals must be {self.cfg.G} finite (x, y) rows, got shape {g.shape}")
+        self._new_episode = True
+        self.goals = (g, float(stamp))
+
+    def _stale(self, now: float) -> list[str]:
+        old = []
+        if self.scan is None or now - self.scan[1] > self.timeout_s:
+            old.append("scan")
+        for j in range(self.cfg.n_robots):
+            if j not in self.poses or now - self.poses[j][1] > self.timeout_s:
+                old.append(f"pose of robot {j}")
+        if self.goals is None:  # goals are latched: published once per episode, never stale
+            old.append("goals")
+        return old
+
+    def tick(self, now: float) -> Command:
+        stale = self._stale(now)
+        if stale:
+            return Command(0.0, 0.0, None, stale)
+        poses = np.stack([self.poses[j][0] for j in range(self.cfg.n_robots)])
+        goals, beams = self.goals[0], self.scan[0]
+        if self._new_episode:
+            self.builder.reset(poses, goals, beams)
+            self.step, self.prev, self._new_episode, self.parked = 0, (0.0, 0.0), False, False
+        else:
+            self.builder.push(poses, goals, beams)
+            self.step += 1
+        claimed, on_free_goal = self._claimed(poses, goals)
+        self.parked = self.parked or on_free_goal
+        if self.parked:
+            return Command(0.0, 0.0, claimed)
+        classes = np.asarray(self.actor(self.builder.observation(self.step, self.prev)))
+        v, w, self.prev = twist(classes.tolist(), self.cfg)
+        return Command(v, w, claimed)
+
+    def _claimed(self, poses: np.ndarray, goals: np.ndarray) -> tuple[int, bool]:
+        """The claimed goal, and whether this robot stands on a goal no other robot stands on."""
+        d = np.linalg.norm(goals[None] - poses[:, None, :2], axis=-1)  # (N, G)
+        on = d < self.cfg.task.goal_radius
+        taken = on[[j for j in range(self.cfg.n_robots) if j != self.robot]].any(0)
+        free = np.where(taken, np.inf, d[self.robot])
+        return int(np.argmin(free)), bool((on[self.robot] & ~taken).any())
