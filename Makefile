@@ -31,7 +31,7 @@ test: venv $(VENV)/.test-extras
 	OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 MRTANAV_THREADS=1 $(PY) -m pytest
 
 lint: venv
-	$(VENV)/bin/ruff check mrtanav tests benchmarks tools
+	$(VENV)/bin/ruff check mrtanav tests benchmarks tools examples ros2
 
 # every benchmark -> benchmarks/results-*.json -> the tables in README.md and benchmarks/README.md
 BENCH := $(PY) benchmarks

@@ -1,0 +1,28 @@
+"""The ROS 2 package imports and refuses cleanly without ROS 2 (its wiring is guarded)."""
+
+import ast
+import importlib.util
+import sys
+from pathlib import Path
+
+import pytest
+
+PKG = Path(__file__).resolve().parents[2] / "ros2" / "mrtanav_ros"
+
+
+def test_node_imports_without_rclpy_and_says_what_it_needs(monkeypatch):
+    monkeypatch.setitem(sys.modules, "rclpy", None)  # as on a machine without ROS 2
+    spec = importlib.util.spec_from_file_location("mrtanav_ros_node", PKG / "mrtanav_ros" / "node.py")
+    node = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(node)
+    assert node.rclpy is None
+    with pytest.raises(SystemExit, match="needs ROS 2"):
+        node.main()
+
+
+def test_package_files_parse_and_declare_the_node():
+    for f in (PKG / "setup.py", PKG / "launch" / "team.launch.py", PKG / "mrtanav_ros" / "node.py"):
+        ast.parse(f.read_text(encoding="utf-8"))
+    xml = (PKG / "package.xml").read_text(encoding="utf-8")
+    assert "<build_type>ament_python</build_type>" in xml and "<name>mrtanav_ros</name>" in xml
+    assert "policy_node = mrtanav_ros.node:main" in (PKG / "setup.py").read_text(encoding="utf-8")
