@@ -10,7 +10,8 @@ thread (a robot's on-board decision); batch 64 on ``--threads`` (an evaluation s
 Observations are recorded from a short ``paper-test`` run, so that the inputs are realistic.
 ``actor_layouts`` compares, for ``pretrained``, the actor computed with oneDNN convolutions (what
 ``PaperActor`` uses) and in the training forward's matmul layout (im2col + paired products).
-ONNX Runtime is not measured yet: the package has no ONNX export.
+With ``onnxruntime`` installed (``[deploy]``), the graph ``mrtanav export`` writes is timed too, at
+batch 1 on one ONNX Runtime thread, interleaved with the PyTorch actor on the same observation.
 """
 
 from __future__ import annotations
@@ -124,6 +125,41 @@ def measure(spec: str, batch: int, threads: int, repeats: int, calls: int) -> di
             "speedup": round(med["training_forward"] / med["actor_only"], 2)}
 
 
+def onnx_runtime(spec: str, repeats: int, calls: int) -> dict | None:
+    """Batch 1 on one thread: ONNX Runtime on the exported graph against the PyTorch actor (us)."""
+    try:
+        import onnxruntime as ort
+    except ImportError:
+        return None
+    import tempfile
+    from pathlib import Path
+
+    from mrtanav.deploy.export import export, graph_of
+
+    torch.set_num_threads(1)
+    policy, _ = make_policy(spec, load_scenario("paper-test"))
+    obs = recorded_obs(policy, 1)
+    module, names, _, _ = graph_of(policy)
+    flat = flatten_obs(obs)
+    with tempfile.TemporaryDirectory() as td:
+        path = Path(td) / "p.onnx"
+        export(spec, "paper-test", path, check=0)
+        opts = ort.SessionOptions()
+        opts.intra_op_num_threads = opts.inter_op_num_threads = 1
+        sess = ort.InferenceSession(str(path), opts, providers=["CPUExecutionProvider"])
+        feed = {k: flat[k].numpy() for k in names}
+        runs: dict[str, list[float]] = {"onnxruntime": [], "torch_actor": []}
+        for _ in range(repeats):
+            for name, fn in (("onnxruntime", lambda: sess.run(["actions"], feed)),
+                             ("torch_actor", lambda: policy.act(obs))):
+                for _ in range(5):
+                    fn()
+                runs[name].append(time_call(fn, calls) * 1e6)
+    med = {k: round(statistics.median(v), 1) for k, v in runs.items()}
+    return {"policy": spec, "batch": 1, "threads": 1, "us": med, "runs_us": {k: [round(x, 1) for x in v]
+                                                                             for k, v in runs.items()}}
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--policies", nargs="+", default=["pretrained", "long"])
@@ -143,7 +179,8 @@ def main() -> None:
         if "pretrained" in args.policies else None
     report = {"benchmark": "decision_latency", "torch": torch.__version__, "cpu": cpu_name(), "repeats": args.repeats,
               "results": results, "actor_layouts": layout,
-              "onnxruntime": None, "onnxruntime_note": "no ONNX export in the package yet",
+              "onnxruntime": [r for r in (onnx_runtime(spec, args.repeats, args.calls) for spec in args.policies) if r]
+              or None, "onnxruntime_note": "onnxruntime not installed (pip install 'mrtanav[deploy]')",
               "target_b1_us": TARGET_B1_US,
               "meets_target": None if b1 is None else b1["us_per_robot"]["actor_only"] <= TARGET_B1_US}
     print(json.dumps(report, indent=1))

@@ -74,9 +74,12 @@ def decision_table(d: dict) -> list[str]:
     if lay:
         out += ["", f"Actor layouts (`pretrained`, per robot; acting uses the oneDNN convolutions): {lay}."]
     if b1:
+        ort = d.get("onnxruntime")
+        ort_text = (" ONNX Runtime (the exported graph, one thread, batch 1): " + "; ".join(
+            f"`{r['policy']}` {r['us']['onnxruntime']:.1f} us against PyTorch's {r['us']['torch_actor']:.1f} us"
+            for r in ort) + ".") if ort else f" ONNX Runtime: not measured ({d['onnxruntime_note']})."
         out += ["", f"Target: one decision at batch 1 on one thread <= {d['target_b1_us']:g} us: "
-                    f"{_yes(d['meets_target'])} ({b1[0]['us_per_robot']['actor_only']:.0f} us). ONNX Runtime: "
-                    f"not measured ({d['onnxruntime_note']})."]
+                    f"{_yes(d['meets_target'])} ({b1[0]['us_per_robot']['actor_only']:.0f} us).{ort_text}"]
     return out
 
 
