@@ -26,3 +26,11 @@ def test_package_files_parse_and_declare_the_node():
     xml = (PKG / "package.xml").read_text(encoding="utf-8")
     assert "<build_type>ament_python</build_type>" in xml and "<name>mrtanav_ros</name>" in xml
     assert "policy_node = mrtanav_ros.node:main" in (PKG / "setup.py").read_text(encoding="utf-8")
+
+
+def test_package_lints_clean():
+    import subprocess
+
+    ruff = Path(sys.executable).with_name("ruff")
+    proc = subprocess.run([str(ruff), "check", str(PKG)], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
