@@ -7,6 +7,8 @@ import re
 import sys
 from pathlib import Path
 
+from mrtanav import cli_tools as handlers
+
 
 def _demo(args: argparse.Namespace) -> int:
     """The shipped policy on the paper's test protocol: Table 3 next to the paper, and a report."""
@@ -114,54 +116,6 @@ def _compare(args: argparse.Namespace) -> int:
     print(compare(args.runs, out=args.out, with_paper=not args.no_paper))
     if args.out:
         print(f"table.md, fig5_metrics.png and fig7_collision_map.png in {args.out}")
-    return 0
-
-
-def _play(args: argparse.Namespace) -> int:
-    from mrtanav.eval.play import play
-    from mrtanav.policies.registry import load_baseline_config
-    from mrtanav.train.trainer import resolve_device
-
-    res = play(args.policy, args.scenario, args.out, episodes=args.episodes, seed=args.seed, fps=args.fps,
-               lidar=args.lidar, size_px=args.size, device=resolve_device(args.device),
-               baselines=load_baseline_config(args.baseline_config), progress=not args.quiet)
-    print(f"{res['policy']} on {res['scenario']}: {res['episodes']} episodes ({', '.join(res['outcomes'])}), "
-          f"{res['frames']} frames at {res['fps']} fps in {res['out']}")
-    return 0
-
-
-def _export(args: argparse.Namespace) -> int:
-    from mrtanav.deploy.export import export, main_record
-
-    print(main_record(export(args.policy, args.scenario, args.out, check=args.check, seed=args.seed)))
-    print(f"graph in {args.out}; inputs, outputs and parity in {args.out}.json")
-    return 0
-
-
-def _replay(args: argparse.Namespace) -> int:
-    import csv
-
-    from mrtanav.deploy.bags import replay_bag
-    from mrtanav.deploy.controller import onnx_actor
-    from mrtanav.utils.files import atomic_write
-
-    if not str(args.policy).endswith(".onnx") or not Path(args.policy).is_file():
-        raise ValueError(f"--policy must be an exported graph FILE.onnx (mrtanav export), got {args.policy!r}")
-    if not Path(args.bag).exists():
-        raise ValueError(f"no such bag {args.bag!r}")
-    rows = replay_bag(args.bag, args.scenario, onnx_actor(args.policy), timeout_s=args.timeout)
-
-    def write(fh) -> None:  # noqa: ANN001
-        w = csv.writer(fh)
-        w.writerow(["stamp_ns", "robot", "v", "w", "claimed_goal", "stale", "recorded_v", "recorded_w"])
-        for r in rows:
-            rec = r.get("recorded", ("", ""))
-            w.writerow([r["stamp_ns"], r["robot"], r["v"], r["w"], r["claimed"], r["stale"], *rec])
-    atomic_write(Path(args.out), write, newline="")
-    rec = [r for r in rows if "recorded" in r]
-    same = sum(abs(r["v"] - r["recorded"][0]) < 1e-9 and abs(r["w"] - r["recorded"][1]) < 1e-9 for r in rec)
-    note = f"; equal to the bag's cmd_vel: {same} of {len(rec)}" if rec else ""
-    print(f"{len(rows)} commands{note}; written to {args.out}")
     return 0
 
 
@@ -363,7 +317,7 @@ def build_parser() -> argparse.ArgumentParser:
     v.add_argument("--device", choices=("cpu", "cuda", "auto"), default="cpu", help="where the policy runs")
     v.add_argument("--baseline-config", default=None, metavar="YAML", help="fan / orca settings")
     _common(v)
-    v.set_defaults(func=_play)
+    v.set_defaults(func=handlers.play)
     x = sub.add_parser("export", help="a learned policy's actor as an ONNX graph, checked against PyTorch")
     x.add_argument("--policy", required=True, help="a learned policy: pretrained, any-n, long, or a .safetensors file")
     x.add_argument("--scenario", type=_scenario_arg, default="paper-test",
@@ -373,7 +327,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="recorded observations for the ONNX Runtime vs PyTorch parity check (0 = none)")
     x.add_argument("--seed", type=_seed, default=0, help="seed of the episodes the observations come from")
     _common(x)
-    x.set_defaults(func=_export)
+    x.set_defaults(func=handlers.export)
     r = sub.add_parser("replay", help="run the deployment core on a ROS 2 bag (scan, odom, goals); write its commands")
     r.add_argument("bag", help="a ROS 2 bag folder (sensor_msgs/LaserScan on /tb3_<i>/scan, nav_msgs/Odometry on "
                    "/tb3_<i>/odom, geometry_msgs/PoseArray on /goals)")
@@ -382,7 +336,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--out", required=True, help="CSV of every robot's command at every scan")
     r.add_argument("--timeout", type=float, default=0.5, help="inputs older than this (s) stop the robot")
     _common(r)
-    r.set_defaults(func=_replay)
+    r.set_defaults(func=handlers.replay)
     c = sub.add_parser("compare", help="Table 3 of several evaluations side by side, plus Fig. 5 and 7")
     c.add_argument("runs", nargs="*", help="folders written by `mrtanav eval`")
     c.add_argument("--methods", nargs="+", default=None, metavar="POLICY",
