@@ -16,10 +16,9 @@ import argparse
 import csv
 import json
 import math
-import sys
 from pathlib import Path
 
-from mrtanav.utils.files import splice_marked, write_text
+from mrtanav.utils.files import regenerate, splice_marked
 
 ROOT = Path(__file__).resolve().parent.parent
 RUN = ROOT / "docs" / "results" / "any-n"
@@ -120,15 +119,10 @@ def main() -> None:
     g.add_argument("--write", action="store_true")
     g.add_argument("--check", action="store_true")
     args = p.parse_args()
-    new = rendered()
-    if args.write:
-        write_text(CARD, new)
-    elif args.check:
-        if new != CARD.read_text(encoding="utf-8"):
-            sys.exit("out of date (run python tools/any_n_card.py --write): " + str(CARD.relative_to(ROOT)))
+    if args.write or args.check:
+        regenerate({CARD: rendered()}, "write" if args.write else "check", "tools/any_n_card.py", ROOT)
     else:
         print("\n\n".join(blocks().values()))
-
 
 if __name__ == "__main__":
     main()

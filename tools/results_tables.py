@@ -16,12 +16,11 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import sys
 from pathlib import Path
 
 from mrtanav.eval.run import PAPER_TABLE3
 from mrtanav.eval.splits import split_label
-from mrtanav.utils.files import splice_marked, write_text
+from mrtanav.utils.files import regenerate, splice_marked
 
 ROOT = Path(__file__).resolve().parent.parent
 RESULTS = ROOT / "docs" / "results"
@@ -188,19 +187,12 @@ def main() -> None:
     g.add_argument("--write", action="store_true")
     g.add_argument("--check", action="store_true")
     args = p.parse_args()
-    stale = []
+    if args.write or args.check:
+        regenerate({path: rendered(path, parts) for path, parts in blocks().items()},
+                   "write" if args.write else "check", "tools/results_tables.py", ROOT)
+        return
     for path, parts in blocks().items():
-        new = rendered(path, parts)
-        if args.write:
-            write_text(path, new)
-        elif args.check:
-            if new != path.read_text(encoding="utf-8"):
-                stale.append(str(path.relative_to(ROOT)))
-        else:
-            print(f"## {path.relative_to(ROOT)}\n\n" + "\n\n".join(parts.values()) + "\n")
-    if stale:
-        sys.exit("out of date (run python tools/results_tables.py --write): " + ", ".join(stale))
-
+        print(f"## {path.relative_to(ROOT)}\n\n" + "\n\n".join(parts.values()) + "\n")
 
 if __name__ == "__main__":
     main()

@@ -21,7 +21,7 @@ import numpy as np
 import torch
 
 from mrtanav.deploy.controller import Actor, RobotController
-from mrtanav.deploy.observation import Scan, twist
+from mrtanav.deploy.observation import Scan, twist, yaw_of_quaternion
 from mrtanav.env.config import ScenarioConfig, load_scenario
 from mrtanav.env.vec_env import make_env
 from mrtanav.policies.registry import make_policy
@@ -110,10 +110,6 @@ def record_bag(policy_spec: str, scenario: str | ScenarioConfig, out: str | Path
     return {"out": str(out), "episodes": episodes, "steps": steps, "robots": n, "scenario": scen.name}
 
 
-def _yaw(q) -> float:  # noqa: ANN001
-    return math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z))
-
-
 def replay_bag(bag: str | Path, scenario: str | ScenarioConfig, actor: Actor, timeout_s: float = 0.5) -> list[dict]:
     """Every robot's command at every stamp with a scan: ``stamp_ns``, ``robot``, ``v``, ``w``,
     ``claimed``, ``stale`` and, where the bag holds ``cmd_vel`` at that stamp, ``recorded`` (v, w)."""
@@ -144,7 +140,7 @@ def replay_bag(bag: str | Path, scenario: str | ScenarioConfig, actor: Actor, ti
             if kind == "odom":
                 p = msg.pose.pose
                 for c in ctrl:
-                    c.on_pose(i, (p.position.x, p.position.y, _yaw(p.orientation)), now)
+                    c.on_pose(i, (p.position.x, p.position.y, yaw_of_quaternion(p.orientation)), now)
             elif kind == "scan":
                 ctrl[i].on_scan(Scan(msg.ranges, msg.angle_min, msg.angle_increment, msg.range_min, msg.range_max),
                                 now)

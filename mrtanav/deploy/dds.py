@@ -38,10 +38,6 @@ def stamp_of(header) -> float:  # noqa: ANN001
     return header.stamp.sec + header.stamp.nanosec * 1e-9
 
 
-def yaw_of(q) -> float:  # noqa: ANN001
-    return math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z))
-
-
 def run_nodes(policy: str, scenario: str, robots: list[int], domain: int, seconds: float) -> int:
     """Serve ``robots`` for ``seconds`` of wall time; returns the number of commands sent."""
     from cyclonedds.domain import DomainParticipant
@@ -51,7 +47,7 @@ def run_nodes(policy: str, scenario: str, robots: list[int], domain: int, second
 
     from mrtanav.deploy import dds_types as m
     from mrtanav.deploy.controller import RobotController, onnx_actor
-    from mrtanav.deploy.observation import Scan
+    from mrtanav.deploy.observation import Scan, yaw_of_quaternion
     from mrtanav.env.config import load_scenario
 
     scen = load_scenario(scenario)
@@ -78,7 +74,7 @@ def run_nodes(policy: str, scenario: str, robots: list[int], domain: int, second
                     continue
                 p, s = o.pose.pose, stamp_of(o.header)
                 for c in ctrl.values():
-                    c.on_pose(j, (p.position.x, p.position.y, yaw_of(p.orientation)), s)
+                    c.on_pose(j, (p.position.x, p.position.y, yaw_of_quaternion(p.orientation)), s)
                 seen[j] = max(seen[j], s)
         for i, r in scans.items():
             pending[i].extend(x for x in r.take(N=100) if isinstance(x, m.LaserScan))

@@ -18,7 +18,6 @@ and the parity figures.
 
 from __future__ import annotations
 
-import json
 import warnings
 from pathlib import Path
 
@@ -151,6 +150,3 @@ def main_record(record: dict) -> str:
                                   f"{p['max_abs_diff']:.2e}, actions identical: {p['actions_identical']}")
     return f"exported {record['policy']} ({', '.join(record['inputs'])} -> {', '.join(record['outputs'])}){check}"
 
-
-def describe(path: str | Path) -> dict:
-    return json.loads(Path(str(path) + ".json").read_text(encoding="utf-8"))

@@ -37,6 +37,11 @@ class Scan:
     laser_yaw: float = 0.0
 
 
+def yaw_of_quaternion(q) -> float:  # noqa: ANN001 - any object with x, y, z, w (geometry_msgs/Quaternion)
+    """The yaw (rotation about z) of a unit quaternion, as Odometry's orientation gives it."""
+    return math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z))
+
+
 def scan_to_beams(scan: Scan, beams: int, range_min: float, range_max: float) -> np.ndarray:
     """The simulator's ``beams`` readings (beam k at 2 pi k / beams counter-clockwise from the
     heading) from a LaserScan: each beam takes the scan ray nearest its angle in the laser frame.

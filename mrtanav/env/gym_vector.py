@@ -43,14 +43,14 @@ def flat_observation_space(space: spaces.Dict) -> spaces.Box:
     return spaces.flatten_space(space)
 
 
-def flatten_obs(obs: dict[str, torch.Tensor], space: spaces.Dict) -> torch.Tensor:
+def obs_to_vector(obs: dict[str, torch.Tensor], space: spaces.Dict) -> torch.Tensor:
     """(B, N, ...) observation dict -> (B, N, D), in the order of :func:`flat_observation_space`."""
     b, n = next(iter(obs.values())).shape[:2]
     return torch.cat([obs[k].reshape(b, n, -1) for k in space.spaces], dim=-1)
 
 
-def unflatten_obs(flat: torch.Tensor, space: spaces.Dict) -> dict[str, torch.Tensor]:
-    """(M, D) flat observations -> the task's dict with leading dim M (the inverse of :func:`flatten_obs`)."""
+def vector_to_obs(flat: torch.Tensor, space: spaces.Dict) -> dict[str, torch.Tensor]:
+    """(M, D) flat observations -> the task's dict with leading dim M (the inverse of :func:`obs_to_vector`)."""
     out, at = {}, 0
     for k, sub in space.spaces.items():
         size = int(np.prod(sub.shape))
@@ -89,7 +89,7 @@ class MRTAVectorEnv(gymnasium.vector.VectorEnv):
     def _np(self, obs: dict[str, torch.Tensor]) -> np.ndarray | dict[str, np.ndarray]:
         m = self.num_envs
         if self.flatten:
-            return flatten_obs(obs, self.dict_space).reshape(m, -1).cpu().numpy().astype(np.float32, copy=True)
+            return obs_to_vector(obs, self.dict_space).reshape(m, -1).cpu().numpy().astype(np.float32, copy=True)
         return {k: v.reshape((m,) + tuple(v.shape[2:])).cpu().numpy().astype(np.float32, copy=True)
                 for k, v in obs.items()}
 
@@ -181,7 +181,7 @@ class MRTAJointEnv(gymnasium.Env):
         self.action_space = spaces.MultiDiscrete(np.full((n, 2), self.scenario.task.K))
 
     def _obs(self, obs: dict[str, torch.Tensor]) -> np.ndarray:
-        return flatten_obs(obs, self.dict_space)[0].numpy().astype(np.float32, copy=True)
+        return obs_to_vector(obs, self.dict_space)[0].numpy().astype(np.float32, copy=True)
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)

@@ -4,7 +4,7 @@ TensorDicts with batch size ``(B,)`` on the env's device, one group ``agents`` o
 (the layout of VMAS, so BenchMARL's multi-agent algorithms run on it unchanged):
 
 * ``("agents", "observation")`` (B, N, D): each robot's observation, flattened as the Gymnasium
-  adapter does (:func:`~mrtanav.env.gym_vector.flatten_obs`);
+  adapter does (:func:`~mrtanav.env.gym_vector.obs_to_vector`);
 * ``("agents", "active")`` (B, N) bool: the robot acts (it has not parked on a goal yet);
 * ``("agents", "action")`` (B, N) long in [0, K^2): the joint class ``linear * K + angular``
   of Eq. 3-4 (one categorical, as BenchMARL's discrete algorithms expect);
@@ -26,7 +26,7 @@ from torchrl.data import Bounded, Categorical, Composite, Unbounded
 from torchrl.envs import EnvBase
 
 from mrtanav.env.config import ScenarioConfig, load_scenario
-from mrtanav.env.gym_vector import flat_observation_space, flatten_obs
+from mrtanav.env.gym_vector import flat_observation_space, obs_to_vector
 from mrtanav.env.vec_env import BatchedEnv
 
 
@@ -65,7 +65,7 @@ class MRTATorchRLEnv(EnvBase):
 
     def _out(self, obs: dict[str, torch.Tensor]) -> TensorDict:
         b, n = self.B, self.N
-        return TensorDict({"agents": TensorDict({"observation": flatten_obs(obs, self.dict_space).float(),
+        return TensorDict({"agents": TensorDict({"observation": obs_to_vector(obs, self.dict_space).float(),
                                                  "active": self.env.parked_goal < 0}, batch_size=(b, n))},
                           batch_size=(b,), device=self.device)
 
@@ -99,7 +99,7 @@ class MRTATorchRLEnv(EnvBase):
         out = self._out(obs)
         if "done_envs" in info:  # report the finished worlds' last observation; keep their first one for reset
             idx = info["done_envs"]
-            final = flatten_obs(info["final_obs"], self.dict_space).float()
+            final = obs_to_vector(info["final_obs"], self.dict_space).float()
             out.get("agents").get("observation")[idx] = final
             out.get("agents").get("active")[idx] = active[idx] & ~info["robot_done"][idx]
             self._finished[idx] = True

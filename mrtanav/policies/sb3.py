@@ -26,7 +26,7 @@ import numpy as np
 import torch
 
 from mrtanav.env.config import ScenarioConfig
-from mrtanav.env.gym_vector import flat_observation_space, flatten_obs
+from mrtanav.env.gym_vector import flat_observation_space, obs_to_vector
 from mrtanav.env.spaces import action_space, observation_space
 from mrtanav.env.task import TaskSpec
 from mrtanav.policies.base import Observation, PolicyOutput, batch_dims
@@ -55,7 +55,7 @@ class SB3Policy:
 
     def act(self, obs: Observation, deterministic: bool = True) -> PolicyOutput:
         b, n = batch_dims(obs)
-        flat = flatten_obs(obs, self.dict_space).reshape(b * n, -1).cpu().numpy()
+        flat = obs_to_vector(obs, self.dict_space).reshape(b * n, -1).cpu().numpy()
         actions, _ = self.policy.predict(flat, deterministic=deterministic)
         device = next(iter(obs.values())).device
         return PolicyOutput(torch.as_tensor(np.asarray(actions), dtype=torch.long, device=device).reshape(b, n, 2))

@@ -101,3 +101,16 @@ def splice_marked(text: str, block: str, begin: str, end: str, where: str | Path
         raise ValueError(f"{where}: the markers {begin!r} ... {end!r} are missing")
     head, rest = text.split(begin, 1)
     return f"{head}{begin}\n{block}\n{end}{rest.split(end, 1)[1]}"
+
+
+def regenerate(documents: dict[Path, str], mode: str, tool: str, root: Path) -> None:
+    """The ``--write`` / ``--check`` step of a table generator: ``documents`` maps each file to its
+    regenerated text; "write" rewrites the files that differ, "check" exits with the list of stale
+    ones (relative to ``root``) and the command that refreshes them."""
+    stale = [path for path, text in documents.items() if text != Path(path).read_text(encoding="utf-8")]
+    if mode == "write":
+        for path in stale:
+            write_text(path, documents[path])
+    elif mode == "check" and stale:
+        raise SystemExit(f"out of date (run python {tool} --write): "
+                         + ", ".join(str(Path(p).relative_to(root)) for p in stale))

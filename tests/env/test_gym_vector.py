@@ -6,7 +6,7 @@ import numpy as np
 from gymnasium.utils.env_checker import check_env
 
 from mrtanav.env.gym_check import check_vector_env
-from mrtanav.env.gym_vector import MRTAJointEnv, MRTAVectorEnv, unflatten_obs
+from mrtanav.env.gym_vector import MRTAJointEnv, MRTAVectorEnv, vector_to_obs
 from tests.conftest import fixed_scenario, idx_for
 
 
@@ -26,7 +26,7 @@ def test_flat_observation_is_the_dict_in_order():
     env = MRTAVectorEnv("paper", num_worlds=2, seed=3)
     flat, _ = env.reset(seed=3)
     obs = env.env.observe()
-    back = unflatten_obs(__import__("torch").as_tensor(flat), env.dict_space)
+    back = vector_to_obs(__import__("torch").as_tensor(flat), env.dict_space)
     for k, v in obs.items():
         np.testing.assert_array_equal(back[k].numpy(), v.reshape((4,) + tuple(v.shape[2:])).numpy())
 

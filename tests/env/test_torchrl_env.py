@@ -6,7 +6,7 @@ from tensordict import TensorDict
 from torchrl.envs.utils import check_env_specs
 
 from mrtanav.env.config import load_scenario
-from mrtanav.env.gym_vector import flatten_obs
+from mrtanav.env.gym_vector import obs_to_vector
 from mrtanav.env.torchrl_env import MRTATorchRLEnv
 from mrtanav.env.vec_env import BatchedEnv
 
@@ -21,7 +21,7 @@ def test_steps_match_the_batched_env_and_finished_worlds_restart():
     twin = BatchedEnv(load_scenario("paper"), 3, seed=5)  # the oracle: the same worlds driven directly
     td = env.reset()
     obs, _ = twin.reset(seed=5)
-    torch.testing.assert_close(td["agents", "observation"], flatten_obs(obs, twin.single_observation_space))
+    torch.testing.assert_close(td["agents", "observation"], obs_to_vector(obs, twin.single_observation_space))
     g = torch.Generator().manual_seed(0)
     ends = 0
     for _ in range(250):
@@ -32,11 +32,11 @@ def test_steps_match_the_batched_env_and_finished_worlds_restart():
         nxt = out["next"]
         torch.testing.assert_close(nxt["agents", "reward"][..., 0], reward)
         assert nxt["terminated"][:, 0].tolist() == term.tolist() and nxt["truncated"][:, 0].tolist() == trunc.tolist()
-        want = flatten_obs(obs, twin.single_observation_space)
+        want = obs_to_vector(obs, twin.single_observation_space)
         if "done_envs" in info:  # the step reports the last observation; the reset hands out the first
             ends += len(info["done_envs"])
             last = want.clone()
-            last[info["done_envs"]] = flatten_obs(info["final_obs"], twin.single_observation_space)
+            last[info["done_envs"]] = obs_to_vector(info["final_obs"], twin.single_observation_space)
             torch.testing.assert_close(nxt["agents", "observation"], last)
         torch.testing.assert_close(td["agents", "observation"], want)
     assert ends > 0

@@ -10,7 +10,7 @@ inputs stop the robot with a warning. Not run against a live ROS 2 graph here (d
 
 from __future__ import annotations
 
-import math
+from mrtanav.deploy.observation import yaw_of_quaternion
 
 try:  # the node needs ROS 2; the package still imports (and lints) without it
     import rclpy
@@ -22,10 +22,6 @@ try:  # the node needs ROS 2; the package still imports (and lints) without it
 except ImportError:  # pragma: no cover - exercised where ROS 2 is installed
     rclpy = None
     Node = object
-
-
-def _yaw(q) -> float:  # noqa: ANN001
-    return math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z))
 
 
 class PolicyNode(Node):
@@ -58,7 +54,7 @@ class PolicyNode(Node):
 
     def _on_odom(self, j: int, m) -> None:  # noqa: ANN001
         p = m.pose.pose
-        self.ctrl.on_pose(j, (p.position.x, p.position.y, _yaw(p.orientation)), self._now())
+        self.ctrl.on_pose(j, (p.position.x, p.position.y, yaw_of_quaternion(p.orientation)), self._now())
 
     def _on_goals(self, m) -> None:  # noqa: ANN001
         self.ctrl.on_goals([[p.position.x, p.position.y] for p in m.poses], self._now())
