@@ -12,8 +12,8 @@ and returns the action and what it came from:
 
 Parity (:func:`parity`): the exported graph is run with ONNX Runtime on observations recorded from
 evaluation episodes and compared with PyTorch (max abs difference of logits / means, identical
-argmax). The export writes ``FILE.onnx`` atomically and ``FILE.onnx.json``: the policy, its inputs,
-and the parity figures.
+argmax), one decision at a time as a robot runs it, and batched. The export writes ``FILE.onnx``
+atomically and ``FILE.onnx.json``: the policy, its inputs, and the parity figures.
 """
 
 from __future__ import annotations
@@ -95,21 +95,35 @@ def record_observations(policy: Policy, scenario: ScenarioConfig, count: int = 1
 
 
 def parity(path: str | Path, policy: Policy, obs: dict[str, torch.Tensor]) -> dict:
-    """ONNX Runtime against PyTorch on ``obs``: max abs difference of the second output (logits or
-    means), and whether every action is identical (argmax classes; clipped means within 1e-5)."""
+    """ONNX Runtime against PyTorch on ``obs``, one decision at a time (batch 1, as a robot runs
+    the graph) and all at once (batch M): max abs difference of the second output (logits or
+    means), and whether every action is identical (argmax classes; clipped means within 1e-5).
+
+    ``torch_batch_vs_single`` is PyTorch against itself (batch M against batch 1): the float32
+    rounding that the batch size alone changes, the floor any comparison of two runtimes has."""
     import onnxruntime as ort
 
     module, names, _, _ = graph_of(policy)
     opts = ort.SessionOptions()
     opts.intra_op_num_threads = 1
     sess = ort.InferenceSession(str(path), opts, providers=["CPUExecutionProvider"])
-    got = sess.run(None, {k: obs[k].cpu().numpy() for k in names})
+    m = int(obs[names[0]].shape[0])
+    got_all = sess.run(None, {k: obs[k].cpu().numpy() for k in names})
+    got_one = [sess.run(None, {k: obs[k][i:i + 1].cpu().numpy() for k in names}) for i in range(m)]
+    got_one = [np.concatenate([g[j] for g in got_one]) for j in range(2)]
     with torch.no_grad():
-        ref = [t.cpu().numpy() for t in module(*(obs[k] for k in names))]
-    diff = float(np.abs(got[1] - ref[1]).max())
-    same = bool(np.array_equal(got[0], ref[0])) if got[0].dtype.kind == "i" else \
-        bool(np.abs(got[0] - ref[0]).max() <= 1e-5)
-    return {"observations": int(ref[0].shape[0]), "max_abs_diff": diff, "actions_identical": same}
+        ref_all = [t.cpu().numpy() for t in module(*(obs[k] for k in names))]
+        ones = [module(*(obs[k][i:i + 1] for k in names)) for i in range(m)]
+    ref_one = [np.concatenate([r[j].cpu().numpy() for r in ones]) for j in range(2)]
+
+    def same(a: np.ndarray, b: np.ndarray) -> bool:
+        return bool(np.array_equal(a, b)) if a.dtype.kind == "i" else bool(np.abs(a - b).max() <= 1e-5)
+
+    return {"observations": m,
+            "max_abs_diff": float(np.abs(got_one[1] - ref_one[1]).max()),
+            "actions_identical": same(got_one[0], ref_one[0]) and same(got_all[0], ref_all[0]),
+            "max_abs_diff_batched": float(np.abs(got_all[1] - ref_all[1]).max()),
+            "torch_batch_vs_single": float(np.abs(ref_all[1] - ref_one[1]).max())}
 
 
 def export(policy_spec: str, scenario: str | ScenarioConfig, out: str | Path, check: int = 1000, seed: int = 0
@@ -147,6 +161,8 @@ def export(policy_spec: str, scenario: str | ScenarioConfig, out: str | Path, ch
 def main_record(record: dict) -> str:
     p = record["parity"]
     check = "" if p is None else (f"; parity on {p['observations']} recorded observations: max |ONNX - torch| = "
-                                  f"{p['max_abs_diff']:.2e}, actions identical: {p['actions_identical']}")
+                                  f"{p['max_abs_diff']:.2e} per decision ({p['max_abs_diff_batched']:.2e} batched; "
+                                  f"torch against itself across batch sizes: {p['torch_batch_vs_single']:.2e}), "
+                                  f"actions identical: {p['actions_identical']}")
     return f"exported {record['policy']} ({', '.join(record['inputs'])} -> {', '.join(record['outputs'])}){check}"
 

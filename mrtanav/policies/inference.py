@@ -96,10 +96,9 @@ class PaperActor:
     def __call__(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
         w, n = self._weights(), self.net
         o_l = obs["o_l"]
-        m = o_l.shape[0]
         h1 = F.conv1d(o_l, w["w1"], w["b1"], stride=CONV1_S).relu_()  # (M, 32, L1)
         h2 = F.conv1d(h1, w["w2"], w["b2"], stride=CONV2_S).relu_()  # (M, 32, L2)
-        return actor_head(n, w, obs, torch.addmm(w["bl"], h2.reshape(m, -1), w["wl"]).relu_())
+        return actor_head(n, w, obs, torch.addmm(w["bl"], h2.flatten(1), w["wl"]).relu_())
 
 
 def actor_head(net: PaperActorCritic, w: dict[str, torch.Tensor], obs: dict[str, torch.Tensor],
@@ -107,11 +106,12 @@ def actor_head(net: PaperActorCritic, w: dict[str, torch.Tensor], obs: dict[str,
     """Logits (M, 2, K) from the laser features (M, laser_width): the shared per-robot Linear on
     o_o, the trunk Linear on [laser, o_o features, o_e, o_aux] and the two heads (weights ``w``:
     ``wo, bo, wt, bt, wh, bh``, theta's)."""
-    m = laser.shape[0]
+    # shapes by flatten / -1 only (no reads of the batch size), so that an exported ONNX graph has
+    # no shape arithmetic: a dozen fewer nodes per decision
     parts = [laser]
     if net.n_robots > 1:
-        others = obs["o_o"].reshape(m * (net.n_robots - 1), -1)
-        parts.append(torch.addmm(w["bo"], others, w["wo"]).relu_().view(m, -1))
-    parts += [obs["o_e"].reshape(m, -1), obs["o_aux"].reshape(m, -1)]
+        others = obs["o_o"].reshape(-1, w["wo"].shape[0])  # (M (N-1), q 2 G)
+        parts.append(torch.addmm(w["bo"], others, w["wo"]).relu_().view(-1, (net.n_robots - 1) * w["wo"].shape[1]))
+    parts += [obs["o_e"].flatten(1), obs["o_aux"].flatten(1)]
     h = torch.addmm(w["bt"], torch.cat(parts, -1), w["wt"]).relu_()
-    return torch.addmm(w["bh"], h, w["wh"]).view(m, 2, net.K)
+    return torch.addmm(w["bh"], h, w["wh"]).view(-1, 2, net.K)

@@ -12,14 +12,16 @@ from mrtanav.deploy.export import export, graph_of, record_observations
 from mrtanav.env.config import load_scenario
 from mrtanav.policies.registry import make_policy
 
-TOL = 2e-5  # float32 rounding at logits up to ~30 (4 ulps); the 1e-5 is not met for the MRTA nets
+TOL = 2e-5  # float32 rounding at logits up to ~30 (4 ulps): the batched graphs, and any-n per decision
 
 
-@pytest.mark.parametrize("spec, scen", [("pretrained", "paper-test"), ("long", "paper-test"), ("any-n", "dense-4")])
-def test_export_matches_torch_on_recorded_observations(tmp_path, spec, scen):
+@pytest.mark.parametrize("spec, scen, tol", [("pretrained", "paper-test", 1e-5), ("long", "paper-test", 1e-5),
+                                             ("any-n", "dense-4", TOL)])
+def test_export_matches_torch_on_recorded_observations(tmp_path, spec, scen, tol):
     rec = export(spec, scen, tmp_path / "p.onnx", check=1000)
     p = rec["parity"]
-    assert p["observations"] >= 1000 and p["actions_identical"] and p["max_abs_diff"] <= TOL
+    assert p["observations"] >= 1000 and p["actions_identical"] and p["max_abs_diff"] <= tol  # per decision
+    assert p["max_abs_diff_batched"] <= TOL and 0.0 <= p["torch_batch_vs_single"] <= TOL
     assert json.loads((tmp_path / "p.onnx.json").read_text())["parity"] == p
 
 
