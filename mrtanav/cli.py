@@ -7,6 +7,7 @@ import re
 import sys
 from pathlib import Path
 
+from mrtanav import cli_runs as runs
 from mrtanav import cli_tools as handlers
 
 
@@ -35,6 +36,8 @@ def _train(args: argparse.Namespace) -> int:
     from mrtanav.utils.perf import tune_malloc
 
     tune_malloc()
+    if args.recipe is not None or args.config is None:
+        return runs.train_recipe(args)
     hook = None
     if args.eval_every:
         from mrtanav.eval.periodic import QuickEval
@@ -136,8 +139,8 @@ _hours = _hours_for("--sim-hours")
 
 
 def _list(args: argparse.Namespace) -> int:
-    """Bundled scenarios, training configs and built-in policies, one line each."""
-    for what in (args.what,) if args.what else ("scenarios", "configs", "policies"):
+    """Bundled scenarios, training configs, recipes and built-in policies, one line each."""
+    for what in (args.what,) if args.what else ("scenarios", "configs", "recipes", "policies"):
         print(f"{what}:")
         for name, text in _catalogue(what):
             print(f"  {name:<20} {text}")
@@ -160,6 +163,10 @@ def _catalogue(what: str) -> list[tuple[str, str]]:
         files = resources.files("mrtanav.scenarios")
         return [(name, str(parse_yaml((files / f"{name}.yaml").read_text(encoding="utf-8"), name)
                            .get("description", ""))) for name in scenario_names()]
+    if what == "recipes":
+        from mrtanav.train.recipe import load_recipe, recipe_names
+
+        return [(name, load_recipe(name).description) for name in recipe_names()]
     from mrtanav.train.config import CONFIG_DIR, config_names
 
     out = []
@@ -237,13 +244,15 @@ def build_parser() -> argparse.ArgumentParser:
 
     # the bundled config names without importing the trainer (help and --version stay fast)
     configs = sorted(f.name[:-5] for f in resources.files("mrtanav.configs").iterdir() if f.name.endswith(".yaml"))
+    recipes = sorted(f.name[:-5] for f in (resources.files("mrtanav.configs") / "recipes").iterdir()
+                     if f.name.endswith(".yaml"))
 
     p = argparse.ArgumentParser(prog="mrtanav", description="Multi-robot task allocation and navigation")
     p.add_argument("--version", action="version", version=f"mrtanav {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
-    ls = sub.add_parser("list", help="bundled scenarios, training configs and built-in policies, one line each")
-    ls.add_argument("what", nargs="?", choices=("scenarios", "configs", "policies"), default=None,
-                    help="only this kind (default: all three)")
+    ls = sub.add_parser("list", help="bundled scenarios, training configs, recipes and built-in policies, one line each")
+    ls.add_argument("what", nargs="?", choices=("scenarios", "configs", "recipes", "policies"), default=None,
+                    help="only this kind (default: all four)")
     ls.set_defaults(func=_list)
     d = sub.add_parser("demo", help="evaluate the shipped policy on the paper's test protocol and write a report")
     d.add_argument("--policy", default="pretrained", help="policy to show (default: the shipped one; "
@@ -257,8 +266,10 @@ def build_parser() -> argparse.ArgumentParser:
     _common(d)
     d.set_defaults(func=_demo)
     t = sub.add_parser("train", help="train the paper's policy with PPO (Algorithm 1)")
-    t.add_argument("config", help="training config: a YAML path or a bundled name ("
+    t.add_argument("config", nargs="?", default=None, help="training config: a YAML path or a bundled name ("
                    + ", ".join(configs) + "; `mrtanav list configs`)")
+    t.add_argument("--recipe", default=None, help="instead of a config: a staged recipe, run start to end (a YAML "
+                   "path or a bundled name: " + ", ".join(recipes) + "; each stage a run folder in --out)")
     t.add_argument("--out", required=True, help="run folder: checkpoint, policy, progress.csv, tb/")
     t.add_argument("--steps", type=_positive("--steps"), default=None,
                    help="robot-steps to train in total (default: the config's run.total_steps)")

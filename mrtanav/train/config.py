@@ -200,15 +200,19 @@ def parse_set(item: str) -> tuple[str, Any]:
 def apply_sets(data: dict[str, Any], items: list[str]) -> dict[str, Any]:
     """``data`` (a config mapping) with each ``--set a.b.c=value`` applied; the keys and values
     are validated afterwards like the YAML's (an unknown key is refused naming it)."""
+    return set_keys(data, dict(parse_set(item) for item in items), "--set")
+
+
+def set_keys(data: dict[str, Any], values: dict[str, Any], where: str = "set") -> dict[str, Any]:
+    """A copy of ``data`` with every dotted key of ``values`` (``ppo.lr``) set; validated later."""
     out = copy.deepcopy(data)
-    for item in items:
-        key, value = parse_set(item)
-        node, parts = out, key.split(".")
+    for key, value in values.items():
+        node, parts = out, str(key).split(".")
         for i, part in enumerate(parts[:-1]):
             node = node.setdefault(part, {})
             if not isinstance(node, dict):
-                raise ConfigError(f"--set {key}: {'.'.join(parts[:i + 1])} is not a section")
-        node[parts[-1]] = value
+                raise ConfigError(f"{where} {key}: {'.'.join(parts[:i + 1])} is not a section")
+        node[parts[-1]] = copy.deepcopy(value)
     return out
 
 

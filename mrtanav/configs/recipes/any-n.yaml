@@ -1,0 +1,8 @@
+# The shipped `any-n` policy (mrtanav/pretrained/any-n/): one stage, run 3 of
+# docs/results/any-n/legs.md (it was only paused and resumed, never re-scheduled).
+description: "The permutation-invariant set network on a mix of N = 2..8 (configs/any-n.yaml)"
+eval: {every: 20, scenario: dense-4, sim_hours: 0.1}
+stages:
+  - name: mix
+    config: any-n
+    steps: 5000000

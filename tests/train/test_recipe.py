@@ -1,0 +1,123 @@
+"""Recipes: the shipped runs restated as schedules, stages chained by weights, resume, refusals."""
+
+import pytest
+import torch
+import yaml
+from safetensors.torch import load_file
+
+from mrtanav.train.config import load_train_config
+from mrtanav.train.diff import differences
+from mrtanav.train.recipe import load_recipe, train_recipe
+from mrtanav.utils.config import ConfigError, to_dict
+
+TINY = {"env.num_envs": 2, "ppo.rollout_steps": 8, "ppo.minibatch_size": 16, "ppo.epochs": 1,
+        "run.checkpoint_every": 1}
+
+
+def _resolved(data: dict) -> dict:
+    d = to_dict(load_train_config(data).resolved())
+    for k in ("name", "description"):
+        d.pop(k)
+    d["run"].pop("init_from")  # where the original stage's weights came from: a folder of that run
+    return d
+
+
+# each recipe stage against the resolved config the shipped run recorded, with what we know differs:
+# the budget and lr_final of a stage that was stopped by hand (its schedule is restated), and the
+# stage-1/2 records of Long et al., written before long_network existed (they ran squashed heads)
+SHIPPED = {
+    "pretrained": [("docs/results/stage1-config.yaml", {"run.total_steps": 1925120,
+                                                        "ppo.lr_final": 7.116803278688524e-4}),
+                   ("mrtanav/pretrained/config.yaml", {})],
+    "long": [("docs/results/long/stage1-config.yaml", {"run.total_steps": 1335296, "long_network.squash": True,
+                                                       "ppo.lr_final": 1.8012295081967214e-4}),
+             ("docs/results/long/stage2-config.yaml", {"run.total_steps": 602112, "long_network.squash": True,
+                                                       "ppo.lr_final": 1.281967213114754e-4}),
+             ("docs/results/long/stage3-config.yaml", {})],
+    "any-n": [("mrtanav/pretrained/any-n/config.yaml", {})],
+}
+
+
+@pytest.mark.parametrize("name", sorted(SHIPPED))
+def test_shipped_recipes_are_the_shipped_runs(name):
+    rec = load_recipe(name)
+    assert len(rec.stages) == len(SHIPPED[name])
+    for k, (path, known) in enumerate(SHIPPED[name]):
+        data = yaml.safe_load(open(path))
+        for key, v in known.items():
+            sec, leaf = key.split(".")
+            data.setdefault(sec, {})[leaf] = v
+        assert differences(_resolved(data), _resolved(to_dict(rec.stage_config(k)))) == [], (name, k)
+
+
+def test_stopped_stage_lr_reaches_the_stopped_runs_rate():
+    """lr_final = lr + (lr_final - lr) * 469 / 1464: iteration 469 of the 6M-step schedule (1,465 iterations)."""
+    from mrtanav.train.ppo import iterations_for, learning_rate
+
+    cfg = load_recipe("pretrained").stage_config(0)
+    n = iterations_for(cfg.run.total_steps, 32 * 64 * 2)
+    assert n == 470
+    assert learning_rate(cfg.ppo, n - 1, n) == pytest.approx(1e-3 + (1e-4 - 1e-3) * 469 / 1464, rel=1e-12)
+    original = load_train_config(yaml.safe_load(open("docs/results/stage1-config.yaml")))
+    for it in (0, 100, 469):
+        assert learning_rate(cfg.ppo, it, n) == pytest.approx(learning_rate(original.ppo, it, 1465), rel=1e-9)
+
+
+def _tiny(tmp_path, lr2: float = 0.0) -> dict:
+    return {"name": "tiny", "eval": {"every": 0}, "stages": [
+        {"name": "one", "config": "fast", "steps": 64, "set": TINY},
+        {"name": "two", "config": "fast", "steps": 64, "set": {**TINY, "ppo.lr": lr2, "ppo.lr_final": lr2}}]}
+
+
+def test_stages_chain_weights_and_resume_keeps_finished_stages(tmp_path):
+    out = tmp_path / "run"
+    rec = train_recipe(_tiny(tmp_path), out, seed=3, quiet=True, log=lambda s: None)
+    assert [s["iterations"] for s in rec["stages"]] == [2, 2] and rec["robot_steps"] == 128
+    one, two, final = (load_file(out / f) for f in ("1-one/policy.safetensors", "2-two/policy.safetensors",
+                                                    "policy.safetensors"))
+    assert all(torch.equal(two[k], final[k]) for k in final)
+    assert all(torch.equal(one[k], two[k]) for k in one)  # stage 2 at lr 0 keeps stage 1's weights exactly
+    recorded = yaml.safe_load((out / "recipe.yaml").read_text())
+    assert recorded["seed"] == 3 and recorded["stages"][1]["config"]["ppo"]["lr"] == 0.0
+    with pytest.raises(ValueError, match="pass --resume"):
+        train_recipe(_tiny(tmp_path), out, quiet=True, log=lambda s: None)
+    stamp = (out / "1-one" / "policy.safetensors").stat().st_mtime_ns
+    said: list[str] = []
+    train_recipe(_tiny(tmp_path), out, seed=3, resume=True, quiet=True, log=said.append)
+    assert said == ["stage 1/2 one: finished earlier, kept", "stage 2/2 two: finished earlier, kept"]
+    assert (out / "1-one" / "policy.safetensors").stat().st_mtime_ns == stamp
+
+
+def test_an_interrupted_stage_resumes_from_its_checkpoint(tmp_path):
+    out = tmp_path / "run"
+    calls = []
+
+    def hook(folder, e):
+        def on_iteration(trainer, row):
+            calls.append((folder.name, trainer.counters.iteration))
+            if folder.name == "2-two" and len(calls) == 4:  # before iteration 2 is saved
+                raise KeyboardInterrupt
+        return on_iteration
+
+    spec = _tiny(tmp_path, lr2=1e-3)
+    spec["eval"] = {"every": 1}
+    with pytest.raises(KeyboardInterrupt):
+        train_recipe(spec, out, quiet=True, make_hook=hook, log=lambda s: None)
+    assert not (out / "policy.safetensors").exists() and (out / "2-two" / "checkpoint.safetensors").exists()
+    rec = train_recipe(spec, out, resume=True, quiet=True, make_hook=hook, log=lambda s: None)
+    assert calls == [("1-one", 1), ("1-one", 2), ("2-two", 1), ("2-two", 2), ("2-two", 2)]  # from iteration 1
+    assert rec["stages"][1]["iterations"] == 2 and (out / "policy.safetensors").exists()
+
+
+@pytest.mark.parametrize("bad, match", [
+    ({"stages": []}, "at least one stage"),
+    ({"stages": [{"name": "a", "config": "fast", "steps": 5}, {"name": "a", "config": "fast", "steps": 5}]},
+     "must differ"),
+    ({"stages": [{"name": "a", "config": "fast", "steps": 0}]}, r"stages\[0\].steps: 0 is out of range"),
+    ({"stages": [{"name": "a", "config": "fast", "steps": 5, "set": {"ppo.lrr": 1}}]}, "unknown key 'ppo.lrr'"),
+    ({"stages": [{"name": "a/b", "config": "fast", "steps": 5}]}, "names a folder"),
+    ({"stagess": []}, "unknown key 'stagess'"),
+])
+def test_bad_recipes_are_refused_naming_the_key(bad, match):
+    with pytest.raises(ConfigError, match=match):
+        load_recipe(bad)
