@@ -250,7 +250,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="mrtanav", description="Multi-robot task allocation and navigation")
     p.add_argument("--version", action="version", version=f"mrtanav {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
-    ls = sub.add_parser("list", help="bundled scenarios, training configs, recipes and built-in policies, one line each")
+    ls = sub.add_parser("list", help="bundled scenarios, training configs, recipes and built-in policies, one each")
     ls.add_argument("what", nargs="?", choices=("scenarios", "configs", "recipes", "policies"), default=None,
                     help="only this kind (default: all four)")
     ls.set_defaults(func=_list)
