@@ -19,7 +19,7 @@ demo: venv
 	$(VENV)/bin/mrtanav demo
 
 # the extras the suite tests (adapters: SB3, TorchRL, BenchMARL; videos: imageio)
-TEST_EXTRAS := dev,sb3,torchrl,benchmarl,video,deploy
+TEST_EXTRAS := dev,sb3,torchrl,benchmarl,video,deploy,ray
 # the torch already installed is pinned: an extra must never pull another (CUDA) build of it
 $(VENV)/.test-extras: $(VENV)/.installed pyproject.toml
 	$(PY) -c "import torch; print('torch==' + torch.__version__.split('+')[0])" > $(VENV)/torch-constraint.txt

@@ -369,6 +369,7 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--baseline-config", default=None, metavar="YAML", help="with --methods: fan / orca settings")
     _common(c)
     c.set_defaults(func=_compare)
+    runs.add_parsers(sub, _common)
     return p
 
 

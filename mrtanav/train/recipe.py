@@ -66,6 +66,7 @@ class RecipeEvalConfig:
     every: int = spec(10, range=(0, 10**9), doc="iterations between quick evaluations (0 = off)")
     scenario: str = spec("paper-random-goals", doc="a validation scenario (docs/splits.md)")
     sim_hours: float = spec(0.25, range=(1e-3, 1e3))
+    num_envs: int = spec(32, range=(1, 100_000), doc="parallel worlds of each quick evaluation")
 
 
 @dataclass(frozen=True)

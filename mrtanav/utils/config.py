@@ -47,6 +47,9 @@ def _coerce(value: Any, tp: Any, key: str) -> Any:
         args = get_args(tp)
         if value is None and type(None) in args:
             return None
+        sections = [a for a in args if dataclasses.is_dataclass(a)]
+        if len(sections) == 1 and isinstance(value, Mapping):  # an optional section: its own, precise errors
+            return _coerce(value, sections[0], key)
         for arg in args:
             if arg is type(None):
                 continue

@@ -1,0 +1,1 @@
+"""Many training runs: sweeps over settings and seeds on Ray Tune, and statistics across seeds."""

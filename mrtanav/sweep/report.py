@@ -1,0 +1,204 @@
+"""``mrtanav sweep-report DIR``: a sweep's results across training seeds, with proper statistics.
+
+For each setting of the sweep in ``DIR`` (``mrtanav.sweep.runner``), written to ``DIR/report``
+(or ``--out``): ``report.json``, ``report.md`` and two figures.
+
+* The final evaluation of every seed: each metric per evaluation scenario, as the mean over the
+  evaluation seeds of that scenario (``final.seeds``), one row per training seed.
+* Across seeds: the interquartile mean with a 95% stratified-bootstrap CI (``mrtanav.sweep.stats``),
+  per scenario and over all final scenarios (the runs x scenarios matrix, stratified by scenario).
+* How many seeds meet the targets (``quality.targets`` of the spec) on every column, per scenario.
+* Time to quality: for each seed, the first quick evaluation at the paper's level and at our
+  targets (``quality``), in training wall time and robot-steps (stages counted end to end), and
+  their median over the seeds that got there.
+* The probability of improvement of every setting over every other (``--metric``, default
+  ``success_rate``), with its CI.
+* ``curves.png``: the quick-evaluation score of every seed against robot-steps, with the IQM
+  across seeds and its band; ``profiles.png``: performance profiles of ``--metric`` (the
+  fraction of runs x scenarios above each threshold), with bands.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from mrtanav.eval.metrics import METRICS
+from mrtanav.sweep import stats
+from mrtanav.sweep.spec import SweepConfig
+from mrtanav.utils.config import from_dict
+from mrtanav.utils.files import write_json, write_text
+
+COLUMNS = ("success_rate", "collision_pct", "category_b_pct", "timeout_pct", "tai", "episodes_per_2h")
+LOWER_IS_BETTER = {"collision_pct", "category_a_pct", "category_b_pct", "category_c_pct", "timeout_pct"}
+
+
+def meets(row: dict, rules: dict[str, tuple[str, float]]) -> bool:
+    return all((float(row[k]) <= v) if op == "<=" else (float(row[k]) >= v) for k, (op, v) in rules.items())
+
+
+def quick_curve(trial_dir: Path) -> list[dict[str, float]]:
+    """Every quick evaluation of a trial, stages end to end (robot-steps and wall time offset by
+    the earlier stages' final counters, from the trial's ``stages.json`` or checkpoints)."""
+    rec = yaml.safe_load((trial_dir / "recipe.yaml").read_text(encoding="utf-8"))
+    rows, steps0, wall0 = [], 0.0, 0.0
+    done = {}
+    if (trial_dir / "stages.json").is_file():
+        done = {s["folder"]: s for s in json.loads((trial_dir / "stages.json").read_text())["stages"]}
+    for st in rec["stages"]:
+        path = trial_dir / st["folder"] / "quick_eval.csv"
+        if path.is_file():
+            with open(path, newline="") as fh:
+                for r in csv.DictReader(fh):
+                    row = {k: float(v) for k, v in r.items() if k not in ("scenario",) and v not in ("", None)}
+                    row["robot_steps"] += steps0
+                    row["wall_time_s"] += wall0
+                    rows.append(row)
+        if st["folder"] not in done:
+            break
+        steps0 += done[st["folder"]]["robot_steps"]
+        wall0 += done[st["folder"]]["wall_time_s"]
+    return rows
+
+
+def first_met(curve: list[dict], rules: dict) -> dict | None:
+    for r in curve:
+        if meets(r, rules):
+            return {"robot_steps": int(r["robot_steps"]), "wall_time_s": round(r["wall_time_s"], 1)}
+    return None
+
+
+def _ci(scores: np.ndarray, seed: int) -> dict:
+    if scores.shape[0] < 2:
+        return {"iqm": stats.iqm(scores), "ci95": None}
+    return {"iqm": stats.iqm(scores), "ci95": list(stats.stratified_bootstrap_ci(scores, seed=seed))}
+
+
+def build(sweep_dir: str | Path, metric: str = "success_rate") -> dict:
+    """The report's content (``report.json``)."""
+    d = Path(sweep_dir)
+    record = yaml.safe_load((d / "sweep.yaml").read_text(encoding="utf-8"))
+    sw = from_dict(SweepConfig, record["spec"])
+    rules = sw.quality_rules()
+    scen_names = list(sw.final.scenarios)
+    settings = []
+    for s in record["settings"]:
+        trials = [t for t in record["trials"] if t["setting"] == s["index"]]
+        seeds, curves, per_seed = [], {}, []
+        for t in trials:
+            tdir = d / "trials" / t["id"]
+            if (tdir / "recipe.yaml").is_file():
+                curves[t["seed"]] = quick_curve(tdir)
+            if not (tdir / "trial.json").is_file():
+                continue
+            tj = json.loads((tdir / "trial.json").read_text(encoding="utf-8"))
+            final = {sc: {k: float(np.mean([tj["final"][sc][e][k] for e in tj["final"][sc]]))
+                          for k in COLUMNS} for sc in scen_names}
+            seeds.append(t["seed"])
+            per_seed.append({"seed": t["seed"], "final": final,
+                             "meets_targets": {sc: meets(final[sc], {k: v for k, v in rules["targets"].items()
+                                                                     if k in final[sc]}) for sc in scen_names},
+                             "training_wall_time_s": tj["training"]["wall_time_s"],
+                             "robot_steps": tj["training"]["robot_steps"],
+                             "time_to_paper_level": first_met(curves.get(t["seed"], []), rules["paper"]),
+                             "time_to_targets": first_met(curves.get(t["seed"], []), rules["targets"])})
+        across: dict[str, Any] = {}
+        if per_seed:
+            for k in COLUMNS:
+                m = np.array([[p["final"][sc][k] for sc in scen_names] for p in per_seed])
+                across[k] = {"all": _ci(m, 0), **{sc: _ci(m[:, [j]], 0) for j, sc in enumerate(scen_names)}}
+        ttq = {}
+        for key in ("time_to_paper_level", "time_to_targets"):
+            got = [p[key] for p in per_seed if p[key] is not None]
+            ttq[key] = {"reached": len(got), "of": len(per_seed),
+                        "median_wall_time_s": float(np.median([g["wall_time_s"] for g in got])) if got else None,
+                        "median_robot_steps": float(np.median([g["robot_steps"] for g in got])) if got else None}
+        settings.append({"index": s["index"], "label": s["label"], "changes": s["changes"], "seeds": seeds,
+                         "trials": len(trials), "per_seed": per_seed, "across_seeds": across,
+                         "meeting_targets": {sc: sum(p["meets_targets"][sc] for p in per_seed) for sc in scen_names},
+                         "time_to_quality": ttq, "curves": {str(k): v for k, v in curves.items()}})
+    poi = []
+    hib = metric not in LOWER_IS_BETTER
+    for a in settings:
+        for b in settings:
+            if a is b or not a["per_seed"] or not b["per_seed"]:
+                continue
+            x = np.array([[p["final"][sc][metric] for sc in scen_names] for p in a["per_seed"]])
+            y = np.array([[p["final"][sc][metric] for sc in scen_names] for p in b["per_seed"]])
+            poi.append({"x": a["label"], "y": b["label"], "metric": metric,
+                        "p": stats.probability_of_improvement(x, y, hib),
+                        "ci95": list(stats.probability_of_improvement_ci(x, y, hib))})
+    return {"sweep": sw.name, "final_scenarios": scen_names, "final_seeds": list(sw.final.seeds),
+            "final_sim_hours": sw.final.sim_hours, "score": {"scenario": sw.score.scenario, "metric": sw.score.metric},
+            "quality": {k: {m: list(v) for m, v in r.items()} for k, r in rules.items()}, "metric": metric,
+            "settings": settings, "probability_of_improvement": poi}
+
+
+def _fmt(k: str, v: float) -> str:
+    return f"{100 * v:.1f}%" if k == "success_rate" else (f"{v:.3f}" if k == "tai" else
+                                                          (f"{v:.0f}" if k == "episodes_per_2h" else f"{v:.2f}%"))
+
+
+def markdown(rep: dict) -> str:
+    out = [f"# Sweep `{rep['sweep']}` across training seeds", "",
+           f"Final evaluation: {', '.join(f'`{s}`' for s in rep['final_scenarios'])}, {rep['final_sim_hours']:g} "
+           f"simulated h x evaluation seeds {rep['final_seeds']} each (argmax); a seed's value is the mean over its "
+           "evaluation seeds. Across seeds: interquartile mean (IQM) with a 95% stratified-bootstrap CI.", ""]
+    targets = ", ".join(f"{k} {op} {v:g}" for k, (op, v) in rep["quality"]["targets"].items())
+    for s in rep["settings"]:
+        out += [f"## Setting {s['index']}: {s['label']}", "",
+                f"{len(s['per_seed'])} of {s['trials']} seeds finished.", ""]
+        if not s["per_seed"]:
+            continue
+        for sc in rep["final_scenarios"]:
+            head = "| seed | " + " | ".join(METRICS[k].label if k in METRICS else k for k in COLUMNS) + " | targets |"
+            out += [f"`{sc}`:", "", head, "|---" * (len(COLUMNS) + 2) + "|"]
+            for p in s["per_seed"]:
+                out.append(f"| {p['seed']} | " + " | ".join(_fmt(k, p["final"][sc][k]) for k in COLUMNS)
+                           + f" | {'met' if p['meets_targets'][sc] else 'missed'} |")
+            cells = []
+            for k in COLUMNS:
+                a = s["across_seeds"][k][sc]
+                ci = "" if a["ci95"] is None else f" [{_fmt(k, a['ci95'][0])}, {_fmt(k, a['ci95'][1])}]"
+                cells.append(_fmt(k, a["iqm"]) + ci)
+            out += ["| **IQM** | " + " | ".join(cells) + f" | {s['meeting_targets'][sc]} of {len(s['per_seed'])} |",
+                    ""]
+        out.append(f"Targets: {targets}.")
+        for key, what in (("time_to_paper_level", "the paper's level"), ("time_to_targets", "our targets")):
+            t = s["time_to_quality"][key]
+            med = "" if t["median_wall_time_s"] is None else (
+                f"; median {t['median_wall_time_s'] / 60:.1f} min of training, {t['median_robot_steps'] / 1e6:.2f}M "
+                "robot-steps")
+            each = ", ".join("-" if p[key] is None else f"{p[key]['wall_time_s'] / 60:.1f}" for p in s["per_seed"])
+            out.append(f"* Time to {what} (quick evaluations): {t['reached']} of {t['of']} seeds{med} (per seed, min: "
+                       f"{each}).")
+        out.append("")
+    if rep["probability_of_improvement"]:
+        out += [f"## Probability of improvement ({rep['metric']})", "", "| X | Y | P(X > Y) | 95% CI |",
+                "|---|---|---:|---|"]
+        out += [f"| {p['x']} | {p['y']} | {p['p']:.2f} | [{p['ci95'][0]:.2f}, {p['ci95'][1]:.2f}] |"
+                for p in rep["probability_of_improvement"]]
+        out.append("")
+    return "\n".join(out)
+
+
+def write_report(sweep_dir: str | Path, out: str | Path | None = None, metric: str = "success_rate") -> dict:
+    from mrtanav.sweep.figures import curves_figure, profiles_figure
+
+    if metric not in COLUMNS:
+        raise ValueError(f"--metric {metric!r}: choose one of {list(COLUMNS)}")
+    if not (Path(sweep_dir) / "sweep.yaml").is_file():
+        raise ValueError(f"{sweep_dir}: no sweep here (no sweep.yaml); run mrtanav sweep SPEC --out {sweep_dir}")
+    rep = build(sweep_dir, metric)
+    dest = Path(out) if out is not None else Path(sweep_dir) / "report"
+    dest.mkdir(parents=True, exist_ok=True)
+    write_json(dest / "report.json", rep)
+    write_text(dest / "report.md", markdown(rep))
+    curves_figure(rep, dest / "curves.png")
+    profiles_figure(rep, dest / "profiles.png")
+    return rep

@@ -1,0 +1,213 @@
+"""``mrtanav sweep``: every trial of a spec as an ordinary run folder, scheduled by Ray Tune.
+
+Written into ``--out``:
+
+* ``sweep.yaml``: the spec as run (resolved), its settings and its trials (id, setting, seed,
+  changed keys). A resumed sweep must have the same record (only ``resources``,
+  ``max_concurrent`` and ``threads`` may change): it runs exactly the same trials.
+* ``trials/<id>/``: the trial's recipe run (``mrtanav train --recipe`` layout: one folder per
+  stage, checkpoints, ``progress.csv``, ``quick_eval.csv``, ``tb/``, ``policy.safetensors``),
+  ``final/<scenario>-seed<k>/`` (its final evaluations: ``results.json`` and the usual files) and,
+  once all of that is done, ``trial.json``. ``status.json`` is written by the driver when a trial
+  ends any other way (stopped early by ASHA, or failed, with the error).
+* ``ray/``: Ray Tune's own experiment folder (its logs; mrtanav does not resume from it).
+
+Resuming (``--resume``) does not depend on Ray's state: trials with a ``trial.json`` or stopped
+early are kept, every other trial is started again and continues from its own checkpoints (a
+stage resumes where it stopped, a final evaluation already written is read back). ASHA's rungs
+then start from the trials that are still running. Without ``--address`` Ray runs on this machine
+(``ray.init`` with this machine's cores); with it, the sweep joins that cluster, and ``--out`` must
+be a folder every node sees at the same path (trials write their run folders there).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from collections.abc import Callable
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from mrtanav.sweep.spec import SweepConfig, load_sweep, setting_label
+from mrtanav.train.recipe import RecipeEvalConfig
+from mrtanav.utils.config import from_dict, to_dict
+from mrtanav.utils.files import check_out_folder, write_json, write_text
+from mrtanav.utils.lock import FolderLock
+
+SWEEP_RECORD = "sweep.yaml"
+
+
+def plan(sw: SweepConfig) -> dict:
+    """The record of what ``sw`` runs: its settings and trials (a trial = a setting x a seed)."""
+    settings = sw.settings()
+    trials = [{"id": f"s{i}-seed{seed}", "setting": i, "seed": seed, "changes": {**sw.set, **ch}}
+              for i, ch in enumerate(settings) for seed in sw.seeds]
+    return {"spec": to_dict(sw), "settings": [{"index": i, "label": setting_label(ch), "changes": ch}
+                                              for i, ch in enumerate(settings)], "trials": trials}
+
+
+# spec keys that may change when a sweep is resumed: how trials are placed, not what they run
+PLACEMENT = ("resources", "max_concurrent", "threads")
+
+
+def _identity(record: dict) -> dict:
+    return {**record, "spec": {k: v for k, v in record.get("spec", {}).items() if k not in PLACEMENT}}
+
+
+def trial_state(out: Path, trial_id: str) -> str:
+    """finished, stopped (early, by the scheduler), failed or pending."""
+    folder = out / "trials" / trial_id
+    if (folder / "trial.json").is_file():
+        return "finished"
+    try:
+        return json.loads((folder / "status.json").read_text(encoding="utf-8"))["status"]
+    except (OSError, ValueError, KeyError):
+        return "pending"
+
+
+def run_trial(config: dict, out: str, record: dict) -> None:
+    """One trial, in a Ray worker: train its recipe (resuming), evaluate it, write trial.json.
+    Reports the score to Ray Tune after each quick evaluation, and once more at the end."""
+    from ray import tune
+
+    from mrtanav.eval.metrics import METRICS
+    from mrtanav.eval.periodic import QuickEval
+    from mrtanav.eval.run import evaluate
+    from mrtanav.train.recipe import train_recipe
+
+    sw = from_dict(SweepConfig, record["spec"])
+    t = next(x for x in record["trials"] if x["id"] == config["trial"])
+    folder = Path(out) / "trials" / t["id"]
+    folder.mkdir(parents=True, exist_ok=True)
+    s = sw.score
+    rec = replace(sw.recipe_config(), eval=RecipeEvalConfig(every=s.every, scenario=s.scenario,
+                                                            sim_hours=s.sim_hours, num_envs=s.num_envs))
+    last: dict[str, Any] = {}
+
+    def make_hook(stage_folder: Path, e: RecipeEvalConfig) -> Callable:
+        quick = QuickEval(stage_folder, e.every, e.scenario, e.sim_hours, num_envs=e.num_envs)
+
+        class Reporting:  # QuickEval, and each of its rows to Tune
+            begin, close = quick.begin, quick.close
+
+            def __call__(self, trainer: Any, row: dict) -> dict | None:
+                got = quick(trainer, row)
+                if got is not None:
+                    last.update(got, stage=stage_folder.name, score=float(got[s.metric]))
+                    tune.report({k: v for k, v in last.items() if isinstance(v, (int, float, str))})
+                return got
+
+        return Reporting()
+
+    device = "cuda" if sw.resources.gpu > 0 else "cpu"
+    summary = train_recipe(rec, folder, seed=t["seed"], resume=(folder / "recipe.yaml").is_file(),
+                           changes=t["changes"], quiet=True, threads=sw.threads, device=device,
+                           make_hook=make_hook, log=lambda m: None)
+    final: dict[str, dict[str, dict]] = {}
+    for scen in sw.final.scenarios:
+        for seed in sw.final.seeds:
+            where = folder / "final" / f"{scen}-seed{seed}"
+            done = where / "results.json"
+            res = json.loads(done.read_text(encoding="utf-8")) if done.is_file() else evaluate(
+                str(folder / "policy.safetensors"), scen, sw.final.sim_hours, where, num_envs=sw.final.num_envs,
+                seed=seed, device=device, overwrite=True)
+            final.setdefault(scen, {})[str(seed)] = {k: res[k] for k in ("episodes", *METRICS) if k in res}
+    write_json(folder / "trial.json", {**t, "label": record["settings"][t["setting"]]["label"], "training": summary,
+                                       "final": final, "final_sim_hours": sw.final.sim_hours})
+    tune.report({**{k: v for k, v in last.items() if isinstance(v, (int, float, str))},
+                 "score": last.get("score", float("nan")), "trial_finished": 1})
+
+
+def _callback(out: Path, log: Callable[[str], None], total: int):  # noqa: ANN202 - a ray.tune.Callback
+    from ray.tune import Callback
+
+    class Status(Callback):
+        """The driver's record of trials that end without a trial.json (stopped early, failed)."""
+
+        def on_trial_complete(self, iteration: int, trials: list, trial: Any, **info: Any) -> None:
+            tid = trial.config["trial"]
+            if trial_state(out, tid) != "finished":
+                write_json(out / "trials" / tid / "status.json",
+                           {"status": "stopped", "last_result": _plain(trial.last_result)})
+            done = sum(trial_state(out, t.config["trial"]) != "pending" for t in trials)
+            log(f"trial {tid}: {trial_state(out, tid)}, score {trial.last_result.get('score')} "
+                f"({done}/{total} of this session's trials ended)")
+
+        def on_trial_error(self, iteration: int, trials: list, trial: Any, **info: Any) -> None:
+            tid = trial.config["trial"]
+            err = str(getattr(trial, "error_file", "") or "see the Ray log")
+            write_json(out / "trials" / tid / "status.json", {"status": "failed", "error": err})
+            log(f"trial {tid}: failed ({err}); --resume starts it again")
+
+    return Status()
+
+
+def _plain(d: dict) -> dict:
+    return {k: v for k, v in (d or {}).items() if isinstance(v, (int, float, str, bool))}
+
+
+def run_sweep(spec_path: str | Path | dict, out: str | Path, address: str | None = None, resume: bool = False,
+              quiet: bool = False, log: Callable[[str], None] = print) -> dict:
+    """Run (or continue, ``resume``) the sweep of ``spec_path`` into ``out``; returns
+    ``{trial id: state}`` once Ray Tune has ended every trial of this session."""
+    try:
+        import ray
+        from ray import tune
+    except ImportError:
+        raise ValueError("sweep needs Ray Tune: pip install 'mrtanav[ray]'") from None
+    sw = load_sweep(spec_path)
+    out = check_out_folder(out, "--out").resolve()
+    with FolderLock(out, "sweep"):
+        record = plan(sw)
+        path = out / SWEEP_RECORD
+        if path.exists() and not resume:
+            raise ValueError(f"{out} already holds a sweep ({path}); pass --resume to continue it, or choose "
+                             "another --out")
+        if resume:
+            if not path.exists():
+                raise ValueError(f"--resume: no sweep in {out} (no {SWEEP_RECORD})")
+            old = yaml.safe_load(path.read_text(encoding="utf-8"))
+            if _identity(old) != _identity(yaml.safe_load(yaml.safe_dump(record, sort_keys=False))):
+                raise ValueError(f"--resume: the spec differs from the one {out} was started with ({path}); "
+                                 "start a new sweep in another --out")
+        write_text(path, yaml.safe_dump(record, sort_keys=False))
+        pending = [t["id"] for t in record["trials"] if trial_state(out, t["id"]) not in ("finished", "stopped")]
+        kept = len(record["trials"]) - len(pending)
+        log(f"sweep {sw.name}: {len(record['settings'])} settings x {len(sw.seeds)} seeds = "
+            f"{len(record['trials'])} trials" + (f"; {kept} ended earlier, kept" if kept else ""))
+        if pending:
+            if address:
+                ray.init(address=address, log_to_driver=not quiet)
+            else:
+                ray.init(num_cpus=os.cpu_count(), num_gpus=None, include_dashboard=False, log_to_driver=not quiet)
+            try:
+                s = sw.score
+                scheduler = None
+                if sw.asha is not None:
+                    from ray.tune.schedulers import ASHAScheduler
+
+                    scheduler = ASHAScheduler(grace_period=sw.asha.grace_period, max_t=sw.asha.max_t,
+                                              reduction_factor=sw.asha.reduction_factor)
+                trainable = tune.with_resources(tune.with_parameters(run_trial, out=str(out), record=record),
+                                                {"cpu": sw.resources.cpu, "gpu": sw.resources.gpu})
+                tuner = tune.Tuner(
+                    trainable, param_space={"trial": tune.grid_search(pending)},
+                    tune_config=tune.TuneConfig(metric="score", mode=s.mode, scheduler=scheduler,
+                                                max_concurrent_trials=sw.max_concurrent),
+                    run_config=tune.RunConfig(name=sw.name, storage_path=str(out / "ray"), verbose=0 if quiet else 1,
+                                              callbacks=[_callback(out, log, len(pending))],
+                                              failure_config=tune.FailureConfig(max_failures=0)))
+                tuner.fit()
+            finally:
+                ray.shutdown()
+        states = {t["id"]: trial_state(out, t["id"]) for t in record["trials"]}
+        left = any(v in ("failed", "pending") for v in states.values())
+        again = f"; continue with: mrtanav sweep {spec_path} --out {out} --resume" if left and not \
+            isinstance(spec_path, dict) else ""
+        log("sweep: " + ", ".join(f"{sum(v == k for v in states.values())} {k}"
+                                  for k in ("finished", "stopped", "failed", "pending") if k in states.values())
+            + f"; report: mrtanav sweep-report {out}" + again)
+        return states
