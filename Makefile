@@ -4,7 +4,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 PIP := $(VENV)/bin/pip
 
-.PHONY: venv demo test lint bench comparison results scale clean
+.PHONY: venv demo test lint bench comparison results scale seeds clean
 
 $(VENV)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -76,6 +76,13 @@ SCALE_OUT := $(if $(REFRESH),docs/results/scale,runs/scale-$(STAMP))
 scale: venv
 	$(VENV)/bin/mrtanav compare --methods $(SCALE_METHODS) --scenario $(SCALE_ROWS) --sim-hours 2 --seeds 0 1 2 \
 		--out $(SCALE_OUT) $(if $(RESUME),--resume,$(if $(REFRESH),--overwrite,))
+
+# the pretrained recipe from scratch with 5 training seeds on a local Ray instance (hours on 2 cores; resumable with
+# RESUME=1), then its across-seed report into docs/results/seeds (docs/sweeps.md); REPORT_ONLY=1 re-renders the report
+SEEDS_OUT ?= runs/seeds-pretrained
+seeds: venv $(VENV)/.test-extras
+	$(if $(REPORT_ONLY),,$(VENV)/bin/mrtanav sweep sweeps/pretrained-seeds.yaml --out $(SEEDS_OUT) $(if $(RESUME),--resume,))
+	$(VENV)/bin/mrtanav sweep-report $(SEEDS_OUT) --out docs/results/seeds
 
 clean:
 	rm -rf $(VENV) *.egg-info .pytest_cache

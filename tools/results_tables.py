@@ -165,11 +165,55 @@ def comparison_rows(methods: set[str] | None = None) -> str:
     return "\n".join(out).rstrip()
 
 
+SEEDS = RESULTS / "seeds" / "report.json"
+COLUMN_NAMES = {"success_rate": "success", "collision_pct": "collisions", "category_b_pct": "Cat. B",
+                "timeout_pct": "timeouts", "tai": "TAI", "episodes_per_2h": "episodes / 2 h"}
+
+
+def _across_cell(k: str, a: dict) -> str:
+    f = {"success_rate": lambda v: f"{100 * v:.1f}%", "tai": lambda v: f"{v:.3f}",
+         "episodes_per_2h": lambda v: f"{v:.0f}"}.get(k, lambda v: f"{v:.2f}%")
+    return f(a["iqm"]) + ("" if a["ci95"] is None else f" [{f(a['ci95'][0])}, {f(a['ci95'][1])}]")
+
+
+def across_seeds() -> str:
+    """The recipe from scratch over training seeds (docs/results/seeds/report.json, ``make seeds``)."""
+    if not SEEDS.is_file():
+        return ("*Pending*: `make seeds` (the recipe from scratch, 5 training seeds) has not written "
+                "`docs/results/seeds/report.json` yet.")
+    rep = _load(SEEDS)
+    s = rep["settings"][0]
+    n, total = len(s["per_seed"]), s["trials"]
+    out = [f"`sweeps/pretrained-seeds.yaml` via `make seeds`: the `pretrained` recipe from scratch, {n} of {total} "
+           f"training seeds finished (seeds {', '.join(map(str, s['seeds'])) or 'none'}). Each seed: "
+           f"{rep['final_sim_hours']:g} simulated h x test seeds {rep['final_seeds']} per scenario. Interquartile "
+           "mean across seeds with its 95% stratified-bootstrap CI ([docs/sweeps.md](../../docs/sweeps.md); "
+           "per-seed rows in [docs/results/seeds/report.md](../../docs/results/seeds/report.md)).", ""]
+    if not n:
+        return "\n".join(out).rstrip()
+    cols = list(COLUMN_NAMES)
+    out += ["| scenario | " + " | ".join(COLUMN_NAMES[k] for k in cols) + " | seeds meeting every target |",
+            "|---|" + "---:|" * len(cols) + "---:|"]
+    for sc in rep["final_scenarios"]:
+        out.append(f"| `{sc}` | " + " | ".join(_across_cell(k, s["across_seeds"][k][sc]) for k in cols)
+                   + f" | {s['meeting_targets'][sc]} of {n} |")
+    out.append("")
+    for key, what in (("time_to_paper_level", "the paper's level"), ("time_to_targets", "all our targets")):
+        t = s["time_to_quality"][key]
+        med = "" if t["median_wall_time_s"] is None else (
+            f": median {t['median_wall_time_s'] / 60:.1f} min of training ({t['median_robot_steps'] / 1e6:.2f}M "
+            "robot-steps)")
+        out.append(f"* Time to {what} (quick evaluations, validation seed 12345): reached by {t['reached']} of "
+                   f"{t['of']} seeds{med}.")
+    return "\n".join(out)
+
+
 def blocks() -> dict[Path, dict[str, str]]:
     """Document -> marker name -> its generated block."""
     long_methods = {"long", "long-hungarian", "fan", "fan-hungarian"}
     return {README: {"results": shipped_table(), "comparison": comparison_rows()},
-            CARD: {"training": training_table(), "results": card_tables(), "time-to-quality": time_to_quality()},
+            CARD: {"training": training_table(), "results": card_tables(), "time-to-quality": time_to_quality(),
+                   "across-seeds": across_seeds()},
             LONG_CARD: {"results": comparison_rows(long_methods)},
             COMPARISON: {"tables": comparison_rows()}}
 

@@ -1,9 +1,11 @@
 # The shipped `pretrained` policy (mrtanav/pretrained/) as one schedule: `mrtanav train --recipe pretrained`.
 # The original run was two commands, the first stopped by hand at iteration 470 (docs/results/README.md).
 # Here stage 1 ends there by its budget, and its lr_final is the learning rate the stopped run had
-# reached (1e-3 decaying linearly toward 1e-4 over 6M robot-steps, stopped at 1,925,120), so both
-# stages decay exactly as the shipped run did (tests/train/test_recipe.py checks both stages'
-# configs against the shipped records).
+# reached (1e-3 decaying linearly toward 1e-4 over 6M robot-steps, stopped at 1,925,120), so it
+# decays exactly as the shipped stage 1 did. Stage 2 is one linear decay over its 733 iterations;
+# the shipped stage 2 started on a 4M-step schedule and was resumed at iteration 450 with
+# --steps 3000000, which steepened its decay from there (docs/sweeps.md). tests/train/test_recipe.py
+# checks both stages' configs against the shipped records.
 description: "The paper's network for N = 2: the paper's reward on uniform goals, then r_o capped at 0 with goals biased to walls and corners"
 eval: {every: 10, scenario: paper-random-goals, sim_hours: 0.25}   # validation seed 12345 (docs/splits.md)
 stages:
