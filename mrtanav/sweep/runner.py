@@ -130,6 +130,7 @@ def _callback(out: Path, log: Callable[[str], None], total: int):  # noqa: ANN20
         def on_trial_complete(self, iteration: int, trials: list, trial: Any, **info: Any) -> None:
             tid = trial.config["trial"]
             if trial_state(out, tid) != "finished":
+                (out / "trials" / tid).mkdir(parents=True, exist_ok=True)
                 write_json(out / "trials" / tid / "status.json",
                            {"status": "stopped", "last_result": _plain(trial.last_result)})
             done = sum(trial_state(out, t.config["trial"]) != "pending" for t in trials)
@@ -139,6 +140,7 @@ def _callback(out: Path, log: Callable[[str], None], total: int):  # noqa: ANN20
         def on_trial_error(self, iteration: int, trials: list, trial: Any, **info: Any) -> None:
             tid = trial.config["trial"]
             err = str(getattr(trial, "error_file", "") or "see the Ray log")
+            (out / "trials" / tid).mkdir(parents=True, exist_ok=True)  # it may have failed before making it
             write_json(out / "trials" / tid / "status.json", {"status": "failed", "error": err})
             log(f"trial {tid}: failed ({err}); --resume starts it again")
 

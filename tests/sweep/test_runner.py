@@ -1,0 +1,84 @@
+"""The sweep driver without running trials: what it hands to Ray Tune, the trial states it records,
+and its refusals (Ray's init and Tuner replaced by stand-ins)."""
+
+import json
+
+import pytest
+import ray
+from ray import tune
+from ray.tune import schedulers
+
+from mrtanav.sweep import runner
+
+SPEC = {"name": "w", "config": "fast", "steps": 64, "seeds": [0, 1], "grid": {"ppo.lr": [1e-3, 5e-4]},
+        "resources": {"cpu": 1, "gpu": 0}, "max_concurrent": 3,
+        "asha": {"grace_period": 2, "reduction_factor": 3, "max_t": 9}}
+
+
+@pytest.fixture()
+def fake_tune(monkeypatch):
+    seen = {}
+
+    class Tuner:
+        def __init__(self, trainable, param_space, tune_config, run_config):
+            seen.update(param_space=param_space, tune_config=tune_config, run_config=run_config)
+
+        def fit(self):
+            seen["fit"] = True
+
+    monkeypatch.setattr(tune, "Tuner", Tuner)
+    monkeypatch.setattr(schedulers, "ASHAScheduler", lambda **kw: ("asha", kw))
+    monkeypatch.setattr(ray, "init", lambda **kw: seen.setdefault("init", kw))
+    monkeypatch.setattr(ray, "shutdown", lambda: seen.setdefault("shutdown", True))
+    return seen
+
+
+def test_tuner_gets_the_pending_trials_asha_and_placement(tmp_path, fake_tune):
+    out = tmp_path / "sw"
+    (out / "trials" / "s0-seed1").mkdir(parents=True)
+    (out / "trials" / "s0-seed1" / "trial.json").write_text("{}")  # finished
+    (out / "trials" / "s1-seed0").mkdir(parents=True)
+    (out / "trials" / "s1-seed0" / "status.json").write_text(json.dumps({"status": "failed"}))
+    out.mkdir(exist_ok=True)
+    runner.run_sweep(SPEC, tmp_path / "first", log=lambda m: None)  # a fresh folder: all four
+    assert fake_tune["param_space"]["trial"] == {"grid_search": ["s0-seed0", "s0-seed1", "s1-seed0", "s1-seed1"]}
+    (out / "sweep.yaml").write_text((tmp_path / "first" / "sweep.yaml").read_text())
+    states = runner.run_sweep(SPEC, out, resume=True, log=lambda m: None)
+    # the finished trial is kept; the failed one is retried
+    assert fake_tune["param_space"]["trial"] == {"grid_search": ["s0-seed0", "s1-seed0", "s1-seed1"]}
+    assert states["s0-seed1"] == "finished" and states["s1-seed0"] == "failed"
+    cfg = fake_tune["tune_config"]
+    assert cfg.metric == "score" and cfg.mode == "max" and cfg.max_concurrent_trials == 3
+    assert cfg.scheduler == ("asha", {"grace_period": 2, "max_t": 9, "reduction_factor": 3.0})
+    assert fake_tune["init"]["include_dashboard"] is False and fake_tune["shutdown"]
+
+
+def test_driver_records_early_stops_and_failures(tmp_path):
+    class Trial:
+        def __init__(self, tid, result):
+            self.config, self.last_result, self.error_file = {"trial": tid}, result, "/x/error.txt"
+
+    said = []
+    cb = runner._callback(tmp_path, said.append, 2)
+    (tmp_path / "trials" / "a").mkdir(parents=True)
+    (tmp_path / "trials" / "b").mkdir(parents=True)
+    (tmp_path / "trials" / "b" / "trial.json").write_text("{}")
+    a, b = Trial("a", {"score": 0.4}), Trial("b", {"score": 0.9})
+    cb.on_trial_complete(0, [a, b], a)  # ended by the scheduler: no trial.json
+    cb.on_trial_complete(0, [a, b], b)
+    assert runner.trial_state(tmp_path, "a") == "stopped" and runner.trial_state(tmp_path, "b") == "finished"
+    assert not (tmp_path / "trials" / "b" / "status.json").exists()
+    cb.on_trial_error(0, [a, b], Trial("c", {}))
+    assert runner.trial_state(tmp_path, "c") == "failed" and "c: failed" in said[-1]
+
+
+def test_refusals(tmp_path, fake_tune):
+    runner.run_sweep(SPEC, tmp_path, log=lambda m: None)
+    with pytest.raises(ValueError, match="pass --resume"):
+        runner.run_sweep(SPEC, tmp_path, log=lambda m: None)
+    with pytest.raises(ValueError, match="no sweep in"):
+        runner.run_sweep(SPEC, tmp_path / "empty", resume=True, log=lambda m: None)
+    with pytest.raises(ValueError, match="the spec differs"):
+        runner.run_sweep({**SPEC, "seeds": [0]}, tmp_path, resume=True, log=lambda m: None)
+    runner.run_sweep({**SPEC, "max_concurrent": 1, "resources": {"cpu": 2}}, tmp_path, resume=True,
+                     log=lambda m: None)  # placement may change
