@@ -115,6 +115,21 @@ class ObstacleConfig:
 
 
 @dataclass(frozen=True)
+class RealismConfig:
+    """Real-robot effects on the MRTA task's inputs and outputs (all off in the paper's scenarios).
+
+    The robot's own acceleration limits are ``robot.lin_acc_max`` / ``robot.ang_acc_max`` and the
+    lidar's lost readings ``lidar.dropout`` (simulator settings); ``<world>-realistic`` turns all of
+    them on with the values and sources of ``docs/worlds.md``."""
+
+    latency_steps: int = spec(0, range=(0, 10), doc="control periods between a command and its execution: "
+                                                     "the robot runs the command issued this many steps earlier")
+    pose_noise_std: float = spec(0.0, range=(0.0, 1.0), doc="m: Gaussian error of each robot's position as it "
+                                                             "observes it (its goal frames, and so the others' o_o)")
+    yaw_noise_std: float = spec(0.0, range=(0.0, 3.14), doc="rad: the same for its heading")
+
+
+@dataclass(frozen=True)
 class ScenarioConfig:
     """One MRTA scenario: everything an environment needs, validated on load."""
 
@@ -131,6 +146,7 @@ class ScenarioConfig:
     starts: StartConfig = spec(default_factory=StartConfig)
     goals: GoalConfig = spec(default_factory=GoalConfig)
     obstacles: ObstacleConfig = spec(default_factory=ObstacleConfig)
+    realism: RealismConfig = spec(default_factory=RealismConfig)
 
     @property
     def G(self) -> int:
@@ -226,6 +242,9 @@ def _read_yaml(name_or_path: str | Path) -> tuple[dict[str, Any], dict[str, Any]
     if path.suffix in (".yaml", ".yml") or path.exists():
         return read_yaml_file(path, "scenario"), extra
     name = str(name_or_path)
+    if name.endswith("-realistic") and name != "-realistic":
+        data, extra = _read_yaml(name[: -len("-realistic")])
+        return _realistic(data, name), extra
     m = re.fullmatch(r"random-(\d+)", name)
     if m:
         name, extra = "random", {"n_robots": int(m.group(1))}
@@ -238,6 +257,24 @@ def _read_yaml(name_or_path: str | Path) -> tuple[dict[str, Any], dict[str, Any]
     if not isinstance(data, dict):
         raise ConfigError(f"scenario {str(name_or_path)!r}: top level must be a mapping")
     return data, extra
+
+
+# ``<world>-realistic``: every real-robot effect on (values and sources: docs/worlds.md)
+REALISTIC = {
+    "robot": {"lin_acc_max": 2.5, "ang_acc_max": 3.2},  # turtlebot3_navigation2 waffle_pi.yaml decel / theta limits
+    "lidar": {"dropout": 0.02},  # our assumption: the LDS-01 datasheet gives no miss rate
+    "realism": {"latency_steps": 1, "pose_noise_std": 0.02, "yaw_noise_std": 0.02},
+}
+
+
+def _realistic(data: dict[str, Any], name: str) -> dict[str, Any]:
+    out = {k: (dict(v) if isinstance(v, dict) else v) for k, v in data.items()}
+    for sec, values in REALISTIC.items():
+        out[sec] = {**out.get(sec, {}), **values}
+    out["name"] = name
+    out["description"] = f"{data.get('description', '')} + real-robot effects (latency, acceleration limits, " \
+                         "pose noise, lidar dropouts)".strip()
+    return out
 
 
 def _field_names(section: str) -> set[str]:

@@ -20,6 +20,7 @@ from mrtanav.env.rules import episode_category
 from mrtanav.env.task import Task, TaskSpec, task_class
 from mrtanav.env.tasks.mrta import action_values
 from mrtanav.env.tasks.navigation import NavigationRewardConfig
+from mrtanav.sim.kinematics import wrap_angle
 from mrtanav.sim.world import Simulator
 from mrtanav.utils.args import check_bool, check_device, check_seed
 from mrtanav.utils.memory import check_fits, env_bytes
@@ -83,6 +84,10 @@ class BatchedEnv:
                              compile=compile)
         self.schedule = GoalSchedule(scenario, num_envs, self.device)
         self.tracker = EpisodeTracker(num_envs, self.N, self.device, self.task.reward_terms)
+        self.latency = scenario.realism.latency_steps
+        rz = scenario.realism
+        self._pose_noise = torch.tensor([rz.pose_noise_std, rz.pose_noise_std, rz.yaw_noise_std], device=self.device) \
+            if rz.pose_noise_std > 0 or rz.yaw_noise_std > 0 else None
         self.stack_specs = self.task.stacks()
         self.stacks: dict[str, torch.Tensor] = {}
         self._started = False
@@ -102,6 +107,22 @@ class BatchedEnv:
     def parked(self) -> torch.Tensor:
         """Robots standing on a goal (B, N) (a copy)."""
         return (self.parked_goal >= 0).clone()
+
+    def _observe_poses(self, mask: torch.Tensor | None) -> None:
+        """``obs_poses`` (B, N, 3): the poses the robots observe themselves at (realism.pose_noise_std,
+        yaw_noise_std: a fresh Gaussian error each step; the true poses when both are 0). The
+        rules, rewards and the classical baselines' privileged state use the true poses."""
+        if self._pose_noise is None:
+            self.obs_poses = self.sim.poses
+            return
+        poses = self.sim.poses
+        err = torch.randn(poses.shape, generator=self.generator, device=poses.device, dtype=poses.dtype)
+        noisy = poses + err * self._pose_noise
+        noisy = torch.cat((noisy[..., :2], wrap_angle(noisy[..., 2:])), -1)
+        if mask is None or not hasattr(self, "obs_poses") or self.obs_poses is self.sim.poses:
+            self.obs_poses = noisy
+        else:
+            self.obs_poses = torch.where(mask.view(-1, 1, 1), noisy, self.obs_poses)
 
     @property
     def time_s(self) -> torch.Tensor:
@@ -126,6 +147,7 @@ class BatchedEnv:
         self.t = torch.zeros(b, dtype=torch.long, device=dev)
         self.parked_goal = torch.full((b, n), -1, dtype=torch.long, device=dev)
         self.prev_action = torch.zeros(b, n, 2, device=dev)
+        self.cmd_queue = torch.zeros(b, n, self.latency, 2, device=dev)  # commands not yet executed (latency)
         self.start_poses = torch.zeros(b, n, 3, device=dev)
         self.tracker.reset(torch.ones(b, dtype=torch.bool, device=dev))
         self.stacks = {}  # fresh tensors: observations handed out before are never modified
@@ -156,6 +178,9 @@ class BatchedEnv:
         self.t = self.t.masked_fill(mask, 0)
         self.parked_goal = self.parked_goal.masked_fill(mask.unsqueeze(-1), -1)
         self.prev_action = self.prev_action.masked_fill(mask.view(-1, 1, 1), 0.0)
+        if self.latency:
+            self.cmd_queue = self.cmd_queue.masked_fill(mask.view(-1, 1, 1, 1), 0.0)
+        self._observe_poses(mask)
         self.tracker.reset(mask)
         self.task.reset(self, mask)
         idx = mask.nonzero().squeeze(-1)
@@ -188,7 +213,13 @@ class BatchedEnv:
         active = self.parked_goal < 0  # robots acting this step (B, N)
         c = c.masked_fill(~active.unsqueeze(-1), 0.0)
         xy_before = self.sim.poses[..., :2]
-        self.sim.step(c[..., 0] * cfg.robot.v_scale, c[..., 1] * cfg.robot.w_scale, self.dt, frozen=~active)
+        executed = c
+        if self.latency:  # realism.latency_steps: the robot runs the command issued that many steps ago
+            executed = self.cmd_queue[:, :, 0]
+            self.cmd_queue = torch.cat((self.cmd_queue[:, :, 1:], c.unsqueeze(2)), 2)
+        self.sim.step(executed[..., 0] * cfg.robot.v_scale, executed[..., 1] * cfg.robot.w_scale, self.dt,
+                      frozen=~active)
+        self._observe_poses(None)
         self.t = self.t + 1
         self.prev_action = c
         poses = self.sim.poses
@@ -236,12 +267,17 @@ class BatchedEnv:
     # -------------------------------------------------------------- snapshot
     STATE = ("t", "parked_goal", "prev_action", "start_poses", "pending_goals")
 
+    def _state_names(self) -> tuple[str, ...]:
+        """STATE, plus the pending commands and observed poses where realism options hold them."""
+        return self.STATE + (("cmd_queue",) if self.latency else ()) + \
+            (("obs_poses",) if self._pose_noise is not None else ())
+
     def state_dict(self) -> dict[str, torch.Tensor]:
         """Everything that determines the next steps (world, goals, stacks, trackers, task, RNG), as
         tensors, for exact resume of training. Restore with :meth:`load_state_dict`."""
         if not self._started:
             raise RuntimeError("call reset() before state_dict()")
-        return {**{f"env.{k}": getattr(self, k).clone() for k in self.STATE},
+        return {**{f"env.{k}": getattr(self, k).clone() for k in self._state_names()},
                 **prefixed("stack", {k: v.clone() for k, v in self.stacks.items()}),
                 **prefixed("sim", self.sim.state_dict()), **prefixed("schedule", self.schedule.state_dict()),
                 **prefixed("tracker", self.tracker.state_dict()), **prefixed("task", self.task.state_dict()),
@@ -264,8 +300,10 @@ class BatchedEnv:
         if "rng.env" not in state:
             raise ValueError("environment state 'rng.env' is missing")
         self.sim.load_state_dict(section("sim", state))  # checks before it changes anything
-        for k in self.STATE:
+        for k in self._state_names():
             setattr(self, k, state[f"env.{k}"].to(self.device).clone())
+        if self._pose_noise is None:
+            self.obs_poses = self.sim.poses
         self.stacks = {k: v.to(self.device).clone() for k, v in section("stack", state).items()}
         self.schedule.load_state_dict(section("schedule", state))
         self.tracker.load_state_dict(section("tracker", state))

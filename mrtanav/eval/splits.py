@@ -58,10 +58,18 @@ def splits() -> Splits:
     return Splits(out.test_seeds, out.validation_seeds, fams, shipped)
 
 
+def base_scenario(scenario: str) -> str:
+    """``<world>-realistic`` is ``<world>`` with real-robot effects on: it inherits the world's
+    family, and a test-only world's realistic variant is test-only too."""
+    return scenario[: -len("-realistic")] if scenario.endswith("-realistic") else scenario
+
+
 def family_of(scenario: str) -> str | None:
     for name, fam in splits().families.items():
         if scenario in (*fam.train, *fam.validation, *fam.test_only):
             return name
+    if base_scenario(scenario) != scenario:
+        return family_of(base_scenario(scenario))
     return None
 
 
@@ -142,7 +150,8 @@ def split_label(record: dict | None) -> str:
 def check_validation(scenario: str, seed: int, what: str = "a quick evaluation") -> None:
     """Refuse a test-only scenario, or a seed other than a validation seed, for ``what``."""
     s, fam = splits(), family_of(scenario)
-    if fam is not None and scenario in s.families[fam].test_only:
+    if fam is not None and (scenario in s.families[fam].test_only or base_scenario(scenario) in
+                            s.families[fam].test_only):
         raise ValueError(f"{what} may not use {scenario!r}: it is a test-only scenario of the {fam!r} family "
                          f"(reported numbers only); validation scenarios: {s.families[fam].validation or 'none'}")
     if seed not in s.validation_seeds:

@@ -44,6 +44,8 @@ class LidarConfig:
     offset: float = spec(0.064, range=(-1.0, 1.0), doc="mount distance behind the reference point")
     robot_scan_radius: float = spec(0.055, range=(0.0, 1.0))
     robot_scan_offset: float = spec(0.049, range=(-1.0, 1.0))
+    dropout: float = spec(0.0, range=(0.0, 0.99), doc="probability that a reading is lost and reads range_max "
+                                                      "(a missed return; 0 in the paper's scenarios)")
 
     def __post_init__(self) -> None:
         if self.range_min >= self.range_max:

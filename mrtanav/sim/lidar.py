@@ -187,6 +187,16 @@ class Lidar:
         noise = self.noise(hits.shape, hits, generator)
         return (readings_fn or readings)(hits, noise, cfg.noise_std, cfg.range_min, cfg.range_max)
 
+    def drop(self, r: torch.Tensor, generator: torch.Generator | None) -> torch.Tensor:
+        """Lidar dropouts: each reading independently reads ``range_max`` with probability
+        ``dropout`` (an LDS-01 that gets no return reports nothing; ROS drivers publish it as inf or
+        0, which the deployment core maps to range_max too). No random draw when ``dropout`` is 0."""
+        p = self.cfg.dropout
+        if p <= 0:
+            return r
+        lost = torch.rand(r.shape, generator=generator, device=r.device, dtype=r.dtype) < p
+        return r.masked_fill(lost, self.cfg.range_max)
+
     def state_dict(self) -> dict[str, torch.Tensor | int | None]:
         """Noise-pool state, so that a resumed run draws the same noise."""
         return {"pool": self._pool, "pool_age": self._pool_age}

@@ -184,7 +184,7 @@ class Simulator:
         chunk = max(1, self.SCAN_CHUNK // (self.N * self.lidar.cfg.beams))
         if env_idx is not None or self.compile or chunk >= self.B:
             fn = self._readings_full if env_idx is None else readings
-            return self.lidar.measure(self.scan_hits(env_idx), generator, fn)
+            return self.lidar.drop(self.lidar.measure(self.scan_hits(env_idx), generator, fn), generator)
         cfg = self.lidar.cfg
         shape = (self.B, self.N, cfg.beams)
         noise = self.lidar.noise(shape, self.poses, generator)
@@ -193,7 +193,7 @@ class Simulator:
             sl = slice(start, start + chunk)
             hits = self.scan_hits(sl)
             out[sl] = readings(hits, noise[sl], cfg.noise_std, cfg.range_min, cfg.range_max)
-        return out
+        return self.lidar.drop(out, generator)
 
     # ------------------------------------------------------------------ state
     # from this many circles per robot (other robots' housings, obstacles, movers) the lidar tests

@@ -69,10 +69,10 @@ class MRTATask(Task):
 
     def frames(self, env: BatchedEnv, scan: torch.Tensor, idx: torch.Tensor | None,
                rules: StepRules | None = None) -> dict[str, torch.Tensor]:
-        if rules is not None:  # after a step: the distances the rules computed at the same poses
-            dist, heading = rules.dist, rules.heading
-        else:
-            dist, heading = obs_mod.goal_polar(env.sim.poses, env.schedule.goals)
+        if rules is not None and env.obs_poses is env.sim.poses:  # after a step, no pose noise: the
+            dist, heading = rules.dist, rules.heading  # distances the rules computed at the same poses
+        else:  # the poses the robots observe (realism.pose_noise_std: with their error)
+            dist, heading = obs_mod.goal_polar(env.obs_poses, env.schedule.goals)
         if idx is not None:
             dist, heading = dist[idx], heading[idx]
         return {"goal": obs_mod.goal_frame(dist, heading, self.cfg.observation), "lidar": scan}

@@ -164,7 +164,7 @@ class NavigationTask(Task):
     def observe(self, env: BatchedEnv) -> dict[str, torch.Tensor]:
         poses, goals = env.sim.poses, env.schedule.goals
         b, n = poses.shape[:2]
-        dist, heading = goal_polar(poses, goals)
+        dist, heading = goal_polar(env.obs_poses, goals)  # as the robot observes it (realism: with pose noise)
         pick = self.assigned.unsqueeze(-1)
         o_g = torch.stack((dist.gather(-1, pick).squeeze(-1), heading.gather(-1, pick).squeeze(-1)), -1)
         o_v = env.prev_action * self._scale
