@@ -106,12 +106,21 @@ class GoalConfig:
 
 @dataclass(frozen=True)
 class ObstacleConfig:
-    """Random static cylinders, redrawn with the goals (``count`` = 0: none)."""
+    """Random static cylinders and axis-aligned boxes, redrawn with the goals (``count`` and
+    ``boxes`` = 0: none). With ``reachable`` a layout is kept only if every start and goal lies in
+    one free region (``mrtanav.env.reachability``); otherwise obstacles, goals and starts are drawn
+    again, up to ``max_tries`` times."""
 
-    count: int = spec(0, range=(0, 64))
+    count: int = spec(0, range=(0, 64), doc="random cylinders")
     radius_min: float = spec(0.1, range=(0.01, 2.0))
     radius_max: float = spec(0.2, range=(0.01, 2.0))
     clearance: float = spec(0.35, range=(0.0, 10.0), doc="from starts and goals to the surface")
+    boxes: int = spec(0, range=(0, 64), doc="random axis-aligned boxes")
+    box_half_min: float = spec(0.1, range=(0.01, 2.0), doc="m: smallest half side of a random box")
+    box_half_max: float = spec(0.3, range=(0.01, 2.0), doc="m: largest half side of a random box")
+    separation: float = spec(0.0, range=(0.0, 10.0), doc="m: extra distance between random obstacles' centres")
+    reachable: bool = spec(False, doc="redraw layouts where a start or goal is cut off from the others")
+    max_tries: int = spec(50, range=(1, 10_000))
 
 
 @dataclass(frozen=True)
@@ -175,6 +184,8 @@ class ScenarioConfig:
             raise ConfigError(f"goals.positions: {len(g.positions)} given, the scenario has G = {n} goals")
         if self.obstacles.radius_min > self.obstacles.radius_max:
             raise ConfigError("obstacles.radius_min must not exceed obstacles.radius_max")
+        if self.obstacles.box_half_min > self.obstacles.box_half_max:
+            raise ConfigError("obstacles.box_half_min must not exceed obstacles.box_half_max")
         if self.task.dt > self.task.T_max:
             raise ConfigError(f"task.dt ({self.task.dt} s) must not exceed task.T_max ({self.task.T_max} s)")
         self._check_places()

@@ -5,6 +5,8 @@ All draws are batched over the environments that need them and use the env's gen
 
 from __future__ import annotations
 
+import math
+
 import torch
 
 from mrtanav.env.config import ScenarioConfig
@@ -34,10 +36,12 @@ def _static_clear(cfg: ScenarioConfig, xy: torch.Tensor, clearance: float) -> to
 def sample_points(cfg: ScenarioConfig, n_envs: int, n_points: int, clearance: float,
                   min_sep: float, generator: torch.Generator, device: torch.device,
                   avoid: torch.Tensor | None = None, avoid_dist: float = 0.0,
-                  avoid_circles: torch.Tensor | None = None, edge_bias: float = 0.0) -> torch.Tensor:
+                  avoid_circles: torch.Tensor | None = None, edge_bias: float = 0.0,
+                  avoid_boxes: torch.Tensor | None = None, avoid_clearance: float | None = None) -> torch.Tensor:
     """Place ``n_points`` points per environment, ``min_sep`` apart, ``clearance`` from the walls
     and static shapes, ``avoid_dist`` from points ``avoid`` (E, A, 2) and ``clearance`` from the
-    surfaces of circles ``avoid_circles`` (E, C, 3).
+    surfaces of circles ``avoid_circles`` (E, C, 3) and boxes ``avoid_boxes`` (E, M, 4) (or
+    ``avoid_clearance`` from those, when given: the random obstacles' own clearance).
 
     Random sequential placement, batched over environments: point p draws ``_TRIES`` candidates
     per environment and keeps the first valid one; an environment where no candidate fits starts
@@ -46,6 +50,7 @@ def sample_points(cfg: ScenarioConfig, n_envs: int, n_points: int, clearance: fl
     goals by the walls and in the corners are drawn far more often than uniformly.
     """
     x0, x1, y0, y1 = _free_box(cfg, clearance)
+    gap = clearance if avoid_clearance is None else avoid_clearance
     if x0 >= x1 or y0 >= y1:
         raise ConfigError(f"clearance {clearance} leaves no free space in the arena")
     lo = torch.tensor([x0, y0], device=device)
@@ -72,7 +77,9 @@ def sample_points(cfg: ScenarioConfig, n_envs: int, n_points: int, clearance: fl
             if avoid is not None and avoid.shape[1] > 0:
                 ok &= ((cand.unsqueeze(2) - avoid[todo].unsqueeze(1)).norm(dim=-1) >= avoid_dist).all(-1)
             if avoid_circles is not None and avoid_circles.shape[1] > 0:
-                ok &= (circle_distance(cand, avoid_circles[todo].unsqueeze(1)) >= clearance).all(-1)
+                ok &= (circle_distance(cand, avoid_circles[todo].unsqueeze(1)) >= gap).all(-1)
+            if avoid_boxes is not None and avoid_boxes.shape[1] > 0:
+                ok &= (box_distance(cand, avoid_boxes[todo].unsqueeze(1)) >= gap).all(-1)
             ok_env &= ok.any(-1)
             first = ok.float().argmax(-1)
             placed = torch.cat((placed, cand[torch.arange(e, device=device), first].unsqueeze(1)), 1)
@@ -103,9 +110,14 @@ class GoalSchedule:
             self.table = torch.stack([cand[k][combos[:, k]] for k in range(cfg.G)], 1)
         n_obs = cfg.obstacles.count
         self.obstacles = torch.zeros(n_envs, n_obs, 3, device=device)
+        self.boxes = torch.zeros(n_envs, cfg.obstacles.boxes, 4, device=device)  # random boxes (cx, cy, hx, hy)
         s = cfg.starts
         self.fixed_starts = (torch.tensor(s.poses, dtype=torch.float32, device=device)
                              if s.mode == "fixed" else None)
+        # where the moving obstacles start each episode (random starts keep clear of them)
+        mv = cfg.geometry.movers
+        self.mover_start = torch.tensor([[*(m.position if m.mode == "bounce" else m.waypoints[0]), m.radius]
+                                         for m in mv], dtype=torch.float32, device=device).reshape(1, -1, 3)
 
     def draw_goals(self, mask: torch.Tensor, generator: torch.Generator,
                    starts: torch.Tensor | None) -> None:
@@ -114,13 +126,20 @@ class GoalSchedule:
         if idx.numel() == 0:
             return
         cfg, g, n = self.cfg, self.cfg.goals, self.cfg.G
-        if cfg.obstacles.count > 0:
-            o = cfg.obstacles
-            centres = sample_points(cfg, idx.numel(), o.count, o.radius_max + 0.05, 2 * o.radius_max,
+        o = cfg.obstacles
+        if o.count > 0:
+            centres = sample_points(cfg, idx.numel(), o.count, o.radius_max + 0.05, 2 * o.radius_max + o.separation,
                                     generator, self.device)
             radii = o.radius_min + (o.radius_max - o.radius_min) * torch.rand(
                 idx.numel(), o.count, 1, generator=generator, device=self.device)
             self.obstacles[idx] = torch.cat((centres, radii), -1)
+        if o.boxes > 0:  # centres apart from each other and from the cylinders; half sides uniform
+            reach = math.sqrt(2) * o.box_half_max
+            centres = sample_points(cfg, idx.numel(), o.boxes, reach + 0.05, 2 * reach + o.separation, generator,
+                                    self.device, avoid_circles=self.obstacles[idx] if o.count else None)
+            half = o.box_half_min + (o.box_half_max - o.box_half_min) * torch.rand(
+                idx.numel(), o.boxes, 2, generator=generator, device=self.device)
+            self.boxes[idx] = torch.cat((centres, half), -1)
         if g.mode == "table":
             c = torch.randint(0, self.table.shape[0], (idx.numel(),), generator=generator, device=self.device)
             self.combo[idx] = c
@@ -132,7 +151,8 @@ class GoalSchedule:
             self.goals[idx] = sample_points(
                 cfg, idx.numel(), n, g.wall_clearance, g.min_separation, generator, self.device,
                 avoid=avoid, avoid_dist=g.min_start_distance,
-                avoid_circles=self.obstacles[idx] if cfg.obstacles.count else None, edge_bias=g.edge_bias)
+                avoid_circles=self.obstacles[idx] if cfg.obstacles.count else None, edge_bias=g.edge_bias,
+                avoid_boxes=self.boxes[idx] if cfg.obstacles.boxes else None, avoid_clearance=o.clearance)
         self.episodes_with_goals[idx] = 0
 
     def draw_starts(self, mask: torch.Tensor, generator: torch.Generator) -> torch.Tensor:
@@ -145,9 +165,15 @@ class GoalSchedule:
             out[idx] = self.fixed_starts
             return out
         s, g = self.cfg.starts, self.cfg.goals
+        circles = self.obstacles[idx] if self.cfg.obstacles.count else None
+        if self.mover_start.shape[1] > 0:
+            movers = self.mover_start.expand(idx.numel(), -1, 3)
+            circles = movers if circles is None else torch.cat((circles, movers), 1)
         xy = sample_points(self.cfg, idx.numel(), self.cfg.n_robots, s.wall_clearance, s.min_separation,
                            generator, self.device, avoid=self.goals[idx], avoid_dist=g.min_start_distance,
-                           avoid_circles=self.obstacles[idx] if self.cfg.obstacles.count else None)
+                           avoid_circles=circles,
+                           avoid_boxes=self.boxes[idx] if self.cfg.obstacles.boxes else None,
+                           avoid_clearance=self.cfg.obstacles.clearance)
         yaw = (torch.rand(idx.numel(), self.cfg.n_robots, 1, generator=generator, device=self.device)
                * 2 - 1) * torch.pi
         out[idx] = torch.cat((xy, yaw), -1)
@@ -155,12 +181,15 @@ class GoalSchedule:
 
     STATE = ("combo", "episodes_with_goals", "goals", "obstacles")
 
+    def _state_names(self) -> tuple[str, ...]:
+        return self.STATE + (("boxes",) if self.cfg.obstacles.boxes else ())
+
     def state_dict(self) -> dict[str, torch.Tensor]:
         """The schedule's dynamic state (copies): current goals, table rows, repeat counts, obstacles."""
-        return {k: getattr(self, k).clone() for k in self.STATE}
+        return {k: getattr(self, k).clone() for k in self._state_names()}
 
     def load_state_dict(self, state: dict[str, torch.Tensor]) -> None:
-        load_tensors(self, "schedule", self.STATE, state)
+        load_tensors(self, "schedule", self._state_names(), state)
 
     def end_episodes(self, mask: torch.Tensor, all_unique: torch.Tensor) -> torch.Tensor:
         """Count finished episodes ``mask`` (B,); return which envs need new goals (Sec. 5.1 rule)."""

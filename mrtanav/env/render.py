@@ -13,12 +13,13 @@ ROBOT_COLOURS = [(1.0, 0.0, 0.0), (0.1, 0.8, 0.1), (0.1, 0.3, 1.0), (0.9, 0.6, 0
 def render_frame(cfg: ScenarioConfig, poses: np.ndarray, goals: np.ndarray, parked: np.ndarray,
                  scan: np.ndarray | None, trails: np.ndarray, lidar_offset: float, time_s: float,
                  size_px: int = 480, circles: np.ndarray | None = None, movers: np.ndarray | None = None,
-                 caption: str | None = None) -> np.ndarray:
+                 caption: str | None = None, boxes: np.ndarray | None = None) -> np.ndarray:
     """An RGB image (H, W, 3) uint8 of the world (Agg backend, no display needed).
 
     ``circles`` (M, 3) are this world's static circles (the scenario's and its random obstacles;
     default: the scenario's), ``movers`` (Mm, 3) the moving obstacles' centres and radii (drawn
-    hatched), ``scan`` the robots' last lidar ranges (None: no rays drawn)."""
+    hatched), ``boxes`` (Mb, 4) this world's boxes (default: the scenario's), ``scan`` the robots'
+    last lidar ranges (None: no rays drawn)."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
     from matplotlib.patches import Circle, Rectangle
@@ -31,7 +32,7 @@ def render_frame(cfg: ScenarioConfig, poses: np.ndarray, goals: np.ndarray, park
     ax.add_patch(Rectangle((a.xmin - w, a.ymin - w), a.xmax - a.xmin + 2 * w, a.ymax - a.ymin + 2 * w,
                            color="0.35"))
     ax.add_patch(Rectangle((a.xmin, a.ymin), a.xmax - a.xmin, a.ymax - a.ymin, color="white"))
-    for cx, cy, hx, hy in cfg.geometry.boxes:
+    for cx, cy, hx, hy in (cfg.geometry.boxes if boxes is None else [b for b in boxes if b[2] > 0]):
         ax.add_patch(Rectangle((cx - hx, cy - hy), 2 * hx, 2 * hy, color="0.35"))
     for cx, cy, r in (cfg.geometry.circles if circles is None else circles):
         ax.add_patch(Circle((cx, cy), r, color="0.35"))

@@ -16,6 +16,7 @@ import torch
 from mrtanav.env.config import ScenarioConfig
 from mrtanav.env.episode import COLLISION, SUCCESS, TIMEOUT, EpisodeTracker
 from mrtanav.env.goals import GoalSchedule
+from mrtanav.env.reachability import reachable
 from mrtanav.env.rules import episode_category
 from mrtanav.env.task import Task, TaskSpec, task_class
 from mrtanav.env.tasks.mrta import action_values
@@ -23,6 +24,7 @@ from mrtanav.env.tasks.navigation import NavigationRewardConfig
 from mrtanav.sim.kinematics import wrap_angle
 from mrtanav.sim.world import Simulator
 from mrtanav.utils.args import check_bool, check_device, check_seed
+from mrtanav.utils.config import ConfigError
 from mrtanav.utils.memory import check_fits, env_bytes
 from mrtanav.utils.state import check_tensors, generator_state, prefixed, section
 
@@ -81,7 +83,7 @@ class BatchedEnv:
         self.generator.manual_seed(int(seed) if seed is not None else int(np.random.SeedSequence().entropy % 2**63))
         self.sim = Simulator(num_envs, self.N, scenario.robot, scenario.lidar, scenario.geometry,
                              self.device, max_circles=len(scenario.geometry.circles) + scenario.obstacles.count,
-                             compile=compile)
+                             compile=compile, max_boxes=len(scenario.geometry.boxes) + scenario.obstacles.boxes)
         self.schedule = GoalSchedule(scenario, num_envs, self.device)
         self.tracker = EpisodeTracker(num_envs, self.N, self.device, self.task.reward_terms)
         self.latency = scenario.realism.latency_steps
@@ -107,6 +109,39 @@ class BatchedEnv:
     def parked(self) -> torch.Tensor:
         """Robots standing on a goal (B, N) (a copy)."""
         return (self.parked_goal >= 0).clone()
+
+    def _draw_layout(self, mask: torch.Tensor, new_goals: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """Starts (B, N, 3) for ``mask`` and new goals (and random obstacles) for ``new_goals``. With
+        ``obstacles.reachable``, an environment whose starts and goals are not all in one free
+        region (``mrtanav.env.reachability``) draws its obstacles, goals and starts again; returns
+        the starts and every environment that got new goals."""
+        sched, o, gen = self.schedule, self.cfg.obstacles, self.generator
+        starts = torch.zeros(self.B, self.N, 3, device=self.device)
+        redo_s, redo_g, changed = mask, new_goals, new_goals
+        for _ in range(o.max_tries if o.reachable else 1):
+            if sched.fixed_starts is not None:
+                s = sched.draw_starts(redo_s, gen)
+                sched.draw_goals(redo_g, gen, s)
+            else:
+                sched.draw_goals(redo_g, gen, None)
+                s = sched.draw_starts(redo_s, gen)
+            starts = torch.where(redo_s.view(-1, 1, 1), s, starts)
+            if not o.reachable:
+                return starts, changed
+            idx = mask.nonzero().squeeze(-1)
+            geo = self.cfg.geometry
+            boxes = torch.cat((torch.tensor(geo.boxes, device=self.device).reshape(1, -1, 4).expand(idx.numel(), -1, 4),
+                               sched.boxes[idx]), 1)
+            circles = torch.cat((torch.tensor(geo.circles, device=self.device).reshape(1, -1, 3)
+                                 .expand(idx.numel(), -1, 3), sched.obstacles[idx]), 1)
+            ok = reachable(geo.arena, self.cfg.robot.body_radius, starts[idx], sched.goals[idx], boxes, circles)
+            bad = torch.zeros_like(mask)
+            bad[idx[~ok]] = True
+            if not bad.any():
+                return starts, changed
+            redo_s, redo_g, changed = bad, bad, changed | bad
+        raise ConfigError(f"obstacles: no layout with every start and goal reachable in {o.max_tries} draws; "
+                          "lower the obstacle density (obstacles.count, obstacles.boxes) or their size")
 
     def _observe_poses(self, mask: torch.Tensor | None) -> None:
         """``obs_poses`` (B, N, 3): the poses the robots observe themselves at (realism.pose_noise_std,
@@ -161,18 +196,15 @@ class BatchedEnv:
 
     def _reset_envs(self, mask: torch.Tensor, new_goals: torch.Tensor) -> None:
         sched = self.schedule
-        if sched.fixed_starts is not None:
-            starts = sched.draw_starts(mask, self.generator)
-            sched.draw_goals(new_goals, self.generator, starts)
-        else:
-            sched.draw_goals(new_goals, self.generator, None)
-            starts = sched.draw_starts(mask, self.generator)
+        starts, new_goals = self._draw_layout(mask, new_goals)
         if self.cfg.obstacles.count > 0:
             base = len(self.cfg.geometry.circles)
             circles, valid = self.sim.circles.clone(), self.sim.circle_valid.clone()
             circles[:, base:] = sched.obstacles
             valid[:, base:] = True
             self.sim.set_circles(new_goals, circles, valid)
+        if self.cfg.obstacles.boxes > 0:
+            self.sim.set_boxes(new_goals, sched.boxes)
         self.sim.reset_envs(mask, starts)
         self.start_poses = torch.where(mask.view(-1, 1, 1), starts, self.start_poses)
         self.t = self.t.masked_fill(mask, 0)
@@ -256,6 +288,8 @@ class BatchedEnv:
                 self.start_poses, sched.goals, sched.combo), **self.task.episode_info(self, done_idx)}
             if sched.obstacles.shape[1] > 0:
                 info["episode"]["obstacles"] = sched.obstacles[done_idx].clone()
+            if sched.boxes.shape[1] > 0:
+                info["episode"]["obstacle_boxes"] = sched.boxes[done_idx].clone()
             new_goals = sched.end_episodes(done, rules.all_parked & ~rules.any_collision)
             if self.auto_reset:
                 self._reset_envs(done, new_goals)

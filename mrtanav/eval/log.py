@@ -68,6 +68,7 @@ class EpisodeLog:
     reward_terms: tuple[str, ...] = PAPER_TERMS  # names of the T reward terms (the task's)
     world: dict[str, Any] = field(default_factory=lambda: dict(DEFAULT_WORLD))  # see world_of
     obstacles: np.ndarray | None = None  # (E, C, 3) random obstacles of each episode, if any
+    obstacle_boxes: np.ndarray | None = None  # (E, M, 4) random boxes of each episode, if any
 
     @property
     def n_episodes(self) -> int:
@@ -123,6 +124,8 @@ class EpisodeLog:
         """Paths and reward terms, concatenated with offsets (``np.load`` needs no pickle)."""
         lengths = np.array([len(t) for t in self.terms], dtype=np.int64)
         extra = {} if self.obstacles is None else {"obstacles": self.obstacles}
+        if self.obstacle_boxes is not None:
+            extra["obstacle_boxes"] = self.obstacle_boxes
         with atomic_path(path, suffix=".npz") as tmp:
             np.savez_compressed(tmp, lengths=lengths,
                                 paths=np.concatenate(self.paths) if self.paths else np.zeros((0, self.n_robots, 3)),
@@ -185,11 +188,14 @@ def concat_logs(logs: list[EpisodeLog]) -> EpisodeLog:
     if any(lg.n_robots != first.n_robots or lg.dt != first.dt or lg.n_goals != first.n_goals
            or lg.reward_terms != first.reward_terms for lg in logs):
         raise ValueError("logs to pool must share the number of robots and goals, dt and the reward terms")
-    skip = ("n_robots", "dt", "paths", "terms", "reward_terms", "world", "obstacles")
+    skip = ("n_robots", "dt", "paths", "terms", "reward_terms", "world", "obstacles", "obstacle_boxes")
     arrays = {f.name: np.concatenate([getattr(lg, f.name) for lg in logs]) for f in fields(EpisodeLog)
               if f.name not in skip}
     obstacles = (np.concatenate([lg.obstacles for lg in logs]) if all(lg.obstacles is not None for lg in logs)
                  else None)
+    boxes = (np.concatenate([lg.obstacle_boxes for lg in logs]) if all(lg.obstacle_boxes is not None for lg in logs)
+             else None)
     return EpisodeLog(n_robots=first.n_robots, dt=first.dt, **arrays,
                       paths=[p for lg in logs for p in lg.paths], terms=[t for lg in logs for t in lg.terms],
-                      reward_terms=first.reward_terms, world=first.world, obstacles=obstacles)
+                      reward_terms=first.reward_terms, world=first.world, obstacles=obstacles,
+                      obstacle_boxes=boxes)

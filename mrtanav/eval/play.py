@@ -77,17 +77,20 @@ def play(policy_spec: str | Policy, scenario: str | ScenarioConfig, out: str | P
         if ended is None:
             goals, time_s = env.goals[0].cpu().numpy(), float(env.time_s[0])
             circles = env.sim.circles[0][env.sim.circle_valid[0]].cpu().numpy()
+            boxes = env.sim.boxes[0].cpu().numpy()
             parked = env.parked[0].cpu().numpy()
         else:  # the world was already reset for the next episode: draw the one that ended
             goals, time_s = ended["goals"][0].cpu().numpy(), float(ended["time_s"][0])
             extra = ended["obstacles"][0].cpu().numpy() if "obstacles" in ended else np.zeros((0, 3), np.float32)
             circles = np.concatenate([static, extra[extra[:, 2] > 0]], 0)
+            boxes = np.concatenate([np.asarray(scen.geometry.boxes, np.float32).reshape(-1, 4),
+                                    ended["obstacle_boxes"][0].cpu().numpy()]) if "obstacle_boxes" in ended else None
             parked = ended["reached"][0].cpu().numpy()
         movers = None
         if env.sim.mover_pos.shape[1]:
             movers = torch.cat([env.sim.mover_pos[0], env.sim.mover_radius.unsqueeze(-1)], -1).cpu().numpy()
         return render_frame(scen, poses, goals, parked, scan, np.stack(trails, 0), offset, time_s, size_px,
-                            circles, movers, caption)
+                            circles, movers, caption, boxes=boxes)
 
     with atomic_path(out, suffix=out.suffix.lower()) as tmp, phase("play", total=episodes, unit="episode",
                                                                    quiet=None if progress else True) as bar:

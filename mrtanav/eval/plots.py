@@ -128,15 +128,17 @@ def _arena_layout(fig: plt.Figure, rows: int, cols: int, panel: float, suptitle:
                         wspace=0.55 / (panel - 0.55), hspace=0.62 / (panel - 0.62))
 
 
-def _arena(ax: plt.Axes, title: str = "", world: dict | None = None, obstacles: np.ndarray | None = None) -> None:
-    """The fence (outer face solid, inner face dashed), boxes, circles and movers of ``world``."""
+def _arena(ax: plt.Axes, title: str = "", world: dict | None = None, obstacles: np.ndarray | None = None,
+           boxes: np.ndarray | None = None) -> None:
+    """The fence (outer face solid, inner face dashed), boxes, circles and movers of ``world``, and
+    an episode's random ``obstacles`` (circles) and ``boxes``."""
     w = world or DEFAULT_WORLD
     a = w["arena"]
     th = a.get("wall_thickness", 0.15)
     x0, x1, y0, y1 = a["xmin"], a["xmax"], a["ymin"], a["ymax"]
     ax.add_patch(plt.Rectangle((x0 - th, y0 - th), x1 - x0 + 2 * th, y1 - y0 + 2 * th, fill=False, lw=2, ec="0.3"))
     ax.add_patch(plt.Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, lw=0.6, ec="0.6", ls="--"))
-    for cx, cy, hx, hy in w.get("boxes", []):
+    for cx, cy, hx, hy in [*w.get("boxes", []), *([] if boxes is None else [b for b in boxes if b[2] > 0])]:
         ax.add_patch(plt.Rectangle((cx - hx, cy - hy), 2 * hx, 2 * hy, fc="0.75", ec="0.4", lw=0.6))
     circles = [tuple(c) for c in w.get("circles", [])]
     if obstacles is not None:
@@ -283,7 +285,8 @@ def _episode_grid(log: EpisodeLog, which: np.ndarray, title: str, path: str | Pa
     for ax, e in zip(axes.flat, idx):
         ax.set_visible(True)
         _arena(ax, f"episode {e}: {log.time_s[e]:.1f} s", log.world,
-               None if log.obstacles is None else log.obstacles[int(e)])
+               None if log.obstacles is None else log.obstacles[int(e)],
+               None if log.obstacle_boxes is None else log.obstacle_boxes[int(e)])
         _trajectory(ax, log, int(e), mark)
     if not idx:
         axes[0, 0].set_visible(True)

@@ -139,6 +139,7 @@ def _record(ep: dict[str, np.ndarray], j: int, e: int, start_step: int, path: np
         "returns": np.stack([ep[f"return_{k}"][j] for k in term_names], -1),
         "path": path, "terms": terms.copy(),
         **({"obstacles": ep["obstacles"][j]} if "obstacles" in ep else {}),
+        **({"obstacle_boxes": ep["obstacle_boxes"][j]} if "obstacle_boxes" in ep else {}),
     }
 
 
@@ -163,4 +164,5 @@ def _assemble(records: list[dict[str, np.ndarray]], n: int, dt: float, term_name
         returns=col("returns", (n, len(term_names)), np.float64),
         paths=[r["path"] for r in recs], terms=[r["terms"] for r in recs], reward_terms=tuple(term_names),
         world=world, obstacles=col("obstacles", (0, 3), np.float64) if recs and "obstacles" in recs[0] else None,
+        obstacle_boxes=col("obstacle_boxes", (0, 4), np.float64) if recs and "obstacle_boxes" in recs[0] else None,
     )

@@ -51,7 +51,7 @@ function draw() {
   ctx.clearRect(0, 0, cv.width, cv.height);
   ctx.strokeStyle = '#555'; ctx.lineWidth = 3;
   ctx.strokeRect(X(A.xmin - th), Y(A.ymax + th), (A.xmax - A.xmin + 2 * th) * S, (A.ymax - A.ymin + 2 * th) * S);
-  W.boxes.forEach(b => { ctx.fillStyle = '#bbb';
+  W.boxes.concat(e.boxes || []).forEach(b => { ctx.fillStyle = '#bbb';
     ctx.fillRect(X(b[0] - b[2]), Y(b[1] + b[3]), 2 * b[2] * S, 2 * b[3] * S); });
   W.circles.concat(e.obstacles || []).forEach(c => disc(c, '#bbb'));
   W.movers.forEach(m => disc((m.mode === 'bounce' ? m.position : m.waypoints[0]).concat([m.radius]), 'rgba(0,0,0,0)'));
@@ -117,8 +117,10 @@ def _replay_episodes(log: EpisodeLog, n: int) -> list[dict]:
     for e in sorted(set(picks))[:n]:
         path = log.paths[e]
         obstacles = [] if log.obstacles is None else [c for c in np.round(log.obstacles[e], 3).tolist() if c[2] > 0]
+        boxes = [] if log.obstacle_boxes is None else [b for b in np.round(log.obstacle_boxes[e], 3).tolist()
+                                                       if b[2] > 0]
         out.append({"id": e, "outcome": OUTCOME_NAMES[int(log.outcome[e])], "len": int(log.length[e]),
-                    "goals": np.round(log.goals[e], 3).tolist(), "obstacles": obstacles,
+                    "goals": np.round(log.goals[e], 3).tolist(), "obstacles": obstacles, "boxes": boxes,
                     "paths": [np.round(path[:, i], 3).tolist() for i in range(log.n_robots)]})
     return out
 

@@ -20,10 +20,13 @@ families:
     train: [dense-3, dense-4, dense-6, dense-8]
     validation: [dense-3, dense-4, dense-6, dense-8]
     test_only: []
+  # complex worlds (docs/worlds.md): clutter and movers are training and validation settings (a
+  # <world>-realistic variant inherits its world's split); the warehouse's narrow aisles, ROBOTIS stage 2
+  # and the two-mover paper arena are held out
   worlds:
-    train: [nav-train]
-    validation: []
-    test_only: [stage2, dynamic]
+    train: [nav-train, clutter-2, clutter-4, clutter-8, movers-2, movers-4, movers-8]
+    validation: [clutter-2, clutter-4, clutter-8, movers-2, movers-4, movers-8]
+    test_only: [stage2, dynamic, warehouse-2, warehouse-4, warehouse-8]
 # What each shipped policy saw while it was developed (its training record in docs/results).
 # trained: the scenarios it trained on. chosen: scenarios whose evaluations chose anything for it
 # (quick evaluations, a stopping point, a recipe change). Its numbers on either are not held out; for

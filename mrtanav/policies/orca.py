@@ -17,10 +17,21 @@ largest violation (as ORCA's fallback program does). This is "ORCA on an effecti
 sampled trackable velocity set", not NH-ORCA (Alonso-Mora et al.).
 
 It uses **privileged information**: the true positions, headings and velocities of the other
-robots and the arena bounds (the ``s_*`` keys of the navigation environment), where the learned
-methods see only their lidar. Static obstacles other than the arena walls are not modelled (the
-paper's arena has none). With more than ``max_neighbors`` other robots, only the nearest ones
-(by effective-centre distance) add half-planes, as RVO2 does with its ``maxNeighbors``.
+robots, the arena bounds and every obstacle (the ``s_*`` keys of the navigation environment),
+where the learned methods see only their lidar. With more than ``max_neighbors`` other robots,
+only the nearest ones (by effective-centre distance) add half-planes, as RVO2 does with its
+``maxNeighbors``.
+
+Obstacles (``docs/worlds.md``):
+
+* static cylinders and boxes give **obstacle lines**, like the walls: the half-plane that keeps
+  the effective centre ``r_eff`` away from the obstacle's nearest point within
+  ``time_horizon_obst``, s + tau (v . n) >= r_eff, with s the distance to that point and n the unit
+  normal from it. RVO2 builds the velocity obstacle of each polygon edge with its legs; this
+  linearises it at the nearest point, recomputed every control period (a deviation, once more in
+  ``docs/fidelity.md``);
+* moving cylinders are non-cooperative agents: the ORCA half-plane of a disc with the mover's
+  true velocity, with the robot taking all of the avoidance (the mover does not react).
 """
 
 from __future__ import annotations
@@ -115,9 +126,12 @@ class ORCAController:
         return self._grid[device]
 
     def __call__(self, pose: torch.Tensor, vel: torch.Tensor, goal: torch.Tensor, parked: torch.Tensor,
-                 bounds: torch.Tensor) -> torch.Tensor:
+                 bounds: torch.Tensor, circles: torch.Tensor | None = None, boxes: torch.Tensor | None = None
+                 ) -> torch.Tensor:
         """Normalised (v, w) (B, N, 2) from poses (B, N, 3), (v, w) (B, N, 2), goals (B, N, 2),
-        parked (B, N) bool and arena bounds (B, 4) = (xmin, xmax, ymin, ymax)."""
+        parked (B, N) bool, arena bounds (B, 4) = (xmin, xmax, ymin, ymax), and optionally
+        obstacles: ``circles`` (B, M, 5) = (x, y, r, vx, vy) (r = 0: none; a non-zero velocity
+        makes it a mover) and ``boxes`` (B, Mb, 4) = (cx, cy, half_x, half_y)."""
         cfg, D = self.cfg, self.cfg.D
         b, n = pose.shape[:2]
         yaw = pose[..., 2]
@@ -154,6 +168,8 @@ class ORCAController:
         viol = viol.masked_fill(eye, float("-inf"))
         worst = viol.max(2).values if n > 1 else torch.full(cand.shape[:3], float("-inf"), device=pose.device)
         worst = torch.maximum(worst, self._wall_violation(e, cand, bounds))
+        if circles is not None or boxes is not None:
+            worst = torch.maximum(worst, self.obstacle_violation(e, ve, cand, circles, boxes))
         permitted = worst <= 1e-6
         # keep right: while the preferred velocity itself is not permitted, prefer it turned right
         # (breaks the symmetric deadlock of two robots meeting head-on, where both would stop)
@@ -185,6 +201,53 @@ class ORCAController:
         return torch.stack(parts, -1).max(-1).values
 
 
+    def obstacle_violation(self, e: torch.Tensor, ve: torch.Tensor, cand: torch.Tensor,
+                           circles: torch.Tensor | None, boxes: torch.Tensor | None) -> torch.Tensor:
+        """Largest violation (B, N, C) of the obstacles' half-planes for candidate velocities
+        ``cand`` (B, N, C, 2) of the effective centres ``e`` (B, N, 2) moving at ``ve``."""
+        tau, r = self.cfg.time_horizon_obst, self.r_eff
+        worst = torch.full(cand.shape[:3], float("-inf"), device=cand.device, dtype=cand.dtype)
+        lines_d, lines_n = [], []
+        if circles is not None and circles.shape[1] > 0:
+            c = circles.unsqueeze(1)  # (B, 1, M, 5)
+            moving = (c[..., 3:5].abs().sum(-1) > 0) & (c[..., 2] > 0)
+            static = (c[..., 3:5].abs().sum(-1) == 0) & (c[..., 2] > 0)
+            diff = e.unsqueeze(2) - c[..., :2]  # (B, N, M, 2)
+            dist = diff.norm(dim=-1).clamp_min(1e-9)
+            lines_d.append(torch.where(static, dist - c[..., 2], torch.full_like(dist, float("inf"))))
+            lines_n.append(diff / dist.unsqueeze(-1))
+            if moving.any():  # movers: ORCA half-planes, all of the avoidance on the robot
+                u, direction = orca_half_planes(-diff, ve.unsqueeze(2) - c[..., 3:5], r + c[..., 2],
+                                                self.cfg.time_horizon, self.dt)
+                point = ve.unsqueeze(2) + u
+                viol = det(direction.unsqueeze(3), point.unsqueeze(3) - cand.unsqueeze(2))  # (B, N, M, C)
+                worst = torch.maximum(worst, viol.masked_fill(~moving.unsqueeze(-1), float("-inf")).max(2).values)
+        if boxes is not None and boxes.shape[1] > 0:
+            b = boxes.unsqueeze(1)  # (B, 1, Mb, 4)
+            lo, hi = b[..., :2] - b[..., 2:], b[..., :2] + b[..., 2:]
+            p = e.unsqueeze(2)
+            nearest = torch.minimum(torch.maximum(p, lo), hi)
+            diff = p - nearest
+            dist = diff.norm(dim=-1)
+            inside = dist <= 1e-9
+            out = p - b[..., :2]  # inside a box: push out from its centre
+            n = torch.where(inside.unsqueeze(-1), out / out.norm(dim=-1, keepdim=True).clamp_min(1e-9),
+                            diff / dist.clamp_min(1e-9).unsqueeze(-1))
+            real = b[..., 2] > 0
+            lines_d.append(torch.where(real, torch.where(inside, -box_depth(p, lo, hi), dist),
+                                       torch.full_like(dist, float("inf"))))
+            lines_n.append(n)
+        for d, n in zip(lines_d, lines_n):  # obstacle lines: s + tau (v . n) >= r
+            viol = (r - d.unsqueeze(-1)) / tau - (cand.unsqueeze(2) * n.unsqueeze(3)).sum(-1)  # (B, N, M, C)
+            worst = torch.maximum(worst, viol.max(2).values)
+        return worst
+
+
+def box_depth(p: torch.Tensor, lo: torch.Tensor, hi: torch.Tensor) -> torch.Tensor:
+    """How far a point inside a box is from its nearest side (>= 0)."""
+    return torch.minimum(p - lo, hi - p).amin(-1)
+
+
 class AssignmentORCAPolicy:
     """Classical decoupled pipeline: centralised goal assignment + decentralised ORCA.
 
@@ -203,5 +266,8 @@ class AssignmentORCAPolicy:
     @torch.no_grad()
     def act(self, obs: dict[str, torch.Tensor], deterministic: bool = True) -> PolicyOutput:
         bounds = obs["s_bounds"][:, 0]
-        actions = self.controller(obs["s_pose"], obs["s_vel"], obs["s_goal"], obs["s_parked"] > 0.5, bounds)
+        circles = obs["s_circles"][:, 0] if "s_circles" in obs else None
+        boxes = obs["s_boxes"][:, 0] if "s_boxes" in obs else None
+        actions = self.controller(obs["s_pose"], obs["s_vel"], obs["s_goal"], obs["s_parked"] > 0.5, bounds,
+                                  circles, boxes)
         return PolicyOutput(actions=actions)

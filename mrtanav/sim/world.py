@@ -26,7 +26,7 @@ class Simulator:
     def __init__(self, num_envs: int, n_robots: int, robot: RobotConfig, lidar: LidarConfig,
                  geometry: GeometryConfig, device: torch.device | str = "cpu",
                  dtype: torch.dtype = torch.float32, max_circles: int | None = None,
-                 compile: bool | None = None):
+                 compile: bool | None = None, max_boxes: int | None = None):
         self.B, self.N = int(num_envs), int(n_robots)
         self.robot, self.geometry = robot, geometry
         self.device, self.dtype = torch.device(device), dtype
@@ -34,6 +34,13 @@ class Simulator:
         a = geometry.arena
         self.bounds = torch.tensor([a.xmin, a.xmax, a.ymin, a.ymax], device=dev, dtype=dtype)
         self.boxes = torch.tensor(geometry.boxes, device=dev, dtype=dtype).reshape(1, -1, 4)
+        # per-environment boxes (random clutter): (B, Mb, 4), the scenario's first; unused slots are
+        # parked far outside the arena with zero size (no hit, no contact)
+        self.per_env_boxes = bool(max_boxes) and max_boxes > len(geometry.boxes)
+        if self.per_env_boxes:
+            far = torch.tensor([[1e4, 1e4, 0.0, 0.0]], device=dev, dtype=dtype)
+            extra = far.expand(max_boxes - len(geometry.boxes), 4)
+            self.boxes = torch.cat((self.boxes[0], extra)).unsqueeze(0).repeat(B, 1, 1)
         mc = max(len(geometry.circles), max_circles or 0)
         self.circles = torch.zeros(B, mc, 3, device=dev, dtype=dtype)
         self.circle_valid = torch.zeros(B, mc, device=dev, dtype=torch.bool)
@@ -163,12 +170,12 @@ class Simulator:
         circles = torch.cat(parts, dim=2) if parts else None
         cast = self._cast_full if env_idx is None else self.lidar.cast
         if circles is not None and circles.shape[2] >= self.CULL_MIN_CIRCLES:  # many robots / obstacles
-            t = cast(poses, self.bounds, self.boxes, None)
+            t = cast(poses, self.bounds, sel(self.boxes) if self.per_env_boxes else self.boxes, None)
             hits = self._culled_full if env_idx is None else self.lidar.culled_hits
             for bucket in self.lidar.cull_circles(poses, circles):  # far pairs, then near ones
                 t = hits(poses, t, *bucket)
             return t
-        return cast(poses, self.bounds, self.boxes, circles)
+        return cast(poses, self.bounds, sel(self.boxes) if self.per_env_boxes else self.boxes, circles)
 
     def scan(self, generator: torch.Generator | None = None, env_idx: torch.Tensor | None = None
              ) -> torch.Tensor:
@@ -202,9 +209,12 @@ class Simulator:
     SCAN_CHUNK = 184_320  # readings per block of a chunked scan (256 envs x 2 robots x 360 beams)
     STATE = ("poses", "velocity", "circles", "circle_valid", "mover_pos", "mover_vel", "mover_target")
 
+    def _state_names(self) -> tuple[str, ...]:
+        return self.STATE + (("boxes",) if self.per_env_boxes else ())
+
     def state_dict(self) -> dict[str, torch.Tensor]:
         """The dynamic state (copies): robots, per-env circles, movers and the lidar's noise pool."""
-        state = {k: getattr(self, k).clone() for k in self.STATE}
+        state = {k: getattr(self, k).clone() for k in self._state_names()}
         lidar = self.lidar.state_dict()
         state["lidar_pool_age"] = torch.tensor(int(lidar["pool_age"]))
         if lidar["pool"] is not None:
@@ -213,11 +223,11 @@ class Simulator:
 
     def load_state_dict(self, state: dict[str, torch.Tensor]) -> None:
         """Restore a :meth:`state_dict` of a simulator of the same size; mismatches raise ValueError."""
-        check_tensors("sim", {k: getattr(self, k) for k in self.STATE},
+        check_tensors("sim", {k: getattr(self, k) for k in self._state_names()},
                       {k: v for k, v in state.items() if not k.startswith("lidar_")})
         if "lidar_pool_age" not in state:
             raise ValueError("simulator state 'lidar_pool_age' is missing")
-        for k in self.STATE:
+        for k in self._state_names():
             setattr(self, k, state[k].to(self.device).clone())
         pool = state.get("lidar_pool")
         self.lidar.load_state_dict({"pool": None if pool is None else pool.to(self.device).clone(),
@@ -234,6 +244,13 @@ class Simulator:
             self.mover_vel = torch.where(m3, self._mover_v0.expand_as(self.mover_vel), self.mover_vel)
             self.mover_target = torch.where(mask.view(-1, 1), torch.ones_like(self.mover_target)
                                             % self.mover_nwp, self.mover_target)
+
+    def set_boxes(self, mask: torch.Tensor, boxes: torch.Tensor) -> None:
+        """Replace the random boxes (after the scenario's own) of environments ``mask`` (B,) by
+        ``boxes`` (B, Mr, 4) (cx, cy, half_x, half_y); needs ``max_boxes`` at construction."""
+        k = len(self.geometry.boxes)
+        new = torch.cat((self.boxes[:, :k], boxes.to(self.dtype)), 1)
+        self.boxes = torch.where(mask.view(-1, 1, 1), new, self.boxes)
 
     def set_circles(self, mask: torch.Tensor, circles: torch.Tensor, valid: torch.Tensor) -> None:
         """Replace the static circles of environments ``mask`` (B,) by ``circles`` (B, Mc, 3)."""

@@ -112,6 +112,9 @@ class NavigationTask(Task):
         self._bounds = torch.tensor([a.xmin, a.xmax, a.ymin, a.ymax], device=device)
         self._scale = torch.tensor([scenario.robot.v_scale, scenario.robot.w_scale], device=device)
         self.assigned = torch.arange(self.N, device=device).expand(num_envs, self.N).clone()
+        g, o = scenario.geometry, scenario.obstacles
+        self.n_circles = len(g.circles) + o.count + len(g.movers)  # s_circles: static ones, then the movers
+        self.n_boxes = len(g.boxes) + o.boxes
         self.d_prev = torch.zeros(num_envs, self.N, device=device)
 
     def spaces(self) -> tuple[spaces.Dict, spaces.Space]:
@@ -124,7 +127,10 @@ class NavigationTask(Task):
             "o_v": spaces.Box(-big, big, (2,), np.float32),
             "s_pose": spaces.Box(-big, big, (3,), np.float32), "s_goal": spaces.Box(-big, big, (2,), np.float32),
             "s_vel": spaces.Box(-big, big, (2,), np.float32), "s_parked": spaces.Box(0, 1, (), np.float32),
-            "s_bounds": spaces.Box(-big, big, (4,), np.float32)})
+            "s_bounds": spaces.Box(-big, big, (4,), np.float32),
+            # worlds with obstacles only: circles (x, y, r, vx, vy; r = 0: none) and boxes (cx, cy, hx, hy)
+            **({"s_circles": spaces.Box(-big, big, (self.n_circles, 5), np.float32)} if self.n_circles else {}),
+            **({"s_boxes": spaces.Box(-big, big, (self.n_boxes, 4), np.float32)} if self.n_boxes else {})})
         return obs, spaces.Box(-1.0, 1.0, (2,), np.float32)
 
     def stacks(self) -> dict[str, StackSpec]:
@@ -169,9 +175,18 @@ class NavigationTask(Task):
         o_g = torch.stack((dist.gather(-1, pick).squeeze(-1), heading.gather(-1, pick).squeeze(-1)), -1)
         o_v = env.prev_action * self._scale
         goal_xy = torch.gather(goals, 1, pick.expand(-1, -1, 2))
-        return {"o_z": env.stacks["lidar"] - LIDAR_CENTRE, "o_g": o_g, "o_v": o_v, "s_pose": poses.clone(),
-                "s_goal": goal_xy, "s_vel": o_v.clone(), "s_parked": (env.parked_goal >= 0).float(),
-                "s_bounds": self._bounds.expand(b, n, 4).clone()}
+        out = {"o_z": env.stacks["lidar"] - LIDAR_CENTRE, "o_g": o_g, "o_v": o_v, "s_pose": poses.clone(),
+               "s_goal": goal_xy, "s_vel": o_v.clone(), "s_parked": (env.parked_goal >= 0).float(),
+               "s_bounds": self._bounds.expand(b, n, 4).clone()}
+        sim = env.sim
+        if self.n_circles:  # privileged: every obstacle, for the classical controllers (ORCA)
+            still = torch.zeros_like(sim.circles[..., :2])
+            static = torch.cat((sim.circles * sim.circle_valid.unsqueeze(-1), still), -1)
+            movers = torch.cat((sim.mover_pos, sim.mover_radius.expand(b, -1).unsqueeze(-1), sim.mover_vel), -1)
+            out["s_circles"] = torch.cat((static, movers), 1).unsqueeze(1).expand(b, n, -1, 5).clone()
+        if self.n_boxes:
+            out["s_boxes"] = sim.boxes.expand(b, -1, 4).unsqueeze(1).expand(b, n, -1, 4).clone()
+        return out
 
     def step_info(self, env: BatchedEnv) -> dict[str, torch.Tensor]:
         return {"assigned": self.assigned.clone()}

@@ -1,0 +1,64 @@
+"""ORCA with obstacles, by hand: the obstacle line of a cylinder and of a box, a mover as a
+non-cooperative agent, and the baseline in the complex worlds."""
+
+import pytest
+import torch
+
+from mrtanav.policies.orca import ORCAConfig, ORCAController
+
+CFG = ORCAConfig()
+R_EFF = CFG.radius + CFG.D + CFG.margin  # 0.29 m
+TAU = CFG.time_horizon_obst  # 0.6 s
+
+
+def _ctrl():
+    return ORCAController(CFG, 0.26, 1.82, 0.26, 1.8, 0.2)
+
+
+def _viol(e, cand, circles=None, boxes=None, ve=None):
+    e = torch.tensor([[e]], dtype=torch.float32)
+    cand = torch.tensor([[cand]], dtype=torch.float32)
+    ve = torch.zeros_like(e) if ve is None else torch.tensor([[ve]], dtype=torch.float32)
+    c = None if circles is None else torch.tensor([circles], dtype=torch.float32)
+    b = None if boxes is None else torch.tensor([boxes], dtype=torch.float32)
+    return _ctrl().obstacle_violation(e, ve, cand, c, b)[0, 0]
+
+
+def test_obstacle_line_of_a_cylinder_by_hand():
+    # E at the origin, a cylinder r 0.2 at (0.5, 0): surface 0.3 m away, normal (-1, 0). Permitted:
+    # 0.3 + 0.6 (v . n) >= 0.29, i.e. v_x <= 0.01 / 0.6; violation = (0.29 - 0.3) / 0.6 + v_x
+    v = _viol([0.0, 0.0], [[0.1, 0.0], [0.0, 0.1], [-0.1, 0.0]], circles=[[0.5, 0.0, 0.2, 0.0, 0.0]])
+    assert torch.allclose(v, torch.tensor([0.1 - 0.01 / 0.6, -0.01 / 0.6, -0.1 - 0.01 / 0.6]), atol=1e-6)
+
+
+def test_obstacle_line_of_a_box_by_hand():
+    # a box x in [0.4, 0.6], y in [-1, 1]: nearest point (0.4, 0.2) from E = (0, 0.2), normal (-1, 0)
+    v = _viol([0.0, 0.2], [[0.2, 0.0], [0.2, 0.5]], boxes=[[0.5, 0.0, 0.1, 1.0]])
+    expect = (R_EFF - 0.4) / TAU + 0.2  # sliding along the wall (v_y) costs nothing
+    assert torch.allclose(v, torch.tensor([expect, expect]), atol=1e-6)
+    # past the box's corner (0.4, 1.0): the nearest point is the corner, the normal points at E
+    v = _viol([0.1, 1.4], [[0.3, -0.4]], boxes=[[0.5, 0.0, 0.1, 1.0]])
+    n = torch.tensor([-0.3, 0.4]) / 0.5
+    assert v.item() == pytest.approx((R_EFF - 0.5) / TAU - float(torch.tensor([0.3, -0.4]) @ n), abs=1e-6)
+
+
+def test_empty_slots_constrain_nothing():
+    v = _viol([0.0, 0.0], [[0.26, 0.0]], circles=[[0.3, 0.0, 0.0, 0.0, 0.0]], boxes=[[1e4, 1e4, 0.0, 0.0]])
+    assert v.item() == float("-inf")
+
+
+def test_a_mover_is_avoided_alone():
+    # a mover 0.6 m ahead coming at 0.2 m/s: driving at it violates its half-plane, turning away does not
+    v = _viol([0.0, 0.0], [[0.2, 0.0], [0.0, 0.2], [0.0, -0.2]], circles=[[0.6, 0.0, 0.12, -0.2, 0.0]])
+    assert v[0] > 0 and min(v[1], v[2]) < v[0]
+
+
+def test_orca_does_not_enter_an_obstacle():
+    ctrl = _ctrl()
+    pose = torch.tensor([[[0.0, 0.0, 0.0]]])
+    goal = torch.tensor([[[2.0, 0.0]]])
+    bounds = torch.tensor([[-3.0, 3.0, -3.0, 3.0]])
+    circles = torch.tensor([[[0.55, 0.0, 0.2, 0.0, 0.0]]])  # straight ahead, 0.35 - D from E's surface
+    out = ctrl(pose, torch.zeros(1, 1, 2), goal, torch.zeros(1, 1, dtype=torch.bool), bounds, circles, None)
+    free = ctrl(pose, torch.zeros(1, 1, 2), goal, torch.zeros(1, 1, dtype=torch.bool), bounds)
+    assert free[0, 0, 0] > 0.9 and out[0, 0, 0] * 0.26 <= 0.06 / TAU + 1e-3  # only what the line permits
