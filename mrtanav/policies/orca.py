@@ -43,6 +43,8 @@ import torch
 
 from mrtanav.env.task import TaskSpec
 from mrtanav.policies.base import PolicyOutput
+from mrtanav.policies.planner import WavefrontPlanner
+from mrtanav.sim.config import ArenaConfig
 from mrtanav.utils.config import spec
 
 
@@ -63,6 +65,11 @@ class ORCAConfig:
     keep_right: float = spec(0.35, range=(0.0, 1.5), doc="rad: v_pref turned right while not permitted")
     max_neighbors: int = spec(10, range=(1, 1024), doc="nearest other robots that constrain a robot (RVO2's "
                                                        "maxNeighbors; all of them while N - 1 <= this)")
+    planner: bool = spec(True, doc="with static obstacles: the preferred velocity follows the shortest grid path "
+                                   "to the goal (mrtanav.policies.planner), not the straight line")
+    planner_margin: float = spec(0.35, range=(0.0, 1.0),
+                                 doc="m: the planner's clearance from every surface (above the effective radius "
+                                     "R + D + margin, so that its path is one ORCA permits)")
 
 
 def det(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
@@ -115,6 +122,7 @@ class ORCAController:
         self.v_scale, self.w_scale = v_scale, w_scale
         self.r_eff = cfg.radius + cfg.D + cfg.margin
         self._grid: dict[torch.device, torch.Tensor] = {}
+        self._planner: WavefrontPlanner | None = None
 
     def grid(self, device: torch.device) -> torch.Tensor:
         """Candidate commands (C, 2) in physical units (v [m/s], w [rad/s])."""
@@ -145,6 +153,14 @@ class ORCAController:
         dist = to_goal.norm(dim=-1, keepdim=True).clamp_min(1e-9)
         ramp = (dist / cfg.slow_radius).clamp(max=1.0) if cfg.slow_radius > 0 else torch.ones_like(dist)
         v_pref = to_goal / dist * self.v_max * ramp
+        static = None if circles is None else circles[..., :3] * (circles[..., 3:5].abs().sum(-1, keepdim=True) == 0)
+        if cfg.planner and ((static is not None and (static[..., 2] > 0).any()) or
+                            (boxes is not None and (boxes[..., 2] > 0).any())):
+            if self._planner is None:
+                x0, x1, y0, y1 = (float(v) for v in bounds[0])
+                self._planner = WavefrontPlanner(ArenaConfig(xmin=x0, xmax=x1, ymin=y0, ymax=y1), cfg.planner_margin)
+            v_pref = self._planner.directions(e, goal, static, boxes) * self.v_max * ramp
+            to_goal = v_pref  # the heading tie-break below turns toward the planned path
         # half-planes from every other robot (B, i, j), or from the max_neighbors nearest ones
         if n - 1 > cfg.max_neighbors:
             d = (e.unsqueeze(1) - e.unsqueeze(2)).norm(dim=-1)

@@ -62,3 +62,24 @@ def test_orca_does_not_enter_an_obstacle():
     out = ctrl(pose, torch.zeros(1, 1, 2), goal, torch.zeros(1, 1, dtype=torch.bool), bounds, circles, None)
     free = ctrl(pose, torch.zeros(1, 1, 2), goal, torch.zeros(1, 1, dtype=torch.bool), bounds)
     assert free[0, 0, 0] > 0.9 and out[0, 0, 0] * 0.26 <= 0.06 / TAU + 1e-3  # only what the line permits
+
+
+def test_wavefront_distances_by_hand_and_the_detour_around_a_wall():
+    from mrtanav.policies.planner import WavefrontPlanner, distance_fields
+    from mrtanav.sim.config import ArenaConfig
+
+    free = torch.ones(1, 3, 4, dtype=torch.bool)
+    free[0, 1, 1] = False  # one blocked cell
+    d = distance_fields(free, torch.tensor([[0, 0]]))[0]
+    s2 = 2 ** 0.5
+    assert d[0].tolist() == [0.0, 1.0, 2.0, 3.0]
+    assert d[1, 1] == float("inf") and d[1, 0] == 1.0 and d[2, 2].item() == pytest.approx(1 + 2 * s2 - s2 + 1)
+    # a wall from y = -1.85 to 1.0 at x = 0 between a robot at (-1, -1) and its goal at (1, -1):
+    # the shortest path goes up and over the wall's end, so the robot is sent up, not straight right
+    plan = WavefrontPlanner(ArenaConfig(), margin=0.3)
+    wall = torch.tensor([[[0.0, -0.425, 0.05, 1.425]]])
+    dirs = plan.directions(torch.tensor([[[-1.0, -1.0]]]), torch.tensor([[[1.0, -1.0]]]), None, wall)
+    assert dirs[0, 0, 1] > 0.7  # mostly +y
+    open_dirs = WavefrontPlanner(ArenaConfig(), margin=0.3).directions(
+        torch.tensor([[[-1.0, -1.0]]]), torch.tensor([[[1.0, -1.0]]]), None, torch.zeros(1, 0, 4))
+    assert open_dirs[0, 0, 0] > 0.9  # no wall: toward the goal (to the centre of the next cell)

@@ -1,0 +1,119 @@
+"""A grid path planner for the classical baselines' preferred velocity, in worlds with obstacles.
+
+ORCA steers toward a preferred velocity; straight at the goal, it waits forever behind a box that
+stands between robot and goal. As a ROS navigation stack pairs a global planner with its local
+controller, :class:`WavefrontPlanner` gives each robot the direction of the shortest grid path to
+its goal. For every (environment, robot) it computes a distance field over the free cells of the
+layout (``mrtanav.env.reachability``, 5 cm cells, a margin of ``margin`` m from every surface): a
+wavefront from the goal cell, relaxed over the 8 neighbours of each cell (cost 1 or sqrt 2 cells)
+until nothing changes, batched over all fields. The preferred direction at a robot is toward the
+lowest of its 8 neighbouring cells. Fields are recomputed only for the robots whose goal or
+obstacles changed since the last call (a new episode).
+"""
+
+from __future__ import annotations
+
+import math
+
+import torch
+
+from mrtanav.env.reachability import RES, free_cells
+from mrtanav.sim.config import ArenaConfig
+
+_SHIFTS = [(dy, dx) for dy in (-1, 0, 1) for dx in (-1, 0, 1) if (dy, dx) != (0, 0)]
+
+
+def _shift(t: torch.Tensor, dy: int, dx: int, fill: float) -> torch.Tensor:
+    """t (E, H, W) moved so that out[y, x] = t[y + dy, x + dx] (``fill`` outside)."""
+    out = torch.full_like(t, fill)
+    h, w = t.shape[1:]
+    ys, yd = (slice(dy, h), slice(0, h - dy)) if dy >= 0 else (slice(0, h + dy), slice(-dy, h))
+    xs, xd = (slice(dx, w), slice(0, w - dx)) if dx >= 0 else (slice(0, w + dx), slice(-dx, w))
+    out[:, yd, xd] = t[:, ys, xs]
+    return out
+
+
+def distance_fields(free: torch.Tensor, goal_rc: torch.Tensor) -> torch.Tensor:
+    """(E, H, W) path lengths in cells to each field's goal cell ``goal_rc`` (E, 2) over ``free``
+    (E, H, W) cells (8-connected; inf where unreachable; the goal cell counts as free)."""
+    e = free.shape[0]
+    inf = float("inf")
+    dist = torch.full(free.shape, inf, device=free.device)
+    rows = torch.arange(e, device=free.device)
+    dist[rows, goal_rc[:, 0], goal_rc[:, 1]] = 0.0
+    passable = free.clone()
+    passable[rows, goal_rc[:, 0], goal_rc[:, 1]] = True
+    for _ in range(free.shape[1] * free.shape[2]):
+        best = dist
+        for dy, dx in _SHIFTS:
+            best = torch.minimum(best, _shift(dist, dy, dx, inf) + (math.sqrt(2) if dy and dx else 1.0))
+        best = torch.where(passable, best, torch.full_like(best, inf))
+        if torch.equal(best, dist):
+            break
+        dist = best
+    return dist
+
+
+class WavefrontPlanner:
+    """Preferred directions (B, N, 2) toward each robot's goal along the shortest grid path."""
+
+    def __init__(self, arena: ArenaConfig, margin: float):
+        self.arena, self.margin = arena, margin
+        self._key: tuple[torch.Tensor, torch.Tensor | None, torch.Tensor | None] | None = None
+        self._fields: torch.Tensor | None = None  # (B, N, H, W)
+
+    def _cells(self, xy: torch.Tensor, h: int, w: int) -> tuple[torch.Tensor, torch.Tensor]:
+        a = self.arena
+        col = ((xy[..., 0] - a.xmin) / (a.xmax - a.xmin) * w).long().clamp(0, w - 1)
+        row = ((xy[..., 1] - a.ymin) / (a.ymax - a.ymin) * h).long().clamp(0, h - 1)
+        return row, col
+
+    def _update(self, goal: torch.Tensor, circles: torch.Tensor | None, boxes: torch.Tensor | None) -> None:
+        b, n = goal.shape[:2]
+        stale = torch.ones(b, dtype=torch.bool, device=goal.device)
+        if self._key is not None and self._fields is not None and self._fields.shape[:2] == (b, n):
+            g0, c0, b0 = self._key
+            stale = (g0 != goal).flatten(1).any(1)
+            for new, old in ((circles, c0), (boxes, b0)):
+                if new is not None and old is not None and new.shape == old.shape:
+                    stale |= (new != old).flatten(1).any(1)
+        if not stale.any():
+            return
+        idx = stale.nonzero().squeeze(-1)
+        c = None if circles is None else circles[idx][..., :3]
+        bx = None if boxes is None else boxes[idx]
+        free = free_cells(self.arena, self.margin, bx, c, goal.device, idx.numel())  # (E, H, W)
+        h, w = free.shape[1:]
+        row, col = self._cells(goal[idx], h, w)  # (E, N)
+        fields = distance_fields(free.repeat_interleave(n, 0), torch.stack((row, col), -1).reshape(-1, 2))
+        if self._fields is None or self._fields.shape[:2] != (b, n):
+            self._fields = torch.full((b, n, h, w), float("inf"), device=goal.device)
+        self._fields[idx] = fields.view(idx.numel(), n, h, w)
+        self._key = (goal.clone(), None if circles is None else circles.clone(),
+                     None if boxes is None else boxes.clone())
+
+    def directions(self, xy: torch.Tensor, goal: torch.Tensor, circles: torch.Tensor | None,
+                   boxes: torch.Tensor | None) -> torch.Tensor:
+        """Unit directions (B, N, 2) from positions ``xy`` (B, N, 2) toward the lowest neighbouring
+        cell of each robot's field; straight at the goal where the field has no finite neighbour."""
+        self._update(goal, circles, boxes)
+        f = self._fields
+        b, n, h, w = f.shape
+        row, col = self._cells(xy, h, w)
+        best = torch.full((b, n), float("inf"), device=xy.device)
+        step = torch.zeros(b, n, 2, device=xy.device)
+        bi = torch.arange(b, device=xy.device).view(b, 1)
+        ni = torch.arange(n, device=xy.device).view(1, n)
+        for dy, dx in _SHIFTS:  # the 8 neighbours of the robot's cell
+            r, c = (row + dy).clamp(0, h - 1), (col + dx).clamp(0, w - 1)
+            v = f[bi, ni, r, c]
+            better = v < best
+            best = torch.where(better, v, best)
+            a = self.arena
+            centre = torch.stack((a.xmin + (c + 0.5) * (a.xmax - a.xmin) / w,
+                                  a.ymin + (r + 0.5) * (a.ymax - a.ymin) / h), -1)
+            step = torch.where(better.unsqueeze(-1), centre - xy, step)
+        straight = goal - xy
+        use = torch.isfinite(best) & (straight.norm(dim=-1) > 3 * RES)
+        d = torch.where(use.unsqueeze(-1), step, straight)
+        return d / d.norm(dim=-1, keepdim=True).clamp_min(1e-9)
