@@ -31,7 +31,9 @@ Obstacles (``docs/worlds.md``):
   linearises it at the nearest point, recomputed every control period (a deviation, once more in
   ``docs/fidelity.md``);
 * moving cylinders are non-cooperative agents: the ORCA half-plane of a disc with the mover's
-  true velocity, with the robot taking all of the avoidance (the mover does not react).
+  true velocity, with the robot taking all of the avoidance (the mover does not react);
+* with static obstacles, the preferred velocity follows the shortest grid path to the goal
+  (:class:`~mrtanav.policies.planner.WavefrontPlanner`) instead of the straight line.
 """
 
 from __future__ import annotations
