@@ -4,7 +4,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 PIP := $(VENV)/bin/pip
 
-.PHONY: venv demo test lint bench comparison results scale seeds clean
+.PHONY: venv demo test lint bench comparison results scale worlds seeds clean
 
 $(VENV)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -76,6 +76,21 @@ SCALE_OUT := $(if $(REFRESH),docs/results/scale,runs/scale-$(STAMP))
 scale: venv
 	$(VENV)/bin/mrtanav compare --methods $(SCALE_METHODS) --scenario $(SCALE_ROWS) --sim-hours 2 --seeds 0 1 2 \
 		--out $(SCALE_OUT) $(if $(RESUME),--resume,$(if $(REFRESH),--overwrite,))
+
+# docs/results/worlds: every method on every complex world, plain and -realistic, 2 simulated h x 3 seeds (many hours
+# on 2 cores; RESUME=1 keeps the finished worlds), then the sensitivity figure (latency, lidar noise) on clutter-4
+WORLD_METHODS := any-n pretrained hungarian-orca long-hungarian fan-hungarian
+WORLDS := clutter-2 clutter-4 clutter-8 movers-2 movers-4 movers-8 warehouse-2 warehouse-4 warehouse-8 stage2 dynamic
+empty :=
+space := $(empty) $(empty)
+comma := ,
+WORLD_ROWS := $(subst $(space),$(comma),$(strip $(foreach w,$(WORLDS),$(w) $(w)-realistic)))
+WORLDS_OUT := $(if $(REFRESH),docs/results/worlds,runs/worlds-$(STAMP))
+worlds: venv
+	$(VENV)/bin/mrtanav compare --methods $(WORLD_METHODS) --scenario $(WORLD_ROWS) --sim-hours 2 --seeds 0 1 2 \
+		--out $(WORLDS_OUT) $(if $(RESUME),--resume,$(if $(REFRESH),--overwrite,))
+	$(PY) tools/sensitivity.py --world clutter-4 --policies any-n hungarian-orca --sim-hours 0.5 --seeds 0 \
+		--out $(WORLDS_OUT)
 
 # the pretrained recipe from scratch with 5 training seeds on a local Ray instance (hours on 2 cores; resumable with
 # RESUME=1), then its across-seed report into docs/results/seeds (docs/sweeps.md); REPORT_ONLY=1 re-renders the report
