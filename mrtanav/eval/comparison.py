@@ -15,6 +15,7 @@ seeds) are kept in ``summary.json``. Written into ``out``:
 
 from __future__ import annotations
 
+import json
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -26,7 +27,7 @@ import torch
 from mrtanav.env.config import ScenarioConfig, load_scenario
 from mrtanav.env.episode import COLLISION
 from mrtanav.eval import plots
-from mrtanav.eval.log import EpisodeLog, concat_logs
+from mrtanav.eval.log import EpisodeLog, concat_logs, load_log, save_log
 from mrtanav.eval.metrics import METRICS, compute_metrics
 from mrtanav.eval.protocol import run_protocol
 from mrtanav.eval.run import markdown_table, summarize
@@ -39,9 +40,11 @@ def run_comparison(methods: list[str], scenario: str = "paper-test", sim_hours: 
                    seeds: tuple[int, ...] = (0, 1, 2), out: str | Path | None = None, num_envs: int = 32,
                    device: str | torch.device = "cpu", with_paper: bool = True,
                    log: Callable[[str], None] = print, baselines: BaselineConfig | None = None,
-                   rows_out: list[dict] | None = None) -> str:
+                   rows_out: list[dict] | None = None, resume: bool = False) -> str:
     """Evaluate ``methods`` (``--policy`` names or files) over ``seeds``; returns the markdown table
-    (and appends the pooled row of every method to ``rows_out`` when given)."""
+    (and appends the pooled row of every method to ``rows_out`` when given). With ``resume``, an
+    evaluation (method, seed) that a stopped run in ``out`` finished with the same settings is
+    read back from ``out/runs`` (its results and its exact episode log) instead of run again."""
     if not methods:
         raise ValueError("give at least one method")
     if not seeds:
@@ -49,7 +52,7 @@ def run_comparison(methods: list[str], scenario: str = "paper-test", sim_hours: 
     scen = load_scenario(scenario)
     out_dir = Path(out) if out is not None else None
     pooled, logs, per_seed = evaluate_methods(methods, scen, sim_hours, seeds, num_envs, device, log, baselines,
-                                              out_dir)
+                                              out_dir, resume)
     if rows_out is not None:
         rows_out.extend(pooled)
     table = markdown_table(pooled, with_paper=with_paper)
@@ -79,20 +82,21 @@ def run_comparison(methods: list[str], scenario: str = "paper-test", sim_hours: 
 
 def evaluate_methods(methods: list[str], scen: ScenarioConfig, sim_hours: float, seeds: tuple[int, ...],
                      num_envs: int, device: str | torch.device, log: Callable[[str], None],
-                     baselines: BaselineConfig | None, out_dir: Path | None
+                     baselines: BaselineConfig | None, out_dir: Path | None, resume: bool = False
                      ) -> tuple[list[dict], dict[str, EpisodeLog], dict[str, list[dict]]]:
     """Every method on ``scen`` for every seed: the pooled result row per method (metrics with
     CIs and the spread over seeds), the pooled episode logs and the per-seed results (written to
-    ``out_dir/runs`` as they finish)."""
+    ``out_dir/runs`` as they finish, with each episode log: ``resume`` reads them back)."""
     for spec in methods:
         make_policy(spec, scen, seed=0, device=device, baselines=baselines)  # refuse unknown names first
     with phase(f"compare on {scen.name}", total=len(methods) * len(seeds), unit="run") as bar:
-        return _evaluate_all(methods, scen, sim_hours, seeds, num_envs, device, bar, log, baselines, out_dir)
+        return _evaluate_all(methods, scen, sim_hours, seeds, num_envs, device, bar, log, baselines, out_dir,
+                             resume)
 
 
 def _evaluate_all(methods: list[str], scen: ScenarioConfig, sim_hours: float, seeds: tuple[int, ...],
                   num_envs: int, device: str | torch.device, bar: Any, log: Callable[[str], None],
-                  baselines: BaselineConfig | None, out_dir: Path | None
+                  baselines: BaselineConfig | None, out_dir: Path | None, resume: bool = False
                   ) -> tuple[list[dict], dict[str, EpisodeLog], dict[str, list[dict]]]:
     pooled: list[dict] = []
     logs: dict[str, EpisodeLog] = {}
@@ -101,6 +105,13 @@ def _evaluate_all(methods: list[str], scen: ScenarioConfig, sim_hours: float, se
     for spec in methods:
         runs, seed_logs = [], []
         for seed in seeds:
+            done = _finished_run(out_dir, spec, seed, sim_hours, num_envs, scen.name) if resume else None
+            if done is not None:
+                runs.append(done[0])
+                seed_logs.append(done[1])
+                bar.update()
+                say(f"{spec} seed {seed}: finished earlier, read back from {out_dir / 'runs'}")
+                continue
             policy, about = make_policy(spec, scen, seed=seed, device=device, baselines=baselines)
             n_in = policy.n_goals_input or scen.G
             t0 = time.perf_counter()
@@ -118,7 +129,9 @@ def _evaluate_all(methods: list[str], scen: ScenarioConfig, sim_hours: float, se
                 f"collisions {r['collision_pct']:.2f}% ({time.perf_counter() - t0:.0f} s)")
             if out_dir is not None:
                 (out_dir / "runs").mkdir(parents=True, exist_ok=True)
-                write_json(out_dir / "runs" / f"{_safe(spec)}-seed{seed}.json", r)
+                save_log(res.log, out_dir / "runs" / f"{_safe(spec)}-seed{seed}.log.npz")  # before its record
+                write_json(out_dir / "runs" / f"{_safe(spec)}-seed{seed}.json",
+                           {**r, "budget_sim_hours": sim_hours})
         pool = concat_logs(seed_logs)
         metrics = compute_metrics(pool, scen.robot.v_max, runs[0]["n_goals_input"], seed=0,
                                   goal_radius=scen.task.goal_radius)
@@ -129,6 +142,25 @@ def _evaluate_all(methods: list[str], scen: ScenarioConfig, sim_hours: float, se
         logs[spec] = pool
         per_seed[spec] = runs
     return pooled, logs, per_seed
+
+
+def _finished_run(out_dir: Path | None, spec: str, seed: int, sim_hours: float, num_envs: int, scenario: str
+                  ) -> tuple[dict, EpisodeLog] | None:
+    """The results and episode log of (spec, seed) that a stopped comparison in ``out_dir``
+    finished with these settings, else None."""
+    if out_dir is None:
+        return None
+    base = out_dir / "runs" / f"{_safe(spec)}-seed{seed}"
+    try:
+        r = json.loads(Path(f"{base}.json").read_text(encoding="utf-8"))
+        if (r.get("seed"), r.get("num_envs"), r.get("budget_sim_hours"), r.get("scenario")) != \
+                (seed, num_envs, sim_hours, scenario):
+            return None
+        lg = load_log(Path(f"{base}.log.npz"))
+    except (OSError, ValueError, KeyError):
+        return None
+    r.pop("budget_sim_hours", None)
+    return r, lg
 
 
 def _safe(spec: str) -> str:

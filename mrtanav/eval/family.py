@@ -80,7 +80,8 @@ def run_family(methods: list[str], family: str, sim_hours: float = 2.0, seeds: t
 
     With ``resume``, a scenario whose folder in ``out`` already holds a finished comparison of the
     same methods, seeds, hours and envs (its ``summary.json``) is read back instead of run again,
-    so a long family run that was stopped continues with the scenarios it had not finished."""
+    so a long family run that was stopped continues with the scenarios it had not finished; in the
+    scenario that was running, every (method, seed) evaluation it had finished is read back too."""
     scenarios = family_scenarios(family)
     plan = {s: [m for m in methods if _fits(m, s, device, baselines) is None] for s in scenarios}
     skipped = {s: {m: _fits(m, s, device, baselines) for m in methods if m not in plan[s]} for s in scenarios}
@@ -97,7 +98,7 @@ def run_family(methods: list[str], family: str, sim_hours: float = 2.0, seeds: t
             continue
         log(f"== {scen}: {', '.join(plan[scen])}")
         run_comparison(plan[scen], scen, sim_hours, seeds, sub, num_envs=num_envs, device=device,
-                       with_paper=scen == "paper-test", log=log, baselines=baselines, rows_out=rows)
+                       with_paper=scen == "paper-test", log=log, baselines=baselines, rows_out=rows, resume=resume)
     for r in rows:
         r["N"] = load_scenario(r["scenario"]).n_robots
         ref = next((x for x in rows if x["scenario"] == r["scenario"] and x["method"] == reference), None)

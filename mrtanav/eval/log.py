@@ -21,7 +21,7 @@ from mrtanav.env.config import ScenarioConfig
 from mrtanav.env.episode import OUTCOME_NAMES
 from mrtanav.env.rules import CATEGORY_NAMES
 from mrtanav.utils.config import to_dict
-from mrtanav.utils.files import atomic_path, atomic_write, write_json
+from mrtanav.utils.files import atomic_path, atomic_write, json_safe, write_json
 
 PAPER_TERMS = ("r_d", "r_col", "r_o", "r_t")
 
@@ -199,3 +199,31 @@ def concat_logs(logs: list[EpisodeLog]) -> EpisodeLog:
                       paths=[p for lg in logs for p in lg.paths], terms=[t for lg in logs for t in lg.terms],
                       reward_terms=first.reward_terms, world=first.world, obstacles=obstacles,
                       obstacle_boxes=boxes)
+
+
+def save_log(log: EpisodeLog, path: str | Path) -> None:
+    """Every field of ``log`` in one ``.npz`` (arrays only: read back without unpickling), exactly,
+    e.g. so that a stopped comparison keeps the evaluations it finished (:func:`load_log`)."""
+    arrays = {f.name: getattr(log, f.name) for f in fields(EpisodeLog)
+              if isinstance(getattr(log, f.name), np.ndarray)}
+    lengths = np.array([len(t) for t in log.terms], dtype=np.int64)
+    meta = {"n_robots": log.n_robots, "dt": log.dt, "reward_terms": list(log.reward_terms), "world": log.world}
+    with atomic_path(path, suffix=".npz") as tmp:
+        np.savez_compressed(
+            tmp, **arrays, term_lengths=lengths, meta=np.frombuffer(json.dumps(json_safe(meta)).encode(), np.uint8),
+            all_paths=np.concatenate(log.paths) if log.paths else np.zeros((0, log.n_robots, 3)),
+            all_terms=np.concatenate(log.terms) if log.terms else np.zeros((0, log.n_robots, len(log.reward_terms))))
+
+
+def load_log(path: str | Path) -> EpisodeLog:
+    """The :class:`EpisodeLog` :func:`save_log` wrote (``allow_pickle`` stays off)."""
+    with np.load(path, allow_pickle=False) as z:
+        meta = json.loads(bytes(z["meta"]).decode())
+        lengths = z["term_lengths"]
+        cut = np.cumsum(lengths)[:-1]
+        path_cut = np.cumsum(lengths + 1)[:-1]
+        terms = list(np.split(z["all_terms"], cut)) if len(lengths) else []
+        paths = list(np.split(z["all_paths"], path_cut)) if len(lengths) else []
+        arrays = {f.name: z[f.name] for f in fields(EpisodeLog) if f.name in z.files}
+    return EpisodeLog(n_robots=int(meta["n_robots"]), dt=float(meta["dt"]), **arrays, paths=paths, terms=terms,
+                      reward_terms=tuple(meta["reward_terms"]), world=meta["world"])
