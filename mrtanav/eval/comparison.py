@@ -160,6 +160,9 @@ def _finished_run(out_dir: Path | None, spec: str, seed: int, sim_hours: float, 
     except (OSError, ValueError, KeyError):
         return None
     r.pop("budget_sim_hours", None)
+    for k in METRICS:  # JSON has no NaN: an undefined metric was written as null
+        if k in r and r[k] is None:
+            r[k] = float("nan")
     return r, lg
 
 
