@@ -77,21 +77,43 @@ def _verdict(ok: bool) -> str:
     return "met" if ok else "**missed**"
 
 
+def _scale_rows() -> tuple[dict, dict | None]:
+    """(scenario, method) -> pooled row, from family.json, or (while ``make scale`` is still running)
+    from each finished scenario's summary.json; and the settings those rows share."""
+    if FAMILY.is_file():
+        fam = json.loads(FAMILY.read_text(encoding="utf-8"))
+        return {(r["scenario"], r["method"]): r for r in fam["rows"]}, fam
+    rows, settings = {}, None
+    for scen in TARGETS:
+        path = FAMILY.parent / scen / "summary.json"
+        if not path.is_file():
+            continue
+        s = json.loads(path.read_text(encoding="utf-8"))
+        ref = next((r for r in s["methods"] if r["method"] == "hungarian-orca"), None)
+        for r in s["methods"]:
+            ratio = r["makespan_s"] / ref["makespan_s"] if ref and ref["makespan_s"] > 0 else math.nan
+            rows[(scen, r["method"])] = {**r, "makespan_vs_hungarian-orca": ratio}
+        settings = settings or {"sim_hours_per_seed": s["sim_hours_per_seed"], "seeds": s["seeds"]}
+    return rows, settings
+
+
 def targets_block() -> str:
-    if not FAMILY.is_file():
+    rows, fam = _scale_rows()
+    if fam is None:
         return ("Pending: the scale benchmark (`make scale REFRESH=1`, docs/results/scale/) has not been run "
                 "with this policy yet, so no test-seed figure is reported here.")
-    fam = json.loads(FAMILY.read_text(encoding="utf-8"))
-    rows = {(r["scenario"], r["method"]): r for r in fam["rows"]}
+    partial = "" if FAMILY.is_file() else (" **Partial**: `make scale` is still running; rows marked \"not run "
+                                           "yet\" have no finished comparison in docs/results/scale/ yet.")
     out = [f"`any-n` on every row of the scale benchmark, {fam['sim_hours_per_seed']:g} simulated h x "
            f"{len(fam['seeds'])} test seeds ({', '.join(map(str, fam['seeds']))}), pooled; targets from "
-           "the issue that asked for this policy; makespan relative to `hungarian-orca` on the same scenario.", "",
+           "the issue that asked for this policy; makespan relative to `hungarian-orca` on the same scenario."
+           + partial, "",
            "| scenario | episodes | success (target) | collisions (target) | TAI (target) | makespan ratio (target) |",
            "|---|---:|---|---|---|---|"]
     for scen, (s_min, c_max, t_min, m_max) in TARGETS.items():
         r = rows.get((scen, "any-n"))
         if r is None:
-            out.append(f"| {scen} | - | not run | not run | not run | not run |")
+            out.append(f"| {scen} | - | not run yet | not run yet | not run yet | not run yet |")
             continue
         ratio = r.get("makespan_vs_hungarian-orca", math.nan)
         out.append(f"| {scen} | {r['episodes']} | {100 * r['success_rate']:.1f}% (>= {100 * s_min:g}%: "
