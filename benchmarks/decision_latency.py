@@ -177,12 +177,14 @@ def main() -> None:
               layouts(64, args.threads, args.repeats, max(20, args.calls // 8))]
     b1 = next(r for r in results if r["policy"] == "pretrained" and r["batch"] == 1) \
         if "pretrained" in args.policies else None
+    ort_runs = [r for r in (onnx_runtime(spec, args.repeats, args.calls) for spec in args.policies) if r] or None
     report = {"benchmark": "decision_latency", "torch": torch.__version__, "cpu": cpu_name(), "repeats": args.repeats,
-              "results": results, "actor_layouts": layout,
-              "onnxruntime": [r for r in (onnx_runtime(spec, args.repeats, args.calls) for spec in args.policies) if r]
-              or None, "onnxruntime_note": "onnxruntime not installed (pip install 'mrtanav[deploy]')",
+              "results": results, "actor_layouts": layout, "onnxruntime": ort_runs,
+              **({} if ort_runs else {"onnxruntime_note": "onnxruntime not installed (pip install 'mrtanav[deploy]')"}),
               "target_b1_us": TARGET_B1_US,
-              "meets_target": None if b1 is None else b1["us_per_robot"]["actor_only"] <= TARGET_B1_US}
+              "meets_target": None if b1 is None else b1["us_per_robot"]["actor_only"] <= TARGET_B1_US,
+              "meets_target_onnxruntime": None if not ort_runs else all(r["us"]["onnxruntime"] <= TARGET_B1_US
+                                                                         for r in ort_runs)}
     print(json.dumps(report, indent=1))
     if args.out:
         write_json(args.out, report)
