@@ -108,6 +108,7 @@ resolved_scenario:
     offset: 0.064
     robot_scan_radius: 0.055
     robot_scan_offset: 0.049
+    dropout: 0.0
   task:
     R: 0.2
     goal_radius: 0.2
@@ -159,6 +160,16 @@ resolved_scenario:
     radius_min: 0.1
     radius_max: 0.2
     clearance: 0.35
+    boxes: 0
+    box_half_min: 0.1
+    box_half_max: 0.3
+    separation: 0.0
+    reachable: false
+    max_tries: 50
+  realism:
+    latency_steps: 0
+    pose_noise_std: 0.0
+    yaw_noise_std: 0.0
 resolved_mix:
 - name: scale-2
   description: 2 robots, 3.70 m square arena (paper density), random starts and goals,
@@ -192,6 +203,7 @@ resolved_mix:
     offset: 0.064
     robot_scan_radius: 0.055
     robot_scan_offset: 0.049
+    dropout: 0.0
   task:
     R: 0.2
     goal_radius: 0.2
@@ -237,6 +249,16 @@ resolved_mix:
     radius_min: 0.1
     radius_max: 0.2
     clearance: 0.35
+    boxes: 0
+    box_half_min: 0.1
+    box_half_max: 0.3
+    separation: 0.0
+    reachable: false
+    max_tries: 50
+  realism:
+    latency_steps: 0
+    pose_noise_std: 0.0
+    yaw_noise_std: 0.0
 - name: dense-3
   description: 3 robots in the paper's 3.7 m arena, random starts and goals, E_g 1
   n_robots: 3
@@ -268,6 +290,7 @@ resolved_mix:
     offset: 0.064
     robot_scan_radius: 0.055
     robot_scan_offset: 0.049
+    dropout: 0.0
   task:
     R: 0.2
     goal_radius: 0.2
@@ -313,6 +336,16 @@ resolved_mix:
     radius_min: 0.1
     radius_max: 0.2
     clearance: 0.35
+    boxes: 0
+    box_half_min: 0.1
+    box_half_max: 0.3
+    separation: 0.0
+    reachable: false
+    max_tries: 50
+  realism:
+    latency_steps: 0
+    pose_noise_std: 0.0
+    yaw_noise_std: 0.0
 - name: scale-4
   description: 4 robots, 5.23 m square arena (paper density), random starts and goals,
     E_g 1
@@ -345,6 +378,7 @@ resolved_mix:
     offset: 0.064
     robot_scan_radius: 0.055
     robot_scan_offset: 0.049
+    dropout: 0.0
   task:
     R: 0.2
     goal_radius: 0.2
@@ -390,6 +424,16 @@ resolved_mix:
     radius_min: 0.1
     radius_max: 0.2
     clearance: 0.35
+    boxes: 0
+    box_half_min: 0.1
+    box_half_max: 0.3
+    separation: 0.0
+    reachable: false
+    max_tries: 50
+  realism:
+    latency_steps: 0
+    pose_noise_std: 0.0
+    yaw_noise_std: 0.0
 - name: dense-4
   description: 4 robots in the paper's 3.7 m arena, random starts and goals, E_g 1
   n_robots: 4
@@ -421,6 +465,7 @@ resolved_mix:
     offset: 0.064
     robot_scan_radius: 0.055
     robot_scan_offset: 0.049
+    dropout: 0.0
   task:
     R: 0.2
     goal_radius: 0.2
@@ -466,6 +511,16 @@ resolved_mix:
     radius_min: 0.1
     radius_max: 0.2
     clearance: 0.35
+    boxes: 0
+    box_half_min: 0.1
+    box_half_max: 0.3
+    separation: 0.0
+    reachable: false
+    max_tries: 50
+  realism:
+    latency_steps: 0
+    pose_noise_std: 0.0
+    yaw_noise_std: 0.0
 - name: dense-6
   description: 6 robots in the paper's 3.7 m arena, random starts and goals, E_g 1
   n_robots: 6
@@ -497,6 +552,7 @@ resolved_mix:
     offset: 0.064
     robot_scan_radius: 0.055
     robot_scan_offset: 0.049
+    dropout: 0.0
   task:
     R: 0.2
     goal_radius: 0.2
@@ -542,6 +598,16 @@ resolved_mix:
     radius_min: 0.1
     radius_max: 0.2
     clearance: 0.35
+    boxes: 0
+    box_half_min: 0.1
+    box_half_max: 0.3
+    separation: 0.0
+    reachable: false
+    max_tries: 50
+  realism:
+    latency_steps: 0
+    pose_noise_std: 0.0
+    yaw_noise_std: 0.0
 - name: scale-8
   description: 8 robots, 7.40 m square arena (paper density), random starts and goals,
     E_g 1
@@ -574,6 +640,7 @@ resolved_mix:
     offset: 0.064
     robot_scan_radius: 0.055
     robot_scan_offset: 0.049
+    dropout: 0.0
   task:
     R: 0.2
     goal_radius: 0.2
@@ -619,6 +686,16 @@ resolved_mix:
     radius_min: 0.1
     radius_max: 0.2
     clearance: 0.35
+    boxes: 0
+    box_half_min: 0.1
+    box_half_max: 0.3
+    separation: 0.0
+    reachable: false
+    max_tries: 50
+  realism:
+    latency_steps: 0
+    pose_noise_std: 0.0
+    yaw_noise_std: 0.0
 - name: dense-8
   description: 8 robots in the paper's 3.7 m arena, random starts and goals, E_g 1
   n_robots: 8
@@ -650,6 +727,7 @@ resolved_mix:
     offset: 0.064
     robot_scan_radius: 0.055
     robot_scan_offset: 0.049
+    dropout: 0.0
   task:
     R: 0.2
     goal_radius: 0.2
@@ -695,3 +773,13 @@ resolved_mix:
     radius_min: 0.1
     radius_max: 0.2
     clearance: 0.35
+    boxes: 0
+    box_half_min: 0.1
+    box_half_max: 0.3
+    separation: 0.0
+    reachable: false
+    max_tries: 50
+  realism:
+    latency_steps: 0
+    pose_noise_std: 0.0
+    yaw_noise_std: 0.0

@@ -78,6 +78,7 @@ resolved_scenario:
     offset: 0.064
     robot_scan_radius: 0.055
     robot_scan_offset: 0.049
+    dropout: 0.0
   task:
     R: 0.2
     goal_radius: 0.2
@@ -123,3 +124,13 @@ resolved_scenario:
     radius_min: 0.1
     radius_max: 0.2
     clearance: 0.35
+    boxes: 0
+    box_half_min: 0.1
+    box_half_max: 0.3
+    separation: 0.0
+    reachable: false
+    max_tries: 50
+  realism:
+    latency_steps: 0
+    pose_noise_std: 0.0
+    yaw_noise_std: 0.0
