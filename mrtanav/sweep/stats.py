@@ -42,14 +42,24 @@ def iqm(scores: np.ndarray) -> float:
     return float(stats.trim_mean(_matrix(scores), proportiontocut=0.25, axis=None))
 
 
+def _resamples(s: np.ndarray, reps: int, rng: np.random.Generator) -> np.ndarray:
+    """(reps, runs, tasks): each task's runs drawn with replacement, independently per task."""
+    runs, tasks = s.shape
+    return s[rng.integers(0, runs, size=(reps, runs, tasks)), np.arange(tasks)[None, None, :]]
+
+
 def stratified_bootstrap_ci(scores: np.ndarray, statistic: Callable[[np.ndarray], float] = iqm, reps: int = 2000,
                             confidence: float = 0.95, seed: int = 0) -> tuple[float, float]:
-    """Percentile CI of ``statistic`` over ``reps`` stratified bootstrap resamples."""
+    """Percentile CI of ``statistic`` over ``reps`` stratified bootstrap resamples (the IQM and
+    the mean are computed for all resamples at once)."""
     s = _matrix(scores)
-    runs, tasks = s.shape
-    rng = np.random.default_rng(seed)
-    cols = np.arange(tasks)[None, :]
-    values = np.array([statistic(s[rng.integers(0, runs, size=(runs, tasks)), cols]) for _ in range(reps)])
+    boot = _resamples(s, reps, np.random.default_rng(seed))
+    if statistic is iqm:
+        values = stats.trim_mean(boot.reshape(reps, -1), proportiontocut=0.25, axis=1)
+    elif statistic is np.mean:
+        values = boot.mean(axis=(1, 2))
+    else:
+        values = np.array([statistic(b) for b in boot])
     a = 100 * (1 - confidence) / 2
     lo, hi = np.percentile(values, [a, 100 - a])
     return float(lo), float(hi)
@@ -73,11 +83,14 @@ def probability_of_improvement_ci(x: np.ndarray, y: np.ndarray, higher_is_better
                                   confidence: float = 0.95, seed: int = 0) -> tuple[float, float]:
     """Stratified-bootstrap percentile CI of :func:`probability_of_improvement` (both resampled)."""
     sx, sy = _matrix(x), _matrix(y)
+    if sx.shape[1] != sy.shape[1]:
+        raise ValueError(f"x and y: expected the same tasks, got {sx.shape[1]} and {sy.shape[1]}")
     rng = np.random.default_rng(seed)
-    cols_x, cols_y = np.arange(sx.shape[1])[None, :], np.arange(sy.shape[1])[None, :]
-    vals = [probability_of_improvement(sx[rng.integers(0, sx.shape[0], size=sx.shape), cols_x],
-                                       sy[rng.integers(0, sy.shape[0], size=sy.shape), cols_y], higher_is_better)
-            for _ in range(reps)]
+    bx, by = _resamples(sx, reps, rng), _resamples(sy, reps, rng)  # (reps, nx, T), (reps, ny, T)
+    if not higher_is_better:
+        bx, by = -bx, -by
+    a_, b_ = bx[:, :, None, :], by[:, None, :, :]
+    vals = ((a_ > b_) + 0.5 * (a_ == b_)).mean(axis=(1, 2)).mean(-1)  # per task, then over tasks
     a = 100 * (1 - confidence) / 2
     lo, hi = np.percentile(vals, [a, 100 - a])
     return float(lo), float(hi)
@@ -92,10 +105,6 @@ def performance_profile(scores: np.ndarray, taus: np.ndarray, reps: int = 0, con
     profile = (s[..., None] > taus).mean(axis=(0, 1))
     if reps <= 0:
         return profile, None
-    rng = np.random.default_rng(seed)
-    runs, tasks = s.shape
-    cols = np.arange(tasks)[None, :]
-    boot = np.array([(s[rng.integers(0, runs, size=(runs, tasks)), cols][..., None] > taus).mean(axis=(0, 1))
-                     for _ in range(reps)])
+    boot = (_resamples(s, reps, np.random.default_rng(seed))[..., None] > taus).mean(axis=(1, 2))  # (reps, T)
     a = 100 * (1 - confidence) / 2
     return profile, np.percentile(boot, [a, 100 - a], axis=0)

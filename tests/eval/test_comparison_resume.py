@@ -23,7 +23,7 @@ def test_episode_log_round_trips_exactly(tmp_path):
 
 
 def test_resume_reads_finished_runs_back(tmp_path):
-    args = (["nearest-goal", "hungarian-orca"], "paper-test", 0.01, (0, 1))
+    args = (["nearest-goal", "hungarian-orca"], "paper-test", 0.005, (0, 1))
     full = run_comparison(*args, out=tmp_path / "a", num_envs=4, with_paper=False, log=lambda m: None)
     run_comparison(*args, out=tmp_path / "b", num_envs=4, with_paper=False, log=lambda m: None)
     runs = tmp_path / "b" / "runs"
@@ -33,6 +33,6 @@ def test_resume_reads_finished_runs_back(tmp_path):
     assert again == full
     assert sum("finished earlier" in m for m in said) == 3 and any("hungarian-orca seed 1:" in m for m in said)
     said.clear()
-    run_comparison(["nearest-goal"], "paper-test", 0.02, (0,), out=tmp_path / "b", num_envs=4, with_paper=False,
+    run_comparison(["nearest-goal"], "paper-test", 0.01, (0,), out=tmp_path / "b", num_envs=4, with_paper=False,
                    log=said.append, resume=True)  # other settings: not reused
     assert not any("finished earlier" in m for m in said)

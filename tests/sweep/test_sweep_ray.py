@@ -10,6 +10,9 @@ import time
 
 import yaml
 
+from mrtanav.env.config import load_scenario
+from mrtanav.utils.config import to_dict
+
 SPEC = {"name": "tiny", "config": "fast", "steps": 128, "seeds": [0, 1],
         "set": {"env.num_envs": 2, "ppo.rollout_steps": 8, "ppo.minibatch_size": 16, "ppo.epochs": 1,
                 "run.checkpoint_every": 1},
@@ -25,6 +28,11 @@ def _sweep(*args: str) -> list[str]:
 
 def test_sweep_killed_and_resumed_on_local_ray(tmp_path):
     spec, out = tmp_path / "tiny.yaml", tmp_path / "out"
+    # quick and final evaluations on a 6 s-episode copy of paper-random-goals: the trials' evaluations stay tiny
+    world = tmp_path / "tiny-world.yaml"
+    world.write_text(yaml.safe_dump({**to_dict(load_scenario("paper-random-goals", T_max=6.0)), "name": "tiny-world"}))
+    SPEC["score"]["scenario"] = str(world)
+    SPEC["final"]["scenarios"] = [str(world)]
     spec.write_text(yaml.safe_dump(SPEC))
     proc = subprocess.Popen(_sweep(str(spec), "--out", str(out)), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                             text=True)
@@ -50,7 +58,7 @@ def test_sweep_killed_and_resumed_on_local_ray(tmp_path):
         assert rows[:2] == head and [r.split(b",")[0] for r in rows[1:]] == [b"1", b"2", b"3", b"4"]
     trial = json.loads((out / "trials" / "s3-seed1" / "trial.json").read_text())
     assert trial["changes"] == {**SPEC["set"], "ppo.lr": 5.0e-4, "ppo.c2": 0.0} and trial["seed"] == 1
-    assert trial["training"]["robot_steps"] == 128 and "success_rate" in trial["final"]["paper-test"]["0"]
+    assert trial["training"]["robot_steps"] == 128 and "success_rate" in trial["final"][str(world)]["0"]
 
     rep = subprocess.run([sys.executable, "-m", "mrtanav.cli", "sweep-report", str(out)], capture_output=True,
                          text=True, timeout=120)
