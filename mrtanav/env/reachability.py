@@ -53,7 +53,7 @@ def free_cells(arena: ArenaConfig, margin: float, boxes: torch.Tensor | None, ci
     return d >= margin
 
 
-def _cells(arena: ArenaConfig, xy: torch.Tensor, shape: tuple[int, int]) -> tuple[torch.Tensor, torch.Tensor]:
+def cell_of(arena: ArenaConfig, xy: torch.Tensor, shape: tuple[int, int]) -> tuple[torch.Tensor, torch.Tensor]:
     h, w = shape
     col = ((xy[..., 0] - arena.xmin) / (arena.xmax - arena.xmin) * w).long().clamp(0, w - 1)
     row = ((xy[..., 1] - arena.ymin) / (arena.ymax - arena.ymin) * h).long().clamp(0, h - 1)
@@ -68,7 +68,7 @@ def reachable(arena: ArenaConfig, body_radius: float, starts: torch.Tensor, goal
     free = free_cells(arena, SLACK * body_radius, boxes, circles, starts.device, e)
     h, w = free.shape[1:]
     pts = torch.cat((starts[..., :2], goals), 1)  # (E, P, 2)
-    row, col = _cells(arena, pts, (h, w))
+    row, col = cell_of(arena, pts, (h, w))
     env = torch.arange(e, device=starts.device).unsqueeze(1).expand_as(row)
     reach = torch.zeros_like(free)
     reach[env[:, 0], row[:, 0], col[:, 0]] = True

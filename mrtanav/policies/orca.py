@@ -47,6 +47,7 @@ from mrtanav.env.task import TaskSpec
 from mrtanav.policies.base import PolicyOutput
 from mrtanav.policies.planner import WavefrontPlanner
 from mrtanav.sim.config import ArenaConfig
+from mrtanav.sim.geometry import box_distance
 from mrtanav.utils.config import spec
 
 
@@ -251,19 +252,13 @@ class ORCAController:
             out = p - b[..., :2]  # inside a box: push out from its centre
             n = torch.where(inside.unsqueeze(-1), out / out.norm(dim=-1, keepdim=True).clamp_min(1e-9),
                             diff / dist.clamp_min(1e-9).unsqueeze(-1))
-            real = b[..., 2] > 0
-            lines_d.append(torch.where(real, torch.where(inside, -box_depth(p, lo, hi), dist),
-                                       torch.full_like(dist, float("inf"))))
+            real = b[..., 2] > 0  # signed distance: negative inside a box
+            lines_d.append(torch.where(real, box_distance(e.unsqueeze(2), b), torch.full_like(dist, float("inf"))))
             lines_n.append(n)
         for d, n in zip(lines_d, lines_n):  # obstacle lines: s + tau (v . n) >= r
             viol = (r - d.unsqueeze(-1)) / tau - (cand.unsqueeze(2) * n.unsqueeze(3)).sum(-1)  # (B, N, M, C)
             worst = torch.maximum(worst, viol.max(2).values)
         return worst
-
-
-def box_depth(p: torch.Tensor, lo: torch.Tensor, hi: torch.Tensor) -> torch.Tensor:
-    """How far a point inside a box is from its nearest side (>= 0)."""
-    return torch.minimum(p - lo, hi - p).amin(-1)
 
 
 class AssignmentORCAPolicy:

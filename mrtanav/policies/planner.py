@@ -17,7 +17,7 @@ import math
 
 import torch
 
-from mrtanav.env.reachability import RES, free_cells
+from mrtanav.env.reachability import RES, cell_of, free_cells
 from mrtanav.sim.config import ArenaConfig
 
 _SHIFTS = [(dy, dx) for dy in (-1, 0, 1) for dx in (-1, 0, 1) if (dy, dx) != (0, 0)]
@@ -62,12 +62,6 @@ class WavefrontPlanner:
         self._key: tuple[torch.Tensor, torch.Tensor | None, torch.Tensor | None] | None = None
         self._fields: torch.Tensor | None = None  # (B, N, H, W)
 
-    def _cells(self, xy: torch.Tensor, h: int, w: int) -> tuple[torch.Tensor, torch.Tensor]:
-        a = self.arena
-        col = ((xy[..., 0] - a.xmin) / (a.xmax - a.xmin) * w).long().clamp(0, w - 1)
-        row = ((xy[..., 1] - a.ymin) / (a.ymax - a.ymin) * h).long().clamp(0, h - 1)
-        return row, col
-
     def _update(self, goal: torch.Tensor, circles: torch.Tensor | None, boxes: torch.Tensor | None) -> None:
         b, n = goal.shape[:2]
         stale = torch.ones(b, dtype=torch.bool, device=goal.device)
@@ -84,7 +78,7 @@ class WavefrontPlanner:
         bx = None if boxes is None else boxes[idx]
         free = free_cells(self.arena, self.margin, bx, c, goal.device, idx.numel())  # (E, H, W)
         h, w = free.shape[1:]
-        row, col = self._cells(goal[idx], h, w)  # (E, N)
+        row, col = cell_of(self.arena, goal[idx], (h, w))  # (E, N)
         fields = distance_fields(free.repeat_interleave(n, 0), torch.stack((row, col), -1).reshape(-1, 2))
         if self._fields is None or self._fields.shape[:2] != (b, n):
             self._fields = torch.full((b, n, h, w), float("inf"), device=goal.device)
@@ -99,7 +93,7 @@ class WavefrontPlanner:
         self._update(goal, circles, boxes)
         f = self._fields
         b, n, h, w = f.shape
-        row, col = self._cells(xy, h, w)
+        row, col = cell_of(self.arena, xy, (h, w))
         best = torch.full((b, n), float("inf"), device=xy.device)
         step = torch.zeros(b, n, 2, device=xy.device)
         bi = torch.arange(b, device=xy.device).view(b, 1)
