@@ -253,7 +253,7 @@ class ORCAController:
             n = torch.where(inside.unsqueeze(-1), out / out.norm(dim=-1, keepdim=True).clamp_min(1e-9),
                             diff / dist.clamp_min(1e-9).unsqueeze(-1))
             real = b[..., 2] > 0  # signed distance: negative inside a box
-            lines_d.append(torch.where(real, box_distance(e.unsqueeze(2), b), torch.full_like(dist, float("inf"))))
+            lines_d.append(torch.where(real, box_distance(e, b), torch.full_like(dist, float("inf"))))
             lines_n.append(n)
         for d, n in zip(lines_d, lines_n):  # obstacle lines: s + tau (v . n) >= r
             viol = (r - d.unsqueeze(-1)) / tau - (cand.unsqueeze(2) * n.unsqueeze(3)).sum(-1)  # (B, N, M, C)

@@ -83,3 +83,20 @@ def test_wavefront_distances_by_hand_and_the_detour_around_a_wall():
     open_dirs = WavefrontPlanner(ArenaConfig(), margin=0.3).directions(
         torch.tensor([[[-1.0, -1.0]]]), torch.tensor([[[1.0, -1.0]]]), None, torch.zeros(1, 0, 4))
     assert open_dirs[0, 0, 0] > 0.9  # no wall: toward the goal (to the centre of the next cell)
+
+
+def test_box_lines_batched_equal_one_robot_at_a_time():
+    # B = 2 worlds, N = 3 robots, 2 boxes, 4 candidates: each (world, robot) row must equal the
+    # same computation done alone (a shape slip between N and the box count is caught here)
+    g = torch.Generator().manual_seed(0)
+    e = torch.rand(2, 3, 2, generator=g) * 2 - 1
+    cand = torch.rand(2, 3, 4, 2, generator=g) * 0.4 - 0.2
+    boxes = torch.tensor([[[0.5, 0.0, 0.1, 0.8], [-0.6, 0.5, 0.3, 0.1]],
+                          [[0.0, -0.7, 0.4, 0.1], [1e4, 1e4, 0.0, 0.0]]])
+    ctrl = _ctrl()
+    batched = ctrl.obstacle_violation(e, torch.zeros_like(e), cand, None, boxes)
+    for b in range(2):
+        for i in range(3):
+            one = ctrl.obstacle_violation(e[b:b + 1, i:i + 1], torch.zeros(1, 1, 2), cand[b:b + 1, i:i + 1],
+                                          None, boxes[b:b + 1])
+            assert torch.allclose(batched[b, i], one[0, 0], atol=1e-6)
