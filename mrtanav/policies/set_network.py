@@ -130,6 +130,37 @@ class SetActorCritic(nn.Module):
         score = torch.matmul(query, keys.transpose(-1, -2)) / math.sqrt(keys.shape[-1])
         return torch.matmul(torch.softmax(score, -1), values)
 
+    PAIR_CHUNK = 1 << 19  # elements of u per block in inference (2 MB in float32: stays in the CPU's caches)
+
+    def _pair_pool(self, x: torch.Tensor, y: torch.Tensor, nets: slice) -> torch.Tensor:
+        """[max_j u_jk, mean_j u_jk] (S, M, G, 2d) from x (M, G, f) and y (M, N-1, G, f).
+
+        W_u [x_jk, x_k] is split as W_y x_jk + (W_x x_k + b_u), so robot i's own term is computed
+        once per goal instead of once per (other robot, goal); same maths, float rounding apart.
+        u holds M (N-1) G d numbers (65 M at 32 envs x N = 32), so with no autograd (acting,
+        rollouts) it is built, rectified and pooled in blocks of robots of about ``PAIR_CHUNK``
+        numbers that stay in the caches, in place (measured 3.4x faster than one pass over the
+        whole tensor at N = 32, one thread); with autograd or while tracing for export, in one pass.
+        """
+        w = self.pair_fc_weight[nets]  # (S, 2f, d)
+        f, m, n1, g = x.shape[-1], *y.shape[:3]
+        s, d = w.shape[0], w.shape[-1]
+        own = torch.baddbmm(self.pair_fc_bias[nets], x.reshape(1, m * g, f).expand(s, -1, -1), w[:, f:])
+        own = own.view(s, m, 1, g, d)
+        w_y = w[:, :f]
+        if torch.is_grad_enabled() or torch.jit.is_tracing() or torch.onnx.is_in_onnx_export():
+            u = F.relu(torch.bmm(y.reshape(1, -1, f).expand(s, -1, -1), w_y).view(s, m, n1, g, d) + own)
+            return torch.cat((u.amax(2), u.mean(2)), -1)
+        out = x.new_empty(s, m, g, 2 * d)
+        rows = max(1, self.PAIR_CHUNK // max(1, n1 * g * d))
+        for a in range(0, m, rows):  # blocks of robots (cache blocking), not one iteration per robot
+            yb = y[a:a + rows]
+            u = torch.bmm(yb.reshape(1, -1, f).expand(s, -1, -1), w_y).view(s, yb.shape[0], n1, g, d)
+            u = u.add_(own[:, a:a + rows]).relu_()
+            out[:, a:a + rows, :, :d] = u.amax(2)
+            out[:, a:a + rows, :, d:] = u.sum(2).div_(n1)
+        return out
+
     def trunk(self, obs: dict[str, torch.Tensor], nets: slice = slice(0, 2)) -> torch.Tensor:
         """Hidden features (S, M, 256) of networks ``nets`` (default both: 0 = theta, 1 = phi)."""
         s = len(range(2)[nets])
@@ -138,10 +169,7 @@ class SetActorCritic(nn.Module):
         x = goal_features(o_e)  # (M, G, f)
         g = x.shape[1]
         if "o_o" in obs and obs["o_o"].shape[1] > 0:
-            y = goal_features(obs["o_o"])  # (M, N-1, G, f)
-            pair = torch.cat((y, x.unsqueeze(1).expand_as(y)), -1)
-            u = F.relu(self._lin("pair_fc", pair.unsqueeze(0).expand(s, *pair.shape), nets))  # (S, M, N-1, G, d)
-            pooled = torch.cat((u.amax(2), u.mean(2)), -1)
+            pooled = self._pair_pool(x, goal_features(obs["o_o"]), nets)  # (S, M, G, 2d)
             nearest = obs["o_o"][:, :, -1, 0, :].amin(1)  # (M, G): the closest other robot's distance
             mine = o_e[:, -1, 0, :]
             held = torch.stack((nearest, (nearest < OCCUPIED).to(x.dtype), mine - nearest), -1)  # (M, G, 3)

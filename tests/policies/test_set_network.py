@@ -106,3 +106,24 @@ def test_save_load_round_trip(tmp_path):
     assert isinstance(policy, SetPolicy)
     f = flatten_obs(_obs("dense-3"))
     assert torch.equal(policy.net(f)[0], net(f)[0])
+
+
+def test_pair_pooling_blocks_equal_the_concatenated_formula(monkeypatch):
+    """u_jk = ReLU(W_u [x_jk, x_k] + b_u) pooled over j, computed as written (one concatenation,
+    one product) equals the split, blocked form used in inference (several blocks, the last one
+    partial) and the split, one-pass form used with autograd."""
+    import torch.nn.functional as F  # noqa: N812
+
+    net = _trained_like()
+    f = flatten_obs(_obs("dense-6", envs=3))  # M = 18 robots, 5 others each
+    x, y = goal_features(f["o_e"]), goal_features(f["o_o"])
+    pair = torch.cat((y, x.unsqueeze(1).expand_as(y)), -1)
+    u = F.relu(pair @ net.pair_fc_weight[0] + net.pair_fc_bias[0, 0])
+    oracle = torch.cat((u.amax(1), u.mean(1)), -1)  # (M, G, 2d)
+    monkeypatch.setattr(SetActorCritic, "PAIR_CHUNK", 4 * 5 * 6 * net.cfg.width)  # 4 robots a block: 5 blocks
+    with torch.no_grad():
+        blocked = net._pair_pool(x, y, slice(0, 1))[0]
+    one_pass = net._pair_pool(x, y, slice(0, 1))[0]
+    assert one_pass.requires_grad and not blocked.requires_grad
+    assert torch.allclose(blocked, oracle, atol=1e-5) and torch.allclose(one_pass, oracle, atol=1e-5)
+    assert torch.allclose(blocked, one_pass, atol=1e-6)
