@@ -97,49 +97,59 @@ class Lidar:
         beams and circles that are not tested could not hit within range, where both read
         ``range_max``. Cost: about P x ``FAR_WINDOW`` tests instead of B N M R.
         """
-        for bucket in self.cull_circles(poses, circles):
-            t = self.culled_hits(poses, t, *bucket)
-        return t
+        return self.min_hits(t.clone(), [self.bucket_hits(poses, *b) for b in self.cull_circles(poses, circles)])
 
     FAR_WINDOW = 8  # beams per far pair: a 0.055 m housing beyond ~1.3 m, a 0.15 m cylinder beyond ~3.4 m
 
-    def cull_circles(self, poses: torch.Tensor, circles: torch.Tensor) -> list[tuple[torch.Tensor, ...]]:
+    def cull_circles(self, poses: torch.Tensor, circles: torch.Tensor, hide: torch.Tensor | None = None
+                     ) -> list[tuple[torch.Tensor, ...]]:
         """Steps (1)-(2) of :meth:`cast_circles_culled`: per non-empty bucket, the kept pairs' rows
         into (B N) (P,), their circles (P, 3), offsets from the lidar (P, 2), distances (P,) and the
-        window offsets ``arange(W)``."""
-        b, n, m = circles.shape[:3]
+        window offsets ``arange(W)``.
+
+        ``circles`` is (B, N, M, 3) (per observing robot) or (B, M, 3): one list per environment
+        seen by all of its robots (no (B, N, M, 3) copy; at N = 32 building it cost as much as the
+        culling), with ``hide`` (N, M) marking the pairs that are never seen (a robot's own housing).
+        """
+        b, n = poses.shape[:2]
+        shared = circles.dim() == 3
+        m = circles.shape[-2]
         o = self.origins(poses)
-        rel = circles[..., :2] - o.unsqueeze(2)  # (B, N, M, 2)
-        d_sq = rel[..., 0].square() + rel[..., 1].square()
-        radius = circles[..., 2]
+        cx, cy, radius = (c.unsqueeze(1) if shared else c for c in circles.unbind(-1))
+        rx, ry = cx - o[..., 0:1], cy - o[..., 1:2]  # (B, N, M): the circles' offsets from each lidar
+        d_sq = torch.addcmul(rx * rx, ry, ry)
+        r_sq = radius * radius
         # kept: real (r > 0), not around the lidar (d > r), near surface within range (d - r < range_max)
-        keep = (radius > 0) & (d_sq > radius.square()) & (d_sq < (radius + self.cfg.range_max).square())
-        flat = keep.reshape(-1).nonzero().squeeze(-1)  # (P,) into (B N M)
-        if flat.numel() == 0:
-            return []
-        rows = torch.div(flat, m, rounding_mode="floor")
-        circ = circles.reshape(-1, 3).index_select(0, flat)
-        rel = rel.reshape(-1, 2).index_select(0, flat)
-        dist = rel.norm(dim=-1)
+        keep = (radius > 0) & (d_sq > r_sq) & (d_sq < (radius + self.cfg.range_max).square())
+        if hide is not None:
+            keep = keep & ~hide
+        # far: spans < 5 beams, so need <= FAR_WINDOW below (a conservative bound on r / d: a pair
+        # near the bound goes to the near bucket, whose window is wider; a wider window changes no hit)
         r_beams = self.cos_b.shape[0]
-        # beams spanned, + 1 on each side, + 1 against float rounding of the bound
-        need = (torch.asin((circ[:, 2] / dist).clamp(max=1.0)) * (r_beams / math.pi)).floor().long() + 4
-        far = need <= self.FAR_WINDOW
+        far = r_sq < d_sq * (math.sin((self.FAR_WINDOW - 3) * math.pi / r_beams) ** 2 * (1 - 1e-4))
         out = []
-        for sel, w in ((far, self.FAR_WINDOW), (~far, None)):
-            if not bool(sel.any()):
+        for sel, w in ((keep & far, self.FAR_WINDOW), (keep & ~far, None)):
+            flat = sel.reshape(-1).nonzero().squeeze(-1)  # (P,) into (B N M)
+            if flat.numel() == 0:
                 continue
-            if w is None:
-                w = min(r_beams, int(need[sel].amax()))
-            idx = sel.nonzero().squeeze(-1)
-            out.append((rows[idx], circ[idx], rel[idx], dist[idx], torch.arange(w, device=poses.device)))
+            rows = torch.div(flat, m, rounding_mode="floor")
+            src = torch.div(rows, n, rounding_mode="floor") * m + (flat - rows * m) if shared else flat
+            circ = circles.reshape(-1, 3).index_select(0, src)
+            rel = torch.stack((rx.reshape(-1).index_select(0, flat), ry.reshape(-1).index_select(0, flat)), -1)
+            dist = d_sq.reshape(-1).index_select(0, flat).sqrt()
+            if w is None:  # beams spanned, + 1 on each side, + 1 against float rounding of the bound
+                need = (torch.asin((circ[:, 2] / dist).clamp(max=1.0)) * (r_beams / math.pi)).floor() + 4
+                w = min(r_beams, int(need.amax()))
+            out.append((rows, circ, rel, dist, torch.arange(w, device=poses.device)))
         return out
 
-    def culled_hits(self, poses: torch.Tensor, t: torch.Tensor, rows: torch.Tensor, circles: torch.Tensor,
-                    rel: torch.Tensor, dist: torch.Tensor, window: torch.Tensor) -> torch.Tensor:
-        """Step (3) of :meth:`cast_circles_culled` for one bucket of P pairs (tensors only: this is
+    def bucket_hits(self, poses: torch.Tensor, rows: torch.Tensor, circles: torch.Tensor, rel: torch.Tensor,
+                    dist: torch.Tensor, window: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """Step (3) of :meth:`cast_circles_culled` for one bucket of P pairs: the flat indices into
+        (B N R) of the P W tested beams and their hit distances, both (P W,) (tensors only: this is
         what compiles)."""
-        b, n, r_beams = t.shape
+        b, n = poses.shape[:2]
+        r_beams = self.cos_b.shape[0]
         o = self.origins(poses).reshape(b * n, 2)[rows]  # (P, 2)
         ox, oy = o[:, 0:1], o[:, 1:2]
         yaw = poses.reshape(b * n, 3)[rows, 2:3]  # (P, 1)
@@ -155,9 +165,18 @@ class Lidar:
         dx = cy * cos_b - sy * sin_b  # exactly the full cast's direction of each beam
         dy = sy * cos_b + cy * sin_b
         hit = circle_hits(ox, oy, dx, dy, circles)
-        flat = t.reshape(-1).clone()
-        flat.scatter_reduce_(0, (rows.unsqueeze(-1) * r_beams + beams).reshape(-1), hit.reshape(-1), "amin")
-        return flat.view(b, n, r_beams)
+        return (rows.unsqueeze(-1) * r_beams + beams).reshape(-1), hit.reshape(-1)
+
+    @staticmethod
+    def min_hits(t: torch.Tensor, parts: list[tuple[torch.Tensor, torch.Tensor]]) -> torch.Tensor:
+        """Lower ``t`` (B, N, R) **in place** by the (index, hit) pairs of every bucket, in one
+        min-scatter (no copy of ``t``: one fewer pass over B N R readings per bucket, which at
+        N = 32 costs as much as the tests themselves); returns ``t``."""
+        if parts:
+            idx = parts[0][0] if len(parts) == 1 else torch.cat([p[0] for p in parts])
+            hit = parts[0][1] if len(parts) == 1 else torch.cat([p[1] for p in parts])
+            t.view(-1).scatter_reduce_(0, idx, hit, "amin")
+        return t
 
     def noise(self, shape: tuple[int, ...], like: torch.Tensor, generator: torch.Generator | None) -> torch.Tensor:
         """Standard-normal noise of ``shape`` for one scan (zeros when ``noise_std`` is 0)."""

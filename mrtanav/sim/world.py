@@ -55,8 +55,8 @@ class Simulator:
         self.compile = resolve_compile(compile, B, N, lidar.beams)
         self._cast_full = CompiledOrEager(self.lidar.cast, "the lidar scan") if self.compile else self.lidar.cast
         self._readings_full = CompiledOrEager(readings, "the lidar scan") if self.compile else readings
-        self._culled_full = (CompiledOrEager(self.lidar.culled_hits, "the culled lidar scan", dynamic=True)
-                             if self.compile else self.lidar.culled_hits)
+        self._culled_full = (CompiledOrEager(self.lidar.bucket_hits, "the culled lidar scan", dynamic=True)
+                             if self.compile else self.lidar.bucket_hits)
         self.poses = torch.zeros(B, N, 3, device=dev, dtype=dtype)
         self.velocity = torch.zeros(B, N, 2, device=dev, dtype=dtype)
         eye = torch.eye(N, device=dev, dtype=torch.bool)
@@ -152,30 +152,43 @@ class Simulator:
         sel = (lambda x: x) if env_idx is None else (lambda x: x[env_idx])
         poses = sel(self.poses)
         B = poses.shape[0]
-        parts = []
+        parts = []  # (B, M, 3) per environment: static circles, movers, every robot's housing
         if self.circles.shape[1] > 0:
             circles, valid = sel(self.circles), sel(self.circle_valid)
             radius = torch.where(valid, circles[..., 2], torch.zeros_like(circles[..., 2]))
-            circ = torch.cat((circles[..., :2], radius.unsqueeze(-1)), -1)
-            parts.append(circ.unsqueeze(1).expand(B, N, -1, 3))
+            parts.append(torch.cat((circles[..., :2], radius.unsqueeze(-1)), -1))
         if self.mover_pos.shape[1] > 0:
-            mc = torch.cat((sel(self.mover_pos), self.mover_radius.expand(B, -1).unsqueeze(-1)), -1)
-            parts.append(mc.unsqueeze(1).expand(B, N, -1, 3))
-        if N > 1 and cfg.robot_scan_radius > 0:
+            parts.append(torch.cat((sel(self.mover_pos), self.mover_radius.expand(B, -1).unsqueeze(-1)), -1))
+        fixed = sum(p.shape[1] for p in parts)
+        housings = N > 1 and cfg.robot_scan_radius > 0
+        if housings:
             yaw = poses[..., 2]
             hx = poses[..., 0] - cfg.robot_scan_offset * torch.cos(yaw)
             hy = poses[..., 1] - cfg.robot_scan_offset * torch.sin(yaw)
-            housing = torch.stack((hx, hy, torch.full_like(hx, cfg.robot_scan_radius)), -1)
-            parts.append(housing[:, self.other_idx])  # (B, N, N-1, 3): the others' LDS housings
-        circles = torch.cat(parts, dim=2) if parts else None
+            parts.append(torch.stack((hx, hy, torch.full_like(hx, cfg.robot_scan_radius)), -1))  # LDS housings
+        boxes = sel(self.boxes) if self.per_env_boxes else self.boxes
         cast = self._cast_full if env_idx is None else self.lidar.cast
-        if circles is not None and circles.shape[2] >= self.CULL_MIN_CIRCLES:  # many robots / obstacles
-            t = cast(poses, self.bounds, sel(self.boxes) if self.per_env_boxes else self.boxes, None)
-            hits = self._culled_full if env_idx is None else self.lidar.culled_hits
-            for bucket in self.lidar.cull_circles(poses, circles):  # far pairs, then near ones
-                t = hits(poses, t, *bucket)
-            return t
-        return cast(poses, self.bounds, sel(self.boxes) if self.per_env_boxes else self.boxes, circles)
+        seen = fixed + (N - 1 if housings else 0)  # circles each robot can see
+        if not parts or seen == 0:
+            return cast(poses, self.bounds, boxes, None)
+        circles = torch.cat(parts, dim=1) if len(parts) > 1 else parts[0]  # (B, M, 3)
+        if seen >= self.CULL_MIN_CIRCLES:  # many robots / obstacles: the culled cast, on the shared list
+            t = cast(poses, self.bounds, boxes, None)
+            hits = self._culled_full if env_idx is None else self.lidar.bucket_hits
+            hide = self._own_housing(fixed) if housings else None
+            # far pairs, then near ones; t is this scan's own tensor, lowered in place
+            return self.lidar.min_hits(t, [hits(poses, *bucket)
+                                           for bucket in self.lidar.cull_circles(poses, circles, hide)])
+        per_robot = circles[:, :fixed].unsqueeze(1).expand(B, N, fixed, 3)
+        if housings:  # (B, N, N-1, 3): the others' housings
+            per_robot = torch.cat((per_robot, circles[:, fixed:][:, self.other_idx]), 2)
+        return cast(poses, self.bounds, boxes, per_robot)
+
+    def _own_housing(self, fixed: int) -> torch.Tensor:
+        """(N, fixed + N) mask of each robot's own housing in the shared circle list of :meth:`scan_hits`."""
+        hide = torch.zeros(self.N, fixed + self.N, dtype=torch.bool, device=self.device)
+        hide[:, fixed:] = self._eye
+        return hide
 
     def scan(self, generator: torch.Generator | None = None, env_idx: torch.Tensor | None = None
              ) -> torch.Tensor:

@@ -118,11 +118,13 @@ def test_chunked_full_scan_is_bit_identical(monkeypatch):
     assert torch.equal(scans(1), one_pass)  # one env per block
 
 
-@pytest.mark.parametrize("n, circles", [(32, []), (8, [(0.5, 0.5, 0.2), (-1.0, 0.3, 0.12)]),
-                                        (2, [(1.0, 0.0, 0.15)] * 4)])
-def test_culled_cast_equals_the_full_cast(monkeypatch, n, circles):
+@pytest.mark.parametrize("n, circles, housing_offset", [
+    (32, [], 0.049), (8, [(0.5, 0.5, 0.2), (-1.0, 0.3, 0.12)], 0.049), (2, [(1.0, 0.0, 0.15)] * 4, 0.049),
+    (6, [], -0.25)])
+def test_culled_cast_equals_the_full_cast(monkeypatch, n, circles, housing_offset):
     """Culling circles by range and casting each on a window of beams gives every reading of the
-    full cast exactly (noise-free and with noise), including circles right next to a lidar."""
+    full cast exactly (noise-free and with noise), including circles right next to a lidar. With a
+    housing 0.31 m in front of the lidar, a robot would see its own housing unless it is hidden."""
     from mrtanav.sim.world import Simulator as Sim
 
     def scans(cull_from):
@@ -130,7 +132,7 @@ def test_culled_cast_equals_the_full_cast(monkeypatch, n, circles):
         g = torch.Generator().manual_seed(n)
         side = 1.85 * math.sqrt(max(n, 2) / 2)
         geo = GeometryConfig(arena=ArenaConfig(xmin=-side, xmax=side, ymin=-side, ymax=side), circles=circles)
-        s = Simulator(5, n, RobotConfig(), LidarConfig(noise_std=0.01), geo)
+        s = Simulator(5, n, RobotConfig(), LidarConfig(noise_std=0.01, robot_scan_offset=housing_offset), geo)
         poses = (torch.rand(5, n, 3, generator=g) * 2 - 1) * torch.tensor([side - 0.3, side - 0.3, math.pi])
         poses[0, 1, :2] = poses[0, 0, :2] + torch.tensor([0.21, 0.0])  # a housing 0.1 m from a lidar
         s.reset_envs(torch.ones(5, dtype=torch.bool), poses)
