@@ -291,7 +291,7 @@ class Simulator:
         body = rc.body_radius
         old_s = self.surface_distance() if body > 0 else None
         old_r = self.nearest_robot_distance() if body > 0 and self.N > 1 else None
-        for _ in range(rc.substeps):  # fixed small count; each iteration is batched over B x N
+        for k in range(rc.substeps):  # fixed small count; each iteration is batched over B x N
             v = rate_limit(self.velocity[..., 0], v_cmd, rc.lin_acc_max, h)
             w = rate_limit(self.velocity[..., 1], w_cmd, rc.ang_acc_max, h)
             new = unicycle_step(self.poses, v, w, h)
@@ -305,8 +305,8 @@ class Simulator:
             self.poses = torch.where(blocked.unsqueeze(-1), self.poses, new)
             if body > 0:  # distances at the accepted poses seed the next sub-step's check
                 old_s = torch.where(blocked, old_s, new_s)
-                if old_r is not None:  # recomputed: a blocked robot changes its neighbours' distances
-                    old_r = self.nearest_robot_distance()
+                if old_r is not None and k + 1 < rc.substeps:  # recomputed (a blocked robot changes its
+                    old_r = self.nearest_robot_distance()  # neighbours' distances) unless no sub-step follows
             zero = torch.zeros_like(v)
             self.velocity = torch.stack((torch.where(blocked, zero, v), torch.where(blocked, zero, w)), -1)
             self._step_movers(h)
