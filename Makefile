@@ -4,7 +4,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 PIP := $(VENV)/bin/pip
 
-.PHONY: venv demo test lint bench comparison results scale worlds seeds clean
+.PHONY: venv demo test lint bench comparison results scale reproduce-scale worlds seeds clean
 
 $(VENV)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -76,6 +76,12 @@ SCALE_OUT := $(if $(REFRESH),docs/results/scale,runs/scale-$(STAMP))
 scale: venv
 	$(VENV)/bin/mrtanav compare --methods $(SCALE_METHODS) --scenario $(SCALE_ROWS) --sim-hours 2 --seeds 0 1 2 \
 		--out $(SCALE_OUT) $(if $(RESUME),--resume,$(if $(REFRESH),--overwrite,))
+
+# a plain `mrtanav eval` of any-n on scale-16, seed 0, against the card's pooled row (about 5 min; kept in
+# docs/results/scale/reproduce-scale-16-seed0.json, which the any-n model card quotes)
+reproduce-scale: venv
+	$(PY) tools/reproduce_row.py --policy any-n --scenario scale-16 --seed 0 --write
+	$(PY) tools/any_n_card.py --write
 
 # docs/results/worlds: every method on every complex world, plain and -realistic, 2 simulated h x 3 seeds (many hours
 # on 2 cores; RESUME=1 keeps the finished worlds), then the sensitivity figure (latency, lidar noise) on clutter-4

@@ -121,7 +121,24 @@ def targets_block() -> str:
                    f"{_verdict(r['collision_pct'] <= c_max)}) | {r['tai']:.3f} (>= {t_min:g}: "
                    f"{_verdict(r['tai'] >= t_min)}) | {ratio:.2f}x (<= {m_max:g}x: "
                    f"{_verdict(math.isfinite(ratio) and ratio <= m_max)}) |")
+    out += ["", _reproduce_line()]
     return "\n".join(out)
+
+
+def _reproduce_line() -> str:
+    """What ``make reproduce-scale`` found (docs/results/scale/reproduce-scale-16-seed0.json)."""
+    path = FAMILY.parent / "reproduce-scale-16-seed0.json"
+    if not path.is_file():
+        return "Reproduction by a plain eval: not checked yet (`make reproduce-scale`)."
+    rec = json.loads(path.read_text(encoding="utf-8"))
+    m = rec["metrics"]
+    inside = [k for k, c in m.items() if c["inside"]]
+    verdict = "all inside" if rec["all_inside"] else f"{len(inside)} of {len(m)} inside"
+    shown = ", ".join(f"{k} {c['eval']:.3g} in [{c['card_ci95'][0]:.3g}, {c['card_ci95'][1]:.3g}]"
+                      for k, c in m.items())
+    return (f"Reproduction by a plain eval (`make reproduce-scale`): `{rec['command']}` gave {rec['episodes']} "
+            f"episodes; against the row's pooled 95% CIs, {verdict}: {shown} "
+            f"(docs/results/scale/{path.name}).")
 
 
 def blocks() -> dict[str, str]:
