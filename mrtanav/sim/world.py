@@ -179,10 +179,10 @@ class Simulator:
             # far pairs, then near ones; t is this scan's own tensor, lowered in place
             return self.lidar.min_hits(t, [hits(poses, *bucket)
                                            for bucket in self.lidar.cull_circles(poses, circles, hide)])
-        per_robot = circles[:, :fixed].unsqueeze(1).expand(B, N, fixed, 3)
+        per_robot = [circles[:, :fixed].unsqueeze(1).expand(B, N, fixed, 3)] if fixed else []
         if housings:  # (B, N, N-1, 3): the others' housings
-            per_robot = torch.cat((per_robot, circles[:, fixed:][:, self.other_idx]), 2)
-        return cast(poses, self.bounds, boxes, per_robot)
+            per_robot.append(circles[:, fixed:][:, self.other_idx])
+        return cast(poses, self.bounds, boxes, torch.cat(per_robot, 2) if len(per_robot) > 1 else per_robot[0])
 
     def _own_housing(self, fixed: int) -> torch.Tensor:
         """(N, fixed + N) mask of each robot's own housing in the shared circle list of :meth:`scan_hits`."""
