@@ -131,14 +131,20 @@ def _reproduce_line() -> str:
     if not path.is_file():
         return "Reproduction by a plain eval: not checked yet (`make reproduce-scale`)."
     rec = json.loads(path.read_text(encoding="utf-8"))
-    m = rec["metrics"]
+    m, extra = rec["metrics"], rec.get("not_checked", {})
     inside = [k for k, c in m.items() if c["inside"]]
     verdict = "all inside" if rec["all_inside"] else f"{len(inside)} of {len(m)} inside"
-    shown = ", ".join(f"{k} {c['eval']:.3g} in [{c['card_ci95'][0]:.3g}, {c['card_ci95'][1]:.3g}]"
-                      for k, c in m.items())
+
+    def shown(cs: dict) -> str:
+        return ", ".join(f"{k} {c['eval']:.3g} {'in' if c['inside'] else '**outside**'} "
+                         f"[{c['card_ci95'][0]:.3g}, {c['card_ci95'][1]:.3g}]" for k, c in cs.items())
+
+    same = {True: "exactly the numbers of the comparison's own seed-{s} run", False: "numbers that differ from the "
+            "comparison's own seed-{s} run", None: "(no per-seed record to compare with)"}[rec["same_as_comparison_run"]]
+    tail = f"; not in the card's row, also compared: {shown(extra)}" if extra else ""
     return (f"Reproduction by a plain eval (`make reproduce-scale`): `{rec['command']}` gave {rec['episodes']} "
-            f"episodes; against the row's pooled 95% CIs, {verdict}: {shown} "
-            f"(docs/results/scale/{path.name}).")
+            f"episodes, {same.format(s=rec['seed'])}. Against the `{rec['scenario']}` row's pooled 95% CIs, "
+            f"{verdict}: {shown(m)}{tail} (docs/results/scale/{path.name}).")
 
 
 def blocks() -> dict[str, str]:

@@ -4,9 +4,15 @@
 
 Runs ``mrtanav eval --policy P --scenario S --sim-hours H --seed K`` (H and the number of
 environments are the benchmark's, read from ``docs/results/scale/<S>/summary.json``) and
-compares each headline metric with the pooled 95% CI of P's row in that summary, the row the
-any-n model card shows. One seed's point estimate is expected inside the pooled three-seed
-interval, not guaranteed: the spread between seeds is part of that interval.
+compares it with P's row in that summary, the row the any-n model card shows:
+
+* the card's columns (success, collisions, TAI, makespan) against the row's pooled 95% CIs: the
+  check. One seed's point estimate is expected inside the pooled three-seed interval, not
+  guaranteed: the spread between seeds is part of that interval;
+* extra time and distance against their CIs too, reported but not part of the check (they are
+  not in the card's row);
+* every metric against the comparison's own run of that seed (``per_seed`` in the summary): a
+  plain eval should give exactly the same numbers.
 
 ``--write`` keeps the record as ``docs/results/scale/reproduce-<S>-seed<K>.json`` (the model card
 quotes it; ``tools/any_n_card.py``). Exit status 1 when a metric falls outside its interval.
@@ -22,7 +28,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 SCALE = ROOT / "docs" / "results" / "scale"
-METRICS = ("success_rate", "collision_pct", "tai", "makespan_s", "extra_time_s", "extra_distance_m")
+METRICS = ("success_rate", "collision_pct", "tai", "makespan_s")  # the card's columns: the check
+EXTRA = ("extra_time_s", "extra_distance_m")  # compared and reported, not checked
 
 
 def card_row(policy: str, scenario: str) -> tuple[dict, dict]:
@@ -38,10 +45,10 @@ def card_row(policy: str, scenario: str) -> tuple[dict, dict]:
     return row, summary
 
 
-def compare(result: dict, row: dict) -> dict[str, dict]:
+def compare(result: dict, row: dict, keys: tuple[str, ...] = METRICS) -> dict[str, dict]:
     """Per metric: the eval's value, the row's pooled value and 95% CI, and whether it lies inside."""
     out = {}
-    for k in METRICS:
+    for k in keys:
         lo, hi = row[f"{k}_ci95"]
         v = result[k]
         out[k] = {"eval": v, "card": row[k], "card_ci95": [lo, hi], "inside": bool(lo <= v <= hi)}
@@ -61,11 +68,15 @@ def main(argv: list[str] | None = None) -> int:
     result = evaluate(args.policy, args.scenario, summary["sim_hours_per_seed"], None,
                       num_envs=summary["num_envs"], seed=args.seed)
     checks = compare(result, row)
+    own = next((r for r in summary.get("per_seed", {}).get(args.policy, []) if r.get("seed") == args.seed), None)
+    keys = METRICS + EXTRA + ("episodes",)
     record = {"command": f"mrtanav eval --policy {args.policy} --scenario {args.scenario} "
                          f"--sim-hours {summary['sim_hours_per_seed']:g} --seed {args.seed}",
               "policy": args.policy, "scenario": args.scenario, "seed": args.seed,
               "episodes": result["episodes"], "card_seeds": summary["seeds"], "metrics": checks,
-              "all_inside": all(c["inside"] for c in checks.values())}
+              "all_inside": all(c["inside"] for c in checks.values()),
+              "not_checked": compare(result, row, EXTRA),
+              "same_as_comparison_run": None if own is None else all(result[k] == own[k] for k in keys)}
     print(json.dumps(record, indent=2))
     if args.write:
         from mrtanav.utils.files import write_json
