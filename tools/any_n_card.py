@@ -139,8 +139,9 @@ def _reproduce_line() -> str:
         return ", ".join(f"{k} {c['eval']:.3g} {'in' if c['inside'] else '**outside**'} "
                          f"[{c['card_ci95'][0]:.3g}, {c['card_ci95'][1]:.3g}]" for k, c in cs.items())
 
-    same = {True: "exactly the numbers of the comparison's own seed-{s} run", False: "numbers that differ from the "
-            "comparison's own seed-{s} run", None: "(no per-seed record to compare with)"}[rec["same_as_comparison_run"]]
+    same = {True: "exactly the numbers of the comparison's own seed-{s} run",
+            False: "numbers that differ from the comparison's own seed-{s} run",
+            None: "(no per-seed record to compare with)"}[rec["same_as_comparison_run"]]
     tail = f"; not in the card's row, also compared: {shown(extra)}" if extra else ""
     return (f"Reproduction by a plain eval (`make reproduce-scale`): `{rec['command']}` gave {rec['episodes']} "
             f"episodes, {same.format(s=rec['seed'])}. Against the `{rec['scenario']}` row's pooled 95% CIs, "
