@@ -241,37 +241,57 @@ def fig5_metric_bars(results: Sequence[dict], path: str | Path) -> Path:
 
 def family_metric_lines(rows: Sequence[dict], path: str | Path, panels: Sequence[tuple[str, str, float]]) -> Path:
     """Each metric (key, title, scale) against the number of robots N, one line per method with
-    95% CI whiskers (``mrtanav compare --scenario FAMILY``)."""
+    95% CI whiskers (``mrtanav compare --scenario FAMILY``). Rows of several families (``scale-N``
+    and ``dense-N``: the name without its ``-N``) are drawn as separate lines of the method's colour,
+    one line style per family, so that two rows at the same N are never joined."""
     methods = list(dict.fromkeys(r["method"] for r in rows))
+    families = list(dict.fromkeys(_family_of(r.get("scenario", "")) for r in rows))
+    styles = ("-", "--", ":", "-.")
     colors = method_colors(len(methods))
     cols = min(3, max(1, len(panels)))
     n_rows = -(-len(panels) // cols)
     fig, axes = plt.subplots(n_rows, cols, figsize=(3.6 * cols, 2.9 * n_rows), squeeze=False)
     for ax in axes.flat[len(panels):]:
         ax.set_visible(False)
-    for ax, (key, label, scale) in zip(axes.flat, panels):
+    for ax, (key, title, scale) in zip(axes.flat, panels):
         for i, m in enumerate(methods):
-            pts = sorted((r["N"], float(r.get(key, np.nan)) * scale, r.get(f"{key}_ci95") or [np.nan, np.nan])
-                         for r in rows if r["method"] == m)
-            if not pts:
-                continue
-            n = np.array([p[0] for p in pts], dtype=float)
-            v = np.array([p[1] for p in pts])
-            lo = np.array([p[2][0] * scale for p in pts], dtype=float)
-            hi = np.array([p[2][1] * scale for p in pts], dtype=float)
-            err = np.nan_to_num(np.stack((np.clip(v - lo, 0, None), np.clip(hi - v, 0, None))))
-            label = f"{Path(m).parent.name}/{Path(m).stem}" if Path(m).suffix else m  # a policy file: short
-            ax.errorbar(n, v, yerr=err, marker="o", ms=3, capsize=2, lw=1.2, color=colors[i], label=label)
+            name = f"{Path(m).parent.name}/{Path(m).stem}" if Path(m).suffix else m  # a policy file: short
+            drawn = False
+            for j, fam in enumerate(families):
+                pts = sorted((r["N"], float(r.get(key, np.nan)) * scale, r.get(f"{key}_ci95") or [np.nan, np.nan])
+                             for r in rows if r["method"] == m and _family_of(r.get("scenario", "")) == fam)
+                if not pts:
+                    continue
+                n = np.array([p[0] for p in pts], dtype=float)
+                v = np.array([p[1] for p in pts])
+                lo = np.array([p[2][0] * scale for p in pts], dtype=float)
+                hi = np.array([p[2][1] * scale for p in pts], dtype=float)
+                err = np.nan_to_num(np.stack((np.clip(v - lo, 0, None), np.clip(hi - v, 0, None))))
+                ax.errorbar(n, v, yerr=err, marker="o", ms=3, capsize=2, lw=1.2, color=colors[i],
+                            ls=styles[j % len(styles)], label=None if drawn else name)
+                drawn = True
         ns = sorted({r["N"] for r in rows})
         ax.set_xscale("log", base=2)
         ax.set_xticks(ns, [str(x) for x in ns])
         ax.minorticks_off()
         ax.set_xlabel("robots N", fontsize=8)
-        ax.set_title(label, fontsize=9)
+        ax.set_title(title, fontsize=9)
         ax.grid(alpha=0.3)
-    axes.flat[0].legend(fontsize=6, loc="best")
+    first = axes.flat[0]
+    methods_legend = first.legend(fontsize=6, loc="best")
+    if len(families) > 1:  # which line style is which family, in the second panel
+        handles = [plt.Line2D([], [], color="0.3", ls=styles[j % len(styles)], lw=1.2) for j in range(len(families))]
+        axes.flat[min(1, len(panels) - 1)].legend(handles, families, fontsize=6, loc="best", title="scenarios",
+                                                   title_fontsize=6)
+        first.add_artist(methods_legend)
     fig.tight_layout()
     return _save(fig, path)
+
+
+def _family_of(scenario: str) -> str:
+    """``scale-16`` -> ``scale``, ``dense-4`` -> ``dense``; a name without ``-N`` is its own family."""
+    head, _, tail = scenario.rpartition("-")
+    return head if head and tail.isdigit() else scenario
 
 
 def _episode_grid(log: EpisodeLog, which: np.ndarray, title: str, path: str | Path, mark: bool,

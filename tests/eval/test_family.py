@@ -69,3 +69,38 @@ def test_resume_keeps_finished_scenarios_and_runs_the_rest(tmp_path, monkeypatch
     other = [*args, "--resume", "--seeds", "2"]  # other settings: nothing is reused
     ran.clear()
     assert main(other) == 0 and ran == ["dense-3", "dense-4"]
+
+
+def test_family_lines_keep_scale_and_dense_apart_and_title_each_metric(tmp_path):
+    """Two rows at the same N from different families are two lines (never joined), each panel is
+    titled by its metric, and each method has one legend entry."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from mrtanav.eval import plots
+
+    rows = [{"method": "a", "scenario": s, "N": n, "success_rate": v, "success_rate_ci95": [v, v]}
+            for s, n, v in (("scale-4", 4, 0.9), ("scale-8", 8, 0.8), ("dense-4", 4, 0.5), ("dense-8", 8, 0.4))]
+    captured = {}
+    real_save = plots._save
+
+    def keep(fig, path):
+        captured["fig"] = fig
+        return real_save(fig, path)
+
+    plots._save = keep
+    try:
+        plots.family_metric_lines(rows, tmp_path / "f.png", [("success_rate", "success", 100.0),
+                                                             ("success_rate", "again", 100.0)])
+    finally:
+        plots._save = real_save
+    ax = captured["fig"].axes[0]
+    lines = [ln for ln in ax.get_lines() if ln.get_linestyle() != "None"]  # not the CI caps
+    assert sorted(tuple(ln.get_ydata()) for ln in lines) == [(50.0, 40.0), (90.0, 80.0)]
+    assert ax.get_title() == "success"
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == ["a"]  # the methods
+    assert [t.get_text() for t in captured["fig"].axes[1].get_legend().get_texts()] == ["scale", "dense"]
+    assert plots._family_of("scale-16") == "scale" and plots._family_of("paper-test") == "paper-test"
+    plt.close("all")
