@@ -54,6 +54,8 @@ def free_cells(arena: ArenaConfig, margin: float, boxes: torch.Tensor | None, ci
 
 
 def cell_of(arena: ArenaConfig, xy: torch.Tensor, shape: tuple[int, int]) -> tuple[torch.Tensor, torch.Tensor]:
+    """(row, col) of the grid cell of ``shape`` (H, W) over the arena that holds each point ``xy``
+    (..., 2); points outside go to the nearest border cell."""
     h, w = shape
     col = ((xy[..., 0] - arena.xmin) / (arena.xmax - arena.xmin) * w).long().clamp(0, w - 1)
     row = ((xy[..., 1] - arena.ymin) / (arena.ymax - arena.ymin) * h).long().clamp(0, h - 1)

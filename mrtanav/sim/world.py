@@ -185,9 +185,13 @@ class Simulator:
         return cast(poses, self.bounds, boxes, torch.cat(per_robot, 2) if len(per_robot) > 1 else per_robot[0])
 
     def _own_housing(self, fixed: int) -> torch.Tensor:
-        """(N, fixed + N) mask of each robot's own housing in the shared circle list of :meth:`scan_hits`."""
-        hide = torch.zeros(self.N, fixed + self.N, dtype=torch.bool, device=self.device)
-        hide[:, fixed:] = self._eye
+        """(N, fixed + N) mask of each robot's own housing in the shared circle list of :meth:`scan_hits`
+        (built once: the number of static circles and movers is fixed at construction)."""
+        hide = getattr(self, "_hide", None)
+        if hide is None or hide.shape[1] != fixed + self.N:
+            hide = torch.zeros(self.N, fixed + self.N, dtype=torch.bool, device=self.device)
+            hide[:, fixed:] = self._eye
+            self._hide = hide
         return hide
 
     def scan(self, generator: torch.Generator | None = None, env_idx: torch.Tensor | None = None
