@@ -1,17 +1,15 @@
 """The any-n model card holds exactly the tables its files give (tools/any_n_card.py)."""
 
 import csv
-import importlib.util
 from pathlib import Path
+
+from tests.scripts import load_script
 
 ROOT = Path(__file__).resolve().parent.parent
 
 
 def _tool():
-    spec = importlib.util.spec_from_file_location("any_n_card", ROOT / "tools" / "any_n_card.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return load_script("tools/any_n_card.py", "any_n_card")
 
 
 def test_card_is_up_to_date_with_its_files():

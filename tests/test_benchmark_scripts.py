@@ -10,6 +10,8 @@ from pathlib import Path
 
 import pytest
 
+from tests.scripts import load_script
+
 ROOT = Path(__file__).resolve().parent.parent
 TINY = {
     "eval_speed": ["--policies", "random", "pretrained", "--sim-hours", "0.01", "--envs", "2", "--repeats", "1"],
@@ -32,12 +34,8 @@ def _run(name, args, tmp_path):
 
 @pytest.mark.parametrize("name", sorted(TINY))
 def test_benchmark_runs_and_its_table_renders(name, tmp_path):
-    import importlib.util
-
     data = _run(name, TINY[name], tmp_path)
-    spec = importlib.util.spec_from_file_location("bench_tables", ROOT / "benchmarks" / "tables.py")
-    tables = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(tables)
+    tables = load_script("benchmarks/tables.py", "bench_tables")
     render = {"eval_speed": tables.eval_table, "decision_latency": tables.decision_table,
               "sim_throughput": tables.sim_table, "scale_throughput": tables.scale_table,
               "threads": tables.threads_table}[name]

@@ -1,17 +1,15 @@
 """The benchmark tables in README.md and benchmarks/README.md are exactly what the results JSON gives."""
 
-import importlib.util
 import json
 from pathlib import Path
+
+from tests.scripts import load_script
 
 ROOT = Path(__file__).resolve().parent.parent
 
 
 def _tables():
-    spec = importlib.util.spec_from_file_location("bench_tables", ROOT / "benchmarks" / "tables.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return load_script("benchmarks/tables.py", "bench_tables")
 
 
 def test_readme_tables_match_the_results_json():

@@ -1,16 +1,14 @@
 """The model card's recipe table is what the configs say (tools/recipe_table.py)."""
 
-import importlib.util
 from pathlib import Path
+
+from tests.scripts import load_script
 
 ROOT = Path(__file__).resolve().parent.parent
 
 
 def _tool():
-    spec = importlib.util.spec_from_file_location("recipe_table", ROOT / "tools" / "recipe_table.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return load_script("tools/recipe_table.py", "recipe_table")
 
 
 def test_model_card_recipe_table_matches_the_configs():

@@ -1,18 +1,16 @@
 """tools/reproduce_row.py: the comparison of one eval with a row's pooled CIs, by hand."""
 
-import importlib.util
 from pathlib import Path
 
 import pytest
+
+from tests.scripts import load_script
 
 ROOT = Path(__file__).resolve().parent.parent
 
 
 def _tool():
-    spec = importlib.util.spec_from_file_location("reproduce_row", ROOT / "tools" / "reproduce_row.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return load_script("tools/reproduce_row.py", "reproduce_row")
 
 
 def test_inside_and_outside_the_pooled_intervals():

@@ -1,18 +1,16 @@
 """The README's, the model cards' and the comparison page's results are the results files
 (tools/results_tables.py), and every row says what the policy saw on that setting."""
 
-import importlib.util
 import json
 from pathlib import Path
+
+from tests.scripts import load_script
 
 ROOT = Path(__file__).resolve().parent.parent
 
 
 def _tool():
-    spec = importlib.util.spec_from_file_location("results_tables", ROOT / "tools" / "results_tables.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return load_script("tools/results_tables.py", "results_tables")
 
 
 def test_documents_hold_the_tables_of_the_results_files():

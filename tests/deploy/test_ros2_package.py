@@ -1,20 +1,19 @@
 """The ROS 2 package imports and refuses cleanly without ROS 2 (its wiring is guarded)."""
 
 import ast
-import importlib.util
 import sys
 from pathlib import Path
 
 import pytest
+
+from tests.scripts import load_script
 
 PKG = Path(__file__).resolve().parents[2] / "ros2" / "mrtanav_ros"
 
 
 def test_node_imports_without_rclpy_and_says_what_it_needs(monkeypatch):
     monkeypatch.setitem(sys.modules, "rclpy", None)  # as on a machine without ROS 2
-    spec = importlib.util.spec_from_file_location("mrtanav_ros_node", PKG / "mrtanav_ros" / "node.py")
-    node = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(node)
+    node = load_script(PKG / "mrtanav_ros" / "node.py", "mrtanav_ros_node")
     assert node.rclpy is None
     with pytest.raises(SystemExit, match="needs ROS 2"):
         node.main()
