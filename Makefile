@@ -97,6 +97,7 @@ worlds: venv
 		--out $(WORLDS_OUT) $(if $(RESUME),--resume,$(if $(REFRESH),--overwrite,))
 	$(PY) tools/sensitivity.py --world clutter-4 --policies any-n hungarian-orca --sim-hours 0.5 --seeds 0 \
 		--out $(WORLDS_OUT)
+	$(if $(REFRESH),$(PY) tools/worlds_card.py --write,)
 
 # the pretrained recipe from scratch with 5 training seeds on a local Ray instance (hours on 2 cores; resumable with
 # RESUME=1), then its across-seed report into docs/results/seeds (docs/sweeps.md); REPORT_ONLY=1 re-renders the report

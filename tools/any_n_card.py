@@ -39,11 +39,11 @@ def _rows(path: Path) -> list[dict]:
         return list(csv.DictReader(fh))
 
 
-def recipe_block() -> str:
-    """The groups and sizes of ``configs/any-n.yaml`` as shipped (the policy's own ``config.yaml``)."""
+def recipe_block(card: Path = CARD) -> str:
+    """The groups and sizes of the recipe as shipped (the policy's own ``config.yaml``, next to ``card``)."""
     import yaml
 
-    cfg = yaml.safe_load((CARD.parent / "config.yaml").read_text(encoding="utf-8"))
+    cfg = yaml.safe_load((card.parent / "config.yaml").read_text(encoding="utf-8"))
     env, ppo, net = cfg["env"], cfg["ppo"], cfg["set_network"]
     groups = [(env["scenario"], env["num_envs"])] + [(g["scenario"], g["num_envs"]) for g in env.get("mix", [])]
     listed = ", ".join(f"`{s}` ({n} envs)" for s, n in groups)
@@ -53,20 +53,21 @@ def recipe_block() -> str:
             f"group (one team size); budget {cfg['run']['total_steps']:,} robot-steps.")
 
 
-def training_block() -> str:
-    prog, quick = _rows(RUN / "progress.csv"), _rows(RUN / "quick_eval.csv")
+def training_block(run: Path = RUN, every: int = 100) -> str:
+    """The training run's length and its quick evaluations (``run``: the copied run files, with legs.md)."""
+    prog, quick = _rows(run / "progress.csv"), _rows(run / "quick_eval.csv")
     last = prog[-1]
+    legs = (run / "legs.md").relative_to(ROOT).as_posix()
     out = [f"{int(last['iteration'])} PPO iterations, {int(last['robot_steps']):,} robot-steps, "
            f"{float(last['wall_time_s']) / 3600:.2f} h of training wall time on the 2-core CPU (legs: "
-           "[docs/results/any-n/legs.md](../../../docs/results/any-n/legs.md)). The shipped weights are the "
-           "final ones; no checkpoint was selected.", "",
+           f"[{legs}](../../../{legs})). The shipped weights are the final ones; no checkpoint was selected.", "",
            "Quick evaluations during training (validation setting: "
            f"`{quick[-1]['scenario']}`, seed {quick[-1]['seed']}, {float(quick[-1]['sim_hours']):g} simulated h "
-           "each; `quick_eval.csv`), every 100 iterations and the last:", "",
+           f"each; `quick_eval.csv`), every {every} iterations and the last:", "",
            "| iteration | robot-steps | episodes | robot success | episodes with a collision | TAI |",
            "|---:|---:|---:|---:|---:|---:|"]
     for r in quick:
-        if int(r["iteration"]) % 100 == 0 or r is quick[-1]:
+        if int(r["iteration"]) % every == 0 or r is quick[-1]:
             out.append(f"| {r['iteration']} | {int(r['robot_steps']):,} | {r['episodes']} | "
                        f"{100 * float(r['success_rate']):.1f}% | {float(r['collision_pct']):.1f}% | "
                        f"{float(r['tai']):.3f} |")
