@@ -57,6 +57,18 @@ def _identity(record: dict) -> dict:
     return {**record, "spec": {k: v for k, v in record.get("spec", {}).items() if k not in PLACEMENT}}
 
 
+def _differences(old: dict, new: dict) -> list[str]:
+    """The dotted keys whose values differ between two records, with both values (``spec.seeds: ...``)."""
+    out = []
+    for k in sorted(set(old) | set(new), key=str):
+        a, b = old.get(k), new.get(k)
+        if isinstance(a, dict) and isinstance(b, dict):
+            out += [f"{k}.{d}" for d in _differences(a, b)]
+        elif a != b:
+            out.append(f"{k} ({a!r} -> {b!r})" if len(repr(a)) + len(repr(b)) < 120 else k)
+    return out
+
+
 def trial_state(out: Path, trial_id: str) -> str:
     """finished, stopped (early, by the scheduler), failed or pending."""
     folder = out / "trials" / trial_id
@@ -172,9 +184,11 @@ def run_sweep(spec_path: str | Path | dict, out: str | Path, address: str | None
             if not path.exists():
                 raise ValueError(f"--resume: no sweep in {out} (no {SWEEP_RECORD})")
             old = yaml.safe_load(path.read_text(encoding="utf-8"))
-            if _identity(old) != _identity(yaml.safe_load(yaml.safe_dump(record, sort_keys=False))):
-                raise ValueError(f"--resume: the spec differs from the one {out} was started with ({path}); "
-                                 "start a new sweep in another --out")
+            changed = _differences(_identity(old), _identity(yaml.safe_load(yaml.safe_dump(record, sort_keys=False))))
+            if changed:
+                raise ValueError(f"--resume: the spec differs from the one {out} was started with ({path}) in "
+                                 f"{', '.join(changed)}; only {', '.join(PLACEMENT)} may change (start a new "
+                                 "sweep in another --out)")
         write_text(path, yaml.safe_dump(record, sort_keys=False))
         pending = [t["id"] for t in record["trials"] if trial_state(out, t["id"]) not in ("finished", "stopped")]
         kept = len(record["trials"]) - len(pending)
