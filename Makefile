@@ -73,9 +73,11 @@ SCALE_METHODS := any-n pretrained hungarian-orca minmax-orca greedy-orca long-hu
 SCALE_ROWS := paper-test,scale-4,scale-8,dense-4,dense-8,scale-16,scale-32
 # RESUME=1 (with REFRESH=1 or SCALE_OUT=...) continues a stopped run: finished scenarios are kept
 SCALE_OUT := $(if $(REFRESH),docs/results/scale,runs/scale-$(STAMP))
+# JOBS: evaluations in that many processes at one thread each (the numbers do not depend on it)
+JOBS ?= 2
 scale: venv
 	$(VENV)/bin/mrtanav compare --methods $(SCALE_METHODS) --scenario $(SCALE_ROWS) --sim-hours 2 --seeds 0 1 2 \
-		--out $(SCALE_OUT) $(if $(RESUME),--resume,$(if $(REFRESH),--overwrite,))
+		--out $(SCALE_OUT) --jobs $(JOBS) $(if $(RESUME),--resume,$(if $(REFRESH),--overwrite,))
 
 # a plain `mrtanav eval` of any-n on scale-16, seed 0, against the card's pooled row (about 5 min; kept in
 # docs/results/scale/reproduce-scale-16-seed0.json, which the any-n model card quotes)
@@ -94,7 +96,7 @@ WORLD_ROWS := $(subst $(space),$(comma),$(strip $(foreach w,$(WORLDS),$(w) $(w)-
 WORLDS_OUT := $(if $(REFRESH),docs/results/worlds,runs/worlds-$(STAMP))
 worlds: venv
 	$(VENV)/bin/mrtanav compare --methods $(WORLD_METHODS) --scenario $(WORLD_ROWS) --sim-hours 2 --seeds 0 1 2 \
-		--out $(WORLDS_OUT) $(if $(RESUME),--resume,$(if $(REFRESH),--overwrite,))
+		--out $(WORLDS_OUT) --jobs $(JOBS) $(if $(RESUME),--resume,$(if $(REFRESH),--overwrite,))
 	$(PY) tools/sensitivity.py --world clutter-4 --policies any-n hungarian-orca --sim-hours 0.5 --seeds 0 \
 		--out $(WORLDS_OUT)
 	$(if $(REFRESH),$(PY) tools/worlds_card.py --write,)

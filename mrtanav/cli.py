@@ -92,6 +92,8 @@ def _compare(args: argparse.Namespace) -> int:
         raise ValueError("give either evaluation folders or --methods NAME ... (not both)")
     if args.resume and not (args.methods and args.out):
         raise ValueError("--resume continues a family comparison: give --methods, a family --scenario and --out")
+    if args.jobs > 1 and not (args.methods and args.out):
+        raise ValueError("--jobs runs evaluations in processes that write into --out: give --methods and --out")
     if args.methods and args.out and Path(args.out).is_dir() and any(Path(args.out).iterdir()) and not (
             args.overwrite or args.resume):
         raise ValueError(f"--out {args.out} is not empty; pass --overwrite to refresh the results in it, or choose a "
@@ -105,12 +107,14 @@ def _compare(args: argparse.Namespace) -> int:
         device, baselines = resolve_device(args.device), load_baseline_config(args.baseline_config)
         if is_family(args.scenario):
             print(run_family(args.methods, args.scenario, args.sim_hours, tuple(args.seeds), args.out,
-                             num_envs=args.envs, device=device, baselines=baselines, resume=args.resume))
+                             num_envs=args.envs, device=device, baselines=baselines, resume=args.resume,
+                             jobs=args.jobs))
             if args.out:
                 print(f"family.md, family.json, family_metrics.png and one comparison per scenario in {args.out}")
             return 0
         print(run_comparison(args.methods, args.scenario, args.sim_hours, tuple(args.seeds), args.out,
-                             num_envs=args.envs, device=device, with_paper=not args.no_paper, baselines=baselines))
+                             num_envs=args.envs, device=device, with_paper=not args.no_paper, baselines=baselines,
+                             jobs=args.jobs))
         if args.out:
             print(f"table.md, summary.json and Figures 5-7 in {args.out}")
         return 0
@@ -367,6 +371,9 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--resume", action="store_true", help="with --methods and a family: keep the scenarios a stopped "
                    "run in --out finished (same methods, seeds, hours, envs) and run the rest")
     c.add_argument("--baseline-config", default=None, metavar="YAML", help="with --methods: fan / orca settings")
+    c.add_argument("--jobs", type=_int_at_least("--jobs", 1), default=1, metavar="J",
+                   help="with --methods and --out: run the evaluations in J processes (each at --threads; the "
+                        "numbers are a sequential run's)")
     _common(c)
     c.set_defaults(func=_compare)
     runs.add_parsers(sub, _common)

@@ -40,17 +40,28 @@ def run_comparison(methods: list[str], scenario: str = "paper-test", sim_hours: 
                    seeds: tuple[int, ...] = (0, 1, 2), out: str | Path | None = None, num_envs: int = 32,
                    device: str | torch.device = "cpu", with_paper: bool = True,
                    log: Callable[[str], None] = print, baselines: BaselineConfig | None = None,
-                   rows_out: list[dict] | None = None, resume: bool = False) -> str:
+                   rows_out: list[dict] | None = None, resume: bool = False, jobs: int = 1) -> str:
     """Evaluate ``methods`` (``--policy`` names or files) over ``seeds``; returns the markdown table
     (and appends the pooled row of every method to ``rows_out`` when given). With ``resume``, an
     evaluation (method, seed) that a stopped run in ``out`` finished with the same settings is
-    read back from ``out/runs`` (its results and its exact episode log) instead of run again."""
+    read back from ``out/runs`` (its results and its exact episode log) instead of run again.
+    With ``jobs`` > 1 the evaluations run first in that many processes (:mod:`mrtanav.eval.parallel`)."""
     if not methods:
         raise ValueError("give at least one method")
     if not seeds:
         raise ValueError("give at least one seed")
     scen = load_scenario(scenario)
     out_dir = Path(out) if out is not None else None
+    if jobs > 1:
+        from mrtanav.eval.parallel import plan_tasks, run_tasks
+
+        if out_dir is None:
+            raise ValueError("--jobs needs --out: each process writes its evaluations there")
+        for spec in methods:
+            make_policy(spec, scen, seed=0, device=device, baselines=baselines)  # refuse unknown names first
+        run_tasks(plan_tasks({scenario: methods}, seeds, sim_hours, num_envs, device, baselines,
+                             lambda s: out_dir, resume), jobs, log)
+        resume = True  # every evaluation is on disk now: read back, pooled and drawn as usual
     pooled, logs, per_seed = evaluate_methods(methods, scen, sim_hours, seeds, num_envs, device, log, baselines,
                                               out_dir, resume)
     if rows_out is not None:
@@ -110,28 +121,16 @@ def _evaluate_all(methods: list[str], scen: ScenarioConfig, sim_hours: float, se
                 runs.append(done[0])
                 seed_logs.append(done[1])
                 bar.update()
-                say(f"{spec} seed {seed}: finished earlier, read back from {out_dir / 'runs'}")
+                say(f"{spec} seed {seed}: read back from {out_dir / 'runs'}")
                 continue
-            policy, about = make_policy(spec, scen, seed=seed, device=device, baselines=baselines)
-            n_in = policy.n_goals_input or scen.G
             t0 = time.perf_counter()
             bar.set_postfix_str(f"{spec} seed {seed}")
-            res = run_protocol(policy, scen, sim_hours, num_envs=num_envs, seed=seed, device=device,
-                               progress=not is_quiet())
-            if res.interrupted:
-                raise KeyboardInterrupt
-            r = summarize(res, scen, spec, n_in, seed, policy_spec=spec)
-            r["description"] = about
+            r, lg = evaluate_one(spec, scen, seed, sim_hours, num_envs, device, baselines, out_dir,
+                                 progress=not is_quiet())
             runs.append(r)
-            seed_logs.append(res.log)
+            seed_logs.append(lg)
             bar.update()
-            say(f"{spec} seed {seed}: {r['episodes']} episodes, success {100 * r['success_rate']:.1f}%, "
-                f"collisions {r['collision_pct']:.2f}% ({time.perf_counter() - t0:.0f} s)")
-            if out_dir is not None:
-                (out_dir / "runs").mkdir(parents=True, exist_ok=True)
-                save_log(res.log, out_dir / "runs" / f"{_safe(spec)}-seed{seed}.log.npz")  # before its record
-                write_json(out_dir / "runs" / f"{_safe(spec)}-seed{seed}.json",
-                           {**r, "budget_sim_hours": sim_hours})
+            say(f"{done_line(r)} ({time.perf_counter() - t0:.0f} s)")
         pool = concat_logs(seed_logs)
         metrics = compute_metrics(pool, scen.robot.v_max, runs[0]["n_goals_input"], seed=0,
                                   goal_radius=scen.task.goal_radius)
@@ -142,6 +141,31 @@ def _evaluate_all(methods: list[str], scen: ScenarioConfig, sim_hours: float, se
         logs[spec] = pool
         per_seed[spec] = runs
     return pooled, logs, per_seed
+
+
+def evaluate_one(spec: str, scen: ScenarioConfig, seed: int, sim_hours: float, num_envs: int,
+                 device: str | torch.device, baselines: BaselineConfig | None, out_dir: Path | None,
+                 progress: bool = False) -> tuple[dict, EpisodeLog]:
+    """One (method, seed) evaluation: its result row and episode log, both written to ``out_dir/runs``
+    (the log first, so a record always has its log) where :func:`_finished_run` reads them back."""
+    policy, about = make_policy(spec, scen, seed=seed, device=device, baselines=baselines)
+    n_in = policy.n_goals_input or scen.G
+    res = run_protocol(policy, scen, sim_hours, num_envs=num_envs, seed=seed, device=device, progress=progress)
+    if res.interrupted:
+        raise KeyboardInterrupt
+    r = summarize(res, scen, spec, n_in, seed, policy_spec=spec)
+    r["description"] = about
+    if out_dir is not None:
+        (out_dir / "runs").mkdir(parents=True, exist_ok=True)
+        save_log(res.log, out_dir / "runs" / f"{_safe(spec)}-seed{seed}.log.npz")  # before its record
+        write_json(out_dir / "runs" / f"{_safe(spec)}-seed{seed}.json", {**r, "budget_sim_hours": sim_hours})
+    return r, res.log
+
+
+def done_line(r: dict) -> str:
+    """The one line said when an evaluation finishes."""
+    return (f"{r['method']} seed {r['seed']}: {r['episodes']} episodes, success {100 * r['success_rate']:.1f}%, "
+            f"collisions {r['collision_pct']:.2f}%")
 
 
 def _finished_run(out_dir: Path | None, spec: str, seed: int, sim_hours: float, num_envs: int, scenario: str

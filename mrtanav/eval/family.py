@@ -75,18 +75,30 @@ def _fits(spec: str, scenario: str, device: str | torch.device, baselines: Basel
 def run_family(methods: list[str], family: str, sim_hours: float = 2.0, seeds: tuple[int, ...] = (0, 1, 2),
                out: str | Path | None = None, num_envs: int = 32, device: str | torch.device = "cpu",
                log: Callable[[str], None] = print, baselines: BaselineConfig | None = None,
-               reference: str = REFERENCE, resume: bool = False) -> str:
+               reference: str = REFERENCE, resume: bool = False, jobs: int = 1) -> str:
     """Compare ``methods`` on every scenario of ``family``; returns the markdown of ``family.md``.
 
     With ``resume``, a scenario whose folder in ``out`` already holds a finished comparison of the
     same methods, seeds, hours and envs (its ``summary.json``) is read back instead of run again,
     so a long family run that was stopped continues with the scenarios it had not finished; in the
-    scenario that was running, every (method, seed) evaluation it had finished is read back too."""
+    scenario that was running, every (method, seed) evaluation it had finished is read back too.
+    With ``jobs`` > 1 the evaluations of every scenario run first in that many processes
+    (:mod:`mrtanav.eval.parallel`) and are then read back."""
     scenarios = family_scenarios(family)
     plan = {s: [m for m in methods if _fits(m, s, device, baselines) is None] for s in scenarios}
     skipped = {s: {m: _fits(m, s, device, baselines) for m in methods if m not in plan[s]} for s in scenarios}
     out_dir = Path(out) if out is not None else None
     rows: list[dict] = []
+    if jobs > 1:
+        from mrtanav.eval.parallel import plan_tasks, run_tasks
+
+        if out_dir is None:
+            raise ValueError("--jobs needs --out: each process writes its evaluations there")
+        todo = {s: ms for s, ms in plan.items() if ms and not (
+            resume and _finished(out_dir / s, ms, seeds, sim_hours, num_envs) is not None)}
+        run_tasks(plan_tasks(todo, seeds, sim_hours, num_envs, device, baselines, lambda s: out_dir / s, resume),
+                  jobs, log)
+        resume = True  # every evaluation is on disk now: read back, pooled and drawn as usual
     for scen in scenarios:
         if not plan[scen]:
             continue

@@ -31,8 +31,8 @@ def test_resume_reads_finished_runs_back(tmp_path):
     said: list[str] = []
     again = run_comparison(*args, out=tmp_path / "b", num_envs=4, with_paper=False, log=said.append, resume=True)
     assert again == full
-    assert sum("finished earlier" in m for m in said) == 3 and any("hungarian-orca seed 1:" in m for m in said)
+    assert sum("read back from" in m for m in said) == 3 and any("hungarian-orca seed 1:" in m for m in said)
     said.clear()
     run_comparison(["nearest-goal"], "paper-test", 0.01, (0,), out=tmp_path / "b", num_envs=4, with_paper=False,
                    log=said.append, resume=True)  # other settings: not reused
-    assert not any("finished earlier" in m for m in said)
+    assert not any("read back from" in m for m in said)

@@ -1,0 +1,52 @@
+"""compare --jobs: evaluations in worker processes give exactly a sequential run's numbers."""
+
+import json
+
+import pytest
+
+from mrtanav.cli import main
+from mrtanav.eval import parallel
+
+
+def _rows(path):
+    data = json.loads(path.read_text())
+    return data["rows"] if "rows" in data else data["methods"]
+
+
+def test_family_with_two_jobs_equals_one_job(tmp_path):
+    base = ["compare", "--methods", "nearest-goal", "hungarian-orca", "--scenario", "dense-3,clutter-2",
+            "--sim-hours", "0.004", "--seeds", "0", "1", "--envs", "2", "--quiet", "--threads", "1"]
+    assert main([*base, "--out", str(tmp_path / "one")]) == 0
+    assert main([*base, "--out", str(tmp_path / "two"), "--jobs", "2"]) == 0
+    one, two = _rows(tmp_path / "one" / "family.json"), _rows(tmp_path / "two" / "family.json")
+    assert [(r["scenario"], r["method"]) for r in two] == [(r["scenario"], r["method"]) for r in one]
+    assert one == two  # every pooled metric, CI and per-seed spread, bit for bit
+    for scen in ("dense-3", "clutter-2"):
+        assert sorted(p.name for p in (tmp_path / "two" / scen / "runs").glob("*.json")) == [
+            "hungarian-orca-seed0.json", "hungarian-orca-seed1.json", "nearest-goal-seed0.json",
+            "nearest-goal-seed1.json"]
+
+
+def test_single_scenario_and_resume_plan(tmp_path):
+    args = ["compare", "--methods", "nearest-goal", "--scenario", "dense-3", "--sim-hours", "0.004", "--seeds",
+            "0", "1", "--envs", "2", "--quiet", "--threads", "1", "--out", str(tmp_path), "--jobs", "2"]
+    assert main(args) == 0
+    first = _rows(tmp_path / "summary.json")
+    # both evaluations are on disk: a resumed plan has nothing left to run
+    assert parallel.plan_tasks({"dense-3": ["nearest-goal"]}, (0, 1), 0.004, 2, "cpu", None,
+                               lambda s: tmp_path, resume=True) == []
+    (tmp_path / "runs" / "nearest-goal-seed1.json").unlink()  # as if stopped before seed 1 finished
+    left = parallel.plan_tasks({"dense-3": ["nearest-goal"]}, (0, 1), 0.004, 2, "cpu", None, lambda s: tmp_path,
+                               resume=True)
+    assert [(t.spec, t.seed) for t in left] == [("nearest-goal", 1)]
+    assert main([*args, "--overwrite"]) == 0 and _rows(tmp_path / "summary.json") == first
+
+
+def test_refusals(tmp_path, capsys):
+    assert main(["compare", "--methods", "nearest-goal", "--jobs", "2", "--quiet"]) == 2
+    assert "--jobs runs evaluations in processes that write into --out" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main(["compare", "--methods", "nearest-goal", "--jobs", "0", "--out", str(tmp_path)])
+    assert "--jobs must be >= 1, got 0" in capsys.readouterr().err
+    with pytest.raises(ValueError, match="--jobs must be at least 1"):
+        parallel.run_tasks([], 0)
