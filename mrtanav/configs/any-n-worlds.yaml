@@ -14,6 +14,10 @@ env:
   overrides:
     r_o_max: 0.0
     progress_goal: nearest_free
+    # a collision stops only the robot that collided; the others go on (Long et al.'s episodes; a
+    # training-only deviation, docs/fidelity.md). Run 1 with the paper's rule (the episode ends at
+    # the first collision) did not learn in 104 iterations: docs/results/any-n-worlds/legs.md
+    collision_ends: robot
   mix:
     - {scenario: clutter-4, num_envs: 4}
     - {scenario: clutter-8, num_envs: 2}

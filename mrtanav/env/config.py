@@ -36,6 +36,10 @@ class TaskConfig:
     T_max: float = spec(120.0, range=(0.2, 1e6))
     dt: float = spec(0.2, range=(0.001, 10.0), doc="control period (5 Hz)")
     K: int = spec(17, range=(2, 1001), doc="classes per action head, Eq. 3-4")
+    collision_ends: str = spec("episode", choices=("episode", "robot"),
+                               doc="a collision ends the episode (paper), or only the colliding robot's trajectory: "
+                                   "it stops where it is and the others go on (Long et al.; a training option, "
+                                   "docs/fidelity.md)")
 
 
 @dataclass(frozen=True)

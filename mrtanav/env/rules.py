@@ -35,7 +35,8 @@ def reach_goals(dist: torch.Tensor, active: torch.Tensor, claimed: torch.Tensor,
 
 
 def collisions(surface_dist: torch.Tensor, robot_dist: torch.Tensor, parked: torch.Tensor,
-               moving: torch.Tensor, wall_threshold: float, robot_threshold: float) -> torch.Tensor:
+               moving: torch.Tensor, wall_threshold: float, robot_threshold: float,
+               stopped: torch.Tensor | None = None) -> torch.Tensor:
     """Collision category (B, N) of every moving robot (Eq. 8-9, Sec. 5.3).
 
     ``surface_dist`` (B, N): robot centre to the nearest wall/obstacle surface; ``robot_dist``
@@ -43,12 +44,16 @@ def collisions(surface_dist: torch.Tensor, robot_dist: torch.Tensor, parked: tor
     (including those that parked this step); ``moving`` (B, N) robots checked this step. A robot
     within ``wall_threshold`` of a surface is in category A; within ``robot_threshold`` of a parked
     robot B, of a moving robot C. When several hold, B > C > A (B is the allocation failure TAI
-    counts).
+    counts). ``stopped`` (B, N), robots that crashed earlier and stand where they stopped
+    (``task.collision_ends: robot``), are obstacles: coming within ``robot_threshold`` of one is A.
     """
     near = robot_dist <= robot_threshold
     cat_b = (near & parked.unsqueeze(1)).any(-1)
-    cat_c = (near & ~parked.unsqueeze(1)).any(-1)
+    others = ~parked if stopped is None else ~parked & ~stopped
+    cat_c = (near & others.unsqueeze(1)).any(-1)
     cat_a = surface_dist < wall_threshold
+    if stopped is not None:
+        cat_a = cat_a | (near & stopped.unsqueeze(1)).any(-1)
     cat = torch.zeros_like(parked, dtype=torch.long)
     cat = torch.where(cat_a, torch.full_like(cat, CAT_A), cat)
     cat = torch.where(cat_c, torch.full_like(cat, CAT_C), cat)

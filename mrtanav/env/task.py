@@ -64,7 +64,9 @@ class StepRules:
     ``reached`` robots that park this step and ``goal`` the goal they take (-1 otherwise);
     ``parked`` robots standing on a goal after the step; ``category`` collision category of
     every robot (0 none, 1 A, 2 B, 3 C); ``terminated`` (B,) the episode ended (a collision or
-    every robot parked); ``all_parked`` / ``any_collision`` (B,).
+    every robot parked); ``all_parked`` / ``any_collision`` (B,). With ``task.collision_ends:
+    robot`` the driver sets ``ended`` (B,): every robot parked or crashed; ``any_collision`` is
+    then whether any robot crashed in the episode so far.
     """
 
     dist: torch.Tensor
@@ -75,6 +77,7 @@ class StepRules:
     category: torch.Tensor
     all_parked: torch.Tensor
     any_collision: torch.Tensor
+    ended: torch.Tensor | None = None
 
     @property
     def collided(self) -> torch.Tensor:
@@ -82,7 +85,7 @@ class StepRules:
 
     @property
     def terminated(self) -> torch.Tensor:
-        return self.any_collision | self.all_parked
+        return self.any_collision | self.all_parked if self.ended is None else self.ended
 
 
 class Task(ABC):
@@ -155,11 +158,12 @@ class Task(ABC):
         task = self.cfg.task
         dist, heading = goal_polar(env.sim.poses, env.schedule.goals)
         held = torch.nn.functional.one_hot(env.parked_goal.clamp_min(0), self.G).bool()
-        claimed = (held & ~active.unsqueeze(-1)).any(1)  # (B, G) goals a parked robot stands on
+        claimed = (held & ((env.parked_goal >= 0) & ~active).unsqueeze(-1)).any(1)  # (B, G) held by a parked robot
         reached, goal = reach_goals(dist, active, claimed, task.goal_radius, self.allowed_goals(env))
         parked = (env.parked_goal >= 0) | reached
+        stopped = env.crash_cat > 0 if task.collision_ends == "robot" else None
         cat = collisions(env.sim.surface_distance(), env.sim.robot_distances(), parked, active & ~reached,
-                         task.wall_factor * task.R, task.robot_factor * task.R)
+                         task.wall_factor * task.R, task.robot_factor * task.R, stopped)
         return StepRules(dist, heading, reached, goal, parked, cat, parked.all(-1), (cat > 0).any(-1))
 
     def step_info(self, env: BatchedEnv) -> dict[str, torch.Tensor]:

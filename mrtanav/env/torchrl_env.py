@@ -66,7 +66,7 @@ class MRTATorchRLEnv(EnvBase):
     def _out(self, obs: dict[str, torch.Tensor]) -> TensorDict:
         b, n = self.B, self.N
         return TensorDict({"agents": TensorDict({"observation": obs_to_vector(obs, self.dict_space).float(),
-                                                 "active": self.env.parked_goal < 0}, batch_size=(b, n))},
+                                                 "active": self.env.acting}, batch_size=(b, n))},
                           batch_size=(b,), device=self.device)
 
     def _reset(self, tensordict: TensorDictBase | None = None, **kwargs) -> TensorDictBase:
@@ -94,7 +94,7 @@ class MRTATorchRLEnv(EnvBase):
         a = a.long()
         if bool(((a < 0) | (a >= self.K * self.K)).any()):
             raise ValueError(f"('agents', 'action') must be joint classes in [0, {self.K * self.K})")
-        active = self.env.parked_goal < 0
+        active = self.env.acting
         obs, reward, terminated, truncated, info = self.env.step(torch.stack([a // self.K, a % self.K], -1))
         out = self._out(obs)
         if "done_envs" in info:  # report the finished worlds' last observation; keep their first one for reset

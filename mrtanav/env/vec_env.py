@@ -48,7 +48,10 @@ class BatchedEnv:
     ``ValueError`` before anything changes. Robots parked on a goal take no further actions
     (their entries are ignored) and get zero reward: ``info["active"]`` (B, N) marks the robots
     whose reward and action counted this step, ``info["robot_done"]`` (B, N) those whose own
-    trajectory ended (parked, or the episode ended). Timeouts are reported as ``truncated``.
+    trajectory ended (parked, collided, or the episode ended). Timeouts are reported as ``truncated``.
+    With ``task.collision_ends: robot`` (a training option; the paper's rule is ``episode``) a robot
+    that collides stops where it is, as an obstacle, takes no further actions and gets zero reward;
+    the episode ends when every robot has parked or crashed (outcome: collision if any crashed).
     When environments finish, ``info["done_envs"]`` holds their indices, ``info["final_obs"]``
     their last observation, ``info["final_poses"]`` the robots' last poses and
     ``info["episode"]`` their summary (see :class:`EpisodeTracker`); they are reset at once
@@ -160,6 +163,16 @@ class BatchedEnv:
             self.obs_poses = torch.where(mask.view(-1, 1, 1), noisy, self.obs_poses)
 
     @property
+    def robot_crashes(self) -> bool:
+        """``task.collision_ends: robot``: a collision stops only the robot that collided."""
+        return self.cfg.task.collision_ends == "robot"
+
+    @property
+    def acting(self) -> torch.Tensor:
+        """(B, N) robots that act in the next step: not parked on a goal and not stopped by a crash."""
+        return (self.parked_goal < 0) & (self.crash_cat == 0)
+
+    @property
     def time_s(self) -> torch.Tensor:
         """Episode time (B,) in seconds."""
         return self.t.float() * self.dt
@@ -181,6 +194,7 @@ class BatchedEnv:
         b, n, dev = self.B, self.N, self.device
         self.t = torch.zeros(b, dtype=torch.long, device=dev)
         self.parked_goal = torch.full((b, n), -1, dtype=torch.long, device=dev)
+        self.crash_cat = torch.zeros(b, n, dtype=torch.long, device=dev)  # collision_ends robot: who stopped, why
         self.prev_action = torch.zeros(b, n, 2, device=dev)
         self.cmd_queue = torch.zeros(b, n, self.latency, 2, device=dev)  # commands not yet executed (latency)
         self.start_poses = torch.zeros(b, n, 3, device=dev)
@@ -209,6 +223,7 @@ class BatchedEnv:
         self.start_poses = torch.where(mask.view(-1, 1, 1), starts, self.start_poses)
         self.t = self.t.masked_fill(mask, 0)
         self.parked_goal = self.parked_goal.masked_fill(mask.unsqueeze(-1), -1)
+        self.crash_cat = self.crash_cat.masked_fill(mask.unsqueeze(-1), 0)
         self.prev_action = self.prev_action.masked_fill(mask.view(-1, 1, 1), 0.0)
         if self.latency:
             self.cmd_queue = self.cmd_queue.masked_fill(mask.view(-1, 1, 1, 1), 0.0)
@@ -242,7 +257,7 @@ class BatchedEnv:
             raise RuntimeError("call reset() before step()")
         c = self.task.decode_actions(actions)  # raises before any state changes
         cfg, sched = self.cfg, self.schedule
-        active = self.parked_goal < 0  # robots acting this step (B, N)
+        active = self.acting  # robots acting this step (B, N)
         c = c.masked_fill(~active.unsqueeze(-1), 0.0)
         xy_before = self.sim.poses[..., :2]
         executed = c
@@ -258,6 +273,10 @@ class BatchedEnv:
 
         rules = self.task.rules(self, active)
         self.parked_goal = torch.where(rules.reached, rules.goal, self.parked_goal)
+        if self.robot_crashes:  # the crashed robot stops; the episode ends once every robot parked or crashed
+            self.crash_cat = torch.where(self.crash_cat == 0, rules.category, self.crash_cat)
+            stopped = self.crash_cat > 0
+            rules.any_collision, rules.ended = stopped.any(-1), (rules.parked | stopped).all(-1)
         terms = {k: v * active for k, v in self.task.reward(self, rules, c).items()}
         reward = None
         for k in self.task.reward_terms:
@@ -274,7 +293,8 @@ class BatchedEnv:
         obs = self.task.observe(self)
         info: dict[str, Any] = {
             "active": active, "reached": rules.reached, "parked": rules.parked, "goal": rules.goal,
-            "collision": rules.category, "robot_done": active & (rules.reached | done.unsqueeze(-1)),
+            "collision": rules.category,
+            "robot_done": active & (rules.reached | rules.collided | done.unsqueeze(-1)),
             "reward_terms": terms, "time_s": self.time_s, **self.task.step_info(self),
         }
         done_idx = done.nonzero().squeeze(-1)
@@ -284,7 +304,8 @@ class BatchedEnv:
             info["final_obs"] = {k: v[done_idx] for k, v in obs.items()}
             info["final_poses"] = poses[done_idx].clone()
             info["episode"] = {**self.tracker.summary(
-                done_idx, outcome, episode_category(rules.category), self.t, self.dt, self.parked_goal,
+                done_idx, outcome, episode_category(self.crash_cat if self.robot_crashes else rules.category), self.t,
+                self.dt, self.parked_goal,
                 self.start_poses, sched.goals, sched.combo), **self.task.episode_info(self, done_idx)}
             if sched.obstacles.shape[1] > 0:
                 info["episode"]["obstacles"] = sched.obstacles[done_idx].clone()
@@ -304,7 +325,7 @@ class BatchedEnv:
     def _state_names(self) -> tuple[str, ...]:
         """STATE, plus the pending commands and observed poses where realism options hold them."""
         return self.STATE + (("cmd_queue",) if self.latency else ()) + \
-            (("obs_poses",) if self._pose_noise is not None else ())
+            (("obs_poses",) if self._pose_noise is not None else ()) + (("crash_cat",) if self.robot_crashes else ())
 
     def state_dict(self) -> dict[str, torch.Tensor]:
         """Everything that determines the next steps (world, goals, stacks, trackers, task, RNG), as

@@ -97,7 +97,7 @@ def collect(env: BatchedEnv, policy: LearnedPolicy, buf: RolloutBuffer,
         buf.actions[t], buf.log_prob[t], buf.value[t] = out.actions, out.log_prob, out.value
         obs, reward, terminated, _, info = env.step(out.to_env())
         active = info["active"]
-        terminal = active & (info["reached"] | terminated.unsqueeze(-1))
+        terminal = active & (info["reached"] | (info["collision"] > 0) | terminated.unsqueeze(-1))
         buf.reward[t] = reward * reward_scale
         buf.active[t], buf.done[t], buf.terminal[t] = active, info["robot_done"], terminal
         buf.boot_value[t].zero_()

@@ -117,6 +117,7 @@ resolved_scenario:
     T_max: 120.0
     dt: 0.2
     K: 17
+    collision_ends: episode
   reward:
     r_terminal: 15.0
     w_g: 200.0
@@ -212,6 +213,7 @@ resolved_mix:
     T_max: 120.0
     dt: 0.2
     K: 17
+    collision_ends: episode
   reward:
     r_terminal: 15.0
     w_g: 200.0
@@ -299,6 +301,7 @@ resolved_mix:
     T_max: 120.0
     dt: 0.2
     K: 17
+    collision_ends: episode
   reward:
     r_terminal: 15.0
     w_g: 200.0
@@ -387,6 +390,7 @@ resolved_mix:
     T_max: 169.7
     dt: 0.2
     K: 17
+    collision_ends: episode
   reward:
     r_terminal: 15.0
     w_g: 200.0
@@ -474,6 +478,7 @@ resolved_mix:
     T_max: 120.0
     dt: 0.2
     K: 17
+    collision_ends: episode
   reward:
     r_terminal: 15.0
     w_g: 200.0
@@ -561,6 +566,7 @@ resolved_mix:
     T_max: 120.0
     dt: 0.2
     K: 17
+    collision_ends: episode
   reward:
     r_terminal: 15.0
     w_g: 200.0
@@ -649,6 +655,7 @@ resolved_mix:
     T_max: 240.0
     dt: 0.2
     K: 17
+    collision_ends: episode
   reward:
     r_terminal: 15.0
     w_g: 200.0
@@ -736,6 +743,7 @@ resolved_mix:
     T_max: 120.0
     dt: 0.2
     K: 17
+    collision_ends: episode
   reward:
     r_terminal: 15.0
     w_g: 200.0

@@ -87,6 +87,7 @@ resolved_scenario:
     T_max: 120.0
     dt: 0.2
     K: 17
+    collision_ends: episode
   reward:
     r_terminal: 15.0
     w_g: 200.0
