@@ -10,12 +10,10 @@ Every number in those blocks comes from ``benchmarks/results-*.json`` (written b
 
 from __future__ import annotations
 
-import argparse
 import json
-import sys
 from pathlib import Path
 
-from mrtanav.utils.files import splice_marked
+from mrtanav.utils.files import generator_main, splice_marked
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
@@ -193,26 +191,8 @@ def targets() -> list[Path]:
 
 
 def main() -> None:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    g = p.add_mutually_exclusive_group()
-    g.add_argument("--write", action="store_true")
-    g.add_argument("--check", action="store_true")
-    args = p.parse_args()
-    block = render()
-    if not (args.write or args.check):
-        print(block)
-        return
-    stale = []
-    for path in targets():
-        text = path.read_text()
-        new = _splice(text, block, path)
-        if args.write and new != text:
-            path.write_text(new)
-        stale += [str(path)] if new != text else []
-    if args.check and stale:
-        print(f"benchmark tables differ from benchmarks/results-*.json in: {', '.join(stale)} "
-              "(run: python benchmarks/tables.py --write)", file=sys.stderr)
-        sys.exit(1)
+    generator_main(__doc__, lambda: {p: _splice(p.read_text(encoding="utf-8"), render(), p) for p in targets()}, render,
+                   "benchmarks/tables.py", ROOT)
 
 
 if __name__ == "__main__":

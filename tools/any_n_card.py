@@ -12,13 +12,12 @@ result (3 seeds x 2 simulated h). ``tests/test_any_n_card.py`` runs the check.
 
 from __future__ import annotations
 
-import argparse
 import csv
 import json
 import math
 from pathlib import Path
 
-from mrtanav.utils.files import regenerate, splice_marked
+from mrtanav.utils.files import generator_main, splice_marked
 
 ROOT = Path(__file__).resolve().parent.parent
 RUN = ROOT / "docs" / "results" / "any-n"
@@ -160,16 +159,13 @@ def rendered() -> str:
     return text
 
 
+def preview() -> str:
+    return "\n\n".join(blocks().values())
+
+
 def main() -> None:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    g = p.add_mutually_exclusive_group()
-    g.add_argument("--write", action="store_true")
-    g.add_argument("--check", action="store_true")
-    args = p.parse_args()
-    if args.write or args.check:
-        regenerate({CARD: rendered()}, "write" if args.write else "check", "tools/any_n_card.py", ROOT)
-    else:
-        print("\n\n".join(blocks().values()))
+    generator_main(__doc__, lambda: {CARD: rendered()}, preview, "tools/any_n_card.py", ROOT)
+
 
 if __name__ == "__main__":
     main()

@@ -11,13 +11,11 @@ scenario values resolved, so the card cannot drift from them (``tests/test_recip
 
 from __future__ import annotations
 
-import argparse
-import sys
 from pathlib import Path
 
 from mrtanav.train.config import load_train_config
 from mrtanav.utils.config import to_dict
-from mrtanav.utils.files import splice_marked
+from mrtanav.utils.files import generator_main, splice_marked
 
 ROOT = Path(__file__).resolve().parent.parent
 CARD = ROOT / "mrtanav" / "pretrained" / "MODEL_CARD.md"
@@ -65,22 +63,8 @@ def splice(text: str, block: str) -> str:
 
 
 def main() -> None:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    g = p.add_mutually_exclusive_group()
-    g.add_argument("--write", action="store_true")
-    g.add_argument("--check", action="store_true")
-    args = p.parse_args()
-    block = render()
-    if not (args.write or args.check):
-        print(block)
-        return
-    text = CARD.read_text()
-    new = splice(text, block)
-    if args.write and new != text:
-        CARD.write_text(new)
-    if args.check and new != text:
-        print(f"{CARD}: the recipe table differs from the configs; run python tools/recipe_table.py --write")
-        sys.exit(1)
+    generator_main(__doc__, lambda: {CARD: splice(CARD.read_text(encoding="utf-8"), render())}, render,
+                   "tools/recipe_table.py", ROOT)
 
 
 if __name__ == "__main__":

@@ -13,14 +13,13 @@ documents hold exactly these tables.
 
 from __future__ import annotations
 
-import argparse
 import json
 import math
 from pathlib import Path
 
 from mrtanav.eval.run import PAPER_TABLE3
 from mrtanav.eval.splits import split_label
-from mrtanav.utils.files import regenerate, splice_marked
+from mrtanav.utils.files import generator_main, splice_marked
 
 ROOT = Path(__file__).resolve().parent.parent
 RESULTS = ROOT / "docs" / "results"
@@ -225,18 +224,15 @@ def rendered(path: Path, parts: dict[str, str]) -> str:
     return text
 
 
+def preview() -> str:
+    return "\n".join(f"## {path.relative_to(ROOT)}\n\n" + "\n\n".join(parts.values()) + "\n"
+                     for path, parts in blocks().items())
+
+
 def main() -> None:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    g = p.add_mutually_exclusive_group()
-    g.add_argument("--write", action="store_true")
-    g.add_argument("--check", action="store_true")
-    args = p.parse_args()
-    if args.write or args.check:
-        regenerate({path: rendered(path, parts) for path, parts in blocks().items()},
-                   "write" if args.write else "check", "tools/results_tables.py", ROOT)
-        return
-    for path, parts in blocks().items():
-        print(f"## {path.relative_to(ROOT)}\n\n" + "\n\n".join(parts.values()) + "\n")
+    generator_main(__doc__, lambda: {path: rendered(path, parts) for path, parts in blocks().items()}, preview,
+                   "tools/results_tables.py", ROOT)
+
 
 if __name__ == "__main__":
     main()

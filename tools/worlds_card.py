@@ -13,7 +13,6 @@ baseline has the higher success are listed. ``tests/test_worlds_card.py`` runs t
 
 from __future__ import annotations
 
-import argparse
 import json
 import sys
 from pathlib import Path
@@ -21,7 +20,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from any_n_card import recipe_block, training_block  # noqa: E402  (tools/, next to this script)
 
-from mrtanav.utils.files import regenerate, splice_marked  # noqa: E402
+from mrtanav.utils.files import generator_main, splice_marked  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 FAMILY = ROOT / "docs" / "results" / "worlds" / "family.json"
@@ -150,15 +149,7 @@ def documents() -> dict[Path, str]:
 
 
 def main() -> None:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    g = p.add_mutually_exclusive_group()
-    g.add_argument("--write", action="store_true")
-    g.add_argument("--check", action="store_true")
-    args = p.parse_args()
-    if args.write or args.check:
-        regenerate(documents(), "write" if args.write else "check", "tools/worlds_card.py", ROOT)
-    else:
-        print(targets_block())
+    generator_main(__doc__, documents, targets_block, "tools/worlds_card.py", ROOT)
 
 
 if __name__ == "__main__":

@@ -114,3 +114,22 @@ def regenerate(documents: dict[Path, str], mode: str, tool: str, root: Path) -> 
     elif mode == "check" and stale:
         raise SystemExit(f"out of date (run python {tool} --write): "
                          + ", ".join(str(Path(p).relative_to(root)) for p in stale))
+
+
+def generator_main(doc: str, documents: Callable[[], dict[Path, str]], preview: Callable[[], str], tool: str,
+                   root: Path) -> None:
+    """The command line of a table generator (``tools/*_card.py``, ``benchmarks/tables.py``):
+    without options print ``preview()``; ``--write`` rewrites the ``documents()`` that differ,
+    ``--check`` exits naming the stale ones (:func:`regenerate`)."""
+    import argparse
+
+    p = argparse.ArgumentParser(description=doc.strip().splitlines()[0])
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--write", action="store_true", help="rewrite the generated blocks that differ")
+    g.add_argument("--check", action="store_true", help="exit 1 naming the documents that are out of date")
+    args = p.parse_args()
+    if args.write or args.check:
+        regenerate(documents(), "write" if args.write else "check", tool, root)
+    else:
+        print(preview())
+
