@@ -102,11 +102,11 @@ def _shown(c: dict) -> str:
     v = c["value"]
     if v is None:
         return "not run yet"
-    if c["target"] in ("success_rate",):
+    if c["target"] == "success_rate":
         return f"{100 * v:.1f}%"
     if c["target"] == "tai":
         return f"{v:.3f}"
-    if c["target"] in ("realistic_drop",) or c["target"].startswith("matches_"):
+    if c["target"] == "realistic_drop" or c["target"].startswith("matches_"):
         return f"{100 * v:+.1f} points"
     return f"{v:.2f}%"
 

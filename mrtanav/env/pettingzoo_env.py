@@ -90,7 +90,7 @@ class MRTAParallelEnv(ParallelEnv):
             parked_now = bool(info["reached"][0, i])
             crashed_now = bool(info["collision"][0, i] > 0)  # ends the episode unless task.collision_ends: robot
             terminations[agent] = done_env_t or parked_now or crashed_now
-            truncations[agent] = done_env_tr and not parked_now
+            truncations[agent] = done_env_tr and not (parked_now or crashed_now)
             infos[agent] = {"collision": int(info["collision"][0, i]), "goal": int(info["goal"][0, i]),
                             **{k: float(v[0, i]) for k, v in info["reward_terms"].items()}}
             if "episode" in info:

@@ -89,6 +89,7 @@ def run_family(methods: list[str], family: str, sim_hours: float = 2.0, seeds: t
     skipped = {s: {m: _fits(m, s, device, baselines) for m in methods if m not in plan[s]} for s in scenarios}
     out_dir = Path(out) if out is not None else None
     rows: list[dict] = []
+    reuse_finished = resume  # finished scenarios (summary.json) are kept only when asked to resume
     if jobs > 1:
         from mrtanav.eval.parallel import plan_tasks, run_tasks
 
@@ -103,7 +104,7 @@ def run_family(methods: list[str], family: str, sim_hours: float = 2.0, seeds: t
         if not plan[scen]:
             continue
         sub = out_dir / scen if out_dir is not None else None
-        done = _finished(sub, plan[scen], seeds, sim_hours, num_envs) if resume and sub is not None else None
+        done = _finished(sub, plan[scen], seeds, sim_hours, num_envs) if reuse_finished and sub is not None else None
         if done is not None:
             log(f"== {scen}: reusing the finished comparison in {sub}")
             rows.extend(done)

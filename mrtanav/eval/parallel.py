@@ -59,12 +59,11 @@ def plan_tasks(plan: dict[str, list[str]], seeds: tuple[int, ...], sim_hours: fl
                resume: bool) -> list[EvalTask]:
     """The evaluations of ``plan`` (scenario -> methods) still to run (with ``resume``, those a
     stopped run finished are left out), largest teams first so that the longest runs start first."""
+    cfgs = {scen: load_scenario(scen) for scen in plan}
     tasks = [EvalTask(spec, scen, seed, sim_hours, num_envs, str(device), str(out_of(scen)), baselines)
              for scen, methods in plan.items() for spec in methods for seed in seeds
-             if not (resume and _finished_run(out_of(scen), spec, seed, sim_hours, num_envs,
-                                              load_scenario(scen).name))]
-    size = {scen: load_scenario(scen).n_robots for scen in plan}
-    return sorted(tasks, key=lambda t: -size[t.scenario])
+             if not (resume and _finished_run(out_of(scen), spec, seed, sim_hours, num_envs, cfgs[scen].name))]
+    return sorted(tasks, key=lambda t: -cfgs[t.scenario].n_robots)
 
 
 def run_tasks(tasks: list[EvalTask], jobs: int, log: Callable[[str], None] = print) -> None:

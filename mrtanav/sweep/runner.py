@@ -32,6 +32,7 @@ from typing import Any
 import yaml
 
 from mrtanav.sweep.spec import SweepConfig, load_sweep, setting_label
+from mrtanav.train.diff import differences
 from mrtanav.train.recipe import RecipeEvalConfig
 from mrtanav.utils.config import from_dict, to_dict
 from mrtanav.utils.files import check_out_folder, write_json, write_text
@@ -55,18 +56,6 @@ PLACEMENT = ("resources", "max_concurrent", "threads")
 
 def _identity(record: dict) -> dict:
     return {**record, "spec": {k: v for k, v in record.get("spec", {}).items() if k not in PLACEMENT}}
-
-
-def _differences(old: dict, new: dict) -> list[str]:
-    """The dotted keys whose values differ between two records, with both values (``spec.seeds: ...``)."""
-    out = []
-    for k in sorted(set(old) | set(new), key=str):
-        a, b = old.get(k), new.get(k)
-        if isinstance(a, dict) and isinstance(b, dict):
-            out += [f"{k}.{d}" for d in _differences(a, b)]
-        elif a != b:
-            out.append(f"{k} ({a!r} -> {b!r})" if len(repr(a)) + len(repr(b)) < 120 else k)
-    return out
 
 
 def trial_state(out: Path, trial_id: str) -> str:
@@ -184,11 +173,12 @@ def run_sweep(spec_path: str | Path | dict, out: str | Path, address: str | None
             if not path.exists():
                 raise ValueError(f"--resume: no sweep in {out} (no {SWEEP_RECORD})")
             old = yaml.safe_load(path.read_text(encoding="utf-8"))
-            changed = _differences(_identity(old), _identity(yaml.safe_load(yaml.safe_dump(record, sort_keys=False))))
+            changed = differences(_identity(old), _identity(yaml.safe_load(yaml.safe_dump(record, sort_keys=False))),
+                                  names=("recorded", "now"))
             if changed:
-                raise ValueError(f"--resume: the spec differs from the one {out} was started with ({path}) in "
-                                 f"{', '.join(changed)}; only {', '.join(PLACEMENT)} may change (start a new "
-                                 "sweep in another --out)")
+                shown = "; ".join(c if len(c) <= 160 else c[:157] + "..." for c in changed[:3])
+                raise ValueError(f"--resume: the spec differs from the one {out} was started with ({path}): {shown}; "
+                                 f"only {', '.join(PLACEMENT)} may change (start a new sweep in another --out)")
         write_text(path, yaml.safe_dump(record, sort_keys=False))
         pending = [t["id"] for t in record["trials"] if trial_state(out, t["id"]) not in ("finished", "stopped")]
         kept = len(record["trials"]) - len(pending)

@@ -50,3 +50,18 @@ def test_refusals(tmp_path, capsys):
     assert "--jobs must be >= 1, got 0" in capsys.readouterr().err
     with pytest.raises(ValueError, match="--jobs must be at least 1"):
         parallel.run_tasks([], 0)
+
+
+def test_overwrite_with_jobs_never_reuses_an_old_summary(tmp_path):
+    """--overwrite refreshes every scenario: a finished scenario's summary.json from an earlier run
+    (here altered by hand) is not read back just because the evaluations ran in processes."""
+    args = ["compare", "--methods", "nearest-goal", "--scenario", "dense-3,dense-4", "--sim-hours", "0.004",
+            "--seeds", "0", "--envs", "2", "--quiet", "--threads", "1", "--out", str(tmp_path), "--jobs", "2"]
+    assert main(args) == 0
+    first = _rows(tmp_path / "family.json")
+    summary = tmp_path / "dense-3" / "summary.json"
+    old = json.loads(summary.read_text())
+    old["methods"][0]["success_rate"] = -1.0
+    summary.write_text(json.dumps(old))
+    assert main([*args, "--overwrite"]) == 0
+    assert _rows(tmp_path / "family.json") == first

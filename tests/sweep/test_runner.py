@@ -78,8 +78,8 @@ def test_refusals(tmp_path, fake_tune):
         runner.run_sweep(SPEC, tmp_path, log=lambda m: None)
     with pytest.raises(ValueError, match="no sweep in"):
         runner.run_sweep(SPEC, tmp_path / "empty", resume=True, log=lambda m: None)
-    with pytest.raises(ValueError, match=r"the spec differs .* in spec\.seeds \(\[0, 1\] -> \[0\]\), trials; only "
-                                         r"resources, max_concurrent, threads may change"):
+    with pytest.raises(ValueError, match=r"the spec differs .*: spec\.seeds: recorded \[0, 1\] vs now \[0\]; trials: "
+                                         r".*; only resources, max_concurrent, threads may change"):
         runner.run_sweep({**SPEC, "seeds": [0]}, tmp_path, resume=True, log=lambda m: None)
     runner.run_sweep({**SPEC, "max_concurrent": 1, "resources": {"cpu": 2}}, tmp_path, resume=True,
                      log=lambda m: None)  # placement may change
