@@ -14,18 +14,17 @@ baseline has the higher success are listed. ``tests/test_worlds_card.py`` runs t
 from __future__ import annotations
 
 import json
-import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from any_n_card import recipe_block, training_block  # noqa: E402  (tools/, next to this script)
+import yaml
 
-from mrtanav.utils.files import generator_main, splice_marked  # noqa: E402
+from mrtanav.sweep.report import quick_curve
+from mrtanav.utils.files import generator_main, splice_marked
 
 ROOT = Path(__file__).resolve().parent.parent
 FAMILY = ROOT / "docs" / "results" / "worlds" / "family.json"
 README = ROOT / "docs" / "results" / "worlds" / "README.md"
-RUN = ROOT / "docs" / "results" / "any-n-worlds"
+RUN = ROOT / "docs" / "results" / "any-n-worlds" / "run"  # tools/ship_run.py copies the training run here
 CARD = ROOT / "mrtanav" / "pretrained" / "any-n-worlds" / "MODEL_CARD.md"
 SHIPPED = "any-n-worlds"
 REFERENCE = "long-hungarian"  # the learned policy must at least match its success in every world
@@ -136,12 +135,57 @@ def targets_block(path: Path = FAMILY) -> str:
     return "\n".join(out)
 
 
+def _groups(cfg: dict) -> str:
+    env = cfg["env"]
+    groups = [(env["scenario"], env["num_envs"])] + [(g["scenario"], g["num_envs"]) for g in env.get("mix", [])]
+    return ", ".join(f"`{s}` ({n})" for s, n in groups)
+
+
+def recipe_block(run: Path = RUN) -> str:
+    """The stages as trained (the run's ``recipe.yaml`` and ``stages.json``): groups of environments,
+    learning rate, budget and what each stage took."""
+    rec = yaml.safe_load((run / "recipe.yaml").read_text(encoding="utf-8"))
+    done = {s["folder"]: s for s in json.loads((run / "stages.json").read_text(encoding="utf-8"))["stages"]}
+    out = [f"`mrtanav train --recipe {rec['recipe']}` (training seed {rec['seed']}), every stage from the previous "
+           "stage's final weights, the first from the shipped `any-n`:", "",
+           "| stage | groups of environments (envs each) | learning rate | iterations | robot-steps | "
+           "training wall time |",
+           "|---|---|---|---:|---:|---:|"]
+    for k, st in enumerate(rec["stages"], 1):
+        cfg, d = st["config"], done[st["folder"]]
+        lr = f"{cfg['ppo']['lr']:g}" + (f" -> {cfg['ppo']['lr_final']:g}" if cfg["ppo"].get("lr_schedule") != "constant"
+                                         and cfg["ppo"].get("lr_final") is not None else "")
+        out.append(f"| {k} `{st['name']}` | {_groups(cfg)} | {lr} | {d['iterations']} | {d['robot_steps']:,} | "
+                   f"{d['wall_time_s'] / 60:.1f} min |")
+    return "\n".join(out)
+
+
+def training_block(run: Path = RUN, every: int = 50) -> str:
+    """The quick evaluations of every stage, end to end (robot-steps and wall time summed over stages)."""
+    rec = yaml.safe_load((run / "recipe.yaml").read_text(encoding="utf-8"))
+    e = rec["eval"]
+    out = [f"Quick evaluations while training (validation setting: `{e['scenario']}`, seed 12345, "
+           f"{float(e['sim_hours']):g} simulated h each; `docs/results/any-n-worlds/run/*/quick_eval.csv`), every "
+           f"{every} iterations of a stage and each stage's last. The shipped weights are the final ones; no "
+           "checkpoint was selected.", "",
+           "| stage | iteration | robot-steps (all stages) | training wall time | episodes | robot success | "
+           "episodes with a collision | TAI |", "|---|---:|---:|---:|---:|---:|---:|---:|"]
+    rows = quick_curve(run)
+    for i, r in enumerate(rows):
+        k = int(r["stage"])
+        if int(r["iteration"]) % every == 0 or i + 1 == len(rows) or rows[i + 1]["stage"] != r["stage"]:
+            out.append(f"| {k + 1} `{rec['stages'][k]['name']}` | {int(r['iteration'])} | {int(r['robot_steps']):,} | "
+                       f"{r['wall_time_s'] / 60:.1f} min | {int(r['episodes'])} | {100 * r['success_rate']:.1f}% | "
+                       f"{r['collision_pct']:.1f}% | {r['tai']:.3f} |")
+    return "\n".join(out)
+
+
 def documents() -> dict[Path, str]:
     """Each document with its generated blocks replaced (the card only once the policy is shipped)."""
     docs = {README: splice_marked(README.read_text(encoding="utf-8"), targets_block(), *marker("targets"), README)}
     if CARD.is_file():
         text = CARD.read_text(encoding="utf-8")
-        for name, block in (("recipe", recipe_block(CARD)), ("training", training_block(RUN, every=50)),
+        for name, block in (("recipe", recipe_block()), ("training", training_block()),
                             ("targets", targets_block())):
             text = splice_marked(text, block, *marker(name), CARD)
         docs[CARD] = text
