@@ -54,6 +54,12 @@ def test_ship_copies_policy_config_and_record(tmp_path):
     with pytest.raises(ValueError, match="--force"):
         tool.ship(_run(tmp_path / "again"), "toy-policy", root=root)
     tool.ship(tmp_path / "run", "toy-policy", force=True, root=root)
+    (tmp_path / "run" / "1-a" / "policy.safetensors").write_bytes(b"stage one")
+    tool.ship(tmp_path / "run", "toy-policy", force=True, root=root, stage="1-a")
+    assert (ship / "policy.safetensors").read_bytes() == b"stage one"
+    assert (ship / "config.yaml").read_text() == "name: toy/1-a\n"
+    with pytest.raises(ValueError, match="not a stage"):
+        tool.plan(tmp_path / "run", "toy-policy", root=root, stage="3-c")
 
 
 def test_ship_refuses_an_unfinished_run_and_a_bad_name(tmp_path):

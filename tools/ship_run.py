@@ -2,11 +2,13 @@
 
     python tools/ship_run.py RUN --name any-n-worlds            # refuses to replace a shipped policy
     python tools/ship_run.py RUN --name any-n-worlds --force    # replaces it
+    python tools/ship_run.py RUN --name any-n-worlds --stage 2-small-teams   # an earlier stage's final weights
 
 Copies, each file written atomically:
 
-* ``RUN/policy.safetensors`` (the last stage's final weights: no checkpoint is selected) and the last
-  stage's resolved ``config.yaml`` into ``mrtanav/pretrained/NAME/``;
+* ``RUN/policy.safetensors`` (the last stage's final weights) and the last stage's resolved
+  ``config.yaml`` into ``mrtanav/pretrained/NAME/``; with ``--stage FOLDER``, that stage's final
+  weights and config instead (a choice made on validation settings, recorded by whoever ships);
 * the run's record into ``docs/results/NAME/run/``: ``recipe.yaml`` (every stage's resolved config),
   ``stages.json`` (iterations, robot-steps and wall time per stage) and each stage's
   ``progress.csv`` and ``quick_eval.csv``, which the model card's generated blocks read
@@ -38,7 +40,7 @@ def _copy(src: Path, dst: Path) -> None:
         shutil.copyfile(src, tmp)
 
 
-def plan(run: Path, name: str, root: Path = ROOT) -> list[tuple[Path, Path]]:
+def plan(run: Path, name: str, root: Path = ROOT, stage: str | None = None) -> list[tuple[Path, Path]]:
     """(source, destination) of every file to copy; ValueError names what is missing."""
     if not name or "/" in name or name.startswith("."):
         raise ValueError(f"--name {name!r}: a plain folder name, e.g. any-n-worlds")
@@ -50,9 +52,12 @@ def plan(run: Path, name: str, root: Path = ROOT) -> list[tuple[Path, Path]]:
     folders = [s["folder"] for s in stages]
     if done != folders:
         raise ValueError(f"{run}: stages.json lists {done}, the recipe {folders}: the run is not finished")
+    if stage is not None and stage not in folders:
+        raise ValueError(f"--stage {stage!r}: not a stage of {run}; one of {folders}")
     ship, record = root / "mrtanav" / "pretrained" / name, root / "docs" / "results" / name / "run"
-    pairs = [(run / "policy.safetensors", ship / "policy.safetensors"),
-             (run / folders[-1] / "config.yaml", ship / "config.yaml"),
+    weights = run / "policy.safetensors" if stage is None else run / stage / "policy.safetensors"
+    pairs = [(weights, ship / "policy.safetensors"),
+             (run / (stage or folders[-1]) / "config.yaml", ship / "config.yaml"),
              (run / "recipe.yaml", record / "recipe.yaml"), (run / "stages.json", record / "stages.json")]
     pairs += [(run / f / n, record / f / n) for f in folders for n in STAGE_FILES]
     missing = [str(s) for s, _ in pairs if not s.is_file()]
@@ -61,9 +66,9 @@ def plan(run: Path, name: str, root: Path = ROOT) -> list[tuple[Path, Path]]:
     return pairs
 
 
-def ship(run: Path, name: str, force: bool = False, root: Path = ROOT) -> list[Path]:
+def ship(run: Path, name: str, force: bool = False, root: Path = ROOT, stage: str | None = None) -> list[Path]:
     """Copy the run's files (see the module doc); returns the destinations."""
-    pairs = plan(run, name, root)
+    pairs = plan(run, name, root, stage)
     policy = pairs[0][1]
     if policy.exists() and not force:
         raise ValueError(f"{policy} exists: pass --force to replace the shipped policy")
@@ -77,9 +82,10 @@ def main(argv: list[str] | None = None) -> None:
     p.add_argument("run", type=Path, help="a finished recipe run folder")
     p.add_argument("--name", required=True, help="the built-in policy's name (a folder of mrtanav/pretrained)")
     p.add_argument("--force", action="store_true", help="replace an existing shipped policy")
+    p.add_argument("--stage", help="ship this stage folder's final weights instead of the last stage's")
     a = p.parse_args(argv)
     try:
-        out = ship(a.run, a.name, a.force)
+        out = ship(a.run, a.name, a.force, stage=a.stage)
     except ValueError as e:
         sys.exit(f"ship_run: {e}")
     for f in out:
