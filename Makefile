@@ -87,7 +87,7 @@ reproduce-scale: venv
 
 # docs/results/worlds: every method on every complex world, plain and -realistic, 2 simulated h x 3 seeds (many hours
 # on 2 cores; RESUME=1 keeps the finished worlds), then the sensitivity figure (latency, lidar noise) on clutter-4
-WORLD_METHODS := any-n pretrained hungarian-orca long-hungarian fan-hungarian
+WORLD_METHODS := any-n-worlds any-n pretrained hungarian-orca long-hungarian fan-hungarian
 WORLDS := clutter-2 clutter-4 clutter-8 movers-2 movers-4 movers-8 warehouse-2 warehouse-4 warehouse-8 stage2 dynamic
 empty :=
 space := $(empty) $(empty)
@@ -97,7 +97,7 @@ WORLDS_OUT := $(if $(REFRESH),docs/results/worlds,runs/worlds-$(STAMP))
 worlds: venv
 	$(VENV)/bin/mrtanav compare --methods $(WORLD_METHODS) --scenario $(WORLD_ROWS) --sim-hours 2 --seeds 0 1 2 \
 		--out $(WORLDS_OUT) --jobs $(JOBS) $(if $(RESUME),--resume,$(if $(REFRESH),--overwrite,))
-	$(PY) tools/sensitivity.py --world clutter-4 --policies any-n hungarian-orca --sim-hours 0.5 --seeds 0 \
+	$(PY) tools/sensitivity.py --world clutter-4 --policies any-n-worlds any-n hungarian-orca --sim-hours 0.5 --seeds 0 \
 		--out $(WORLDS_OUT)
 	$(if $(REFRESH),$(PY) tools/worlds_card.py --write,)
 

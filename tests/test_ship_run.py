@@ -49,8 +49,8 @@ def test_ship_copies_policy_config_and_record(tmp_path):
     record = root / "docs" / "results" / "toy-policy" / "run"
     assert sorted(p.relative_to(record).as_posix() for p in record.rglob("*") if p.is_file()) == [
         "1-a/progress.csv", "1-a/quick_eval.csv", "2-b/progress.csv", "2-b/quick_eval.csv", "recipe.yaml",
-        "stages.json"]
-    assert len(out) == 8
+        "shipped.json", "stages.json"]
+    assert len(out) == 9 and json.loads((record / "shipped.json").read_text()) == {"stage": "2-b"}
     with pytest.raises(ValueError, match="--force"):
         tool.ship(_run(tmp_path / "again"), "toy-policy", root=root)
     tool.ship(tmp_path / "run", "toy-policy", force=True, root=root)
@@ -58,6 +58,7 @@ def test_ship_copies_policy_config_and_record(tmp_path):
     tool.ship(tmp_path / "run", "toy-policy", force=True, root=root, stage="1-a")
     assert (ship / "policy.safetensors").read_bytes() == b"stage one"
     assert (ship / "config.yaml").read_text() == "name: toy/1-a\n"
+    assert json.loads((record / "shipped.json").read_text()) == {"stage": "1-a"}
     with pytest.raises(ValueError, match="not a stage"):
         tool.plan(tmp_path / "run", "toy-policy", root=root, stage="3-c")
 
@@ -78,10 +79,12 @@ def test_ship_refuses_an_unfinished_run_and_a_bad_name(tmp_path):
 def test_worlds_card_reads_the_record_end_to_end(tmp_path):
     card = load_script("tools/worlds_card.py", "worlds_card")
     run = _run(tmp_path)
+    (run / "shipped.json").write_text('{"stage": "2-b"}')
     rec = card.recipe_block(run)
     assert "| 1 `a` | `clutter-2` (8) | 0.00025 -> 2.5e-05 | 40 | 1,000 | 2.0 min |" in rec
     assert "| 2 `b` | `clutter-2` (8), `movers-4` (4) | 0.0001 -> 1e-05 | 20 | 600 | 1.0 min |" in rec
     lines = card.training_block(run, every=40).splitlines()
+    assert "The shipped weights are stage 2 `b`'s final ones" in lines[0]
     rows = [ln for ln in lines if ln.startswith("| 1 ") or ln.startswith("| 2 ")]
     # stage 1 at 40 (every 40; its last), stage 2's only row: robot-steps and wall time offset by stage 1's
     assert rows == ["| 1 `a` | 40 | 1,000 | 2.0 min | 12 | 60.0% | 30.0% | 0.950 |",

@@ -12,7 +12,8 @@ Copies, each file written atomically:
 * the run's record into ``docs/results/NAME/run/``: ``recipe.yaml`` (every stage's resolved config),
   ``stages.json`` (iterations, robot-steps and wall time per stage) and each stage's
   ``progress.csv`` and ``quick_eval.csv``, which the model card's generated blocks read
-  (``tools/worlds_card.py``). Checkpoints and TensorBoard files stay in RUN.
+  (``tools/worlds_card.py``), and ``shipped.json``: the stage whose weights ship. Checkpoints and
+  TensorBoard files stay in RUN.
 
 The model card (``mrtanav/pretrained/NAME/MODEL_CARD.md``) is written by hand around the generated
 blocks; the registry entry (``mrtanav/policies/registry.py``) is code. Neither is touched here.
@@ -28,7 +29,7 @@ from pathlib import Path
 
 import yaml
 
-from mrtanav.utils.files import atomic_path
+from mrtanav.utils.files import atomic_path, write_json
 
 ROOT = Path(__file__).resolve().parent.parent
 STAGE_FILES = ("progress.csv", "quick_eval.csv")
@@ -74,7 +75,13 @@ def ship(run: Path, name: str, force: bool = False, root: Path = ROOT, stage: st
         raise ValueError(f"{policy} exists: pass --force to replace the shipped policy")
     for src, dst in pairs:
         _copy(src, dst)
-    return [dst for _, dst in pairs]
+    note = root / "docs" / "results" / name / "run" / "shipped.json"  # which stage's weights ship
+    write_json(note, {"stage": stage or plan_stages(run)[-1]})
+    return [dst for _, dst in pairs] + [note]
+
+
+def plan_stages(run: Path) -> list[str]:
+    return [s["folder"] for s in yaml.safe_load((run / "recipe.yaml").read_text(encoding="utf-8"))["stages"]]
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -160,14 +160,22 @@ def recipe_block(run: Path = RUN) -> str:
     return "\n".join(out)
 
 
+def _shipped(run: Path, rec: dict) -> str:
+    """Which stage's final weights ship (``shipped.json``, written by tools/ship_run.py)."""
+    folder = json.loads((run / "shipped.json").read_text(encoding="utf-8"))["stage"]
+    k = [s["folder"] for s in rec["stages"]].index(folder)
+    last = k + 1 == len(rec["stages"])
+    return (f"The shipped weights are stage {k + 1} `{rec['stages'][k]['name']}`'s final ones"
+            + ("." if last else ", chosen over the later stages' on validation settings (the card says how)."))
+
+
 def training_block(run: Path = RUN, every: int = 50) -> str:
     """The quick evaluations of every stage, end to end (robot-steps and wall time summed over stages)."""
     rec = yaml.safe_load((run / "recipe.yaml").read_text(encoding="utf-8"))
     e = rec["eval"]
     out = [f"Quick evaluations while training (validation setting: `{e['scenario']}`, seed 12345, "
            f"{float(e['sim_hours']):g} simulated h each; `docs/results/any-n-worlds/run/*/quick_eval.csv`), every "
-           f"{every} iterations of a stage and each stage's last. The shipped weights are the final ones; no "
-           "checkpoint was selected.", "",
+           f"{every} iterations of a stage and each stage's last. {_shipped(run, rec)}", "",
            "| stage | iteration | robot-steps (all stages) | training wall time | episodes | robot success | "
            "episodes with a collision | TAI |", "|---|---:|---:|---:|---:|---:|---:|---:|"]
     rows = quick_curve(run)

@@ -45,3 +45,7 @@ shipped:
     trained: [paper-train, scale-2, dense-3, scale-4, dense-4, dense-6, scale-8, dense-8]
     chosen: [dense-4, paper-test]
     note: "quick evaluations on dense-4, validation seed 12345 (quick_eval.csv); its lidar encoder starts from pretrained's, which paper-test steered"
+  any-n-worlds:
+    trained: [paper-train, scale-2, dense-3, scale-4, dense-4, dense-6, scale-8, dense-8, clutter-2, clutter-4, movers-2, movers-4]
+    chosen: [clutter-2, clutter-4, movers-4, dense-4, paper-test]
+    note: "stage 2 of the any-n-worlds recipe, fine-tuned from any-n (whose record it inherits); quick evaluations on clutter-4 and the diagnostics on clutter-2 (validation seed 12345) chose the curriculum; clutter-4 and movers-4 (validation seed 100) chose the stage"

@@ -23,6 +23,8 @@ BUILTIN = {
     "pretrained": "the shipped end-to-end MRTA policy (mrtanav/pretrained, see its MODEL_CARD.md); argmax",
     "any-n": "the shipped any-N MRTA policy (mrtanav/pretrained/any-n, see its MODEL_CARD.md): one attention "
              "network for every number of robots and goals; argmax",
+    "any-n-worlds": "the any-N policy fine-tuned for complex worlds: clutter, moving obstacles, real-robot effects "
+                    "(mrtanav/pretrained/any-n-worlds, see its MODEL_CARD.md); argmax",
     "random": "uniformly random class indices for both heads (sees nothing)",
     "nearest-goal": "scripted: turn to the nearest goal in o_e and drive; allocates and avoids nothing",
     "long": "Long et al. 2018 navigation policy retrained here (mrtanav/pretrained/long); goals pre-assigned "
@@ -42,9 +44,10 @@ ASSIGNMENT_TEXT = {"index": "robot i -> goal i (index; the paper does not say ho
 
 def _shipped_files() -> dict[str, tuple[Path, str]]:
     """The shipped learned policies by name: their file and the config that trains one."""
-    from mrtanav.pretrained import ANY_N_POLICY_FILE, POLICY_FILE
+    from mrtanav.pretrained import ANY_N_POLICY_FILE, ANY_N_WORLDS_POLICY_FILE, POLICY_FILE
 
-    return {"pretrained": (POLICY_FILE, "fast"), "any-n": (ANY_N_POLICY_FILE, "any-n")}
+    return {"pretrained": (POLICY_FILE, "fast"), "any-n": (ANY_N_POLICY_FILE, "any-n"),
+            "any-n-worlds": (ANY_N_WORLDS_POLICY_FILE, "--recipe any-n-worlds")}
 
 
 def policy_names() -> list[str]:

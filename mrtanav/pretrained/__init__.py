@@ -1,6 +1,7 @@
 """The shipped policies: the MRTA policy (``--policy pretrained``), the any-N policy (``--policy
-any-n``) and the Long et al. baseline (``--policy long``, also inside ``fan``):
-weights, training configs and model cards."""
+any-n``), the any-N policy fine-tuned for the complex worlds (``--policy any-n-worlds``) and the
+Long et al. baseline (``--policy long``, also inside ``fan``): weights, training configs and model
+cards."""
 
 from pathlib import Path
 
@@ -13,3 +14,5 @@ LONG_MODEL_CARD = LONG_DIR / "MODEL_CARD.md"
 ANY_N_DIR = PRETRAINED_DIR / "any-n"
 ANY_N_POLICY_FILE = ANY_N_DIR / "policy.safetensors"
 ANY_N_MODEL_CARD = ANY_N_DIR / "MODEL_CARD.md"
+ANY_N_WORLDS_DIR = PRETRAINED_DIR / "any-n-worlds"
+ANY_N_WORLDS_POLICY_FILE = ANY_N_WORLDS_DIR / "policy.safetensors"

@@ -121,3 +121,18 @@ def test_an_interrupted_stage_resumes_from_its_checkpoint(tmp_path):
 def test_bad_recipes_are_refused_naming_the_key(bad, match):
     with pytest.raises(ConfigError, match=match):
         load_recipe(bad)
+
+
+def test_any_n_worlds_recipe_is_the_shipped_run():
+    """Every stage of the recorded run (docs/results/any-n-worlds/run/recipe.yaml, resolved configs) is
+    the bundled recipe's, and the shipped config is that of the stage whose weights ship (shipped.json)."""
+    rec = load_recipe("any-n-worlds")
+    recorded = yaml.safe_load(open("docs/results/any-n-worlds/run/recipe.yaml"))["stages"]
+    assert [s["name"] for s in recorded] == [s.name for s in rec.stages]
+    for k, st in enumerate(recorded):
+        assert differences(_resolved(st["config"]), _resolved(to_dict(rec.stage_config(k)))) == [], k
+    shipped = yaml.safe_load(open("mrtanav/pretrained/any-n-worlds/config.yaml"))
+    stage = yaml.safe_load(open("docs/results/any-n-worlds/run/shipped.json"))["stage"]
+    assert stage == "2-small-teams"  # chosen on validation seeds: docs/results/any-n-worlds/legs.md
+    k = [s["folder"] for s in recorded].index(stage)
+    assert differences(_resolved(shipped), _resolved(recorded[k]["config"])) == []
