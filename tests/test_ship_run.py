@@ -61,6 +61,7 @@ def test_ship_copies_policy_config_and_record(tmp_path):
     assert json.loads((record / "shipped.json").read_text()) == {"stage": "1-a"}
     with pytest.raises(ValueError, match="not a stage"):
         tool.plan(tmp_path / "run", "toy-policy", root=root, stage="3-c")
+    assert tool.plan(tmp_path / "run", "toy-policy", root=root)[1] == "2-b"
 
 
 def test_ship_refuses_an_unfinished_run_and_a_bad_name(tmp_path):
@@ -84,7 +85,7 @@ def test_worlds_card_reads_the_record_end_to_end(tmp_path):
     assert "| 1 `a` | `clutter-2` (8) | 0.00025 -> 2.5e-05 | 40 | 1,000 | 2.0 min |" in rec
     assert "| 2 `b` | `clutter-2` (8), `movers-4` (4) | 0.0001 -> 1e-05 | 20 | 600 | 1.0 min |" in rec
     lines = card.training_block(run, every=40).splitlines()
-    assert "The shipped weights are stage 2 `b`'s final ones" in lines[0]
+    assert "The shipped weights are stage 2 `b`'s final ones" in lines[0] and "seed 12345," in lines[0]
     rows = [ln for ln in lines if ln.startswith("| 1 ") or ln.startswith("| 2 ")]
     # stage 1 at 40 (every 40; its last), stage 2's only row: robot-steps and wall time offset by stage 1's
     assert rows == ["| 1 `a` | 40 | 1,000 | 2.0 min | 12 | 60.0% | 30.0% | 0.950 |",

@@ -41,8 +41,9 @@ def _copy(src: Path, dst: Path) -> None:
         shutil.copyfile(src, tmp)
 
 
-def plan(run: Path, name: str, root: Path = ROOT, stage: str | None = None) -> list[tuple[Path, Path]]:
-    """(source, destination) of every file to copy; ValueError names what is missing."""
+def plan(run: Path, name: str, root: Path = ROOT, stage: str | None = None) -> tuple[list[tuple[Path, Path]], str]:
+    """(source, destination) of every file to copy, and the folder of the stage whose weights ship;
+    ValueError names what is missing."""
     if not name or "/" in name or name.startswith("."):
         raise ValueError(f"--name {name!r}: a plain folder name, e.g. any-n-worlds")
     for f in ("recipe.yaml", "stages.json", "policy.safetensors"):
@@ -57,31 +58,27 @@ def plan(run: Path, name: str, root: Path = ROOT, stage: str | None = None) -> l
         raise ValueError(f"--stage {stage!r}: not a stage of {run}; one of {folders}")
     ship, record = root / "mrtanav" / "pretrained" / name, root / "docs" / "results" / name / "run"
     weights = run / "policy.safetensors" if stage is None else run / stage / "policy.safetensors"
-    pairs = [(weights, ship / "policy.safetensors"),
-             (run / (stage or folders[-1]) / "config.yaml", ship / "config.yaml"),
+    chosen = stage or folders[-1]
+    pairs = [(weights, ship / "policy.safetensors"), (run / chosen / "config.yaml", ship / "config.yaml"),
              (run / "recipe.yaml", record / "recipe.yaml"), (run / "stages.json", record / "stages.json")]
     pairs += [(run / f / n, record / f / n) for f in folders for n in STAGE_FILES]
     missing = [str(s) for s, _ in pairs if not s.is_file()]
     if missing:
         raise ValueError(f"{run}: missing {', '.join(missing)}")
-    return pairs
+    return pairs, chosen
 
 
 def ship(run: Path, name: str, force: bool = False, root: Path = ROOT, stage: str | None = None) -> list[Path]:
     """Copy the run's files (see the module doc); returns the destinations."""
-    pairs = plan(run, name, root, stage)
+    pairs, chosen = plan(run, name, root, stage)
     policy = pairs[0][1]
     if policy.exists() and not force:
         raise ValueError(f"{policy} exists: pass --force to replace the shipped policy")
     for src, dst in pairs:
         _copy(src, dst)
     note = root / "docs" / "results" / name / "run" / "shipped.json"  # which stage's weights ship
-    write_json(note, {"stage": stage or plan_stages(run)[-1]})
+    write_json(note, {"stage": chosen})
     return [dst for _, dst in pairs] + [note]
-
-
-def plan_stages(run: Path) -> list[str]:
-    return [s["folder"] for s in yaml.safe_load((run / "recipe.yaml").read_text(encoding="utf-8"))["stages"]]
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -172,13 +172,12 @@ def _shipped(run: Path, rec: dict) -> str:
 def training_block(run: Path = RUN, every: int = 50) -> str:
     """The quick evaluations of every stage, end to end (robot-steps and wall time summed over stages)."""
     rec = yaml.safe_load((run / "recipe.yaml").read_text(encoding="utf-8"))
-    e = rec["eval"]
-    out = [f"Quick evaluations while training (validation setting: `{e['scenario']}`, seed 12345, "
+    e, rows = rec["eval"], quick_curve(run)
+    out = [f"Quick evaluations while training (validation setting: `{e['scenario']}`, seed {int(rows[0]['seed'])}, "
            f"{float(e['sim_hours']):g} simulated h each; `docs/results/any-n-worlds/run/*/quick_eval.csv`), every "
            f"{every} iterations of a stage and each stage's last. {_shipped(run, rec)}", "",
            "| stage | iteration | robot-steps (all stages) | training wall time | episodes | robot success | "
            "episodes with a collision | TAI |", "|---|---:|---:|---:|---:|---:|---:|---:|"]
-    rows = quick_curve(run)
     for i, r in enumerate(rows):
         k = int(r["stage"])
         if int(r["iteration"]) % every == 0 or i + 1 == len(rows) or rows[i + 1]["stage"] != r["stage"]:

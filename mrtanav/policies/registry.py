@@ -23,7 +23,7 @@ BUILTIN = {
     "pretrained": "the shipped end-to-end MRTA policy (mrtanav/pretrained, see its MODEL_CARD.md); argmax",
     "any-n": "the shipped any-N MRTA policy (mrtanav/pretrained/any-n, see its MODEL_CARD.md): one attention "
              "network for every number of robots and goals; argmax",
-    "any-n-worlds": "the any-N policy fine-tuned for complex worlds: clutter, moving obstacles, real-robot effects "
+    "any-n-worlds": "the any-N policy fine-tuned on random clutter and moving obstacles at N = 2 and 4 "
                     "(mrtanav/pretrained/any-n-worlds, see its MODEL_CARD.md); argmax",
     "random": "uniformly random class indices for both heads (sees nothing)",
     "nearest-goal": "scripted: turn to the nearest goal in o_e and drive; allocates and avoids nothing",

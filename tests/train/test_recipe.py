@@ -1,5 +1,7 @@
 """Recipes: the shipped runs restated as schedules, stages chained by weights, resume, refusals."""
 
+import json
+
 import pytest
 import torch
 import yaml
@@ -132,7 +134,7 @@ def test_any_n_worlds_recipe_is_the_shipped_run():
     for k, st in enumerate(recorded):
         assert differences(_resolved(st["config"]), _resolved(to_dict(rec.stage_config(k)))) == [], k
     shipped = yaml.safe_load(open("mrtanav/pretrained/any-n-worlds/config.yaml"))
-    stage = yaml.safe_load(open("docs/results/any-n-worlds/run/shipped.json"))["stage"]
+    stage = json.load(open("docs/results/any-n-worlds/run/shipped.json"))["stage"]
     assert stage == "2-small-teams"  # chosen on validation seeds: docs/results/any-n-worlds/legs.md
     k = [s["folder"] for s in recorded].index(stage)
     assert differences(_resolved(shipped), _resolved(recorded[k]["config"])) == []
