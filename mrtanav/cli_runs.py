@@ -34,9 +34,11 @@ def sweep(args: argparse.Namespace) -> int:
     from mrtanav.sweep.runner import run_sweep
 
     try:
-        states = run_sweep(args.spec, args.out, address=args.address, resume=args.resume, quiet=args.quiet)
+        states = run_sweep(args.spec, args.out, address=args.address, resume=args.resume, quiet=args.quiet,
+                           seeds=args.seeds)
     except KeyboardInterrupt:
-        print(f"sweep interrupted; continue with: mrtanav sweep {args.spec} --out {args.out} --resume")
+        only = "" if args.seeds is None else " --seeds " + " ".join(map(str, args.seeds))
+        print(f"sweep interrupted; continue with: mrtanav sweep {args.spec} --out {args.out}{only} --resume")
         return 130
     return 0 if all(v in ("finished", "stopped") for v in states.values()) else 1
 
@@ -44,7 +46,7 @@ def sweep(args: argparse.Namespace) -> int:
 def sweep_report(args: argparse.Namespace) -> int:
     from mrtanav.sweep.report import write_report
 
-    rep = write_report(args.dir, args.out, metric=args.metric)
+    rep = write_report(args.dir, args.out, metric=args.metric, carry=args.carry)
     dest = args.out or f"{args.dir}/report"
     for s in rep["settings"]:
         sc = rep["final_scenarios"]
@@ -65,6 +67,9 @@ def add_parsers(sub: argparse._SubParsersAction, common) -> None:  # noqa: ANN00
                    "default: start Ray on this machine")
     w.add_argument("--resume", action="store_true", help="continue the sweep in --out: finished trials are kept, "
                    "the others continue from their checkpoints")
+    w.add_argument("--seeds", type=int, nargs="+", default=None, metavar="SEED",
+                   help="run only these of the spec's training seeds (e.g. the ones a lost sweep folder had not "
+                   "finished; sweep-report --carry keeps the others)")
     common(w)
     w.set_defaults(func=sweep)
     r = sub.add_parser("sweep-report", help="a sweep's results across seeds: IQM with bootstrap CIs, time to quality, "
@@ -73,4 +78,7 @@ def add_parsers(sub: argparse._SubParsersAction, common) -> None:  # noqa: ANN00
     r.add_argument("--out", default=None, help="where to write the report (default DIR/report)")
     r.add_argument("--metric", default="success_rate", help="metric of the probability of improvement and the "
                    "performance profiles (default success_rate)")
+    r.add_argument("--carry", default=None, metavar="REPORT_JSON",
+                   help="keep the finished seeds of this earlier report.json of the same sweep whose trial folders "
+                   "are not in DIR (e.g. docs/results/seeds/report.json)")
     r.set_defaults(func=sweep_report)

@@ -7,8 +7,10 @@ name: pretrained-seeds
 description: "the shipped recipe of the paper's network (N = 2), five training seeds"
 recipe: pretrained
 seeds: [0, 1, 2, 3, 4]
-resources: {cpu: 1}
-threads: 1
-max_concurrent: 2
+# One trial at a time on both cores: an iteration took about 2 s (quick evaluations included) against
+# about 6.7 s for each of two one-thread trials side by side (docs/results/seeds/legs.md, legs 3 and 12).
+resources: {cpu: 2}
+threads: 2
+max_concurrent: 1
 score: {scenario: paper-random-goals, sim_hours: 0.25, every: 10, metric: success_rate}
 final: {scenarios: [paper-test, paper-random-goals], sim_hours: 2.0, seeds: [0, 1, 2]}

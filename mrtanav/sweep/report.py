@@ -13,6 +13,11 @@ For each setting of the sweep in ``DIR`` (``mrtanav.sweep.runner``), written to 
   their median over the seeds that got there.
 * The probability of improvement of every setting over every other (``--metric``, default
   ``success_rate``), with its CI.
+* ``--carry REPORT.json``: the finished seeds of an earlier report of the same sweep are kept where
+  their trial folders are not in ``DIR`` (a sweep folder lost between sittings, or the remaining
+  seeds run into a new folder with ``mrtanav sweep --seeds``); each such row says ``carried_from``.
+  A report therefore keeps everything it needs to be rebuilt: per-seed finals (also per evaluation
+  seed), time to quality, placement (threads, trials at once) and quick-evaluation curves.
 * ``curves.png``: the quick-evaluation score of every seed against robot-steps, with the IQM
   across seeds and its band; ``profiles.png``: performance profiles of ``--metric`` (the
   fraction of runs x scenarios above each threshold), with bands.
@@ -81,17 +86,13 @@ def _ci(scores: np.ndarray, seed: int) -> dict:
     return {"iqm": stats.iqm(scores), "ci95": list(stats.stratified_bootstrap_ci(scores, seed=seed))}
 
 
-def build(sweep_dir: str | Path, metric: str = "success_rate") -> dict:
-    """The report's content (``report.json``)."""
-    d = Path(sweep_dir)
-    record = yaml.safe_load((d / "sweep.yaml").read_text(encoding="utf-8"))
-    sw = from_dict(SweepConfig, record["spec"])
-    rules = sw.quality_rules()
-    scen_names = list(sw.final.scenarios)
+def _trial_rows(d: Path, record: dict, sw: SweepConfig, rules: dict, scen_names: list[str]) -> list[dict]:
+    """Per setting of the sweep in ``d``: its trials' seeds, quick curves and finished seeds' rows."""
+    placement = {"threads": sw.threads, "max_concurrent": sw.max_concurrent}
     settings = []
     for s in record["settings"]:
         trials = [t for t in record["trials"] if t["setting"] == s["index"]]
-        seeds, curves, per_seed = [], {}, []
+        curves, per_seed = {}, []
         for t in trials:
             tdir = d / "trials" / t["id"]
             if (tdir / "recipe.yaml").is_file():
@@ -101,14 +102,71 @@ def build(sweep_dir: str | Path, metric: str = "success_rate") -> dict:
             tj = json.loads((tdir / "trial.json").read_text(encoding="utf-8"))
             final = {sc: {k: float(np.mean([tj["final"][sc][e][k] for e in tj["final"][sc]]))
                           for k in COLUMNS} for sc in scen_names}
-            seeds.append(t["seed"])
             per_seed.append({"seed": t["seed"], "final": final,
+                             "final_by_eval_seed": {sc: {e: {k: float(v[k]) for k in COLUMNS}
+                                                         for e, v in tj["final"][sc].items()} for sc in scen_names},
                              "meets_targets": {sc: meets(final[sc], {k: v for k, v in rules["targets"].items()
                                                                      if k in final[sc]}) for sc in scen_names},
                              "training_wall_time_s": tj["training"]["wall_time_s"],
-                             "robot_steps": tj["training"]["robot_steps"],
+                             "robot_steps": tj["training"]["robot_steps"], **placement,
                              "time_to_paper_level": first_met(curves.get(t["seed"], []), rules["paper"]),
                              "time_to_targets": first_met(curves.get(t["seed"], []), rules["targets"])})
+        settings.append({"index": s["index"], "label": s["label"], "changes": s["changes"],
+                         "trial_seeds": [t["seed"] for t in trials], "per_seed": per_seed, "curves": curves})
+    return settings
+
+
+def _carry(settings: list[dict], carried: dict, path: str, sw: SweepConfig, rules: dict, scen_names: list[str]) -> None:
+    """Add to ``settings`` the finished seeds of an earlier report (``carried``, read from ``path``) whose
+    trial folders are not in the sweep folder: same sweep, final evaluation and quality rules, or refused."""
+    mine = {"sweep": sw.name, "final_scenarios": scen_names, "final_seeds": list(sw.final.seeds),
+            "final_sim_hours": sw.final.sim_hours,
+            "quality": {k: {m: list(v) for m, v in r.items()} for k, r in rules.items()}}
+    for k, v in mine.items():
+        if carried.get(k) != v:
+            raise ValueError(f"--carry {path}: its {k} is {carried.get(k)!r}, this sweep's is {v!r}; only a "
+                             "report of the same sweep can be carried")
+    by_label = {s["label"]: s for s in settings}
+    for cs in carried["settings"]:
+        s = by_label.get(cs["label"])
+        if s is None:
+            s = {"index": len(settings), "label": cs["label"], "changes": cs["changes"], "trial_seeds": [],
+                 "per_seed": [], "curves": {}}
+            settings.append(s)
+            by_label[cs["label"]] = s
+        elif s["changes"] != cs["changes"]:
+            raise ValueError(f"--carry {path}: setting {cs['label']!r} changes {cs['changes']}, here {s['changes']}")
+        have = {p["seed"] for p in s["per_seed"]}
+        for p in cs["per_seed"]:
+            if p["seed"] in have:
+                continue
+            s["per_seed"].append({**p, "carried_from": p.get("carried_from", path)})
+            curve = cs.get("curves", {}).get(str(p["seed"]))
+            if curve is not None:
+                s["curves"][p["seed"]] = curve
+        s["trial_seeds"] = sorted(set(s["trial_seeds"]) | {p["seed"] for p in s["per_seed"]})
+        s["per_seed"].sort(key=lambda p: p["seed"])
+
+
+def build(sweep_dir: str | Path, metric: str = "success_rate", carry: str | Path | None = None) -> dict:
+    """The report's content (``report.json``). ``carry``: an earlier ``report.json`` of the same sweep whose
+    finished seeds are kept where their trial folders are gone (a sweep folder lost between sittings, or
+    seeds run into another folder); each such row says ``carried_from``."""
+    d = Path(sweep_dir)
+    record = yaml.safe_load((d / "sweep.yaml").read_text(encoding="utf-8"))
+    sw = from_dict(SweepConfig, record["spec"])
+    rules = sw.quality_rules()
+    scen_names = list(sw.final.scenarios)
+    rows = _trial_rows(d, record, sw, rules, scen_names)
+    if carry is not None:
+        try:
+            carried = json.loads(Path(carry).read_text(encoding="utf-8"))
+        except (OSError, json.JSONDecodeError) as err:
+            raise ValueError(f"--carry {carry}: not a readable report.json ({err})") from None
+        _carry(rows, carried, str(carry), sw, rules, scen_names)
+    settings = []
+    for s in rows:
+        per_seed, curves = s["per_seed"], s["curves"]
         across: dict[str, Any] = {}
         if per_seed:
             for k in COLUMNS:
@@ -120,10 +178,12 @@ def build(sweep_dir: str | Path, metric: str = "success_rate") -> dict:
             ttq[key] = {"reached": len(got), "of": len(per_seed),
                         "median_wall_time_s": float(np.median([g["wall_time_s"] for g in got])) if got else None,
                         "median_robot_steps": float(np.median([g["robot_steps"] for g in got])) if got else None}
-        settings.append({"index": s["index"], "label": s["label"], "changes": s["changes"], "seeds": seeds,
-                         "trials": len(trials), "per_seed": per_seed, "across_seeds": across,
+        settings.append({"index": s["index"], "label": s["label"], "changes": s["changes"],
+                         "seeds": [p["seed"] for p in per_seed], "trials": len(s["trial_seeds"]),
+                         "per_seed": per_seed, "across_seeds": across,
                          "meeting_targets": {sc: sum(p["meets_targets"][sc] for p in per_seed) for sc in scen_names},
-                         "time_to_quality": ttq, "curves": {str(k): v for k, v in curves.items()}})
+                         "time_to_quality": ttq, "curves": {str(k): v for k, v in sorted(curves.items(),
+                                                                                          key=lambda kv: int(kv[0]))}})
     poi = []
     hib = metric not in LOWER_IS_BETTER
     for a in settings:
@@ -138,7 +198,8 @@ def build(sweep_dir: str | Path, metric: str = "success_rate") -> dict:
     return {"sweep": sw.name, "final_scenarios": scen_names, "final_seeds": list(sw.final.seeds),
             "final_sim_hours": sw.final.sim_hours, "score": {"scenario": sw.score.scenario, "metric": sw.score.metric},
             "quality": {k: {m: list(v) for m, v in r.items()} for k, r in rules.items()}, "metric": metric,
-            "settings": settings, "probability_of_improvement": poi}
+            "settings": settings, "probability_of_improvement": poi,
+            "carried_from": None if carry is None else str(carry)}
 
 
 def _fmt(k: str, v: float) -> str:
@@ -161,7 +222,8 @@ def markdown(rep: dict) -> str:
             head = "| seed | " + " | ".join(METRICS[k].label if k in METRICS else k for k in COLUMNS) + " | targets |"
             out += [f"`{sc}`:", "", head, "|---" * (len(COLUMNS) + 2) + "|"]
             for p in s["per_seed"]:
-                out.append(f"| {p['seed']} | " + " | ".join(_fmt(k, p["final"][sc][k]) for k in COLUMNS)
+                mark = " (c)" if p.get("carried_from") else ""
+                out.append(f"| {p['seed']}{mark} | " + " | ".join(_fmt(k, p["final"][sc][k]) for k in COLUMNS)
                            + f" | {'met' if p['meets_targets'][sc] else 'missed'} |")
             cells = []
             for k in COLUMNS:
@@ -171,6 +233,13 @@ def markdown(rep: dict) -> str:
             out += ["| **IQM** | " + " | ".join(cells) + f" | {s['meeting_targets'][sc]} of {len(s['per_seed'])} |",
                     ""]
         out.append(f"Targets: {targets}.")
+        froms = sorted({p["carried_from"] for p in s["per_seed"] if p.get("carried_from")})
+        if froms:
+            out.append(f"Seeds marked (c) are carried from an earlier report ({', '.join(froms)}): their trial folders "
+                       "are not in this sweep folder.")
+        out.append("Training placement per seed (torch threads / trials at once): "
+                   + ", ".join(f"{p['seed']}: " + (f"{p['threads']} / {p['max_concurrent']}" if "threads" in p
+                                                    else "not recorded") for p in s["per_seed"]) + ".")
         for key, what in (("time_to_paper_level", "the paper's level"), ("time_to_targets", "our targets")):
             t = s["time_to_quality"][key]
             med = "" if t["median_wall_time_s"] is None else (
@@ -189,14 +258,15 @@ def markdown(rep: dict) -> str:
     return "\n".join(out)
 
 
-def write_report(sweep_dir: str | Path, out: str | Path | None = None, metric: str = "success_rate") -> dict:
+def write_report(sweep_dir: str | Path, out: str | Path | None = None, metric: str = "success_rate",
+                 carry: str | Path | None = None) -> dict:
     from mrtanav.sweep.figures import curves_figure, profiles_figure
 
     if metric not in COLUMNS:
         raise ValueError(f"--metric {metric!r}: choose one of {list(COLUMNS)}")
     if not (Path(sweep_dir) / "sweep.yaml").is_file():
         raise ValueError(f"{sweep_dir}: no sweep here (no sweep.yaml); run mrtanav sweep SPEC --out {sweep_dir}")
-    rep = build(sweep_dir, metric)
+    rep = build(sweep_dir, metric, carry)
     dest = Path(out) if out is not None else Path(sweep_dir) / "report"
     dest.mkdir(parents=True, exist_ok=True)
     write_json(dest / "report.json", rep)

@@ -153,15 +153,22 @@ def _plain(d: dict) -> dict:
 
 
 def run_sweep(spec_path: str | Path | dict, out: str | Path, address: str | None = None, resume: bool = False,
-              quiet: bool = False, log: Callable[[str], None] = print) -> dict:
+              quiet: bool = False, log: Callable[[str], None] = print, seeds: list[int] | None = None) -> dict:
     """Run (or continue, ``resume``) the sweep of ``spec_path`` into ``out``; returns
-    ``{trial id: state}`` once Ray Tune has ended every trial of this session."""
+    ``{trial id: state}`` once Ray Tune has ended every trial of this session. ``seeds``: only these
+    of the spec's training seeds (recorded as the sweep's seeds)."""
     try:
         import ray
         from ray import tune
     except ImportError:
         raise ValueError("sweep needs Ray Tune: pip install 'mrtanav[ray]'") from None
     sw = load_sweep(spec_path)
+    if seeds is not None:
+        extra = sorted(set(seeds) - set(sw.seeds))
+        if extra or not seeds or len(set(seeds)) != len(seeds):
+            raise ValueError(f"--seeds {' '.join(map(str, seeds))}: expected distinct seeds among the spec's "
+                             f"{sw.seeds}" + (f" ({extra} are not)" if extra else ""))
+        sw = replace(sw, seeds=[s for s in sw.seeds if s in seeds])
     out = check_out_folder(out, "--out").resolve()
     with FolderLock(out, "sweep"):
         record = plan(sw)
@@ -211,7 +218,8 @@ def run_sweep(spec_path: str | Path | dict, out: str | Path, address: str | None
                 ray.shutdown()
         states = {t["id"]: trial_state(out, t["id"]) for t in record["trials"]}
         left = any(v in ("failed", "pending") for v in states.values())
-        again = f"; continue with: mrtanav sweep {spec_path} --out {out} --resume" if left and not \
+        only = "" if seeds is None else " --seeds " + " ".join(map(str, sw.seeds))
+        again = f"; continue with: mrtanav sweep {spec_path} --out {out}{only} --resume" if left and not \
             isinstance(spec_path, dict) else ""
         log("sweep: " + ", ".join(f"{sum(v == k for v in states.values())} {k}"
                                   for k in ("finished", "stopped", "failed", "pending") if k in states.values())

@@ -87,3 +87,37 @@ def test_cli_report_and_refusals(sweep_dir, tmp_path, capsys):
     assert main(["sweep-report", str(tmp_path / "nothing")]) == 2
     assert "no sweep here" in capsys.readouterr().err
     assert main(["sweep-report", str(sweep_dir), "--metric", "nope"]) == 2
+
+
+def test_carry_keeps_an_earlier_reports_seeds(sweep_dir, tmp_path):
+    """Seeds of an earlier report whose trial folders are gone come back with their rows and curves, and
+    the across-seed figures are computed over all of them as if the folders were there."""
+    whole = write_report(sweep_dir, tmp_path / "whole")
+    import shutil
+
+    for t in ("s0-seed0", "s0-seed1"):
+        shutil.rmtree(sweep_dir / "trials" / t)
+    alone = write_report(sweep_dir, tmp_path / "alone")
+    assert alone["settings"][0]["seeds"] == [2]
+    got = write_report(sweep_dir, tmp_path / "again", carry=tmp_path / "whole" / "report.json")
+    g0, w0 = got["settings"][0], whole["settings"][0]
+    assert g0["seeds"] == [0, 1, 2] and g0["trials"] == 3
+    assert g0["across_seeds"] == w0["across_seeds"] and g0["time_to_quality"] == w0["time_to_quality"]
+    assert g0["curves"] == w0["curves"] and g0["meeting_targets"] == w0["meeting_targets"]
+    assert [bool(p.get("carried_from")) for p in g0["per_seed"]] == [True, True, False]
+    assert g0["per_seed"][2]["final_by_eval_seed"]["paper-test"]["0"]["success_rate"] == 1.0
+    assert g0["per_seed"][2]["threads"] == 1 and got["probability_of_improvement"] == whole[
+        "probability_of_improvement"]
+    md = (tmp_path / "again" / "report.md").read_text()
+    assert "| 0 (c) |" in md and "carried from an earlier report" in md
+    # carried twice: the rows keep where they first came from
+    again = write_report(sweep_dir, tmp_path / "twice", carry=tmp_path / "again" / "report.json")
+    assert again["settings"][0]["per_seed"][0]["carried_from"] == str(tmp_path / "whole" / "report.json")
+    other = json.loads((tmp_path / "whole" / "report.json").read_text())
+    other["final_sim_hours"] = 0.5
+    (tmp_path / "other.json").write_text(json.dumps(other))
+    with pytest.raises(ValueError, match=r"--carry .*other.json: its final_sim_hours is 0.5, this sweep's is 2.0"):
+        write_report(sweep_dir, tmp_path / "x", carry=tmp_path / "other.json")
+    (tmp_path / "junk.json").write_text("{")
+    with pytest.raises(ValueError, match="not a readable report.json"):
+        write_report(sweep_dir, tmp_path / "x", carry=tmp_path / "junk.json")

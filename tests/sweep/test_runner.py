@@ -83,3 +83,15 @@ def test_refusals(tmp_path, fake_tune):
         runner.run_sweep({**SPEC, "seeds": [0]}, tmp_path, resume=True, log=lambda m: None)
     runner.run_sweep({**SPEC, "max_concurrent": 1, "resources": {"cpu": 2}}, tmp_path, resume=True,
                      log=lambda m: None)  # placement may change
+
+
+def test_seeds_runs_a_subset_of_the_spec(tmp_path, fake_tune):
+    logs = []
+    runner.run_sweep(SPEC, tmp_path / "some", seeds=[1], log=logs.append)
+    assert fake_tune["param_space"]["trial"] == {"grid_search": ["s0-seed1", "s1-seed1"]}
+    assert "2 settings x 1 seeds = 2 trials" in logs[0]
+    for bad, why in (([2], r"--seeds 2: expected distinct seeds among the spec's \[0, 1\] \(\[2\] are not\)"),
+                     ([1, 1], "expected distinct seeds")):
+        with pytest.raises(ValueError, match=why):
+            runner.run_sweep(SPEC, tmp_path / "bad", seeds=bad, log=lambda m: None)
+    assert not (tmp_path / "bad" / "sweep.yaml").exists()
