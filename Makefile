@@ -102,11 +102,13 @@ worlds: venv
 	$(if $(REFRESH),$(PY) tools/worlds_card.py --write,)
 
 # the pretrained recipe from scratch with 5 training seeds on a local Ray instance (hours on 2 cores; resumable with
-# RESUME=1), then its across-seed report into docs/results/seeds (docs/sweeps.md); REPORT_ONLY=1 re-renders the report
+# RESUME=1), then its across-seed report into docs/results/seeds (docs/sweeps.md); REPORT_ONLY=1 re-renders the report;
+# SEEDS="2 3 4" runs only those seeds, CARRY=docs/results/seeds/report.json keeps an earlier report's finished seeds
 SEEDS_OUT ?= runs/seeds-pretrained
 seeds: venv $(VENV)/.test-extras
-	$(if $(REPORT_ONLY),,$(VENV)/bin/mrtanav sweep sweeps/pretrained-seeds.yaml --out $(SEEDS_OUT) $(if $(RESUME),--resume,))
-	$(VENV)/bin/mrtanav sweep-report $(SEEDS_OUT) --out docs/results/seeds
+	$(if $(REPORT_ONLY),,$(VENV)/bin/mrtanav sweep sweeps/pretrained-seeds.yaml --out $(SEEDS_OUT) \
+		$(if $(SEEDS),--seeds $(SEEDS),) $(if $(RESUME),--resume,))
+	$(VENV)/bin/mrtanav sweep-report $(SEEDS_OUT) --out docs/results/seeds $(if $(CARRY),--carry $(CARRY),)
 
 clean:
 	rm -rf $(VENV) *.egg-info .pytest_cache

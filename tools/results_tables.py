@@ -202,8 +202,14 @@ def across_seeds() -> str:
         med = "" if t["median_wall_time_s"] is None else (
             f": median {t['median_wall_time_s'] / 60:.1f} min of training ({t['median_robot_steps'] / 1e6:.2f}M "
             "robot-steps)")
+        each = ", ".join(f"{p['seed']}: " + ("-" if p[key] is None else f"{p[key]['wall_time_s'] / 60:.1f}")
+                         for p in s["per_seed"])
         out.append(f"* Time to {what} (quick evaluations, validation seed 12345): reached by {t['reached']} of "
-                   f"{t['of']} seeds{med}.")
+                   f"{t['of']} seeds{med}; per seed, min: {each}.")
+    placed = ", ".join(f"{p['seed']}: {p['threads']} thread(s), {p['max_concurrent']} trial(s) at once"
+                       if "threads" in p else f"{p['seed']}: not recorded" for p in s["per_seed"])
+    out.append(f"* Placement of each seed's training (wall times depend on it, robot-steps do not): {placed}. "
+               "Legs and load: [docs/results/seeds/legs.md](../../docs/results/seeds/legs.md).")
     return "\n".join(out)
 
 
