@@ -175,8 +175,9 @@ def _across_cell(k: str, a: dict) -> str:
     return f(a["iqm"]) + ("" if a["ci95"] is None else f" [{f(a['ci95'][0])}, {f(a['ci95'][1])}]")
 
 
-def across_seeds() -> str:
-    """The recipe from scratch over training seeds (docs/results/seeds/report.json, ``make seeds``)."""
+def across_seeds(up: str = "../../") -> str:
+    """The recipe from scratch over training seeds (docs/results/seeds/report.json, ``make seeds``);
+    ``up``: the way from the document to the repository root, for its links."""
     if not SEEDS.is_file():
         return ("*Pending*: `make seeds` (the recipe from scratch, 5 training seeds) has not written "
                 "`docs/results/seeds/report.json` yet.")
@@ -186,8 +187,8 @@ def across_seeds() -> str:
     out = [f"`sweeps/pretrained-seeds.yaml` via `make seeds`: the `pretrained` recipe from scratch, {n} of {total} "
            f"training seeds finished (seeds {', '.join(map(str, s['seeds'])) or 'none'}). Each seed: "
            f"{rep['final_sim_hours']:g} simulated h x test seeds {rep['final_seeds']} per scenario. Interquartile "
-           "mean across seeds with its 95% stratified-bootstrap CI ([docs/sweeps.md](../../docs/sweeps.md); "
-           "per-seed rows in [docs/results/seeds/report.md](../../docs/results/seeds/report.md)).", ""]
+           f"mean across seeds with its 95% stratified-bootstrap CI ([docs/sweeps.md]({up}docs/sweeps.md); "
+           f"per-seed rows in [docs/results/seeds/report.md]({up}docs/results/seeds/report.md)).", ""]
     if not n:
         return "\n".join(out).rstrip()
     cols = list(COLUMN_NAMES)
@@ -209,14 +210,14 @@ def across_seeds() -> str:
     placed = ", ".join(f"{p['seed']}: {p['threads']} thread(s), {p['max_concurrent']} trial(s) at once"
                        if "threads" in p else f"{p['seed']}: not recorded" for p in s["per_seed"])
     out.append(f"* Placement of each seed's training (wall times depend on it, robot-steps do not): {placed}. "
-               "Legs and load: [docs/results/seeds/legs.md](../../docs/results/seeds/legs.md).")
+               f"Legs and load: [docs/results/seeds/legs.md]({up}docs/results/seeds/legs.md).")
     return "\n".join(out)
 
 
 def blocks() -> dict[Path, dict[str, str]]:
     """Document -> marker name -> its generated block."""
     long_methods = {"long", "long-hungarian", "fan", "fan-hungarian"}
-    return {README: {"results": shipped_table(), "comparison": comparison_rows()},
+    return {README: {"results": shipped_table(), "comparison": comparison_rows(), "across-seeds": across_seeds("")},
             CARD: {"training": training_table(), "results": card_tables(), "time-to-quality": time_to_quality(),
                    "across-seeds": across_seeds()},
             LONG_CARD: {"results": comparison_rows(long_methods)},
