@@ -87,6 +87,12 @@ def test_cli_report_and_refusals(sweep_dir, tmp_path, capsys):
     assert main(["sweep-report", str(tmp_path / "nothing")]) == 2
     assert "no sweep here" in capsys.readouterr().err
     assert main(["sweep-report", str(sweep_dir), "--metric", "nope"]) == 2
+    capsys.readouterr()
+    assert main(["sweep-report", str(sweep_dir), "--carry", str(tmp_path / "absent.json")]) == 2
+    assert "--carry" in capsys.readouterr().err
+    assert main(["sweep-report", str(sweep_dir), "--out", str(tmp_path / "c"), "--carry",
+                 str(tmp_path / "r" / "report.json")]) == 0  # carrying the same seeds adds nothing
+    assert json.loads((tmp_path / "c" / "report.json").read_text())["settings"][0]["seeds"] == [0, 1, 2]
 
 
 def test_carry_keeps_an_earlier_reports_seeds(sweep_dir, tmp_path):
