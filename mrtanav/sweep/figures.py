@@ -30,10 +30,13 @@ def curves_figure(rep: dict, path: str | Path) -> Path:
     drawn = False
     for i, s in enumerate(rep["settings"]):
         color = f"C{i % 10}"
-        curves = [c for c in s["curves"].values() if c]
-        for c in curves:
-            ax.plot([r["robot_steps"] / 1e6 for r in c], [r[key] for r in c], color=color, lw=0.7, alpha=0.35)
-            drawn = True
+        finished = {str(p["seed"]) for p in s["per_seed"]}
+        for seed, c in s["curves"].items():
+            if c:  # a seed still training: dashed, and left out of the IQM
+                ax.plot([r["robot_steps"] / 1e6 for r in c], [r[key] for r in c], color=color, lw=0.7, alpha=0.35,
+                        ls="-" if seed in finished else "--")
+                drawn = True
+        curves = [c for seed, c in s["curves"].items() if c and seed in finished]
         if len(curves) >= 2:
             end = min(c[-1]["robot_steps"] for c in curves)
             start = max(c[0]["robot_steps"] for c in curves)
@@ -41,12 +44,12 @@ def curves_figure(rep: dict, path: str | Path) -> Path:
                 x = np.linspace(start, end, 50)
                 vals = np.array([np.interp(x, [r["robot_steps"] for r in c], [r[key] for r in c]) for c in curves])
                 mid, lo, hi = _iqm_band(vals)
-                ax.plot(x / 1e6, mid, color=color, lw=2, label=f"{s['label']}: IQM of {len(curves)} seeds")
+                ax.plot(x / 1e6, mid, color=color, lw=2, label=f"{s['label']}: IQM of {len(curves)} finished seeds")
                 ax.fill_between(x / 1e6, lo, hi, color=color, alpha=0.2, lw=0)
     if not drawn:
         ax.text(0.5, 0.5, "no quick evaluations yet", ha="center", va="center", transform=ax.transAxes)
     ax.set_xlabel("robot-steps [M] (stages end to end)")
-    ax.set_ylabel(f"{key} (quick evaluation, {rep['score']['scenario']})")
+    ax.set_ylabel(f"{key}\n(quick evaluations, {rep['score']['scenario']})")
     ax.grid(alpha=0.3)
     if ax.get_legend_handles_labels()[0]:
         ax.legend(fontsize=7)
