@@ -12,10 +12,13 @@ from mrtanav.deploy.export import export, graph_of, record_observations
 from mrtanav.env.config import load_scenario
 from mrtanav.policies.registry import make_policy
 
-TOL = 2e-5  # float32 rounding at logits up to ~30 (4 ulps): the batched graphs, and any-n per decision
+# float32 rounding at logits up to ~30 (4 ulps). The differences depend on the CPU's kernels: pretrained
+# was 7.6e-6 per decision on one machine and 1.14e-5 on another, as far as PyTorch moves between batch
+# sizes there (docs/deploy.md)
+TOL = 2e-5
 
 
-@pytest.mark.parametrize("spec, scen, tol", [("pretrained", "paper-test", 1e-5), ("long", "paper-test", 1e-5),
+@pytest.mark.parametrize("spec, scen, tol", [("pretrained", "paper-test", TOL), ("long", "paper-test", TOL),
                                              ("any-n", "dense-4", TOL)])
 def test_export_matches_torch_on_recorded_observations(tmp_path, spec, scen, tol):
     rec = export(spec, scen, tmp_path / "p.onnx", check=1000)
