@@ -20,7 +20,7 @@ from mrtanav.train.run import train
 ROOT = Path(__file__).resolve().parents[2]
 CFG = {"env": {"scenario": "paper", "num_envs": 2},
        "ppo": {"rollout_steps": 16, "epochs": 2, "minibatch_size": 32, "microbatch_size": 16, "lr": 1e-3},
-       "run": {"total_steps": 16 * 2 * 2 * 12, "checkpoint_every": 1, "seed": 11, "threads": 1}}
+       "run": {"total_steps": 16 * 2 * 2 * 24, "checkpoint_every": 1, "seed": 11, "threads": 1}}
 # the child trains through the CLI; with SLOW_WRITE set, every checkpoint write pauses between writing its
 # temporary file and renaming it, so that a kill can land inside the write
 CHILD = """
@@ -62,7 +62,7 @@ def test_kill9_campaign_resumes_bitwise(tmp_path):
                     time.sleep(0.02)
                 inside_write = bool(list(out.glob(f".{CHECKPOINT_NAME}.tmp-*")))
             else:
-                time.sleep(rng.uniform(4.0, 9.0))  # start-up takes a few seconds: some kills land before a checkpoint
+                time.sleep(rng.uniform(3.0, 6.0))  # start-up takes a few seconds: some kills land before a checkpoint
             if proc.poll() is None:
                 proc.send_signal(signal.SIGKILL)
                 proc.wait(timeout=60)
@@ -80,4 +80,4 @@ def test_kill9_campaign_resumes_bitwise(tmp_path):
     a = load_policy(tmp_path / "reference" / "policy.safetensors").net.state_dict()
     b = load_policy(out / "policy.safetensors").net.state_dict()
     assert all(torch.equal(a[k], b[k]) for k in a)
-    assert read_checkpoint(out / CHECKPOINT_NAME).counters.iteration == 12
+    assert read_checkpoint(out / CHECKPOINT_NAME).counters.iteration == 24
