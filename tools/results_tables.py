@@ -207,7 +207,8 @@ def across_seeds(up: str = "../../") -> str:
                          for p in s["per_seed"])
         out.append(f"* Time to {what} (quick evaluations, validation seed 12345): reached by {t['reached']} of "
                    f"{t['of']} seeds{med}; per seed, min: {each}.")
-    placed = ", ".join(f"{p['seed']}: {p['threads']} thread(s), {p['max_concurrent']} trial(s) at once"
+    placed = ", ".join(f"{p['seed']}: {p['threads']} thread(s), "
+                       f"{p['max_concurrent'] or 'as many as resources allow'} trial(s) at once"
                        if "threads" in p else f"{p['seed']}: not recorded" for p in s["per_seed"])
     out.append(f"* Placement of each seed's training (wall times depend on it, robot-steps do not): {placed}. "
                f"Legs and load: [docs/results/seeds/legs.md]({up}docs/results/seeds/legs.md).")

@@ -86,6 +86,11 @@ def _ci(scores: np.ndarray, seed: int) -> dict:
     return {"iqm": stats.iqm(scores), "ci95": list(stats.stratified_bootstrap_ci(scores, seed=seed))}
 
 
+def _quality(rules: dict) -> dict:
+    """The quality rules as the report stores them (JSON lists)."""
+    return {k: {m: list(v) for m, v in r.items()} for k, r in rules.items()}
+
+
 def _trial_rows(d: Path, record: dict, sw: SweepConfig, rules: dict, scen_names: list[str]) -> list[dict]:
     """Per setting of the sweep in ``d``: its trials' seeds, quick curves and finished seeds' rows."""
     placement = {"threads": sw.threads, "max_concurrent": sw.max_concurrent}
@@ -121,7 +126,7 @@ def _carry(settings: list[dict], carried: dict, path: str, sw: SweepConfig, rule
     trial folders are not in the sweep folder: same sweep, final evaluation and quality rules, or refused."""
     mine = {"sweep": sw.name, "final_scenarios": scen_names, "final_seeds": list(sw.final.seeds),
             "final_sim_hours": sw.final.sim_hours,
-            "quality": {k: {m: list(v) for m, v in r.items()} for k, r in rules.items()}}
+            "quality": _quality(rules)}
     for k, v in mine.items():
         if carried.get(k) != v:
             raise ValueError(f"--carry {path}: its {k} is {carried.get(k)!r}, this sweep's is {v!r}; only a "
@@ -197,7 +202,7 @@ def build(sweep_dir: str | Path, metric: str = "success_rate", carry: str | Path
                         "ci95": list(stats.probability_of_improvement_ci(x, y, hib))})
     return {"sweep": sw.name, "final_scenarios": scen_names, "final_seeds": list(sw.final.seeds),
             "final_sim_hours": sw.final.sim_hours, "score": {"scenario": sw.score.scenario, "metric": sw.score.metric},
-            "quality": {k: {m: list(v) for m, v in r.items()} for k, r in rules.items()}, "metric": metric,
+            "quality": _quality(rules), "metric": metric,
             "settings": settings, "probability_of_improvement": poi,
             "carried_from": None if carry is None else str(carry)}
 
@@ -237,9 +242,9 @@ def markdown(rep: dict) -> str:
         if froms:
             out.append(f"Seeds marked (c) are carried from an earlier report ({', '.join(froms)}): their trial folders "
                        "are not in this sweep folder.")
-        out.append("Training placement per seed (torch threads / trials at once): "
-                   + ", ".join(f"{p['seed']}: " + (f"{p['threads']} / {p['max_concurrent']}" if "threads" in p
-                                                    else "not recorded") for p in s["per_seed"]) + ".")
+        placed = [f"{p['seed']}: " + (f"{p['threads']} / {p['max_concurrent'] or 'as resources allow'}"
+                                      if "threads" in p else "not recorded") for p in s["per_seed"]]
+        out.append("Training placement per seed (torch threads / trials at once): " + ", ".join(placed) + ".")
         for key, what in (("time_to_paper_level", "the paper's level"), ("time_to_targets", "our targets")):
             t = s["time_to_quality"][key]
             med = "" if t["median_wall_time_s"] is None else (
