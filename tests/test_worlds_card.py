@@ -43,3 +43,35 @@ def test_checks_by_hand(tmp_path):
     assert "clutter-4 (99.0% against 96.0%)" in block and "movers-4 (80.0%" not in block
     n_ok = sum(ok is True for ok in got.values())
     assert f"{n_ok} of {len(got)} checks met" in block
+
+
+def test_a_partial_table_is_read_from_the_finished_rows(tmp_path):
+    tool = _tool()
+    finished = {"clutter-4": [_row("clutter-4", "any-n-worlds", 0.90, 5.0), _row("clutter-4", "hungarian-orca", 0.8)],
+                "clutter-4-realistic": [_row("clutter-4-realistic", "any-n-worlds", 0.885)]}
+    for scen, rows in finished.items():
+        (tmp_path / scen).mkdir()
+        (tmp_path / scen / "summary.json").write_text(json.dumps({"scenario": scen, "sim_hours_per_seed": 2.0,
+                                                                  "seeds": [0, 1, 2], "methods": rows}))
+    (tmp_path / "not-a-world").mkdir()  # only the table's rows are read
+    (tmp_path / "not-a-world" / "summary.json").write_text("{}")
+    rows, fam = tool.load_rows(tmp_path / "family.json")
+    assert fam["partial"] and fam["done"] == ["clutter-4", "clutter-4-realistic"] and len(rows) == 3
+    got = {(c["target"], c["row"]): c for c in tool.checks(rows)}
+    assert got[("success_rate", "clutter-4")]["ok"] is False and got[("success_rate", "movers-4")]["ok"] is None
+    assert abs(got[("realistic_drop", "clutter-4-realistic")]["value"] - 0.015) < 1e-12  # 90% -> 88.5%
+    assert got[("realistic_drop", "clutter-4-realistic")]["ok"] is True
+    block = tool.targets_block(tmp_path / "family.json")
+    assert "**Partial table: 2 of 22 rows finished**" in block and "| collisions | clutter-4 | 5.00% | <= 3% |" in block
+    status = tool.rows_block(tmp_path / "family.json")
+    assert status.startswith("Status: **in progress, 2 of 22 rows** (not run yet: clutter-2, clutter-2-realistic, ")
+    assert "| [`clutter-4`](clutter-4/table.md) | 90.0% | 5.0% | 0.0% | 90.0% (`any-n-worlds`) |" in status
+
+
+def test_the_table_rows_are_the_makefiles_worlds():
+    import re
+    from pathlib import Path
+
+    tool = _tool()
+    make = (Path(__file__).resolve().parent.parent / "Makefile").read_text(encoding="utf-8")
+    assert tuple(re.search(r"^WORLDS := (.*)$", make, re.M).group(1).split()) == tool.PLAIN

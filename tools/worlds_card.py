@@ -33,6 +33,10 @@ PRIVILEGED = "hungarian-orca"
 TARGETS = {"clutter-4": (0.95, 3.0, 0.97, None), "movers-4": (0.95, 3.0, 0.97, None),
            "warehouse-4": (0.90, None, None, 5.0)}
 REALISTIC_DROP = 0.02  # each -realistic row: success at most 2 points below its plain world
+# every row of the table, in the Makefile's order (its WORLDS, each plain and -realistic; a test compares them)
+PLAIN = ("clutter-2", "clutter-4", "clutter-8", "movers-2", "movers-4", "movers-8", "warehouse-2", "warehouse-4",
+         "warehouse-8", "stage2", "dynamic")
+WORLDS = tuple(w for p in PLAIN for w in (p, f"{p}-realistic"))
 
 
 def marker(name: str) -> tuple[str, str]:
@@ -45,11 +49,23 @@ def verdict(ok: bool) -> str:
 
 def load_rows(path: Path = FAMILY) -> tuple[dict[tuple[str, str], dict], dict | None]:
     """(scenario, method) -> pooled row of the robustness table, and the table's settings (None
-    while ``make worlds`` has not written it)."""
-    if not path.is_file():
-        return {}, None
-    fam = json.loads(path.read_text(encoding="utf-8"))
-    return {(r["scenario"], r["method"]): r for r in fam["rows"]}, fam
+    while no row has finished). Before ``make worlds`` has written ``family.json`` (the whole table),
+    the rows come from every finished world's ``<world>/summary.json`` beside it, and the settings
+    say ``partial`` with the worlds done."""
+    if path.is_file():
+        fam = json.loads(path.read_text(encoding="utf-8"))
+        return {(r["scenario"], r["method"]): r for r in fam["rows"]}, fam
+    rows: dict[tuple[str, str], dict] = {}
+    fam = None
+    for world in WORLDS:
+        summary = path.parent / world / "summary.json"
+        if not summary.is_file():
+            continue
+        s = json.loads(summary.read_text(encoding="utf-8"))
+        rows.update({(r["scenario"], r["method"]): r for r in s["methods"]})
+        fam = fam or {"sim_hours_per_seed": s["sim_hours_per_seed"], "seeds": s["seeds"], "partial": True, "done": []}
+        fam["done"].append(world)
+    return rows, fam
 
 
 def checks(rows: dict[tuple[str, str], dict], policy: str = SHIPPED) -> list[dict]:
@@ -67,9 +83,10 @@ def checks(rows: dict[tuple[str, str], dict], policy: str = SHIPPED) -> list[dic
                 continue
             v = None if r is None else float(r[key])
             ok = None if v is None else (v >= lim if op == ">=" else v <= lim)
-            add(key, scen, v, f"{op} {100 * lim:g}%" if key == "success_rate" else f"{op} {lim:g}", ok)
-    scenarios = sorted({s for s, _ in rows})
-    for scen in scenarios:
+            add(key, scen, v, f"{op} {100 * lim:g}%" if key == "success_rate" else
+                f"{op} {lim:g}" + ("%" if key.endswith("_pct") else ""), ok)
+    scenarios = [w for w in WORLDS if any(s == w for s, _ in rows)]
+    for scen in WORLDS:
         if not scen.endswith("-realistic"):
             continue
         plain, real = rows.get((scen.removesuffix("-realistic"), policy)), rows.get((scen, policy))
@@ -121,8 +138,14 @@ def targets_block(path: Path = FAMILY) -> str:
                 "is reported as met or missed here.")
     cs = checks(rows)
     n_ok = sum(c["ok"] is True for c in cs)
-    out = [f"`{SHIPPED}` on the robustness table, {fam['sim_hours_per_seed']:g} simulated h x {len(fam['seeds'])} "
-           f"test seeds ({', '.join(map(str, fam['seeds']))}), pooled: {n_ok} of {len(cs)} checks met.", "",
+    n_run = sum(c["ok"] is not None for c in cs)
+    head = (f"`{SHIPPED}` on the robustness table, {fam['sim_hours_per_seed']:g} simulated h x {len(fam['seeds'])} "
+            f"test seeds ({', '.join(map(str, fam['seeds']))}), pooled: {n_ok} of {len(cs)} checks met")
+    if fam.get("partial"):
+        todo = [w for w in WORLDS if w not in fam["done"]]
+        head += (f" ({n_run} judged so far). **Partial table: {len(fam['done'])} of {len(WORLDS)} rows finished**; "
+                 f"not run yet: {', '.join(todo) or 'none'}")
+    out = [head + ".", "",
            "| target | row | value | bound | result |", "|---|---|---:|---|---|"]
     for c in cs:
         label = LABEL.get(c["target"], f"success minus `{REFERENCE}`'s")
@@ -132,6 +155,26 @@ def targets_block(path: Path = FAMILY) -> str:
     out += ["", f"Rows where the privileged `{PRIVILEGED}` (true poses of every robot and obstacle) succeeds more "
             f"often than `{SHIPPED}`: " + ("; ".join(f"{s} ({100 * a:.1f}% against {100 * b:.1f}%)" for s, a, b in wins)
                                           if wins else "none") + "."]
+    return "\n".join(out)
+
+
+def rows_block(path: Path = FAMILY) -> str:
+    """Which rows of the table are finished, each linked, with the shipped policy's success and the
+    method with the highest success there."""
+    rows, fam = load_rows(path)
+    done = [w for w in WORLDS if any(s == w for s, _ in rows)]
+    state = "finished" if fam is not None and not fam.get("partial") else "in progress"
+    out = [f"Status: **{state}, {len(done)} of {len(WORLDS)} rows**"
+           + (f" (not run yet: {', '.join(w for w in WORLDS if w not in done)})." if len(done) < len(WORLDS) else "."),
+           "", f"| row | `{SHIPPED}` success | collisions | timeouts | highest success (method) |",
+           "|---|---:|---:|---:|---|"]
+    for w in done:
+        ours = rows.get((w, SHIPPED))
+        best = max((r for (s, _), r in rows.items() if s == w), key=lambda r: r["success_rate"])
+        cells = ("-", "-", "-") if ours is None else (f"{100 * ours['success_rate']:.1f}%",
+                                                       f"{ours['collision_pct']:.1f}%", f"{ours['timeout_pct']:.1f}%")
+        out.append(f"| [`{w}`]({w}/table.md) | {' | '.join(cells)} | {100 * best['success_rate']:.1f}% "
+                   f"(`{best['method']}`) |")
     return "\n".join(out)
 
 
@@ -189,7 +232,8 @@ def training_block(run: Path = RUN, every: int = 50) -> str:
 
 def documents() -> dict[Path, str]:
     """Each document with its generated blocks replaced (the card only once the policy is shipped)."""
-    docs = {README: splice_marked(README.read_text(encoding="utf-8"), targets_block(), *marker("targets"), README)}
+    text = splice_marked(README.read_text(encoding="utf-8"), targets_block(), *marker("targets"), README)
+    docs = {README: splice_marked(text, rows_block(), *marker("rows"), README)}
     if CARD.is_file():
         text = CARD.read_text(encoding="utf-8")
         for name, block in (("recipe", recipe_block()), ("training", training_block()),
