@@ -3,25 +3,32 @@
 A random clutter layout can wall a goal in, or cut the arena in two. :func:`reachable` rasterises
 each environment's free space for the robot's centre on a grid of ``RES`` metres: a cell is free
 when its centre keeps ``margin`` from the fence, every box and every circle (``margin``: the
-robot's body radius, a little less to forgive the grid). It then grows the region reached from
-robot 0's start by 3 x 3 dilations masked by the free cells (``max_pool2d``: batched over the
-environments, one pass per cell of path length), and reports, per environment, whether every
-start and every goal cell was reached. Moving obstacles are not part of the check (they move
-away).
+robot's body radius, a little less to forgive the grid). It then labels the 8-connected regions
+of free cells (``scipy.ndimage.label``, one call for every environment: the structure connects no
+two environments) and reports, per environment, whether every start and every goal cell lies in
+robot 0's start's region. This is the fixpoint of growing that region by 3 x 3 dilations masked
+by the free cells (what this module did first, one ``max_pool2d`` pass per cell of path length:
+about 90 passes a layout on ``clutter-4``, a third of a classical baseline's evaluation time);
+``tests/env/test_reachability.py`` checks the two agree. Moving obstacles are not part of the
+check (they move away).
 """
 
 from __future__ import annotations
 
 import math
 
+import numpy as np
 import torch
-import torch.nn.functional as F  # noqa: N812
+from scipy import ndimage
 
 from mrtanav.sim.config import ArenaConfig
 from mrtanav.sim.geometry import box_distance, circle_distance
 
 RES = 0.05  # m per grid cell
 SLACK = 0.9  # the free-space margin is this fraction of the body radius (grid cells are coarse)
+# 8-connected within an environment's grid, nothing across environments (axis 0)
+_STRUCTURE = np.zeros((3, 3, 3), dtype=bool)
+_STRUCTURE[1] = True
 
 
 def grid_centres(arena: ArenaConfig, device: torch.device) -> torch.Tensor:
@@ -71,16 +78,8 @@ def reachable(arena: ArenaConfig, body_radius: float, starts: torch.Tensor, goal
     h, w = free.shape[1:]
     pts = torch.cat((starts[..., :2], goals), 1)  # (E, P, 2)
     row, col = cell_of(arena, pts, (h, w))
+    labels, _ = ndimage.label(free.cpu().numpy(), structure=_STRUCTURE)  # (E, H, W); 0: not free
+    lab = torch.from_numpy(labels).to(starts.device)
     env = torch.arange(e, device=starts.device).unsqueeze(1).expand_as(row)
-    reach = torch.zeros_like(free)
-    reach[env[:, 0], row[:, 0], col[:, 0]] = True
-    reach &= free
-    region = free.unsqueeze(1).float()
-    cur = reach.unsqueeze(1).float()
-    for _ in range(h * w):  # each pass extends the region by one cell; stops when nothing changes
-        nxt = F.max_pool2d(cur, 3, stride=1, padding=1) * region
-        if torch.equal(nxt, cur):
-            break
-        cur = nxt
-    hit = cur[:, 0][env, row, col] > 0  # (E, P)
-    return hit.all(-1)
+    at = lab[env, row, col]  # (E, P) region of each start and goal cell
+    return ((at == at[:, :1]) & (at[:, :1] > 0)).all(-1)

@@ -102,3 +102,39 @@ def test_a_layout_that_stays_cut_off_is_refused_with_the_knob_to_turn():
     data["geometry"]["boxes"] = [[0.0, 0.0, 0.05, 2.62]]
     with pytest.raises(ValueError, match="lower the obstacle density"):
         BatchedEnv(load_scenario(data), num_envs=2, seed=0).reset(seed=0)
+
+
+def _dilation_oracle(free, row, col):
+    """The region reached from each environment's first point by 3 x 3 dilations masked by the free
+    cells, to the fixpoint (an independent flood fill), then whether every point was reached."""
+    import torch.nn.functional as F  # noqa: N812
+
+    e = free.shape[0]
+    env = torch.arange(e).unsqueeze(1).expand_as(row)
+    cur = torch.zeros_like(free)
+    cur[env[:, 0], row[:, 0], col[:, 0]] = True
+    cur = (cur & free).unsqueeze(1).float()
+    region = free.unsqueeze(1).float()
+    while True:
+        nxt = F.max_pool2d(cur, 3, stride=1, padding=1) * region
+        if torch.equal(nxt, cur):
+            break
+        cur = nxt
+    return (cur[:, 0][env, row, col] > 0).all(-1)
+
+
+def test_labelled_regions_agree_with_a_dilation_flood_fill():
+    from mrtanav.env.reachability import SLACK, cell_of, free_cells
+
+    g = torch.Generator().manual_seed(0)
+    e = 200
+    boxes = torch.cat((torch.rand(e, 4, 2, generator=g) * 3.4 - 1.7, torch.rand(e, 4, 2, generator=g) * 0.3 + 0.05), -1)
+    circles = torch.cat((torch.rand(e, 5, 2, generator=g) * 3.4 - 1.7, torch.rand(e, 5, 1, generator=g) * 0.3), -1)
+    starts = torch.cat((torch.rand(e, 4, 2, generator=g) * 3.4 - 1.7, torch.zeros(e, 4, 1)), -1)
+    goals = torch.rand(e, 4, 2, generator=g) * 3.4 - 1.7
+    got = reachable(ARENA, 0.15, starts, goals, boxes, circles)
+    free = free_cells(ARENA, SLACK * 0.15, boxes, circles, torch.device("cpu"), e)
+    row, col = cell_of(ARENA, torch.cat((starts[..., :2], goals), 1), free.shape[1:])
+    want = _dilation_oracle(free, row, col)
+    assert torch.equal(got, want)
+    assert 20 < int(got.sum()) < 180  # the draws cover both answers
