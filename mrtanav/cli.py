@@ -91,7 +91,7 @@ def _compare(args: argparse.Namespace) -> int:
     if bool(args.runs) == bool(args.methods):
         raise ValueError("give either evaluation folders or --methods NAME ... (not both)")
     if args.resume and not (args.methods and args.out):
-        raise ValueError("--resume continues a family comparison: give --methods, a family --scenario and --out")
+        raise ValueError("--resume continues a stopped comparison: give --methods and --out")
     if args.jobs > 1 and not (args.methods and args.out):
         raise ValueError("--jobs runs evaluations in processes that write into --out: give --methods and --out")
     if args.methods and args.out and Path(args.out).is_dir() and any(Path(args.out).iterdir()) and not (
@@ -112,9 +112,12 @@ def _compare(args: argparse.Namespace) -> int:
             if args.out:
                 print(f"family.md, family.json, family_metrics.png and one comparison per scenario in {args.out}")
             return 0
+        from mrtanav.env.config import load_scenario
+
+        on_paper_test = load_scenario(args.scenario).name == "paper-test"  # the paper's Table 3 is of that setting
         print(run_comparison(args.methods, args.scenario, args.sim_hours, tuple(args.seeds), args.out,
-                             num_envs=args.envs, device=device, with_paper=not args.no_paper, baselines=baselines,
-                             jobs=args.jobs))
+                             num_envs=args.envs, device=device, with_paper=on_paper_test and not args.no_paper,
+                             baselines=baselines, resume=args.resume, jobs=args.jobs))
         if args.out:
             print(f"table.md, summary.json and Figures 5-7 in {args.out}")
         return 0
@@ -368,8 +371,9 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--no-paper", action="store_true", help="leave out the paper's published numbers")
     c.add_argument("--overwrite", action="store_true", help="with --methods: write into a non-empty --out "
                    "(refreshing earlier results there)")
-    c.add_argument("--resume", action="store_true", help="with --methods and a family: keep the scenarios a stopped "
-                   "run in --out finished (same methods, seeds, hours, envs) and run the rest")
+    c.add_argument("--resume", action="store_true", help="with --methods: keep what a stopped run in --out finished "
+                   "(same methods, seeds, hours, envs: a family's scenarios, each (method, seed) evaluation) and run "
+                   "the rest")
     c.add_argument("--baseline-config", default=None, metavar="YAML", help="with --methods: fan / orca settings")
     c.add_argument("--jobs", type=_int_at_least("--jobs", 1), default=1, metavar="J",
                    help="with --methods and --out: run the evaluations in J processes (each at --threads; the "

@@ -14,3 +14,26 @@ def test_non_empty_out_needs_overwrite(tmp_path, capsys):
     assert (out / "table.md").read_text() == "earlier results\n"
     assert main([*args, "--overwrite"]) == 0
     assert "random" in (out / "table.md").read_text()
+
+
+def test_resume_of_one_scenario_reads_finished_evaluations_back(tmp_path, monkeypatch):
+    """``--resume`` on one scenario (not a family) keeps each finished (method, seed) evaluation."""
+    import mrtanav.eval.comparison as comparison
+
+    out = tmp_path / "cmp"
+    args = ["compare", "--methods", "random", "nearest-goal", "--scenario", "dense-3", "--sim-hours", "0.005",
+            "--seeds", "0", "--envs", "2", "--out", str(out), "--quiet"]
+    assert main(args) == 0
+    first = (out / "table.md").read_text()
+    ran = []
+    real = comparison.evaluate_one
+    monkeypatch.setattr(comparison, "evaluate_one", lambda spec, *a, **k: ran.append(spec) or real(spec, *a, **k))
+    assert main([*args, "--resume"]) == 0
+    assert ran == [] and (out / "table.md").read_text() == first  # both read back: the same table
+    assert "paper: ours" not in first  # the paper's Table 3 is of paper-test only
+
+
+def test_paper_rows_beside_paper_test_only(tmp_path, capsys):
+    args = ["compare", "--methods", "random", "--sim-hours", "0.005", "--seeds", "0", "--envs", "2", "--quiet"]
+    assert main(args) == 0 and "paper: ours (Elfakharany & Ismail)" in capsys.readouterr().out
+    assert main([*args, "--no-paper"]) == 0 and "paper: ours" not in capsys.readouterr().out
