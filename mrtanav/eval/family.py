@@ -82,36 +82,30 @@ def run_family(methods: list[str], family: str, sim_hours: float = 2.0, seeds: t
     same methods, seeds, hours and envs (its ``summary.json``) is read back instead of run again,
     so a long family run that was stopped continues with the scenarios it had not finished; in the
     scenario that was running, every (method, seed) evaluation it had finished is read back too.
-    With ``jobs`` > 1 the evaluations of every scenario run first in that many processes
-    (:mod:`mrtanav.eval.parallel`) and are then read back."""
+    With ``jobs`` > 1 each scenario's evaluations run in that many processes
+    (:mod:`mrtanav.eval.parallel`), one scenario after another, so that each finished scenario's
+    table and ``summary.json`` are written before the next one starts (a long family run keeps
+    every finished scenario even if its ``runs/`` folders are lost)."""
     scenarios = family_scenarios(family)
     plan = {s: [m for m in methods if _fits(m, s, device, baselines) is None] for s in scenarios}
     skipped = {s: {m: _fits(m, s, device, baselines) for m in methods if m not in plan[s]} for s in scenarios}
     out_dir = Path(out) if out is not None else None
     rows: list[dict] = []
-    reuse_finished = resume  # finished scenarios (summary.json) are kept only when asked to resume
-    if jobs > 1:
-        from mrtanav.eval.parallel import plan_tasks, run_tasks
-
-        if out_dir is None:
-            raise ValueError("--jobs needs --out: each process writes its evaluations there")
-        todo = {s: ms for s, ms in plan.items() if ms and not (
-            resume and _finished(out_dir / s, ms, seeds, sim_hours, num_envs) is not None)}
-        run_tasks(plan_tasks(todo, seeds, sim_hours, num_envs, device, baselines, lambda s: out_dir / s, resume),
-                  jobs, log)
-        resume = True  # every evaluation is on disk now: read back, pooled and drawn as usual
+    if jobs > 1 and out_dir is None:
+        raise ValueError("--jobs needs --out: each process writes its evaluations there")
     for scen in scenarios:
         if not plan[scen]:
             continue
         sub = out_dir / scen if out_dir is not None else None
-        done = _finished(sub, plan[scen], seeds, sim_hours, num_envs) if reuse_finished and sub is not None else None
+        done = _finished(sub, plan[scen], seeds, sim_hours, num_envs) if resume and sub is not None else None
         if done is not None:
             log(f"== {scen}: reusing the finished comparison in {sub}")
             rows.extend(done)
             continue
         log(f"== {scen}: {', '.join(plan[scen])}")
         run_comparison(plan[scen], scen, sim_hours, seeds, sub, num_envs=num_envs, device=device,
-                       with_paper=scen == "paper-test", log=log, baselines=baselines, rows_out=rows, resume=resume)
+                       with_paper=scen == "paper-test", log=log, baselines=baselines, rows_out=rows, resume=resume,
+                       jobs=jobs)
     for r in rows:
         r["N"] = load_scenario(r["scenario"]).n_robots
         ref = next((x for x in rows if x["scenario"] == r["scenario"] and x["method"] == reference), None)

@@ -6,7 +6,9 @@ the parent's torch thread count), and each writes its result and episode log int
 ``<out>/runs/`` exactly as a sequential comparison does. The comparison then reads them all back,
 as ``--resume`` does, and pools, tabulates and draws as usual: the numbers are those of a
 sequential run at the same thread count (``tests/eval/test_parallel.py`` checks it). A stopped
-parallel run keeps every evaluation it finished, for ``--resume``.
+parallel run keeps every evaluation it finished, for ``--resume``. A family (several scenarios)
+runs its scenarios one after another, each in ``jobs`` processes, so that every finished
+scenario's table is written before the next starts.
 
 On a 2-core machine two jobs at one thread each use both cores; one comparison process uses
 one (``docs/threads.md``: one thread is fastest per process).

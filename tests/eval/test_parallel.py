@@ -25,6 +25,9 @@ def test_family_with_two_jobs_equals_one_job(tmp_path):
         assert sorted(p.name for p in (tmp_path / "two" / scen / "runs").glob("*.json")) == [
             "hungarian-orca-seed0.json", "hungarian-orca-seed1.json", "nearest-goal-seed0.json",
             "nearest-goal-seed1.json"]
+    # scenario by scenario: dense-3's table is written before clutter-2's first evaluation
+    first_of_next = min(p.stat().st_mtime_ns for p in (tmp_path / "two" / "clutter-2" / "runs").glob("*.json"))
+    assert (tmp_path / "two" / "dense-3" / "summary.json").stat().st_mtime_ns <= first_of_next
 
 
 def test_single_scenario_and_resume_plan(tmp_path):
