@@ -36,14 +36,14 @@ def test_sweep_killed_and_resumed_on_local_ray(tmp_path):
     spec.write_text(yaml.safe_dump(SPEC))
     proc = subprocess.Popen(_sweep(str(spec), "--out", str(out)), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                             text=True)
-    deadline = time.monotonic() + 240
+    deadline = time.monotonic() + 600  # stops as soon as 2 trials ended (under 1 min on an idle 2-core machine)
     while len(list(out.glob("trials/*/trial.json"))) < 2 and time.monotonic() < deadline and proc.poll() is None:
         time.sleep(0.5)
     proc.send_signal(signal.SIGINT)  # Ctrl-C
     text = proc.communicate(timeout=120)[0]
     assert proc.returncode != 0 and "--resume" in text, text[-2000:]
     done = {p.parent.name: p.stat().st_mtime_ns for p in out.glob("trials/*/trial.json")}
-    assert 2 <= len(done) < 8
+    assert 2 <= len(done) < 8, f"{len(done)} trials ended before the Ctrl-C"
     midway = {p.parent.parent.name: p.read_bytes().splitlines()[:2] for p in out.glob("trials/*/*/progress.csv")
               if p.parent.parent.name not in done and (p.parent / "checkpoint.safetensors").exists()}
 
