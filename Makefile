@@ -97,7 +97,7 @@ WORLDS_OUT := $(if $(REFRESH),docs/results/worlds,runs/worlds-$(STAMP))
 worlds: venv
 	$(VENV)/bin/mrtanav compare --methods $(WORLD_METHODS) --scenario $(WORLD_ROWS) --sim-hours 2 --seeds 0 1 2 \
 		--out $(WORLDS_OUT) --jobs $(JOBS) $(if $(RESUME),--resume,$(if $(REFRESH),--overwrite,))
-	$(PY) tools/sensitivity.py --world clutter-4 --policies any-n-worlds any-n hungarian-orca --sim-hours 0.5 --seeds 0 \
+	$(PY) tools/sensitivity.py --world clutter-4 --policies any-n-worlds any-n hungarian-orca --sim-hours 0.5 --seeds 0 --jobs $(JOBS) \
 		--out $(WORLDS_OUT)
 	$(if $(REFRESH),$(PY) tools/worlds_card.py --write,)
 

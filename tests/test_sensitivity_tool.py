@@ -15,3 +15,16 @@ def test_points_and_figure(tmp_path):
         assert p["episodes"] >= 1 and 0.0 <= p["success_rate"] <= 1.0 and p["world"] == "clutter-2"
     sensitivity.figure(pts, tmp_path / "s.png")
     assert (tmp_path / "s.png").stat().st_size > 1000
+
+
+def test_finished_points_are_read_back(tmp_path, monkeypatch):
+    args = [("nearest-goal", "clutter-2", "latency_steps", 1, 0.003, 0), ("nearest-goal", "clutter-2", "noise_std",
+                                                                          0.02, 0.003, 0)]
+    first = sensitivity.run_points(args, tmp_path)
+    assert len(list((tmp_path / "sensitivity-points").glob("*.json"))) == 2
+    (tmp_path / "sensitivity-points" / sensitivity._cache(tmp_path, *args[1]).name).unlink()  # stopped before it
+    ran = []
+    real = sensitivity.point
+    monkeypatch.setattr(sensitivity, "point", lambda *a: ran.append(a) or real(*a))
+    again = sensitivity.run_points(args, tmp_path)
+    assert ran == [args[1]] and again == first  # only the missing point ran, with the same numbers

@@ -1,19 +1,24 @@
 """Success against actuation latency and lidar noise, for learned policies and ORCA (prints JSON).
 
     python tools/sensitivity.py [--world clutter-4] [--policies any-n hungarian-orca]
-                                [--sim-hours 0.5] [--seeds 0] [--out docs/results/worlds]
+                                [--sim-hours 0.5] [--seeds 0] [--out docs/results/worlds] [--jobs 2]
 
 Each point is an evaluation of the world with one real-robot effect changed from the plain world:
 ``realism.latency_steps`` in 0..3 control periods, or ``lidar.noise_std`` in 0.01..0.05 m (test
 seeds, argmax). Writes ``sensitivity.json`` (every point: success, collisions, episodes) and
 ``sensitivity.png`` (two panels) into ``--out``. ORCA reads privileged state, not the lidar, so
 the lidar noise changes nothing for it: the flat line says so.
+
+Each finished point is kept in ``--out/sensitivity-points/`` (one JSON file per point, named by
+its policy, effect, value, seed and budget): a stopped run started again reads those back and
+runs only the rest. ``--jobs J`` runs the points in J processes (one torch thread each).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import multiprocessing as mp
 import sys
 from pathlib import Path
 
@@ -43,6 +48,45 @@ def point(policy: str, world: str, key: str, value: float, sim_hours: float, see
             "collision_pct": float(m["collision_pct"])}
 
 
+def _cache(out: Path, policy: str, world: str, key: str, value: float, sim_hours: float, seed: int) -> Path:
+    name = f"{policy}_{world}_{key}_{value:g}_s{seed}_h{sim_hours:g}"
+    safe = "".join(c if c.isalnum() or c in "-_." else "_" for c in name)
+    return out / "sensitivity-points" / f"{safe}.json"
+
+
+def _run_one(job: tuple) -> dict:
+    out, args = job
+    import torch
+
+    torch.set_num_threads(1)
+    pt = point(*args)
+    path = _cache(out, *args)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    write_json(path, pt)  # atomic: a stopped run keeps only whole points
+    return pt
+
+
+def run_points(jobs_args: list[tuple], out: Path, jobs: int = 1) -> list[dict]:
+    """Every point of ``jobs_args`` (``point``'s arguments), reading back the finished ones from
+    ``out/sensitivity-points`` and running the rest (in ``jobs`` processes when > 1)."""
+    if jobs < 1:
+        raise ValueError(f"--jobs must be at least 1, got {jobs}")
+    done: dict[tuple, dict] = {}
+    for a in jobs_args:
+        path = _cache(out, *a)
+        if path.is_file():
+            done[a] = json.loads(path.read_text(encoding="utf-8"))
+    todo = [(out, a) for a in jobs_args if a not in done]
+    if jobs > 1 and len(todo) > 1:
+        with mp.get_context("spawn").Pool(min(jobs, len(todo))) as pool:
+            for (_, a), pt in zip(todo, pool.imap(_run_one, todo)):
+                done[a] = pt
+    else:
+        for job in todo:
+            done[job[1]] = _run_one(job)
+    return [done[a] for a in jobs_args]
+
+
 def figure(points: list[dict], path: Path) -> None:
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.6))
     for ax, key in zip(axes, SWEEPS):
@@ -65,11 +109,11 @@ def main() -> None:
     p.add_argument("--sim-hours", type=float, default=0.5)
     p.add_argument("--seeds", type=int, nargs="+", default=[0])
     p.add_argument("--out", default=str(ROOT / "docs" / "results" / "worlds"))
+    p.add_argument("--jobs", type=int, default=1, help="points run in this many processes")
     args = p.parse_args()
-    points = [point(pol, args.world, key, v, args.sim_hours, s) for pol in args.policies
-              for key, values in SWEEPS.items() for v in values for s in args.seeds]
     out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    points = run_points([(pol, args.world, key, v, args.sim_hours, s) for pol in args.policies
+                         for key, values in SWEEPS.items() for v in values for s in args.seeds], out, args.jobs)
     write_json(out / "sensitivity.json", {"world": args.world, "sim_hours_per_point": args.sim_hours,
                                           "seeds": args.seeds, "points": points})
     figure(points, out / "sensitivity.png")
