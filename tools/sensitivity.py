@@ -11,7 +11,8 @@ the lidar noise changes nothing for it: the flat line says so.
 
 Each finished point is kept in ``--out/sensitivity-points/`` (one JSON file per point, named by
 its policy, effect, value, seed and budget): a stopped run started again reads those back and
-runs only the rest. ``--jobs J`` runs the points in J processes (one torch thread each).
+runs only the rest. ``--jobs J`` runs the points in J processes (one torch thread each; with one
+job the points run in this process at its thread count, as before).
 """
 
 from __future__ import annotations
@@ -54,11 +55,14 @@ def _cache(out: Path, policy: str, world: str, key: str, value: float, sim_hours
     return out / "sensitivity-points" / f"{safe}.json"
 
 
-def _run_one(job: tuple) -> dict:
-    out, args = job
+def _one_thread() -> None:
     import torch
 
-    torch.set_num_threads(1)
+    torch.set_num_threads(1)  # each worker process: two jobs on two cores
+
+
+def _run_one(job: tuple) -> dict:
+    out, args = job
     pt = point(*args)
     path = _cache(out, *args)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -78,7 +82,7 @@ def run_points(jobs_args: list[tuple], out: Path, jobs: int = 1) -> list[dict]:
             done[a] = json.loads(path.read_text(encoding="utf-8"))
     todo = [(out, a) for a in jobs_args if a not in done]
     if jobs > 1 and len(todo) > 1:
-        with mp.get_context("spawn").Pool(min(jobs, len(todo))) as pool:
+        with mp.get_context("spawn").Pool(min(jobs, len(todo)), initializer=_one_thread) as pool:
             for (_, a), pt in zip(todo, pool.imap(_run_one, todo)):
                 done[a] = pt
     else:
