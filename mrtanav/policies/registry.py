@@ -35,6 +35,8 @@ BUILTIN = {
                       "PRIVILEGED: true poses and velocities of all robots",
     "minmax-orca": "classical: centralised bottleneck (min-max distance, Eq. 2) assignment + ORCA; PRIVILEGED",
     "greedy-orca": "classical: centralised greedy assignment + ORCA; PRIVILEGED",
+    "expert": "centralised planner on the mrta task: geodesic squared-distance goal re-assignment with jam-triggered "
+              "goal swaps (TSWAP-like) + priority ORCA over the action classes; PRIVILEGED (policies/expert.py)",
 }
 NAVIGATION = ("long", "fan")  # accept a "-<mode>" suffix: long-hungarian, fan-minmax, ...
 ASSIGNMENT_TEXT = {"index": "robot i -> goal i (index; the paper does not say how it assigned them)",
@@ -116,6 +118,10 @@ def make_policy(spec: str, scenario: ScenarioConfig, seed: int = 0, device: str 
     nav = _navigation(spec, scenario, seed, device, baselines or BaselineConfig())
     if nav is not None:
         return nav
+    if spec == "expert":
+        from mrtanav.policies.expert import ExpertPolicy
+
+        return ExpertPolicy(scenario), BUILTIN["expert"]
     if spec == "random":
         return RandomPolicy(K, seed=seed, device=device), BUILTIN["random"]
     if spec == "nearest-goal":

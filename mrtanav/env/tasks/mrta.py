@@ -2,6 +2,8 @@
 
 Observation O = [o_e, o_o, o_l, o_aux] (Sec. 4.1.1), actions two K-way class indices (Eq. 3-4),
 reward r = r_d + r_col + r_o + r_t (Eq. 5-13; the authors' fixes in ``docs/fidelity.md``).
+Option ``privileged: true`` appends the true world state as ``s_*`` keys
+(:mod:`mrtanav.env.privileged`) for the centralised ``expert``; learned policies never read them.
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ import torch
 from gymnasium import spaces
 
 from mrtanav.env import observation as obs_mod
+from mrtanav.env.privileged import privileged_obs, privileged_spaces
 from mrtanav.env.reward import collision_reward, other_robot_reward, progress_reward, time_reward
 from mrtanav.env.spaces import action_space, observation_space
 from mrtanav.env.task import StackSpec, StepRules, Task, register_task
@@ -52,8 +55,9 @@ class MRTATask(Task):
     name = "mrta"
     reward_terms = ("r_d", "r_col", "r_o", "r_t")
 
-    def __init__(self, scenario, num_envs: int, device: torch.device):
+    def __init__(self, scenario, num_envs: int, device: torch.device, privileged: bool = False):
         super().__init__(scenario, num_envs, device)
+        self.privileged = bool(privileged)
         self.K = scenario.task.K
         self.d_min = torch.zeros(num_envs, self.N, device=device)  # nearest-goal distance before the step
         self.free_progress = scenario.reward.progress_goal == "nearest_free"
@@ -61,7 +65,12 @@ class MRTATask(Task):
             self.prev_dist = torch.zeros(num_envs, self.N, self.G, device=device)
 
     def spaces(self) -> tuple[spaces.Dict, spaces.Space]:
-        return observation_space(self.cfg), action_space(self.cfg)
+        obs = observation_space(self.cfg)
+        if self.privileged:
+            g, o = self.cfg.geometry, self.cfg.obstacles
+            obs = spaces.Dict({**obs.spaces, **privileged_spaces(self.cfg, self.G, len(g.circles) + o.count
+                                                                 + len(g.movers), len(g.boxes) + o.boxes)})
+        return obs, action_space(self.cfg)
 
     def stacks(self) -> dict[str, StackSpec]:
         q = self.cfg.observation.q
@@ -115,8 +124,9 @@ class MRTATask(Task):
 
     def observe(self, env: BatchedEnv) -> dict[str, torch.Tensor]:
         t_norm = env.t.float() * env.dt / env.T_max
-        return obs_mod.build_observation(env.stacks["goal"], env.stacks["lidar"], t_norm, env.prev_action,
-                                         env.sim.other_idx)
+        obs = obs_mod.build_observation(env.stacks["goal"], env.stacks["lidar"], t_norm, env.prev_action,
+                                        env.sim.other_idx)
+        return {**obs, **privileged_obs(env)} if self.privileged else obs
 
     def observe_envs(self, env: BatchedEnv, idx: torch.Tensor, obs: dict[str, torch.Tensor]
                      ) -> dict[str, torch.Tensor]:
@@ -127,7 +137,7 @@ class MRTATask(Task):
                                           env.prev_action[idx], env.sim.other_idx)
         for k, v in fresh.items():
             obs[k][idx] = v
-        return obs
+        return {**obs, **privileged_obs(env)} if self.privileged else obs
 
     def _state_keys(self) -> tuple[str, ...]:
         return ("d_min", "prev_dist") if self.free_progress else ("d_min",)
