@@ -1,4 +1,5 @@
-"""Controllers by name: ``--policy SPEC`` is a built-in name or a policy/checkpoint file."""
+"""Controllers by name: ``--policy SPEC`` is a built-in name or a policy/checkpoint file, either
+with an optional ``+shield`` suffix (the action shield, :mod:`mrtanav.policies.shield`)."""
 
 from __future__ import annotations
 
@@ -114,6 +115,11 @@ def make_policy(spec: str, scenario: ScenarioConfig, seed: int = 0, device: str 
     frames, lidar beams and classes per head; otherwise the error names the mismatch.
     ``baselines`` sets the Fan et al. and ORCA constants (default: :class:`BaselineConfig`).
     """
+    if spec.endswith("+shield"):  # any method behind the action shield (docs/shield.md)
+        from mrtanav.policies.shield_policy import ShieldedPolicy, split_spec
+
+        inner, about = make_policy(split_spec(spec)[0], scenario, seed, device, baselines)
+        return ShieldedPolicy(inner, scenario), f"{about}; behind the action shield (docs/shield.md)"
     K = scenario.task.K
     nav = _navigation(spec, scenario, seed, device, baselines or BaselineConfig())
     if nav is not None:

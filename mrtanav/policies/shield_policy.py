@@ -1,0 +1,171 @@
+"""``<policy>+shield``: any policy behind the action shield of :mod:`mrtanav.policies.shield`.
+
+* Learned MRTA policies (the paper's network, any-N): the two K-way heads are combined into their
+  joint distribution over the K x K classes, log p(a_v, a_w) = log p_v(a_v) + log p_w(a_w); the
+  inadmissible classes are masked and the rest renormalised. Evaluation takes the most probable
+  admissible class, training samples the masked joint, and :meth:`ShieldedPolicy.evaluate`
+  gives PPO the masked joint's log-probability and entropy (invalid-action masking, Huang &
+  Ontanon 2020: the policy that acted is the masked one, so the ratio stays on-policy). The
+  joint is used instead of masking w given the sampled v, because the mask is over pairs.
+* Every other policy (scripted, classical, Long / Fan, ``sb3:``, ONNX): its command is kept if it
+  is admissible, else replaced by the admissible class nearest to it (Euclidean in normalised
+  (v, w)); continuous policies get that class's (v, w) value (Eq. 3-4), discrete ones its index.
+"""
+
+from __future__ import annotations
+
+import torch
+
+from mrtanav.env.config import ScenarioConfig
+from mrtanav.policies.actor_critic import ActorCriticPolicy
+from mrtanav.policies.base import Observation, Policy, PolicyOutput, batch_dims, flatten_obs
+from mrtanav.policies.shield import ShieldCore
+from mrtanav.policies.shield_tables import ShieldConfig
+
+SUFFIX = "+shield"
+MASKED = -1e9  # logit of a masked class: probability exactly 0 in float32, gradients stay finite
+
+
+def split_spec(spec: str) -> tuple[str, bool]:
+    """``any-n+shield`` -> (``any-n``, True); any other spec -> (spec, False)."""
+    if spec.endswith(SUFFIX) and len(spec) > len(SUFFIX):
+        return spec[: -len(SUFFIX)], True
+    return spec, False
+
+
+def joint_logits(logits: torch.Tensor) -> torch.Tensor:
+    """(M, 2, K) head logits -> (M, K K) joint log-probabilities, k = a_v K + a_w."""
+    log_p = torch.log_softmax(logits, -1)
+    return (log_p[:, 0].unsqueeze(-1) + log_p[:, 1].unsqueeze(-2)).flatten(1)
+
+
+def masked_log_probs(logits: torch.Tensor, allowed: torch.Tensor) -> torch.Tensor:
+    """log pi(k) (M, K K) of the joint renormalised over ``allowed`` (M, K K); masked classes get
+    ~-1e9 (probability 0)."""
+    return torch.log_softmax(joint_logits(logits).masked_fill(~allowed, MASKED), -1)
+
+
+def masked_entropy(log_p: torch.Tensor) -> torch.Tensor:
+    """Entropy (M,) of a masked joint from :func:`masked_log_probs` (masked terms are exactly 0)."""
+    return -(log_p.exp() * log_p).sum(-1)
+
+
+def nearest_allowed(values: torch.Tensor, allowed: torch.Tensor, K: int) -> torch.Tensor:
+    """The admissible joint class (M,) nearest to normalised commands ``values`` (M, 2)."""
+    grid = (2.0 * torch.arange(K, device=values.device, dtype=values.dtype) + 1.0) / K - 1.0
+    dv = (values[:, :1] - grid).square()  # (M, K)
+    dw = (values[:, 1:] - grid).square()
+    cost = (dv.unsqueeze(-1) + dw.unsqueeze(-2)).flatten(1)
+    return cost.masked_fill(~allowed, float("inf")).argmin(-1)
+
+
+class ShieldedPolicy:
+    """``inner`` with its actions restricted to the shield's admissible classes (module doc).
+
+    ``last_vetoed`` (B, N) after each :meth:`act`: where the inner policy's own first choice was
+    masked (for a training penalty and for reports)."""
+
+    def __init__(self, inner: Policy, scenario: ScenarioConfig, cfg: ShieldConfig | None = None,
+                 device: torch.device | str | None = None):
+        self.inner = inner
+        dev = device if device is not None else getattr(inner, "device", "cpu")
+        self.core = ShieldCore(scenario, cfg, dev)
+        self.K = self.core.K
+        self.name = f"{inner.name}{SUFFIX}"
+        self.task = inner.task
+        self.n_goals_input = inner.n_goals_input
+        self.learned = isinstance(inner, ActorCriticPolicy)
+        self.last_vetoed: torch.Tensor | None = None
+
+    # LearnedPolicy attributes, delegated (the trainer and checkpoints use the inner network)
+    @property
+    def net(self) -> torch.nn.Module:
+        return self.inner.net
+
+    @property
+    def generator(self) -> torch.Generator | None:
+        return self.inner.generator
+
+    @property
+    def device(self) -> torch.device:
+        return self.inner.device
+
+    def value(self, obs: Observation) -> torch.Tensor:
+        return self.inner.value(obs)
+
+    def allowed(self, obs: Observation) -> torch.Tensor:
+        """(B N, K K) admissible classes of every robot."""
+        return self.core.allowed(obs)
+
+    def act(self, obs: Observation, deterministic: bool = True) -> PolicyOutput:
+        with torch.no_grad():
+            allowed = self.core.allowed(obs)
+            if self.learned:
+                return self._act_learned(obs, allowed, deterministic)
+            return self._act_projected(obs, allowed, deterministic)
+
+    def _actor_logits(self, flat: Observation) -> torch.Tensor:
+        net = self.inner.net
+        if hasattr(net, "actor_logits"):
+            return net.actor_logits(flat)
+        return self.inner.actor(flat)
+
+    def _act_learned(self, obs: Observation, allowed: torch.Tensor, deterministic: bool) -> PolicyOutput:
+        b, n = batch_dims(obs)
+        flat = flatten_obs(obs)
+        if deterministic:
+            logits, value = self._actor_logits(flat), None
+        else:
+            logits, value = self.inner.net(flat)
+        first = joint_logits(logits).argmax(-1)
+        log_p = masked_log_probs(logits, allowed)
+        if deterministic:
+            k = log_p.argmax(-1)
+        else:
+            k = torch.multinomial(log_p.exp(), 1, generator=self.inner.generator).squeeze(-1)
+        self.last_vetoed = (~allowed.gather(-1, first.unsqueeze(-1))).view(b, n)
+        actions = torch.stack((k // self.K, k % self.K), -1).view(b, n, 2)
+        if deterministic:
+            return PolicyOutput(actions=actions)
+        return PolicyOutput(actions=actions, log_prob=log_p.gather(-1, k.unsqueeze(-1)).view(b, n),
+                            entropy=masked_entropy(log_p).view(b, n), value=value.view(b, n))
+
+    def _act_projected(self, obs: Observation, allowed: torch.Tensor, deterministic: bool) -> PolicyOutput:
+        b, n = batch_dims(obs)
+        out = self.inner.act(obs, deterministic)
+        cmd = out.to_env()
+        continuous = cmd.dtype.is_floating_point
+        flat = cmd.reshape(-1, 2)
+        values = flat.float() if continuous else (2.0 * flat.float() + 1.0) / self.K - 1.0
+        k = nearest_allowed(values, allowed, self.K)
+        if not continuous:  # keep the policy's own class where it is admissible (ties in the distance)
+            own = flat[:, 0] * self.K + flat[:, 1]
+            ok = allowed.gather(-1, own.unsqueeze(-1)).squeeze(-1)
+            k = torch.where(ok, own, k)
+        self.last_vetoed = (~allowed.gather(-1, self._nearest_any(values).unsqueeze(-1))).view(b, n)
+        idx = torch.stack((k // self.K, k % self.K), -1)
+        if continuous:
+            vals = (2.0 * idx.to(cmd.dtype) + 1.0) / self.K - 1.0
+            return PolicyOutput(actions=vals.view(b, n, 2))
+        return PolicyOutput(actions=idx.view(b, n, 2).to(cmd.dtype))
+
+    def _nearest_any(self, values: torch.Tensor) -> torch.Tensor:
+        every = torch.ones(values.shape[0], self.K * self.K, dtype=torch.bool, device=values.device)
+        return nearest_allowed(values, every, self.K)
+
+    def evaluate(self, flat_obs: Observation, actions: torch.Tensor
+                 ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        """With gradients: the masked joint's log pi(a|O) (M,), entropy (M,) and V(O) (M,)."""
+        if not self.learned:
+            raise TypeError(f"{self.name}: only the discrete learned policies can be trained with the shield")
+        with torch.no_grad():
+            allowed = self.core.allowed(flat_obs)
+        logits, value = self.inner.net(flat_obs)
+        log_p = masked_log_probs(logits, allowed)
+        k = actions[:, 0] * self.K + actions[:, 1]
+        return log_p.gather(-1, k.unsqueeze(-1)).squeeze(-1), masked_entropy(log_p), value
+
+
+def shielded(inner: Policy, scenario: ScenarioConfig, cfg: ShieldConfig | None = None) -> ShieldedPolicy:
+    """``inner`` behind the shield for ``scenario``."""
+    return ShieldedPolicy(inner, scenario, cfg)
