@@ -46,7 +46,7 @@ from mrtanav.env.task import TaskSpec
 from mrtanav.policies.base import PolicyOutput
 from mrtanav.policies.expert_assign import auction
 from mrtanav.policies.expert_fields import GoalFields
-from mrtanav.policies.expert_local import LocalInput, PriorityORCA
+from mrtanav.policies.expert_local import LocalInput, PriorityORCA, static_detour
 from mrtanav.policies.orca import ORCAConfig, ORCAController
 from mrtanav.sim.kinematics import unicycle_step
 from mrtanav.utils.config import spec
@@ -65,6 +65,8 @@ class ExpertConfig:
     margin: float = spec(0.06, range=(0.0, 1.0), doc="m beyond 2R between the centres of moving robots")
     margin_static: float = spec(0.04, range=(0.0, 1.0), doc="m beyond 2R from a parked robot's centre")
     yield_share: float = spec(0.8, range=(0.5, 1.0), doc="avoidance share of the lower-priority robot")
+    auction_eps: float = spec(0.01, range=(1e-6, 10.0), doc="m^2: the auction's bid increment (total within N eps)")
+    detour_reach: float = spec(0.5, range=(0.0, 10.0), doc="m: parked robots this near ahead are walked around")
     grid_margin: float = spec(0.33, range=(0.0, 1.0), doc="m: the path grid's clearance from every surface")
     orca: ORCAConfig = field(default_factory=ORCAConfig)
 
@@ -79,6 +81,7 @@ class ExpertMemory:
     taboo: torch.Tensor  # (B, N, G) periods a goal stays taboo for a robot
     t: torch.Tensor  # (B,) the episode step this memory was made at
     goals: torch.Tensor  # (B, G, 2) the goals it was made for
+    price: torch.Tensor  # (B, G) the auction's goal prices (its warm start)
     clock: int = 0  # periods since the memory was made
 
     @classmethod
@@ -90,7 +93,7 @@ class ExpertMemory:
                    best=torch.full((b, n), float("inf"), device=dev), since=torch.zeros(b, n, device=dev),
                    taboo=torch.zeros(b, n, g, device=dev),
                    t=(s.t if s.t is not None else torch.zeros(b, dtype=torch.long, device=dev)) - 1,
-                   goals=s.goals.clone())
+                   goals=s.goals.clone(), price=torch.zeros(b, g, device=dev))
 
 
 class Expert:
@@ -131,7 +134,7 @@ class Expert:
             return fresh
         t = s.t if s.t is not None else mem.t + 1
         new = (t <= mem.t) | (s.goals != mem.goals).flatten(1).any(1)
-        for name in ("target", "best", "since", "taboo"):
+        for name in ("target", "best", "since", "taboo", "price"):
             m = new.view(-1, *([1] * (getattr(mem, name).dim() - 1)))
             setattr(mem, name, torch.where(m, getattr(fresh, name), getattr(mem, name)))
         mem.t, mem.goals = t, s.goals.clone()
@@ -149,7 +152,8 @@ class Expert:
         current = torch.nn.functional.one_hot(mem.target.clamp_min(0), g).bool() & (mem.target >= 0).unsqueeze(-1)
         d = (dist - cfg.hysteresis * current).clamp_min(0.0)
         cost = d * d + cfg.taboo_cost * (mem.taboo > 0)
-        new = auction(cost, free, eps=1e-3 * max(1.0, float(cost.detach().amax().clamp(max=1e3)) / 100.0))
+        new, price = auction(cost, free, eps=cfg.auction_eps, price=mem.price)
+        mem.price = torch.where(due.unsqueeze(-1), price, mem.price)
         changed = due.unsqueeze(-1) & (new != mem.target)
         mem.target = torch.where(due.unsqueeze(-1), new, mem.target)
         mem.best = torch.where(changed, torch.full_like(mem.best, float("inf")), mem.best)
@@ -171,6 +175,27 @@ class Expert:
             mem.best = torch.where(jammed, torch.full_like(mem.best, float("inf")), mem.best)
         return jammed
 
+    def _detour(self, xy: torch.Tensor, yaw: torch.Tensor, direction: torch.Tensor, s: PrivilegedState,
+                target: torch.Tensor) -> torch.Tensor:
+        """Preferred directions turned along a tangent of a parked robot in the way (the side whose
+        look-ahead point is nearer the target and free: :func:`static_detour`)."""
+        if xy.shape[1] < 2 or not bool(s.static.any()):
+            return direction
+        e = xy + self.orca.cfg.D * torch.stack((yaw.cos(), yaw.sin()), -1)
+        r = self.local.r_static
+        dirs, blocked = static_detour(e, direction, xy, s.static, r, self.cfg.detour_reach)
+        pts = e.unsqueeze(2) + self.cfg.detour_reach * dirs  # (B, N, 2, 2)
+        score = self.fields.target_distances(pts, s.goals, target)
+        lo = torch.stack((s.bounds[:, 0], s.bounds[:, 2]), -1).view(-1, 1, 1, 2) + self.local.r_static / 2
+        hi = torch.stack((s.bounds[:, 1], s.bounds[:, 3]), -1).view(-1, 1, 1, 2) - self.local.r_static / 2
+        outside = ((pts < lo) | (pts > hi)).any(-1)
+        near = ((pts.unsqueeze(3) - xy.view(xy.shape[0], 1, 1, -1, 2)).norm(dim=-1) < r) & s.static.view(
+            xy.shape[0], 1, 1, -1)
+        score = score + 100.0 * (outside | near.any(-1))
+        side = score.argmin(-1, keepdim=True)  # (B, N, 1)
+        chosen = dirs.gather(2, side.unsqueeze(-1).expand(-1, -1, 1, 2)).squeeze(2)
+        return torch.where(blocked.unsqueeze(-1), chosen, direction)
+
     @torch.no_grad()
     def label(self, s: PrivilegedState, mem: ExpertMemory | None = None) -> tuple[torch.Tensor, ExpertMemory]:
         """Class indices (B, N, 2) for every robot of the worlds in ``s``, and the updated memory."""
@@ -188,7 +213,7 @@ class Expert:
             mem.clock = 0
             self._assign(s, mem, dist, moving)
             d_tgt = dist.gather(-1, mem.target.clamp_min(0).unsqueeze(-1)).squeeze(-1)
-        direction = self.fields.directions(xy, s.goals, mem.target)
+        direction = self._detour(xy, pose[..., 2], self.fields.directions(xy, s.goals, mem.target), s, mem.target)
         has = moving & (mem.target >= 0)
         v_pref = torch.where(has.unsqueeze(-1), direction * self.v_max, torch.zeros_like(direction))
         priority = d_tgt.clamp(max=1e3) - 1e3 * (mem.taboo.amax(-1) > 0)  # longer path first, jammed last

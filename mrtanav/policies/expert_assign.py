@@ -19,14 +19,17 @@ import torch
 _NEG = -1e9
 
 
-def auction(cost: torch.Tensor, valid: torch.Tensor, eps: float = 0.01, max_rounds: int = 200) -> torch.Tensor:
+def auction(cost: torch.Tensor, valid: torch.Tensor, eps: float = 0.01, max_rounds: int = 200,
+            price: torch.Tensor | None = None) -> tuple[torch.Tensor, torch.Tensor]:
     """Goal per robot (B, N) (-1: no valid goal) minimising the total ``cost`` (B, N, G) over the
-    pairs ``valid`` (B, N, G); every robot with a valid goal gets one, no goal twice."""
+    pairs ``valid`` (B, N, G); every robot with a valid goal gets one, no goal twice. Also returns
+    the final goal prices (B, G): passed back as ``price`` for a similar problem (the next period's),
+    they warm-start the auction (any initial prices keep the N x eps bound; Bertsekas 1988)."""
     b, n, g = cost.shape
     dev = cost.device
     benefit = torch.where(valid, -cost, torch.full_like(cost, _NEG))
     active = valid.any(-1)
-    price = torch.zeros(b, g, device=dev)
+    price = torch.zeros(b, g, device=dev) if price is None else price.clone()
     owner = torch.full((b, g), -1, dtype=torch.long, device=dev)
     assign = torch.full((b, n), -1, dtype=torch.long, device=dev)
     robot = torch.arange(n, device=dev).expand(b, n)
@@ -59,7 +62,7 @@ def auction(cost: torch.Tensor, valid: torch.Tensor, eps: float = 0.01, max_roun
         assign = torch.where(wins, j1, assign)
         owner = torch.where(won_goal, first.clamp_max(n - 1), owner)
         price = torch.where(won_goal, best, price)
-    return _greedy_fill(cost, valid, assign)
+    return _greedy_fill(cost, valid, assign), price
 
 
 def _greedy_fill(cost: torch.Tensor, valid: torch.Tensor, assign: torch.Tensor) -> torch.Tensor:

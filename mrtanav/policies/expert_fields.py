@@ -48,6 +48,9 @@ class GoalFields:
                boxes: torch.Tensor | None) -> None:
         """(Re)compute the fields of the worlds whose goals or static obstacles changed."""
         b, g = goals.shape[:2]
+        if not self.has_obstacles(circles, boxes):  # straight-line distances: no grid
+            self.fields, self._key = None, None
+            return
         static = None
         if circles is not None:
             still = circles[..., 3:5].abs().sum(-1, keepdim=True) == 0
@@ -104,6 +107,19 @@ class GoalFields:
         b, n = xy.shape[:2]
         ks = torch.arange(goals.shape[1], device=xy.device).expand(b, n, -1)
         d = self._window(xy, ks, self.cost_window)[0].amin(-1)
+        return torch.where(torch.isfinite(d), torch.maximum(d, straight), torch.full_like(d, UNREACHABLE))
+
+    def target_distances(self, pts: torch.Tensor, goals: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
+        """Geodesic distances (B, N, S) from S points per robot ``pts`` (B, N, S, 2) to its goal
+        ``target`` (B, N); ``UNREACHABLE`` off the free cells (straight-line without a grid)."""
+        tgt = goals.gather(1, target.clamp_min(0).unsqueeze(-1).expand(-1, -1, 2))
+        straight = (pts - tgt.unsqueeze(2)).norm(dim=-1)
+        if self.fields is None:
+            return straight
+        b, n, s = pts.shape[:3]
+        flat = pts.reshape(b, n * s, 2)
+        ks = target.clamp_min(0).repeat_interleave(s, 1).unsqueeze(-1)  # (B, N S, 1)
+        d = self._window(flat, ks, 1)[0].amin(-1).view(b, n, s)
         return torch.where(torch.isfinite(d), torch.maximum(d, straight), torch.full_like(d, UNREACHABLE))
 
     def directions(self, xy: torch.Tensor, goals: torch.Tensor, target: torch.Tensor) -> torch.Tensor:

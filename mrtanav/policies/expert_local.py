@@ -110,7 +110,9 @@ class PriorityORCA:
         v_pref = inp.v_pref
         if e.shape[1] > 1:
             point, direction, _ = self._robot_planes(e, ve, inp)
-            viol = det(direction.unsqueeze(3), point.unsqueeze(3) - cand.unsqueeze(2))  # (B, N, K, C)
+            # det(dir, point - cand) with cand = v h + D w h_perp, linear in the class (v, w): one matmul
+            coef = torch.stack((det(direction, h.unsqueeze(2)), D * det(direction, hp.unsqueeze(2))), -1)
+            viol = det(direction, point).unsqueeze(-1) - coef @ cmd.T  # (B, N, K, C)
             worst = torch.maximum(worst, viol.amax(2))
             pref_viol = det(direction, point - v_pref.unsqueeze(2)).amax(-1)  # (B, N)
             c, s = math.cos(self.keep_right), math.sin(self.keep_right)
@@ -123,3 +125,35 @@ class PriorityORCA:
         gap = gap + self.w_weight * (cmd[:, 1].view(1, 1, -1) - w_pref.unsqueeze(-1)).pow(2)
         score = torch.where(worst <= 1e-6, gap, 1e6 + worst)
         return score.argmin(-1)
+
+
+def static_detour(e: torch.Tensor, v_pref: torch.Tensor, xy: torch.Tensor, static: torch.Tensor, radius: float,
+                  reach: float) -> tuple[torch.Tensor, torch.Tensor]:
+    """The two tangent directions (B, N, 2, 2) (left, right) past the nearest static robot that
+    blocks each robot's preferred velocity, and which robots are blocked (B, N).
+
+    ORCA alone stops in front of a parked robot that lies straight on the path (the permitted
+    velocity nearest the preferred one is zero: the classic local minimum of velocity-obstacle
+    methods); steering the preferred velocity along a tangent of the parked robot's ``radius``
+    disc walks around it, as a bug algorithm follows an obstacle's boundary. Blocking: ahead
+    along v_pref, within ``radius`` of its line, nearer than ``radius + reach``.
+    """
+    n = e.shape[1]
+    speed = v_pref.norm(dim=-1, keepdim=True)
+    u = v_pref / speed.clamp_min(1e-9)  # (B, N, 2)
+    rel = xy.unsqueeze(1) - e.unsqueeze(2)  # (B, i, j, 2): static robot j seen from i
+    along = (rel * u.unsqueeze(2)).sum(-1)
+    perp = (rel[..., 0] * u[..., 1:2] - rel[..., 1] * u[..., 0:1]).abs()
+    d = rel.norm(dim=-1)
+    eye = torch.eye(n, dtype=torch.bool, device=e.device)
+    block = static.unsqueeze(1) & ~eye & (along > 0) & (perp < radius) & (d < radius + reach)
+    block = block & (speed > 1e-6)
+    key = torch.where(block, along, torch.full_like(along, float("inf")))
+    j = key.argmin(-1, keepdim=True)  # (B, N, 1) the nearest blocker ahead
+    blocked = block.any(-1)
+    r_j = rel.gather(2, j.unsqueeze(-1).expand(-1, -1, 1, 2)).squeeze(2)
+    d_j = d.gather(2, j).squeeze(-1)
+    theta = torch.atan2(r_j[..., 1], r_j[..., 0])
+    half = torch.asin((radius / d_j.clamp_min(1e-6)).clamp(max=1.0)) + 0.1
+    ang = torch.stack((theta + half, theta - half), -1)  # (B, N, 2): left, right
+    return torch.stack((ang.cos(), ang.sin()), -1), blocked
