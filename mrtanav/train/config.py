@@ -73,6 +73,10 @@ class PPOConfig:
     max_grad_norm: float | None = spec(None, range=(0.0, 1e9), doc="global gradient-norm clip; null = off")
     reward_scale: float = spec(1.0, range=(1e-9, 1e9), doc="rewards are multiplied by this for learning")
     bootstrap_truncated: bool = spec(True, doc="bootstrap V(final obs) at T_max time-outs")
+    shield: bool = spec(False, doc="act and learn behind the action shield: masked joint logits (docs/shield.md); "
+                                   "discrete methods only")
+    shield_penalty: float = spec(0.0, range=(0.0, 1e6), doc="with shield: reward - this where the shield vetoed "
+                                                            "the policy's own first choice")
 
 
 @dataclass(frozen=True)

@@ -85,10 +85,12 @@ class EpisodeStats:
 def collect(env: BatchedEnv, policy: LearnedPolicy, buf: RolloutBuffer,
             obs: Observation, reward_scale: float = 1.0, bootstrap_truncated: bool = True,
             stats: tuple[EpisodeStats, ...] | None = None,
-            on_step: Callable[[int], None] | None = None) -> tuple[Observation, EpisodeStats]:
+            on_step: Callable[[int], None] | None = None, veto_penalty: float = 0.0
+            ) -> tuple[Observation, EpisodeStats]:
     """Run ``policy`` (sampling) for ``buf.T`` steps from ``obs``; returns the next obs and the
     finished episodes' stats (added to every collector in ``stats`` when given, else a new one).
-    ``on_step(B * N)`` runs after every step (a progress bar)."""
+    ``on_step(B * N)`` runs after every step (a progress bar). ``veto_penalty`` is subtracted
+    from the reward of acting robots whose first choice a shielded policy vetoed (``last_vetoed``)."""
     sinks = stats or (EpisodeStats(),)
     for t in range(buf.T):
         for k, v in obs.items():
@@ -99,6 +101,9 @@ def collect(env: BatchedEnv, policy: LearnedPolicy, buf: RolloutBuffer,
         active = info["active"]
         terminal = active & (info["reached"] | (info["collision"] > 0) | terminated.unsqueeze(-1))
         buf.reward[t] = reward * reward_scale
+        vetoed = getattr(policy, "last_vetoed", None) if veto_penalty else None
+        if vetoed is not None:
+            buf.reward[t] -= veto_penalty * reward_scale * (vetoed & active)
         buf.active[t], buf.done[t], buf.terminal[t] = active, info["robot_done"], terminal
         buf.boot_value[t].zero_()
         if "done_envs" in info:

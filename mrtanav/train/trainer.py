@@ -78,6 +78,13 @@ class Trainer:
         self.envs = [BatchedEnv(scen, n_envs, self.device, seed=seed + MIX_SEED_STRIDE * g, compile=cfg.env.compile,
                                 task=self.task) for g, (scen, n_envs) in enumerate(groups)]
         self.policy: LearnedPolicy = self.method.make_policy(scenario, cfg, seed, self.device)
+        if cfg.ppo.shield:  # masked logits in acting and in the loss (docs/shield.md)
+            from mrtanav.policies.shield_policy import ShieldedPolicy
+
+            if self.method.continuous:
+                raise ValueError(f"ppo.shield: method {self.method.name!r} has continuous actions; the shield "
+                                 "masks discrete classes")
+            self.policy = ShieldedPolicy(self.policy, scenario, device=self.device)
         self.obs_groups = [env.reset(seed=seed + MIX_SEED_STRIDE * g)[0] for g, env in enumerate(self.envs)]
         self.policy.generator.manual_seed(seed + 1)
         self.shuffle = torch.Generator(device=self.device)
@@ -145,7 +152,8 @@ class Trainer:
         for g, (env, buf) in enumerate(zip(self.envs, self.buffers)):
             own = EpisodeStats()
             self.obs_groups[g], _ = collect(env, self.policy, buf, self.obs_groups[g], cfg.reward_scale,
-                                            cfg.bootstrap_truncated, stats=(episodes, own), on_step=on_step)
+                                            cfg.bootstrap_truncated, stats=(episodes, own), on_step=on_step,
+                                            veto_penalty=cfg.shield_penalty)
             per_group.append(own)
         t1 = time.perf_counter()
         gae = [compute_gae(buf.reward, buf.value, buf.active, buf.done, buf.boot_value, buf.last_value,

@@ -1,0 +1,178 @@
+"""The action shield (mrtanav.policies.shield): the simulator is the oracle for every claim."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+import torch
+
+import mrtanav
+from mrtanav.env.config import load_scenario
+from mrtanav.env.rules import CAT_A, CAT_B
+from mrtanav.policies.registry import make_policy
+from mrtanav.policies.shield import ShieldCore, or_fold
+from mrtanav.policies.shield_policy import ShieldedPolicy, split_spec
+from mrtanav.policies.shield_tables import pack_bits, unpack_bits
+from mrtanav.sim.world import Simulator
+
+K = 17
+STOP = 8 * K + 8
+FULL_AHEAD = 16 * K + 8  # v = 16/17 of v_scale (0.2447 m/s), w = 0
+
+
+def test_bits_round_trip_and_fold() -> None:
+    g = torch.Generator().manual_seed(0)
+    bits = torch.rand(6, 7, K * K, generator=g) < 0.1
+    words = pack_bits(bits)
+    assert torch.equal(unpack_bits(words, K * K), bits)
+    assert torch.equal(unpack_bits(or_fold(words), K * K), bits.any(1))
+
+
+def test_spec_suffix() -> None:
+    assert split_spec("any-n+shield") == ("any-n", True)
+    assert split_spec("any-n") == ("any-n", False)
+    policy, about = make_policy("nearest-goal+shield", load_scenario("paper-test"))
+    assert isinstance(policy, ShieldedPolicy) and policy.name == "nearest-goal+shield" and "shield" in about
+
+
+def _wall_scan(core: ShieldCore, d_ahead: float) -> torch.Tensor:
+    """An observation of one robot facing a wall ``d_ahead`` m in front of its centre (no other return)."""
+    ang = torch.arange(core.beams) * (2 * math.pi / core.beams)
+    cos = torch.cos(ang)
+    r = torch.where(cos > 0.05, (d_ahead + core.offset) / cos.clamp_min(1e-6), torch.tensor(3.5)).clamp(max=3.5)
+    o_l = (r / core.lidar_norm).view(1, 1, 1, -1).expand(1, 1, 5, -1)
+    return {"o_l": o_l, "o_aux": torch.zeros(1, 1, 3)}
+
+
+def test_hand_checked_wall_distances() -> None:
+    """Full speed ahead for 0.2 s covers 0.2 x 0.2447 = 0.0489 m; the wall clearance is 0.22 (1.1 R)
+    + 0.02 margin + 2 x 0.01 noise = 0.26 m, plus at most 0.019 m of grid and sampling slack."""
+    core = ShieldCore(load_scenario("paper-test"))
+    assert core.clearance[0] == pytest.approx(0.26)
+    travel = 0.2 * 0.26 * 16 / 17
+    far = core.allowed(_wall_scan(core, travel + 0.26 + 0.025))[0]
+    near = core.allowed(_wall_scan(core, travel + 0.26 - 0.002))[0]
+    assert far[FULL_AHEAD] and not near[FULL_AHEAD]
+    assert near[STOP] and near[0 * K + 8]  # stop and full reverse stay admissible
+    boxed = core.allowed(_wall_scan(core, 0.23))[0]  # already inside the margin: only reversing or stop
+    assert boxed[STOP] and not boxed[9 * K + 8]
+
+
+def _random_states(n: int, seed: int) -> tuple[Simulator, torch.Tensor]:
+    """``n`` one-robot worlds: the paper's arena with 6 random cylinders each, the robot at a random
+    pose at least 0.24 m (1.1 R + 0.02) from every surface."""
+    scen = load_scenario("paper-test", lidar_noise_std=0.0)
+    g = torch.Generator().manual_seed(seed)
+    sim = Simulator(n, 1, scen.robot, scen.lidar, scen.geometry, max_circles=6, compile=False)
+    centres = torch.rand(n, 6, 2, generator=g) * 3.2 - 1.6
+    circles = torch.cat((centres, 0.1 + 0.15 * torch.rand(n, 6, 1, generator=g)), -1)
+    sim.set_circles(torch.ones(n, dtype=torch.bool), circles, torch.ones(n, 6, dtype=torch.bool))
+    yaw = (torch.rand(n, 1, 1, generator=g) * 2 - 1) * math.pi
+    poses = torch.cat((torch.rand(n, 1, 2, generator=g) * 3.6 - 1.8, yaw), -1)
+    sim.reset_envs(torch.ones(n, dtype=torch.bool), poses)
+    keep = sim.surface_distance()[:, 0] > 0.24
+    return sim, keep
+
+
+def _step_and_check(sim: Simulator, scen, actions: torch.Tensor) -> torch.Tensor:
+    """Step every world by its class actions (n, 2) for one period, in four quarters; True where the
+    robot came within 1.1 R of a surface (Category A) at any quarter."""
+    v = ((2 * actions[:, 0] + 1) / K - 1) * scen.robot.v_scale
+    w = ((2 * actions[:, 1] + 1) / K - 1) * scen.robot.w_scale
+    hit = torch.zeros(actions.shape[0], dtype=torch.bool)
+    for _ in range(4):
+        sim.step(v.view(-1, 1), w.view(-1, 1), scen.task.dt / 4)
+        hit |= sim.surface_distance()[:, 0] < scen.task.wall_factor * scen.task.R
+    return hit
+
+
+def test_property_random_static_worlds_and_counter_example() -> None:
+    """4096 seeded random states: a random admissible class never reaches 1.1 R of a surface when the
+    simulator steps it; random unshielded classes in the same states do (the oracle can fail)."""
+    scen = load_scenario("paper-test", lidar_noise_std=0.0)
+    core = ShieldCore(scen)
+    sim, keep = _random_states(4096, seed=3)
+    start = sim.state_dict()
+    scan = sim.scan()  # (n, 1, R), no noise
+    obs = {"o_l": (scan / core.lidar_norm).unsqueeze(2), "o_aux": torch.zeros(scan.shape[0], 1, 3)}
+    allowed = core.allowed(obs)
+    g = torch.Generator().manual_seed(4)
+    score = torch.rand(allowed.shape, generator=g).masked_fill(~allowed, -1.0)
+    score[:, STOP] = -0.5  # prefer any admissible move over stopping
+    k = score.argmax(-1)
+    shielded = _step_and_check(sim, scen, torch.stack((k // K, k % K), -1))
+    assert int(keep.sum()) > 2000
+    assert not bool((shielded & keep).any())
+    assert float((k[keep] != STOP).float().mean()) > 0.9  # it moved, it did not just stop
+    sim.load_state_dict(start)
+    masked_k = torch.rand(allowed.shape, generator=g).masked_fill(allowed, -1.0).argmax(-1)
+    has_masked = ~allowed.all(-1)
+    unshielded = _step_and_check(sim, scen, torch.stack((masked_k // K, masked_k % K), -1))
+    assert int((unshielded & keep & has_masked).sum()) >= 10  # masked classes that do collide
+
+
+@pytest.mark.parametrize("scenario", ["clutter-4", "clutter-4-realistic"])
+def test_closed_loop_random_policy_no_static_collisions(scenario: str) -> None:
+    """Random classes behind the shield in the simulator itself for 24 worlds x 4 robots x 120 steps
+    (11,520 decisions), under noise, and with latency, acceleration limits and dropouts: no
+    Category A or B collision; unshielded, the same policy has many."""
+    scen = load_scenario(scenario)
+    counts = {}
+    for shield in (False, True):
+        policy, _ = make_policy("random+shield" if shield else "random", scen, seed=0)
+        env = mrtanav.make_vec_env(scenario, num_envs=24, seed=1)
+        obs, _ = env.reset(seed=1)
+        cats = torch.zeros(4, dtype=torch.long)
+        for _ in range(120):
+            obs, _, _, _, info = env.step(policy.act(obs).to_env())
+            cats += torch.bincount(info["collision"].flatten(), minlength=4)
+        counts[shield] = cats
+    assert int(counts[True][CAT_A] + counts[True][CAT_B]) == 0
+    assert int(counts[False][CAT_A]) > 20
+
+
+def test_robot_i_does_not_read_robot_j() -> None:
+    """Perturbing robot j's own inputs (its scan, previous action, goal frames) leaves robot i's
+    mask and shielded action unchanged, for the learned any-N policy on dense-8."""
+    scen = load_scenario("dense-8")
+    policy, _ = make_policy("any-n+shield", scen, seed=0)
+    env = mrtanav.make_vec_env("dense-8", num_envs=4, seed=2)
+    obs, _ = env.reset(seed=2)
+    for _ in range(5):
+        obs, *_ = env.step(policy.act(obs).to_env())
+    base_mask = policy.allowed(obs).view(4, 8, -1)
+    base = policy.act(obs).actions
+    j = 3
+    bad = {k: v.clone() for k, v in obs.items()}
+    g = torch.Generator().manual_seed(0)
+    bad["o_l"][:, j] = torch.rand(bad["o_l"][:, j].shape, generator=g) * 0.1  # everything next to j
+    bad["o_aux"][:, j, 1:] = torch.rand(4, 2, generator=g) * 2 - 1
+    bad["o_e"][:, j] = torch.rand(bad["o_e"][:, j].shape, generator=g)
+    mask = policy.allowed(bad).view(4, 8, -1)
+    acts = policy.act(bad).actions
+    others = [i for i in range(8) if i != j]
+    assert torch.equal(mask[:, others], base_mask[:, others])
+    assert torch.equal(acts[:, others], base[:, others])
+    assert not torch.equal(mask[:, j], base_mask[:, j])  # j's own mask did read j's inputs
+
+
+def test_continuous_policy_gets_admissible_values() -> None:
+    """A navigation (continuous) command is replaced by the nearest admissible class's (v, w)."""
+    scen = load_scenario("paper-test")
+    core = ShieldCore(scen)
+
+    class Ahead:
+        name, n_goals_input = "ahead", 1
+        task = mrtanav.policies.base.TaskSpec("navigation")
+
+        def act(self, obs, deterministic=True):
+            b, n = obs["o_z"].shape[:2]
+            return mrtanav.policies.base.PolicyOutput(actions=torch.tensor([1.0, 0.0]).expand(b, n, 2).clone())
+
+    policy = ShieldedPolicy(Ahead(), scen)
+    obs = _wall_scan(core, 0.27)
+    nav = {"o_z": obs["o_l"][:, :, -3:] - 0.5, "o_v": torch.zeros(1, 1, 2)}
+    out = policy.act(nav).to_env()[0, 0]
+    assert out.dtype == torch.float32 and float(out[0]) <= 1.0 / 17 + 1e-6  # no longer full ahead
+    assert bool(policy.last_vetoed[0, 0])
