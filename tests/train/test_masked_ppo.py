@@ -1,0 +1,91 @@
+"""PPO behind the action shield: masked joint logits (invalid-action masking)."""
+
+from __future__ import annotations
+
+import math
+
+import torch
+
+from mrtanav.env.config import load_scenario
+from mrtanav.env.vec_env import BatchedEnv
+from mrtanav.policies.actor_critic import ActorCriticPolicy
+from mrtanav.policies.base import flatten_obs
+from mrtanav.policies.shield_policy import ShieldedPolicy, joint_logits, masked_entropy, masked_log_probs
+from mrtanav.train.config import load_train_config
+from mrtanav.train.ppo import ppo_loss
+from mrtanav.train.trainer import Trainer
+
+K = 17
+
+
+def test_masked_classes_get_zero_probability() -> None:
+    g = torch.Generator().manual_seed(0)
+    logits = torch.randn(64, 2, K, generator=g) * 3
+    allowed = torch.rand(64, K * K, generator=g) < 0.3
+    allowed[:, 0] = True
+    log_p = masked_log_probs(logits, allowed)
+    p = log_p.exp()
+    assert torch.all(p[~allowed] == 0)
+    assert torch.allclose(p.sum(-1), torch.ones(64), atol=1e-5)
+    # on the admissible classes it is the factored joint renormalised: p(k) = p_v p_w / sum
+    joint = joint_logits(logits).exp()
+    want = torch.where(allowed, joint, 0.0)
+    assert torch.allclose(p, want / want.sum(-1, keepdim=True), atol=1e-6)
+    # unmasked, the joint's entropy is the sum of the heads' (the unshielded policy's)
+    every = torch.ones_like(allowed)
+    heads = -(torch.log_softmax(logits, -1).exp() * torch.log_softmax(logits, -1)).sum(-1).sum(-1)
+    assert torch.allclose(masked_entropy(masked_log_probs(logits, every)), heads, atol=1e-4)
+
+
+def _policy() -> tuple[ShieldedPolicy, dict]:
+    scen = load_scenario("paper-test")
+    inner = ActorCriticPolicy.build(2, 5, 360, K, seed=0)
+    env = BatchedEnv(scen, num_envs=3, seed=0)
+    obs, _ = env.reset(seed=0)
+    return ShieldedPolicy(inner, scen), obs
+
+
+def test_one_allowed_class_gives_a_finite_loss_and_gradient() -> None:
+    policy, obs = _policy()
+    flat = flatten_obs(obs)
+    m = flat["o_l"].shape[0]
+    only = torch.zeros(m, K * K, dtype=torch.bool)
+    only[:, 5 * K + 11] = True
+    policy.core.allowed = lambda o: only  # the shield leaves exactly one class
+    out = policy.act(obs, deterministic=False)
+    assert torch.all(out.actions.view(-1, 2) == torch.tensor([5, 11]))
+    assert torch.allclose(out.log_prob, torch.zeros_like(out.log_prob), atol=1e-6)
+    log_prob, entropy, value = policy.evaluate(flat, out.actions.view(-1, 2))
+    assert torch.allclose(log_prob, torch.zeros(m), atol=1e-6) and torch.allclose(entropy, torch.zeros(m), atol=1e-6)
+    parts = ppo_loss(log_prob, out.log_prob.view(-1), torch.randn(m), value, torch.randn(m), entropy, 0.2, 0.5, 0.01)
+    parts.loss.backward()
+    assert math.isfinite(float(parts.loss.detach()))
+    grads = [p.grad for p in policy.net.parameters() if p.grad is not None]
+    assert grads and all(torch.isfinite(gr).all() for gr in grads)
+
+
+def test_sampling_and_evaluate_agree_with_the_shield() -> None:
+    """Sampled actions are admissible, and evaluate() reproduces the stored log-probabilities."""
+    policy, obs = _policy()
+    allowed = policy.allowed(obs)
+    out = policy.act(obs, deterministic=False)
+    k = out.actions.view(-1, 2)
+    assert torch.all(allowed.gather(-1, (k[:, 0] * K + k[:, 1]).unsqueeze(-1)))
+    log_prob, _, _ = policy.evaluate(flatten_obs(obs), k)
+    assert torch.allclose(log_prob, out.log_prob.view(-1), atol=1e-5)
+
+
+def test_trainer_with_shield_key(tmp_path) -> None:
+    cfg = load_train_config({"method": "mrta", "env": {"scenario": "paper", "num_envs": 2},
+                             "ppo": {"rollout_steps": 8, "epochs": 1, "minibatch_size": 16, "shield": True,
+                                     "shield_penalty": 1.0},
+                             "run": {"total_steps": 32, "seed": 0}})
+    trainer = Trainer(cfg)
+    assert isinstance(trainer.policy, ShieldedPolicy)
+    row = trainer.train_iteration()
+    assert math.isfinite(float(row["policy_loss"]))
+    buf = trainer.buffer
+    acts = buf.actions.view(-1, 2)
+    obs = {k: v.view((-1,) + tuple(v.shape[3:])) for k, v in buf.obs.items()}
+    allowed = trainer.policy.allowed(obs)
+    assert torch.all(allowed.gather(-1, (acts[:, 0] * K + acts[:, 1]).unsqueeze(-1)))
