@@ -18,6 +18,7 @@ atomically and ``FILE.onnx.json``: the policy, its inputs, and the parity figure
 
 from __future__ import annotations
 
+import copy
 import warnings
 from pathlib import Path
 
@@ -34,6 +35,8 @@ from mrtanav.policies.set_network import SetActorCritic
 from mrtanav.utils.files import atomic_path, write_json
 
 OPSET = 17
+# float32 epsilons times the magnitude of the outputs: the bound the parity figures are held to (docs/testing.md)
+PARITY_ULPS = 64
 
 
 class _MRTAActor(nn.Module):
@@ -94,13 +97,40 @@ def record_observations(policy: Policy, scenario: ScenarioConfig, count: int = 1
     return {k: torch.cat([p[k] for p in parts]) for k in parts[0]}
 
 
+def _float64_reference(policy: Policy, names: list[str], obs: dict[str, torch.Tensor]) -> np.ndarray:
+    """The second output (logits or means) of the training forward of a float64 copy of the
+    network: the reference against which each float32 path's rounding is measured."""
+    net = copy.deepcopy(policy.net).double()
+    flat = {k: obs[k].double() for k in names}
+    with torch.no_grad():
+        if isinstance(policy, LongPolicy):
+            out = net.mean_action(flat)
+        elif isinstance(net, SetActorCritic):
+            out = net.actor_logits(flat)
+        else:
+            out = net(flat)[0]
+    return out.cpu().numpy()
+
+
+def _top2_margin(logits: np.ndarray) -> np.ndarray:
+    s = np.sort(logits, axis=-1)
+    return s[..., -1] - s[..., -2]
+
+
 def parity(path: str | Path, policy: Policy, obs: dict[str, torch.Tensor]) -> dict:
     """ONNX Runtime against PyTorch on ``obs``, one decision at a time (batch 1, as a robot runs
-    the graph) and all at once (batch M): max abs difference of the second output (logits or
-    means), and whether every action is identical (argmax classes; clipped means within 1e-5).
+    the graph) and all at once (batch M), each also against a float64 evaluation of the same
+    network.
 
-    ``torch_batch_vs_single`` is PyTorch against itself (batch M against batch 1): the float32
-    rounding that the batch size alone changes, the floor any comparison of two runtimes has."""
+    Reported: max abs differences of the second output (logits or means) between the runtimes
+    (``max_abs_diff`` batch 1, ``max_abs_diff_batched``), PyTorch against itself across batch sizes
+    (``torch_batch_vs_single``: measured, the floor any comparison of two runtimes has), each
+    path's error against float64 and the reference's ``magnitude`` (max abs value), so that a test
+    bounds them by a multiple of float32 epsilon times the magnitude, never by a fixed number
+    (docs/testing.md). Actions: ``actions_identical`` is the raw comparison; for argmax heads,
+    ``near_ties`` counts the decisions whose top-two logit margin is within ``PARITY_ULPS`` eps
+    times the magnitude (where float rounding may flip the argmax), and
+    ``actions_identical_beyond_ties`` compares the others only (clipped means: within the bound)."""
     import onnxruntime as ort
 
     module, names, _, _ = graph_of(policy)
@@ -115,15 +145,27 @@ def parity(path: str | Path, policy: Policy, obs: dict[str, torch.Tensor]) -> di
         ref_all = [t.cpu().numpy() for t in module(*(obs[k] for k in names))]
         ones = [module(*(obs[k][i:i + 1] for k in names)) for i in range(m)]
     ref_one = [np.concatenate([r[j].cpu().numpy() for r in ones]) for j in range(2)]
-
-    def same(a: np.ndarray, b: np.ndarray) -> bool:
-        return bool(np.array_equal(a, b)) if a.dtype.kind == "i" else bool(np.abs(a - b).max() <= 1e-5)
-
+    ref64 = _float64_reference(policy, names, obs)
+    magnitude = float(np.abs(ref64).max())
+    tol = PARITY_ULPS * float(np.finfo(np.float32).eps) * magnitude
+    outputs = {"onnx_single": got_one, "onnx_batched": got_all, "torch_single": ref_one, "torch_batched": ref_all}
+    errors = {k: float(np.abs(v[1].astype(np.float64) - ref64).max()) for k, v in outputs.items()}
+    if got_one[0].dtype.kind == "i":  # argmax heads: compare where the float64 margin is clear
+        clear = _top2_margin(ref64) > 2 * tol
+        beyond = all(bool(np.array_equal(v[0][clear], ref64.argmax(-1)[clear])) for v in outputs.values())
+        near_ties = int((~clear).sum())
+        identical = bool(np.array_equal(got_one[0], ref_one[0]) and np.array_equal(got_all[0], ref_all[0]))
+    else:
+        near_ties = 0
+        identical = bool(max(np.abs(got_one[0] - ref_one[0]).max(), np.abs(got_all[0] - ref_all[0]).max()) <= tol)
+        beyond = identical
     return {"observations": m,
             "max_abs_diff": float(np.abs(got_one[1] - ref_one[1]).max()),
-            "actions_identical": same(got_one[0], ref_one[0]) and same(got_all[0], ref_all[0]),
+            "actions_identical": identical,
             "max_abs_diff_batched": float(np.abs(got_all[1] - ref_all[1]).max()),
-            "torch_batch_vs_single": float(np.abs(ref_all[1] - ref_one[1]).max())}
+            "torch_batch_vs_single": float(np.abs(ref_all[1] - ref_one[1]).max()),
+            "magnitude": magnitude, "error_vs_float64": errors, "bound_ulps": PARITY_ULPS,
+            "near_ties": near_ties, "actions_identical_beyond_ties": beyond}
 
 
 def export(policy_spec: str, scenario: str | ScenarioConfig, out: str | Path, check: int = 1000, seed: int = 0

@@ -13,12 +13,13 @@ for inference on a CPU (``benchmarks/decision_latency.py``, 2-core AMD EPYC, tor
   and cached; the cache is rebuilt whenever a parameter changes in place (an optimizer step bumps
   its version counter), so a policy evaluated during training always uses its current weights.
 
-The arithmetic is the same as the training forward up to float rounding (max abs logit
-difference ~1e-5; ``tests/policies/test_inference.py`` checks the logits against the training
-forward and that evaluation episodes of the shipped policies are identical with and without this
-path). Training never uses it: rollouts sample through the full forward, and the quick
-evaluations during training act inside :func:`training_forward`, so checkpoints and training
-records are bit-identical to what they were before this path existed.
+The arithmetic is the same as the training forward up to float rounding (a few float32 epsilons
+times the logits' magnitude; ``tests/policies/test_inference.py`` checks the logits against the
+training forward within that bound, and the decisions of evaluation episodes wherever the top-two
+margin is clear of it: a near-tie may flip, so whole episodes are not compared). Training never
+uses it: rollouts sample through the full forward, and the quick evaluations during training act
+inside :func:`training_forward`, so checkpoints and training records are bit-identical to what
+they were before this path existed.
 """
 
 from __future__ import annotations

@@ -7,22 +7,30 @@ import random
 import subprocess
 import sys
 
+import numpy as np
+import torch
+
+from mrtanav.deploy.controller import onnx_actor
 from mrtanav.deploy.dds import loopback_config, serve_sim
 from mrtanav.deploy.export import export
 from mrtanav.env.config import load_scenario
 from mrtanav.env.episode import OUTCOME_NAMES
 from mrtanav.env.vec_env import BatchedEnv
-from mrtanav.policies.registry import make_policy
 
 
-def _reference(episodes: int, seed: int) -> list[tuple]:
+def _reference(onnx_file, episodes: int, seed: int) -> list[tuple]:
+    """The simulator's own episodes, each robot acting through the same ONNX graph at batch 1 as the
+    node does: the same arithmetic (the node's observation equals the simulator's bit for bit,
+    tests/deploy/test_observation.py), so the episodes must be identical, not just close."""
     scen = load_scenario("paper-test")
-    policy, _ = make_policy("pretrained", scen)
+    actor = onnx_actor(str(onnx_file))
     env = BatchedEnv(scen, 1, seed=seed)
     obs, _ = env.reset(seed=seed)
     out = []
     while len(out) < episodes:
-        obs, _, _, _, info = env.step(policy.act(obs).to_env())
+        acts = torch.tensor(np.stack([actor({k: v[:, i:i + 1] for k, v in obs.items()})
+                                      for i in range(env.N)]))[None]
+        obs, _, _, _, info = env.step(acts)
         if "done_envs" in info:
             out.append((OUTCOME_NAMES[int(info["episode"]["outcome"][0])], int(info["episode"]["length"][0])))
     return out
@@ -40,4 +48,4 @@ def test_closed_loop_over_dds_matches_the_simulator(tmp_path, monkeypatch):
     finally:
         node.kill()
         node.wait(timeout=10)
-    assert got == _reference(2, 0) and all(o == "success" for o, _ in got)
+    assert got == _reference(tmp_path / "p.onnx", 2, 0) and all(o == "success" for o, _ in got)

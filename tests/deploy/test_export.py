@@ -11,20 +11,25 @@ from mrtanav.cli import main
 from mrtanav.deploy.export import export, graph_of, record_observations
 from mrtanav.env.config import load_scenario
 from mrtanav.policies.registry import make_policy
-
-# float32 rounding at logits up to ~30 (4 ulps). The differences depend on the CPU's kernels: pretrained
-# was 7.6e-6 per decision on one machine and 1.14e-5 on another, as far as PyTorch moves between batch
-# sizes there (docs/deploy.md)
-TOL = 2e-5
+from tests.tolerance import EPS32, ULPS, argmax_agreement, assert_paths_close, bound
 
 
-@pytest.mark.parametrize("spec, scen, tol", [("pretrained", "paper-test", TOL), ("long", "paper-test", TOL),
-                                             ("any-n", "dense-4", TOL)])
-def test_export_matches_torch_on_recorded_observations(tmp_path, spec, scen, tol):
+@pytest.mark.parametrize("spec, scen", [("pretrained", "paper-test"), ("long", "paper-test"), ("any-n", "dense-4")])
+def test_export_matches_torch_on_recorded_observations(tmp_path, spec, scen):
+    """Every path (ONNX Runtime and PyTorch, batch 1 and batched) within ULPS float32 epsilons of a
+    float64 evaluation, relative to the outputs' magnitude; actions identical wherever the float64
+    top-two margin is clear of that bound; near-ties and PyTorch's disagreement with itself are
+    reported, not asserted (docs/testing.md)."""
     rec = export(spec, scen, tmp_path / "p.onnx", check=1000)
     p = rec["parity"]
-    assert p["observations"] >= 1000 and p["actions_identical"] and p["max_abs_diff"] <= tol  # per decision
-    assert p["max_abs_diff_batched"] <= TOL and 0.0 <= p["torch_batch_vs_single"] <= TOL
+    assert p["observations"] >= 1000 and p["actions_identical_beyond_ties"] and p["bound_ulps"] == ULPS
+    limit = bound(np.array([p["magnitude"]]))
+    assert all(0.0 <= e <= limit for e in p["error_vs_float64"].values()), (p["error_vs_float64"], limit)
+    # two paths each within the bound of float64 are within twice it of each other
+    assert max(p["max_abs_diff"], p["max_abs_diff_batched"], p["torch_batch_vs_single"]) <= 2 * limit
+    print(f"{spec}: errors vs float64 in eps * {p['magnitude']:.3g}:",
+          {k: round(e / (EPS32 * p["magnitude"]), 2) for k, e in p["error_vs_float64"].items()},
+          f"torch batch vs single {p['torch_batch_vs_single']:.3g}, near-ties {p['near_ties']}")
     assert json.loads((tmp_path / "p.onnx.json").read_text())["parity"] == p
 
 
@@ -39,7 +44,9 @@ def test_any_n_graph_serves_other_team_sizes(tmp_path):
         got = sess.run(None, {k: obs[k].numpy() for k in names})
         with torch.no_grad():
             ref = module(*(obs[k] for k in names))
-        assert np.array_equal(got[0], ref[0].numpy()) and np.abs(got[1] - ref[1].numpy()).max() <= TOL
+        assert_paths_close(got[1], ref[1], what=f"ONNX vs torch logits on {scen}")
+        argmax_agreement(got[1], ref[1], what=f"ONNX vs torch actions on {scen}")
+        assert np.array_equal(got[0], got[1].argmax(-1))  # the graph's actions are its own logits' argmax
 
 
 def test_cli_and_refusals(tmp_path, capsys):

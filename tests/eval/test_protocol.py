@@ -10,6 +10,7 @@ from mrtanav.env.task import TaskSpec
 from mrtanav.eval.protocol import run_protocol
 from mrtanav.policies import NearestGoalPolicy, RandomPolicy
 from tests.conftest import fixed_scenario
+from tests.tolerance import EPS32, ULPS, assert_paths_close
 
 
 def test_episodes_count_on_one_world_timeline_whatever_b():
@@ -66,11 +67,15 @@ def test_paths_match_the_episode_records():
     for e in range(log.n_episodes):
         path = log.paths[e]
         assert path.shape == (log.length[e] + 1, 2, 3) and log.terms[e].shape == (log.length[e], 2, 4)
-        np.testing.assert_allclose(path[0], log.start[e], atol=1e-5)
-        np.testing.assert_allclose(path[-1], log.final[e], atol=1e-5)
-        steps = np.linalg.norm(np.diff(path[..., :2], axis=0), axis=-1).sum(0)
-        np.testing.assert_allclose(steps, log.distance_m[e], atol=1e-3)
-        np.testing.assert_allclose(log.terms[e].sum(0), log.returns[e], atol=1e-3)
+        assert_paths_close(path[0], log.start[e], what="start")
+        assert_paths_close(path[-1], log.final[e], what="final")
+        # each step's length from two float32 positions carries ~eps * |position| of rounding, and
+        # the running sums ~eps of their magnitudes per step: bounds scaled by the steps taken
+        steps = np.linalg.norm(np.diff(path[..., :2].astype(np.float64), axis=0), axis=-1).sum(0)
+        scale = log.length[e] * np.abs(path[..., :2]).max()
+        assert np.abs(steps - log.distance_m[e]).max() <= 2 * ULPS * EPS32 * scale
+        terms = log.terms[e].astype(np.float64)
+        assert (np.abs(terms.sum(0) - log.returns[e]) <= ULPS * EPS32 * np.abs(terms).sum(0) + 1e-30).all()
 
 
 def test_same_seed_same_log():

@@ -1,20 +1,20 @@
-"""The actor-only inference path: same logits as the training forward, same episodes, same training.
+"""The actor-only inference path: same logits as the training forward (within the float32 bound of
+tests/tolerance.py), the same decisions beyond near-ties, the same training.
 
 The oracle for the logits is the training forward (both trunks) of the same network; evaluation
-episodes and a short training run's checkpoint are compared with the path switched off.
+decisions and a short training run's checkpoint are compared with the path switched off.
 """
 
 import contextlib
 import csv
 
-import numpy as np
 import pytest
 import torch
 from safetensors.torch import load_file
 
+from mrtanav.deploy.export import record_observations
 from mrtanav.env.config import load_scenario
 from mrtanav.eval.periodic import QuickEval
-from mrtanav.eval.protocol import run_protocol
 from mrtanav.policies import ActorCriticPolicy, PaperActorCritic
 from mrtanav.policies.inference import PaperActor, set_fast_inference
 from mrtanav.policies.long import LongPolicy
@@ -22,6 +22,7 @@ from mrtanav.policies.registry import make_policy
 from mrtanav.train.checkpoint import CHECKPOINT_NAME
 from mrtanav.train.run import train
 from tests.policies.test_networks import _obs
+from tests.tolerance import argmax_agreement, assert_paths_close
 
 
 @contextlib.contextmanager
@@ -51,7 +52,7 @@ def test_actor_logits_equal_the_training_forward(n, g, beams, width):
            "o_e": torch.rand(7, 5, 2, g, generator=gen), "o_aux": torch.rand(7, 3, generator=gen)}
     with torch.no_grad():
         ref = net(obs)[0]
-    torch.testing.assert_close(PaperActor(net)(obs), ref, atol=2e-5, rtol=1e-5)
+    assert_paths_close(PaperActor(net)(obs), ref, what="actor-only vs training forward")
 
 
 def test_cache_follows_in_place_weight_updates():
@@ -66,10 +67,10 @@ def test_cache_follows_in_place_weight_updates():
     after = actor(obs)
     assert not torch.allclose(before, after)
     with torch.no_grad():
-        torch.testing.assert_close(after, net(obs)[0], atol=2e-5, rtol=1e-5)
+        assert_paths_close(after, net(obs)[0], what="after an optimizer step")
     net.load_state_dict(PaperActorCritic(2, 5, 360, 17, seed=5).state_dict())  # in-place copy
     with torch.no_grad():
-        torch.testing.assert_close(actor(obs), net(obs)[0], atol=2e-5, rtol=1e-5)
+        assert_paths_close(actor(obs), net(obs)[0], what="after load_state_dict")
 
 
 def test_greedy_act_skips_the_value_and_keeps_actions():
@@ -98,18 +99,33 @@ def test_long_mean_action_is_the_forward_mean():
 
 
 @pytest.mark.parametrize("spec", ["pretrained", "long-hungarian"])
-def test_evaluation_episodes_are_unchanged(spec):
+def test_evaluation_decisions_are_unchanged(spec):
+    """On the observations of evaluation episodes, the actor-only path and the training forward
+    give the same logits (means) within the float32 bound, and the same argmax wherever the top-two
+    margin is clear of it. The two paths are not the same arithmetic, so whole episodes are not
+    compared: a near-tie may flip one argmax and the episodes diverge from there (the near-ties are
+    counted and printed)."""
     scenario = load_scenario("paper-test")
-    logs = []
-    for enabled in (False, True):
-        with fast(enabled):
-            policy, _ = make_policy(spec, scenario)
-            logs.append(run_protocol(policy, scenario, 0.05, num_envs=8, seed=3).log)
-    a, b = logs
-    assert len(a.time_s) == len(b.time_s) > 5
-    for key in ("outcome", "category", "goal", "length", "time_s", "distance_m", "final", "returns"):
-        assert np.array_equal(getattr(a, key), getattr(b, key)), key
-    assert all(np.array_equal(p, q) for p, q in zip(a.paths, b.paths))
+    policy, _ = make_policy(spec, scenario)
+    with fast(False):
+        obs = record_observations(policy, scenario, 400, num_envs=8, seed=3)
+    shaped = {k: v.unsqueeze(1) for k, v in obs.items()}  # (M, 1, ...): one robot per row
+    if spec == "pretrained":
+        with torch.no_grad():
+            full = policy.net(obs)[0]
+        quick = PaperActor(policy.net)(obs)
+        assert_paths_close(quick, full, what="logits")
+        ties = argmax_agreement(quick, full, what="argmax")
+        print(f"{spec}: {ties}")
+        with fast(True):
+            acts = policy.act(shaped, deterministic=True).actions[:, 0]
+        assert torch.equal(acts, quick.argmax(-1))  # act() is the actor-only path's argmax
+    else:
+        with fast(True):
+            quick = policy.act(shaped).actions
+        with fast(False):
+            full = policy.act(shaped).actions
+        assert_paths_close(quick, full, what="mean actions")
 
 
 def test_training_checkpoint_and_quick_evals_are_unchanged(tmp_path):

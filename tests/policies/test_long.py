@@ -7,6 +7,7 @@ import torch
 
 from mrtanav.policies.io import load_policy, save_policy
 from mrtanav.policies.long import LongActorCritic, LongPolicy, gaussian_entropy, gaussian_log_prob
+from tests.tolerance import assert_paths_close
 
 
 def obs(b=2, n=2, seed=0):
@@ -59,8 +60,8 @@ def test_samples_clipped_for_the_env():
     assert sent[..., 0].min() >= 0 and sent[..., 0].max() <= 1 and sent[..., 1].abs().max() <= 1
     # PPO scores the unclipped sample
     lp, ent, v = pol.evaluate({k: t.reshape(4, *t.shape[2:]) for k, t in o.items()}, out.actions.view(4, 2))
-    assert torch.allclose(lp, out.log_prob.view(4), atol=1e-5)
-    assert torch.allclose(v, out.value.view(4), atol=1e-5)
+    assert_paths_close(lp, out.log_prob.view(4), what="log-prob")
+    assert_paths_close(v, out.value.view(4), what="value")
     assert ent[0].item() == pytest.approx(2 * (1.0 + 0.5 * math.log(2 * math.pi * math.e)), abs=1e-5)
 
 

@@ -9,6 +9,7 @@ import torch.nn.functional as F  # noqa: N812
 from mrtanav.env.vec_env import action_values
 from mrtanav.policies import ActorCriticPolicy, NetworkConfig, PaperActorCritic
 from tests.conftest import fixed_scenario
+from tests.tolerance import assert_paths_close
 
 
 def _obs(m, n=2, q=5, beams=360, seed=0):
@@ -40,10 +41,10 @@ def test_trunk_equals_conv1d_reference(n, beams):
     obs = _obs(4, n=n, beams=beams)
     h = net.trunk(obs)
     for i in range(2):
-        torch.testing.assert_close(h[i], _reference_trunk(net, obs, i), atol=1e-5, rtol=1e-5)
+        assert_paths_close(h[i], _reference_trunk(net, obs, i), what=f"trunk {i}")
     logits, value = net(obs)
-    torch.testing.assert_close(logits, (h[0] @ net.policy_head_weight + net.policy_head_bias).view(4, 2, 17))
-    torch.testing.assert_close(value, (h[1] @ net.value_head_weight + net.value_head_bias).squeeze(-1))
+    assert_paths_close(logits, (h[0] @ net.policy_head_weight + net.policy_head_bias).view(4, 2, 17), what="logits")
+    assert_paths_close(value, (h[1] @ net.value_head_weight + net.value_head_bias).squeeze(-1), what="value")
 
 
 def test_parameter_counts_match_the_authors_network():

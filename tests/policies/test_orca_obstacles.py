@@ -5,6 +5,7 @@ import pytest
 import torch
 
 from mrtanav.policies.orca import ORCAConfig, ORCAController
+from tests.tolerance import assert_paths_close
 
 CFG = ORCAConfig()
 R_EFF = CFG.radius + CFG.D + CFG.margin  # 0.29 m
@@ -99,4 +100,4 @@ def test_box_lines_batched_equal_one_robot_at_a_time():
         for i in range(3):
             one = ctrl.obstacle_violation(e[b:b + 1, i:i + 1], torch.zeros(1, 1, 2), cand[b:b + 1, i:i + 1],
                                           None, boxes[b:b + 1])
-            assert torch.allclose(batched[b, i], one[0, 0], atol=1e-6)
+            assert_paths_close(batched[b, i], one[0, 0], what=f"world {b} robot {i}")

@@ -11,6 +11,7 @@ from mrtanav.policies.any_n import SetPolicy
 from mrtanav.policies.base import flatten_obs
 from mrtanav.policies.io import load_policy, save_policy
 from mrtanav.policies.set_network import SetActorCritic, goal_features
+from tests.tolerance import assert_paths_close
 
 
 def _obs(scenario, envs=3, seed=0, steps=4, **overrides):
@@ -53,7 +54,8 @@ def test_shuffling_goals_and_other_robots_permutes_nothing(scenario):
     shuffled = {**f, "o_e": f["o_e"][..., g_perm], "o_o": f["o_o"][:, j_perm][..., g_perm]}
     logits2, value2 = net(shuffled)
     assert logits.abs().max() > 0.05  # the check is not vacuous
-    assert torch.allclose(logits, logits2, atol=1e-5) and torch.allclose(value, value2, atol=1e-4)
+    assert_paths_close(logits, logits2, what="logits")  # the same sums in another order
+    assert_paths_close(value, value2, what="value")
     # and the distribution does depend on which goal is where (not a constant function)
     moved = {**f, "o_e": f["o_e"].flip(-1)[..., :1].expand_as(f["o_e"]).contiguous()}
     assert not torch.allclose(net(moved)[0], logits, atol=1e-3)
@@ -125,5 +127,6 @@ def test_pair_pooling_blocks_equal_the_concatenated_formula(monkeypatch):
         blocked = net._pair_pool(x, y, slice(0, 1))[0]
     one_pass = net._pair_pool(x, y, slice(0, 1))[0]
     assert one_pass.requires_grad and not blocked.requires_grad
-    assert torch.allclose(blocked, oracle, atol=1e-5) and torch.allclose(one_pass, oracle, atol=1e-5)
-    assert torch.allclose(blocked, one_pass, atol=1e-6)
+    assert_paths_close(blocked, oracle, what="blocked")
+    assert_paths_close(one_pass, oracle, what="one pass")
+    assert_paths_close(blocked, one_pass, what="blocked vs one pass")

@@ -12,6 +12,7 @@ from pathlib import Path
 import pytest
 
 from mrtanav.cli import main
+from mrtanav.env.vec_env import BatchedEnv
 
 ROOT = Path(__file__).resolve().parents[2]
 QUICK = ["--policy", "nearest-goal", "--scenario", "paper-test", "--sim-hours", "0.005", "--envs", "2", "--quiet"]
@@ -30,11 +31,12 @@ def test_unusable_out_is_refused_up_front(tmp_path, capsys, monkeypatch, kind):
                 raise PermissionError(13, "Permission denied")
             return real(self, data)
         monkeypatch.setattr(Path, "write_bytes", refuse)
-    t0 = time.perf_counter()
+    stepped = []  # the event that must not happen: an environment stepped before the refusal
+    monkeypatch.setattr(BatchedEnv, "step", lambda self, actions: stepped.append(1))
     assert main(["eval", *QUICK[:6], "--sim-hours", "1000", "--out", str(target)]) == 2  # would run for minutes
     err = capsys.readouterr().err
     assert err.startswith("mrtanav: error: --out") and "Traceback" not in err
-    assert time.perf_counter() - t0 < 20 and not (tmp_path / "ro" / "results.json").exists()
+    assert not stepped and not (tmp_path / "ro" / "results.json").exists()
     if kind == "unwritable":
         assert "cannot write there (Permission denied)" in err
 
@@ -55,19 +57,34 @@ def test_non_empty_out_needs_overwrite_and_overwrite_removes_stale_files(tmp_pat
     assert not stale.exists() and (out / "report.html").exists()
 
 
+# the child runs the CLI and touches STARTED once its protocol has stepped the environments 20 times
+CHILD = """
+import sys
+from pathlib import Path
+from mrtanav.env.vec_env import BatchedEnv
+real, steps = BatchedEnv.step, [0]
+def step(self, actions):
+    steps[0] += 1
+    if steps[0] == 20:
+        Path(sys.argv[1]).touch()
+    return real(self, actions)
+BatchedEnv.step = step
+from mrtanav.cli import main
+from mrtanav.env.vec_env import BatchedEnv
+sys.exit(main(sys.argv[2:]))
+"""
+
+
 def _start_eval(tmp_path):
-    out = tmp_path / "long"
-    cmd = [sys.executable, "-m", "mrtanav.cli", "eval", "--policy", "random", "--scenario", "paper-test",
+    out, started = tmp_path / "long", tmp_path / "started"
+    cmd = [sys.executable, "-c", CHILD, str(started), "eval", "--policy", "random", "--scenario", "paper-test",
            "--sim-hours", "200", "--envs", "2", "--out", str(out)]
     env = {**os.environ, "OMP_NUM_THREADS": "1"}
     proc = subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    t0 = time.perf_counter()
-    while time.perf_counter() - t0 < 90:  # until the protocol is running (its progress bar shows)
-        time.sleep(0.5)
-        if proc.poll() is not None:
-            break
-        if (out / ".mrtanav.lock").exists() and time.perf_counter() - t0 > 6:
-            break
+    deadline = time.monotonic() + 300  # a hang guard only: the protocol starts within seconds
+    while not started.exists() and proc.poll() is None:  # the event: the protocol is running
+        assert time.monotonic() < deadline, "hang guard: the evaluation did not start in 300 s"
+        time.sleep(0.05)
     return proc, out
 
 

@@ -3,7 +3,7 @@ allocation, a renamed tensor is named, older files still load."""
 
 import hashlib
 import json
-import time
+import resource
 
 import pytest
 import torch
@@ -64,11 +64,11 @@ def test_declared_dimensions_are_checked_before_allocation(tmp_path):
     path = tmp_path / "huge.safetensors"  # checksums valid, but it claims a net of ~17M x 2 parameters
     write_tensors(path, tensors, _policy_meta(n_robots=64, q=100, beams=4096, K=1001,
                                               network={"laser_width": 4096}), POLICY_FORMAT)
-    t0 = time.perf_counter()
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss  # KiB
     with pytest.raises(TensorFileError, match=r"tensor model/conv1_weight has shape \(2, 25, 32\), the described "
                                               r"network needs \(2, 500, 32\)"):
         load_policy(path)
-    assert time.perf_counter() - t0 < 10
+    assert resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - peak < 64 * 1024  # refused before allocating ~136 MB
     write_tensors(path, tensors, _policy_meta(beams=-5), POLICY_FORMAT)
     with pytest.raises(TensorFileError, match="policy description missing or invalid"):
         load_policy(path)

@@ -1,13 +1,19 @@
-"""kill -9 at random moments (one of them inside a checkpoint write): every restart resumes, and
-the end result is bitwise that of an uninterrupted run, with the last checkpoint always intact and
-no temporary file left behind."""
+"""kill -9 at chosen points of a training run: after checkpoint k is written, inside a checkpoint
+write (its temporary file written, not yet renamed), and at a seeded random rollout step. Every
+restart resumes, and the end result is bitwise that of an uninterrupted run, with the last
+checkpoint always intact and no temporary file left behind.
+
+The kills are events, not timings: the child process runs the CLI with hooks that SIGKILL it at
+the chosen point (the kernel ends it as it would for ``kill -9`` from outside: no handler, no
+clean-up), so the campaign is the same on a fast machine and a slow one. Wall clocks serve only as
+hang guards, far above the measured time of one launch (seconds).
+"""
 
 import os
 import random
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import torch
@@ -18,31 +24,62 @@ from mrtanav.train.checkpoint import CHECKPOINT_NAME, read_checkpoint
 from mrtanav.train.run import train
 
 ROOT = Path(__file__).resolve().parents[2]
+ITERATIONS = 24
+ROLLOUT = 16
 CFG = {"env": {"scenario": "paper", "num_envs": 2},
-       "ppo": {"rollout_steps": 16, "epochs": 2, "minibatch_size": 32, "microbatch_size": 16, "lr": 1e-3},
-       "run": {"total_steps": 16 * 2 * 2 * 24, "checkpoint_every": 1, "seed": 11, "threads": 1}}
-# the child trains through the CLI; with SLOW_WRITE set, every checkpoint write pauses between writing its
-# temporary file and renaming it, so that a kill can land inside the write
+       "ppo": {"rollout_steps": ROLLOUT, "epochs": 2, "minibatch_size": 32, "microbatch_size": 16, "lr": 1e-3},
+       "run": {"total_steps": ROLLOUT * 2 * 2 * ITERATIONS, "checkpoint_every": 1, "seed": 11, "threads": 1}}
+# The child trains through the CLI. KILL_AFTER_CHECKPOINT=k: SIGKILL right after its k-th checkpoint
+# is renamed into place; KILL_IN_WRITE=k: SIGKILL inside its k-th checkpoint write, after the temporary
+# file is complete and before the rename; KILL_AT_STEP=s: SIGKILL at its s-th environment step.
 CHILD = """
-import os, sys, time
+import os, signal, sys
 import mrtanav.utils.tensorfile as tf
-if os.environ.get("SLOW_WRITE"):
-    real = tf.os.replace
-    def slow(src, dst):
-        time.sleep(1.5)
-        real(src, dst)
-    tf.os.replace = slow
+from mrtanav.env.vec_env import BatchedEnv
+from mrtanav.train.checkpoint import CHECKPOINT_NAME
+
+def die():
+    os.kill(os.getpid(), signal.SIGKILL)
+
+after, inside, at = (int(os.environ.get(k, 0)) for k in ("KILL_AFTER_CHECKPOINT", "KILL_IN_WRITE", "KILL_AT_STEP"))
+writes = [0]
+real_replace = tf.os.replace
+def replace(src, dst):
+    if str(dst).endswith(CHECKPOINT_NAME):
+        writes[0] += 1
+        if writes[0] == inside:
+            die()
+    real_replace(src, dst)
+    if str(dst).endswith(CHECKPOINT_NAME) and writes[0] == after:
+        die()
+tf.os.replace = replace
+
+steps = [0]
+real_step = BatchedEnv.step
+def step(self, actions):
+    steps[0] += 1
+    if steps[0] == at:
+        die()
+    return real_step(self, actions)
+BatchedEnv.step = step
+
 from mrtanav.cli import main
 sys.exit(main(sys.argv[1:]))
 """
+HANG_GUARD_S = 600  # one launch takes a few seconds
 
 
-def _launch(cfg, out, slow):
+def _run(cfg: Path, out: Path, **kill: int) -> subprocess.CompletedProcess:
     args = [sys.executable, "-c", CHILD, "train", str(cfg), "--out", str(out), "--quiet"]
     if (out / CHECKPOINT_NAME).exists():
         args.append("--resume")
-    env = {**os.environ, "OMP_NUM_THREADS": "1", **({"SLOW_WRITE": "1"} if slow else {})}
-    return subprocess.Popen(args, cwd=ROOT, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    env = {**os.environ, "OMP_NUM_THREADS": "1", **{k.upper(): str(v) for k, v in kill.items()}}
+    return subprocess.run(args, cwd=ROOT, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                          timeout=HANG_GUARD_S)
+
+
+def _iteration(out: Path) -> int:
+    return read_checkpoint(out / CHECKPOINT_NAME).counters.iteration
 
 
 def test_kill9_campaign_resumes_bitwise(tmp_path):
@@ -51,33 +88,21 @@ def test_kill9_campaign_resumes_bitwise(tmp_path):
     train(CFG, tmp_path / "reference", quiet=True, tensorboard=False)
     out = tmp_path / "killed"
     rng = random.Random(3)
-    kills, inside_write, last_iteration = 0, False, 0
-    for _attempt in range(12):
-        slow = not inside_write and kills >= 1  # the second kill targets a checkpoint write
-        proc = _launch(cfg, out, slow)
-        t0 = time.perf_counter()
-        if kills < 4:
-            if slow:  # wait for the temporary checkpoint file, then kill inside the write
-                while time.perf_counter() - t0 < 120 and not list(out.glob(f".{CHECKPOINT_NAME}.tmp-*")):
-                    time.sleep(0.02)
-                inside_write = bool(list(out.glob(f".{CHECKPOINT_NAME}.tmp-*")))
-            else:
-                time.sleep(rng.uniform(3.0, 6.0))  # start-up takes a few seconds: some kills land before a checkpoint
-            if proc.poll() is None:
-                proc.send_signal(signal.SIGKILL)
-                proc.wait(timeout=60)
-                kills += 1
-                if (out / CHECKPOINT_NAME).exists():  # the previous checkpoint is intact and never goes back
-                    it = read_checkpoint(out / CHECKPOINT_NAME).counters.iteration
-                    assert it >= last_iteration
-                    last_iteration = it
-                continue
-        _, err = proc.communicate(timeout=600)
-        assert proc.returncode == 0, err[-2000:]
-        break
-    assert kills >= 3 and inside_write
-    assert not list(out.glob(".*.tmp-*"))
+    step = rng.randint(ROLLOUT + 1, 5 * ROLLOUT)  # inside a rollout after a checkpoint, before the next
+    history = []
+    for kill in ({"kill_after_checkpoint": 3}, {"kill_in_write": 2}, {"kill_at_step": step}):
+        proc = _run(cfg, out, **kill)
+        assert proc.returncode == -signal.SIGKILL, (kill, proc.returncode, proc.stderr[-2000:])
+        history.append(_iteration(out))  # the checkpoint in place is intact (its checksum is read)
+        if "kill_in_write" in kill:  # the kill really landed inside the write
+            assert list(out.glob(f".{CHECKPOINT_NAME}.tmp-*")), "no temporary file: the kill missed the write"
+    # after 3 checkpoints; the kill inside the 2nd write of the resumed run keeps the 1st of it (4);
+    # the kill at a rollout step lands before the launch's 2nd checkpoint (step <= 5 rollouts)
+    assert history[0] == 3 and history[1] == 4 and 4 <= history[2] < 4 + 5, history
+    proc = _run(cfg, out)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert not list(out.glob(".*.tmp-*"))  # the killed writer's temporary file was removed
     a = load_policy(tmp_path / "reference" / "policy.safetensors").net.state_dict()
     b = load_policy(out / "policy.safetensors").net.state_dict()
     assert all(torch.equal(a[k], b[k]) for k in a)
-    assert read_checkpoint(out / CHECKPOINT_NAME).counters.iteration == 24
+    assert _iteration(out) == ITERATIONS

@@ -1,6 +1,6 @@
 """Sizes that cannot fit are refused up front; evaluation memory does not grow with --sim-hours."""
 
-import time
+import resource
 import tracemalloc
 
 import pytest
@@ -15,7 +15,7 @@ from mrtanav.train.trainer import Trainer
 
 
 def test_huge_batches_are_refused_with_the_estimate(capsys):
-    t0 = time.perf_counter()
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss  # KiB
     with pytest.raises(ValueError, match=r"num_envs 10000000 needs about [\d,.]+ GB of memory .* this machine has"):
         mrtanav.make_vec_env("paper", 10_000_000)
     assert main(["eval", "--policy", "random", "--envs", "10000000", "--sim-hours", "0.01",
@@ -23,7 +23,8 @@ def test_huge_batches_are_refused_with_the_estimate(capsys):
     assert "num_envs 10000000 needs about" in capsys.readouterr().err
     with pytest.raises(ValueError, match="ppo.rollout_steps 1000000 .* needs about"):
         Trainer(load_train_config({"ppo": {"rollout_steps": 1_000_000}}))
-    assert time.perf_counter() - t0 < 30
+    # refused before allocating: the process's peak memory did not grow by anything like the estimate
+    assert resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - peak < 1024 * 1024
 
 
 class _StopAfter(RandomPolicy):

@@ -6,12 +6,12 @@ import os
 import signal
 import subprocess
 import sys
-import time
 
 import pytest
 import yaml
 
 from mrtanav.cli import main
+from mrtanav.env.vec_env import BatchedEnv
 from mrtanav.utils.lock import LOCK_NAME, FolderBusyError, FolderLock
 
 TINY = {"env": {"scenario": "paper", "num_envs": 2},
@@ -94,13 +94,14 @@ def test_leftover_temp_files_are_removed_on_the_next_start(tmp_path):
 
 
 @pytest.mark.parametrize("kind", ["file", "parent-file", "empty"])
-def test_unusable_out_is_refused_before_anything_runs(tmp_path, capsys, kind):
+def test_unusable_out_is_refused_before_anything_runs(tmp_path, capsys, monkeypatch, kind):
     target = {"file": tmp_path / "f", "parent-file": tmp_path / "f" / "run", "empty": ""}[kind]
     (tmp_path / "f").write_text("x")
-    t0 = time.perf_counter()
+    stepped = []  # the event that must not happen: an environment stepped before the refusal
+    monkeypatch.setattr(BatchedEnv, "step", lambda self, actions: stepped.append(1))
     assert main(["train", _cfg(tmp_path), "--out", str(target), "--quiet"]) == 2
     err = capsys.readouterr().err
-    assert "--out" in err and "Traceback" not in err and time.perf_counter() - t0 < 30
+    assert "--out" in err and "Traceback" not in err and not stepped
 
 
 def test_a_trained_policy_is_never_replaced(tmp_path, capsys):

@@ -3,6 +3,7 @@
 import torch
 
 import mrtanav
+from tests.tolerance import assert_paths_close
 
 
 def test_nearest_robot_distance_by_hand():
@@ -18,4 +19,4 @@ def test_nearest_robot_distance_matches_the_pairwise_matrix():
     env = mrtanav.make_vec_env("scale-32", num_envs=8, seed=3)
     env.reset(seed=3)
     sim = env.sim
-    torch.testing.assert_close(sim.nearest_robot_distance(), sim.robot_distances().amin(-1), rtol=0, atol=1e-6)
+    assert_paths_close(sim.nearest_robot_distance(), sim.robot_distances().amin(-1), what="nearest robot")

@@ -20,6 +20,7 @@ SPEC = {"name": "tiny", "config": "fast", "steps": 128, "seeds": [0, 1],
         "resources": {"cpu": 1}, "max_concurrent": 2,
         "score": {"scenario": "paper-random-goals", "sim_hours": 0.005, "every": 4, "num_envs": 2},
         "final": {"scenarios": ["paper-test"], "sim_hours": 0.005, "seeds": [0], "num_envs": 4}}
+HANG_GUARD_S = 600
 
 
 def _sweep(*args: str) -> list[str]:
@@ -36,9 +37,15 @@ def test_sweep_killed_and_resumed_on_local_ray(tmp_path):
     spec.write_text(yaml.safe_dump(SPEC))
     proc = subprocess.Popen(_sweep(str(spec), "--out", str(out)), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                             text=True)
-    deadline = time.monotonic() + 600  # stops as soon as 2 trials ended (under 1 min on an idle 2-core machine)
-    while len(list(out.glob("trials/*/trial.json"))) < 2 and time.monotonic() < deadline and proc.poll() is None:
-        time.sleep(0.5)
+    # the event: 2 trials ended (each writes its trial.json when it ends). The deadline is only a hang
+    # guard, 10x the time this takes on an idle 2-core machine (about 1 min): reaching it fails the test
+    deadline = time.monotonic() + HANG_GUARD_S
+    while len(list(out.glob("trials/*/trial.json"))) < 2 and proc.poll() is None:
+        if time.monotonic() > deadline:
+            proc.kill()
+            raise AssertionError(f"hang guard: fewer than 2 trials ended in {HANG_GUARD_S} s")
+        time.sleep(0.1)
+    assert proc.poll() is None, "the sweep ended before the Ctrl-C: " + proc.communicate()[0][-2000:]
     proc.send_signal(signal.SIGINT)  # Ctrl-C
     text = proc.communicate(timeout=120)[0]
     assert proc.returncode != 0 and "--resume" in text, text[-2000:]

@@ -4,6 +4,7 @@ import pytest
 import torch
 
 from mrtanav.train.ppo import compute_gae
+from tests.tolerance import path_errors
 
 R = torch.tensor([1.0, 2.0, 3.0])
 V = torch.tensor([0.5, 1.0, 1.5])
@@ -83,5 +84,5 @@ def test_random_streams_match_a_python_loop():
     last = torch.randn(S, generator=g)
     adv, ret = compute_gae(reward, value, active, done, boot, last, 0.98, 0.92)
     ref = _loop_reference(reward, value, active, done, boot, last, 0.98, 0.92)
-    torch.testing.assert_close(adv.double(), ref, atol=1e-5, rtol=1e-5)
-    torch.testing.assert_close(ret, (adv + value) * active)
+    path_errors(ref, gae=adv)  # the float32 recursion against the float64 loop, within the bound
+    assert torch.equal(ret, (adv + value) * active)  # the same arithmetic
