@@ -46,8 +46,10 @@ from mrtanav.env.task import TaskSpec
 from mrtanav.policies.base import PolicyOutput
 from mrtanav.policies.expert_assign import auction
 from mrtanav.policies.expert_fields import GoalFields
+from mrtanav.policies.expert_jam import JamFields
 from mrtanav.policies.expert_local import LocalInput, PriorityORCA, static_detour
 from mrtanav.policies.orca import ORCAConfig, ORCAController
+from mrtanav.sim.config import ArenaConfig
 from mrtanav.sim.kinematics import unicycle_step
 from mrtanav.utils.config import spec
 
@@ -63,12 +65,17 @@ class ExpertConfig:
     taboo_s: float = spec(10.0, range=(0.0, 1000.0), doc="s a jammed robot's goal stays taboo for it")
     taboo_cost: float = spec(100.0, range=(0.0, 1e6), doc="m^2 added to a taboo goal's cost")
     margin: float = spec(0.06, range=(0.0, 1.0), doc="m beyond 2R between the centres of moving robots")
-    margin_static: float = spec(0.04, range=(0.0, 1.0), doc="m beyond 2R from a parked robot's centre")
+    margin_static: float = spec(0.0, range=(0.0, 1.0), doc="m beyond 2R from a parked robot's centre")
     yield_share: float = spec(0.8, range=(0.5, 1.0), doc="avoidance share of the lower-priority robot")
     auction_eps: float = spec(0.01, range=(1e-6, 10.0), doc="m^2: the auction's bid increment (total within N eps)")
+    jam_hold_s: float = spec(15.0, range=(0.0, 1000.0), doc="s a jammed robot follows its own path around "
+                                                           "the parked robots")
     detour_reach: float = spec(0.5, range=(0.0, 10.0), doc="m: parked robots this near ahead are walked around")
-    grid_margin: float = spec(0.33, range=(0.0, 1.0), doc="m: the path grid's clearance from every surface")
-    orca: ORCAConfig = field(default_factory=ORCAConfig)
+    grid_margin: float = spec(0.28, range=(0.0, 1.0), doc="m: the path grid's clearance from every surface")
+    shield_margin: float = spec(0.02, range=(0.0, 1.0), doc="m beyond the collision thresholds kept by the "
+                                                            "one-period safety filter (expert_safety)")
+    shield: bool = spec(True, doc="the exact one-period safety filter against walls, obstacles, movers, parked robots")
+    orca: ORCAConfig = field(default_factory=lambda: ORCAConfig(margin=0.0))
 
 
 @dataclass
@@ -82,7 +89,10 @@ class ExpertMemory:
     t: torch.Tensor  # (B,) the episode step this memory was made at
     goals: torch.Tensor  # (B, G, 2) the goals it was made for
     price: torch.Tensor  # (B, G) the auction's goal prices (its warm start)
-    clock: int = 0  # periods since the memory was made
+    clock: int = 0  # periods until the next periodic assignment is due (counts up, reset by a jam)
+    tick: int = 0  # periods since the memory was made
+    jam: JamFields | None = None  # the jammed robots' path fields
+    renewed: torch.Tensor | None = None  # (B,) worlds whose memory was just made fresh
 
     @classmethod
     def fresh(cls, s: PrivilegedState) -> ExpertMemory:
@@ -110,8 +120,12 @@ class Expert:
         values = (2.0 * torch.arange(self.K, dtype=torch.float32) + 1.0) / self.K - 1.0
         cmd = torch.cartesian_prod(values * r.v_scale, values * r.w_scale)  # (K * K, 2), row a_v * K + a_w
         self.local = PriorityORCA(self.orca, cmd, task.R, cfg.margin, cfg.margin_static, cfg.yield_share,
-                                  cfg.orca.keep_right, cfg.orca.w_weight, cfg.orca.k_w, r.lin_acc_max, r.ang_acc_max)
+                                  cfg.orca.keep_right, cfg.orca.w_weight, cfg.orca.k_w, r.lin_acc_max, r.ang_acc_max,
+                                  {"substeps": r.substeps, "wall": task.wall_factor * task.R + cfg.shield_margin,
+                                   "robot": task.robot_factor * task.R + cfg.shield_margin} if cfg.shield else None)
         self.fields = GoalFields(cfg.grid_margin)
+        self.goal_radius = task.goal_radius
+        self.jam_steps = round(cfg.jam_hold_s / task.dt)
         self.plan_seconds = 0.0  # wall time spent in label(), summed
         self.plan_calls = 0
 
@@ -131,9 +145,11 @@ class Expert:
         """``mem`` with the worlds that started a new episode (or got other goals) made fresh."""
         fresh = ExpertMemory.fresh(s)
         if mem is None or mem.target.shape != fresh.target.shape or mem.taboo.shape != fresh.taboo.shape:
+            fresh.renewed = torch.ones(s.pose.shape[0], dtype=torch.bool, device=s.pose.device)
             return fresh
         t = s.t if s.t is not None else mem.t + 1
         new = (t <= mem.t) | (s.goals != mem.goals).flatten(1).any(1)
+        mem.renewed = new
         for name in ("target", "best", "since", "taboo", "price"):
             m = new.view(-1, *([1] * (getattr(mem, name).dim() - 1)))
             setattr(mem, name, torch.where(m, getattr(fresh, name), getattr(mem, name)))
@@ -175,6 +191,22 @@ class Expert:
             mem.best = torch.where(jammed, torch.full_like(mem.best, float("inf")), mem.best)
         return jammed
 
+    def _directions(self, s: PrivilegedState, mem: ExpertMemory, xy: torch.Tensor, yaw: torch.Tensor,
+                    jammed: torch.Tensor) -> torch.Tensor:
+        """Preferred directions (B, N, 2): along the goal field, a jam field (robots that jammed in
+        the last ``jam_hold_s``) or a detour around a parked robot in the way."""
+        if mem.jam is None:  # cells keep the shield's distances (plus 2 cm) from surfaces and static robots
+            sh = self.local.shield or {"wall": self.cfg.grid_margin, "robot": self.local.r_static}
+            mem.jam = JamFields(sh["wall"] + 0.02, sh["robot"] + 0.02, self.goal_radius - 0.03)
+        mem.jam.prune(mem.tick, mem.target, mem.renewed)
+        if bool(jammed.any()) and s.pose.shape[1] > 1 and bool(s.static.any()):
+            x0, x1, y0, y1 = (float(v) for v in s.bounds[0])
+            mem.jam.add(ArenaConfig(xmin=x0, xmax=x1, ymin=y0, ymax=y1), jammed, mem.target, xy, s.static, s.goals,
+                        s.circles, s.boxes, mem.tick + self.jam_steps)
+        base = self.fields.directions(xy, s.goals, mem.target)
+        steered, held = mem.jam.directions(xy, base)
+        return torch.where(held.unsqueeze(-1), steered, self._detour(xy, yaw, base, s, mem.target))
+
     def _detour(self, xy: torch.Tensor, yaw: torch.Tensor, direction: torch.Tensor, s: PrivilegedState,
                 target: torch.Tensor) -> torch.Tensor:
         """Preferred directions turned along a tangent of a parked robot in the way (the side whose
@@ -183,8 +215,12 @@ class Expert:
             return direction
         e = xy + self.orca.cfg.D * torch.stack((yaw.cos(), yaw.sin()), -1)
         r = self.local.r_static
-        dirs, blocked = static_detour(e, direction, xy, s.static, r, self.cfg.detour_reach)
-        pts = e.unsqueeze(2) + self.cfg.detour_reach * dirs  # (B, N, 2, 2)
+        tgt = s.goals.gather(1, target.clamp_min(0).unsqueeze(-1).expand(-1, -1, 2))
+        to_go = (tgt - e).norm(dim=-1)
+        reach_at = (to_go - self.goal_radius + 0.05).clamp_min(0.0)  # it parks within goal_radius
+        dirs, blocked = static_detour(e, direction, xy, s.static, r, self.cfg.detour_reach, reach_at)
+        look = to_go.clamp(0.15, self.cfg.detour_reach).view(*to_go.shape, 1, 1)
+        pts = e.unsqueeze(2) + look * dirs  # (B, N, 2, 2) a look-ahead point on each side
         score = self.fields.target_distances(pts, s.goals, target)
         lo = torch.stack((s.bounds[:, 0], s.bounds[:, 2]), -1).view(-1, 1, 1, 2) + self.local.r_static / 2
         hi = torch.stack((s.bounds[:, 1], s.bounds[:, 3]), -1).view(-1, 1, 1, 2) - self.local.r_static / 2
@@ -213,13 +249,14 @@ class Expert:
             mem.clock = 0
             self._assign(s, mem, dist, moving)
             d_tgt = dist.gather(-1, mem.target.clamp_min(0).unsqueeze(-1)).squeeze(-1)
-        direction = self._detour(xy, pose[..., 2], self.fields.directions(xy, s.goals, mem.target), s, mem.target)
+        direction = self._directions(s, mem, xy, pose[..., 2], jammed_now)
         has = moving & (mem.target >= 0)
         v_pref = torch.where(has.unsqueeze(-1), direction * self.v_max, torch.zeros_like(direction))
         priority = d_tgt.clamp(max=1e3) - 1e3 * (mem.taboo.amax(-1) > 0)  # longer path first, jammed last
         idx = self.local(LocalInput(pose, vel, s.static, v_pref, priority, s.bounds, s.circles, s.boxes), self.dt)
         actions = torch.stack((idx // self.K, idx % self.K), -1)
         mem.clock += 1
+        mem.tick += 1
         self.plan_seconds += time.perf_counter() - start
         self.plan_calls += 1
         return actions, mem

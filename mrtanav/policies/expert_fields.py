@@ -28,6 +28,44 @@ from mrtanav.sim.config import ArenaConfig
 UNREACHABLE = 1e4  # m: the distance reported where no field value is finite
 
 
+_OFFSETS: dict[tuple[int, torch.device], torch.Tensor] = {}
+
+
+def window_values(arena: ArenaConfig, fields: torch.Tensor, xy: torch.Tensor, ks: torch.Tensor, radius: int
+                  ) -> tuple[torch.Tensor, torch.Tensor]:
+    """field_k(c) + |c - xy| (B, N, K, P) for the fields ``ks`` (B, N, K) of ``fields`` (B, F, H, W)
+    over the P cells c of the (2 radius + 1)^2 window around each point ``xy`` (B, N, 2), and the
+    cell centres (B, N, P, 2)."""
+    b, _, h, w = fields.shape
+    key = (radius, xy.device)
+    if key not in _OFFSETS:
+        r = torch.arange(-radius, radius + 1, device=xy.device)
+        _OFFSETS[key] = torch.cartesian_prod(r, r)  # (P, 2) (drow, dcol)
+    off = _OFFSETS[key]
+    row, col = cell_of(arena, xy, (h, w))
+    rr = (row.unsqueeze(-1) + off[:, 0]).clamp(0, h - 1)  # (B, N, P)
+    cc = (col.unsqueeze(-1) + off[:, 1]).clamp(0, w - 1)
+    centre = torch.stack((arena.xmin + (cc + 0.5) * (arena.xmax - arena.xmin) / w,
+                          arena.ymin + (rr + 0.5) * (arena.ymax - arena.ymin) / h), -1)
+    step = (centre - xy.unsqueeze(2)).norm(dim=-1)  # (B, N, P)
+    lin = (ks.unsqueeze(-1) * (h * w) + (rr * w + cc).unsqueeze(2))  # (B, N, K, P)
+    vals = fields.reshape(b, -1).gather(1, lin.flatten(1)).view(lin.shape)
+    return vals + step.unsqueeze(2), centre
+
+
+def descend(arena: ArenaConfig, fields: torch.Tensor, xy: torch.Tensor, ks: torch.Tensor, radius: int
+            ) -> tuple[torch.Tensor, torch.Tensor]:
+    """Steps (B, N, 2) from ``xy`` toward the window cell minimising field_k(c) + |c - xy| for the
+    field ``ks`` (B, N) of each point, and whether that minimum is finite (B, N)."""
+    b, n = xy.shape[:2]
+    vals, centre = window_values(arena, fields, xy, ks.unsqueeze(-1), radius)
+    vals = vals.squeeze(2)
+    best = vals.argmin(-1)  # (B, N)
+    ok = torch.isfinite(vals.gather(-1, best.unsqueeze(-1))).squeeze(-1)
+    step = centre.gather(2, best.view(b, n, 1, 1).expand(b, n, 1, 2)).squeeze(2) - xy
+    return step, ok
+
+
 class GoalFields:
     """Per-goal geodesic distance fields of B worlds (module doc)."""
 
@@ -36,7 +74,6 @@ class GoalFields:
         self.arena: ArenaConfig | None = None
         self.fields: torch.Tensor | None = None  # (B, G, H, W) metres; inf where unreachable
         self._key: tuple[torch.Tensor, ...] | None = None
-        self._offsets: dict[int, torch.Tensor] = {}
 
     @staticmethod
     def has_obstacles(circles: torch.Tensor | None, boxes: torch.Tensor | None) -> bool:
@@ -81,23 +118,7 @@ class GoalFields:
         self._key = tuple(k.clone() for k in key)
 
     def _window(self, xy: torch.Tensor, ks: torch.Tensor, radius: int) -> tuple[torch.Tensor, torch.Tensor]:
-        """field_k(c) + |c - xy| (B, N, K, P) for the goals ``ks`` (B, N, K) over the P window
-        cells c around each robot, and the cell centres (B, N, P, 2)."""
-        a, fields = self.arena, self.fields
-        b, g, h, w = fields.shape
-        if radius not in self._offsets:
-            r = torch.arange(-radius, radius + 1, device=xy.device)
-            self._offsets[radius] = torch.cartesian_prod(r, r)  # (P, 2) (drow, dcol)
-        off = self._offsets[radius]
-        row, col = cell_of(a, xy, (h, w))
-        rr = (row.unsqueeze(-1) + off[:, 0]).clamp(0, h - 1)  # (B, N, P)
-        cc = (col.unsqueeze(-1) + off[:, 1]).clamp(0, w - 1)
-        centre = torch.stack((a.xmin + (cc + 0.5) * (a.xmax - a.xmin) / w,
-                              a.ymin + (rr + 0.5) * (a.ymax - a.ymin) / h), -1)
-        step = (centre - xy.unsqueeze(2)).norm(dim=-1)  # (B, N, P)
-        lin = (ks.unsqueeze(-1) * (h * w) + (rr * w + cc).unsqueeze(2))  # (B, N, K, P)
-        vals = fields.view(b, -1).gather(1, lin.flatten(1)).view(lin.shape)
-        return vals + step.unsqueeze(2), centre
+        return window_values(self.arena, self.fields, xy, ks, radius)
 
     def distances(self, xy: torch.Tensor, goals: torch.Tensor) -> torch.Tensor:
         """Geodesic distances (B, N, G) from robot positions ``xy`` (B, N, 2) to every goal."""
@@ -129,11 +150,7 @@ class GoalFields:
         straight = tgt - xy
         if self.fields is None:
             return straight / straight.norm(dim=-1, keepdim=True).clamp_min(1e-9)
-        b, n = xy.shape[:2]
-        vals, centre = self._window(xy, target.clamp_min(0).unsqueeze(-1), self.direction_window)
-        best = vals.squeeze(2).argmin(-1)  # (B, N)
-        ok = torch.isfinite(vals.squeeze(2).gather(-1, best.unsqueeze(-1))).squeeze(-1)
-        step = centre.gather(2, best.view(b, n, 1, 1).expand(b, n, 1, 2)).squeeze(2) - xy
+        step, ok = descend(self.arena, self.fields, xy, target.clamp_min(0), self.direction_window)
         use = ok & (straight.norm(dim=-1) > 3 * RES) & (step.norm(dim=-1) > 1e-6)
         d = torch.where(use.unsqueeze(-1), step, straight)
         return d / d.norm(dim=-1, keepdim=True).clamp_min(1e-9)

@@ -30,6 +30,7 @@ from dataclasses import dataclass
 
 import torch
 
+from mrtanav.policies.expert_safety import rollout, unsafe
 from mrtanav.policies.orca import ORCAController, det, orca_half_planes
 
 
@@ -52,13 +53,14 @@ class PriorityORCA:
 
     def __init__(self, orca: ORCAController, commands: torch.Tensor, radius: float, margin: float,
                  margin_static: float, yield_share: float, keep_right: float, w_weight: float, k_w: float,
-                 lin_acc: float | None, ang_acc: float | None):
+                 lin_acc: float | None, ang_acc: float | None, shield: dict | None = None):
         self.orca, self.commands = orca, commands  # (C, 2) physical (v, w) of every class pair
         self.D = orca.cfg.D
         self.r_move = 2 * radius + margin + 2 * self.D
         self.r_static = 2 * radius + margin_static + self.D
         self.yield_share, self.keep_right, self.w_weight, self.k_w = yield_share, keep_right, w_weight, k_w
         self.lin_acc, self.ang_acc = lin_acc, ang_acc
+        self.shield = shield  # keyword arguments of expert_safety.unsafe (thresholds, sub-steps); None: off
 
     def reachable(self, vel: torch.Tensor, dt: float) -> torch.Tensor:
         """(B, N, C) the classes reachable within one period from ``vel`` under the acceleration
@@ -92,7 +94,11 @@ class PriorityORCA:
         pr_i = inp.priority.unsqueeze(-1)
         share = torch.where(pr_i > pr_j, 1.0 - self.yield_share, torch.where(pr_i < pr_j, self.yield_share, 0.5))
         resp = torch.where(st_j, torch.ones_like(share), share).unsqueeze(-1)
-        return ve.unsqueeze(2) + resp * u, direction, torch.zeros_like(st_j)
+        point = ve.unsqueeze(2) + resp * u
+        if self.shield is not None:  # static robots: left to the exact shield (a plane that can never bind)
+            point = torch.where(st_j.unsqueeze(-1), point - 1e3 * torch.stack((-direction[..., 1], direction[..., 0]),
+                                                                                -1), point)
+        return point, direction, torch.zeros_like(st_j)
 
     def __call__(self, inp: LocalInput, dt: float) -> torch.Tensor:
         """Index (B, N) into ``commands`` of every robot's chosen class pair."""
@@ -118,6 +124,12 @@ class PriorityORCA:
             c, s = math.cos(self.keep_right), math.sin(self.keep_right)
             right = torch.stack((c * v_pref[..., 0] + s * v_pref[..., 1], -s * v_pref[..., 0] + c * v_pref[..., 1]), -1)
             v_pref = torch.where((pref_viol > 1e-6).unsqueeze(-1), right, v_pref)
+        if self.shield is not None:  # the exact one-period rollout against all that does not react
+            pts = rollout(inp.pose, inp.vel, cmd, dt, self.shield["substeps"], self.lin_acc, self.ang_acc)
+            still = torch.where(inp.static.unsqueeze(-1), torch.zeros_like(inp.vel), inp.vel)
+            bad = unsafe(inp.pose, still, pts, inp.bounds, inp.circles, inp.boxes, self.shield["wall"],
+                         self.shield["robot"], dt, self.orca.cfg.max_neighbors)
+            worst = torch.where(bad > 0, worst.clamp_min(0.0) + 1e3 * (1 + bad), worst)
         worst = worst.masked_fill(~self.reachable(inp.vel, dt), float("inf"))
         gap = (cand - v_pref.unsqueeze(2)).pow(2).sum(-1)
         err = torch.atan2(det(h, v_pref), (h * v_pref).sum(-1))
@@ -128,7 +140,7 @@ class PriorityORCA:
 
 
 def static_detour(e: torch.Tensor, v_pref: torch.Tensor, xy: torch.Tensor, static: torch.Tensor, radius: float,
-                  reach: float) -> tuple[torch.Tensor, torch.Tensor]:
+                  reach: float, to_go: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
     """The two tangent directions (B, N, 2, 2) (left, right) past the nearest static robot that
     blocks each robot's preferred velocity, and which robots are blocked (B, N).
 
@@ -136,7 +148,8 @@ def static_detour(e: torch.Tensor, v_pref: torch.Tensor, xy: torch.Tensor, stati
     velocity nearest the preferred one is zero: the classic local minimum of velocity-obstacle
     methods); steering the preferred velocity along a tangent of the parked robot's ``radius``
     disc walks around it, as a bug algorithm follows an obstacle's boundary. Blocking: ahead
-    along v_pref, within ``radius`` of its line, nearer than ``radius + reach``.
+    along v_pref, nearer than ``radius + reach``, its disc meeting the segment to the robot's target
+    (``to_go`` (B, N) ahead: the straight-line distance to it).
     """
     n = e.shape[1]
     speed = v_pref.norm(dim=-1, keepdim=True)
@@ -146,8 +159,10 @@ def static_detour(e: torch.Tensor, v_pref: torch.Tensor, xy: torch.Tensor, stati
     perp = (rel[..., 0] * u[..., 1:2] - rel[..., 1] * u[..., 0:1]).abs()
     d = rel.norm(dim=-1)
     eye = torch.eye(n, dtype=torch.bool, device=e.device)
-    block = static.unsqueeze(1) & ~eye & (along > 0) & (perp < radius) & (d < radius + reach)
-    block = block & (speed > 1e-6)
+    # the disc meets the segment from E to the target: its centre within radius of the nearest point
+    t = torch.minimum(along, to_go.unsqueeze(-1))
+    gap = torch.sqrt(perp.square() + (along - t).square())
+    block = static.unsqueeze(1) & ~eye & (along > 0) & (gap < radius) & (d < radius + reach) & (speed > 1e-6)
     key = torch.where(block, along, torch.full_like(along, float("inf")))
     j = key.argmin(-1, keepdim=True)  # (B, N, 1) the nearest blocker ahead
     blocked = block.any(-1)
