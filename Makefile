@@ -4,7 +4,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 PIP := $(VENV)/bin/pip
 
-.PHONY: venv demo test lint bench comparison results scale reproduce-scale worlds seeds clean
+.PHONY: venv demo test test-fast lint bench comparison results scale reproduce-scale worlds seeds clean
 
 $(VENV)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -26,9 +26,16 @@ $(VENV)/.test-extras: $(VENV)/.installed pyproject.toml
 	$(PIP) install -q -e ".[$(TEST_EXTRAS)]" -c $(VENV)/torch-constraint.txt
 	touch $@
 
-# one thread per process (docs/threads.md): the suite runs in ~5 min on 2 cores, not 20
+# one thread per process (docs/threads.md) in two pytest-xdist workers, one per core (docs/testing.md);
+# the 25 slowest tests are listed at the end
+TEST_ENV := OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 MRTANAV_THREADS=1
+XDIST := -n 2 --dist worksteal
 test: venv $(VENV)/.test-extras
-	OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 MRTANAV_THREADS=1 $(PY) -m pytest
+	$(TEST_ENV) $(PY) -m pytest $(XDIST) --durations=25
+
+# the edit loop: every test not marked slow (under a minute)
+test-fast: venv $(VENV)/.test-extras
+	$(TEST_ENV) $(PY) -m pytest $(XDIST) -m "not slow"
 
 lint: venv
 	$(VENV)/bin/ruff check mrtanav tests benchmarks tools examples ros2

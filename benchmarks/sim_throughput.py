@@ -82,6 +82,8 @@ def main() -> None:
     p.add_argument("--repeats", type=int, default=5)
     p.add_argument("--no-compile", action="store_true")
     p.add_argument("--threads", type=int, default=min(2, os.cpu_count() or 1))
+    p.add_argument("--startup-envs", type=int, default=1024,
+                   help="envs of the start-up measurement (1024: compiled; a few: eager, for smoke runs)")
     p.add_argument("--out", help="also write the JSON here")
     args = p.parse_args()
     torch.set_num_threads(args.threads)
@@ -91,7 +93,7 @@ def main() -> None:
         for b in args.envs:
             steps = max(20, min(400, 20000 // b))
             results.append(measure(b, compile_, args.repeats, steps))
-    first = startup(1024, args.threads)
+    first = startup(args.startup_envs, args.threads)
     report = {"benchmark": "sim_throughput", "startup": first, "scenario": "paper", "robots_per_env": 2,
               "torch": torch.__version__, "threads": torch.get_num_threads(),
               "cpu": cpu_name(), "malloc_tuned": malloc_tuned,

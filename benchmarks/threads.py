@@ -41,11 +41,11 @@ def run_eval(threads: int, sim_hours: float, envs: int, tmp: Path) -> float:
     return float(json.loads((out / "results.json").read_text())["wall_s"])
 
 
-def run_train(threads: int, iterations: int, tmp: Path) -> float:
+def run_train(threads: int, iterations: int, tmp: Path, envs: int = 32) -> float:
     out = tmp / f"train-{threads}-{time.monotonic_ns()}"
-    steps = iterations * 32 * 2 * 64  # fast.yaml: 32 envs x 2 robots x 64-step rollouts per iteration
+    steps = iterations * envs * 2 * 64  # fast.yaml: envs x 2 robots x 64-step rollouts per iteration
     subprocess.run(_mrtanav("train", "fast", "--out", str(out), "--steps", str(steps), "--threads", str(threads),
-                            "--quiet"), check=True, capture_output=True, timeout=3600)
+                            "--set", f"env.num_envs={envs}", "--quiet"), check=True, capture_output=True, timeout=3600)
     with open(out / "progress.csv", newline="") as fh:
         sps = [float(r["samples_per_s"]) for r in csv.DictReader(fh)]
     return statistics.median(sps[1:] or sps)  # the first iteration includes warm-up
@@ -57,6 +57,7 @@ def main() -> None:
     p.add_argument("--sim-hours", type=float, default=0.2, help="evaluation budget per run")
     p.add_argument("--envs", type=int, default=32)
     p.add_argument("--iterations", type=int, default=4, help="training iterations per run")
+    p.add_argument("--train-envs", type=int, default=32, help="env.num_envs of the training runs (fast.yaml: 32)")
     p.add_argument("--many", type=int, default=os.cpu_count() or 1, help="the 'all cores' thread count")
     p.add_argument("--loads", nargs="+", default=["idle", "loaded"], choices=("idle", "loaded"))
     p.add_argument("--out", default=None)
@@ -73,7 +74,7 @@ def main() -> None:
                 try:
                     for k in counts:
                         times["eval"][load][k].append(run_eval(k, args.sim_hours, args.envs, tmp))
-                        times["train"][load][k].append(run_train(k, args.iterations, tmp))
+                        times["train"][load][k].append(run_train(k, args.iterations, tmp, args.train_envs))
                 finally:
                     for b in busy:
                         b.kill()
@@ -88,7 +89,7 @@ def main() -> None:
 
     data = {"benchmark": "threads", "cpu": cpu_name(), "cores": os.cpu_count(), "many": args.many,
             "torch": torch.__version__, "repeats": args.repeats, "sim_hours": args.sim_hours, "envs": args.envs,
-            "iterations": args.iterations, "rows": rows,
+            "iterations": args.iterations, "train_envs": args.train_envs, "rows": rows,
             "one_thread_fastest": {r["load"]: {"eval": r["eval_slowdown_many_vs_1"] >= 1,
                                                "train": r["train_speedup_many_vs_1"] <= 1} for r in rows},
             "raw": {w: {ld: {str(k): v for k, v in d.items()} for ld, d in x.items()} for w, x in times.items()}}

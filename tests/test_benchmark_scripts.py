@@ -16,9 +16,10 @@ ROOT = Path(__file__).resolve().parent.parent
 TINY = {
     "eval_speed": ["--policies", "random", "pretrained", "--sim-hours", "0.01", "--envs", "2", "--repeats", "1"],
     "decision_latency": ["--policies", "pretrained", "--repeats", "1", "--calls", "3"],
-    "sim_throughput": ["--envs", "1", "4", "--repeats", "1", "--no-compile"],
+    "sim_throughput": ["--envs", "1", "4", "--repeats", "1", "--no-compile", "--startup-envs", "4"],
     "scale_throughput": ["--robots", "64", "--repeats", "1", "--steps", "2", "--threads", "1"],
-    "threads": ["--repeats", "1", "--sim-hours", "0.005", "--envs", "2", "--iterations", "1", "--loads", "idle"],
+    "threads": ["--repeats", "1", "--sim-hours", "0.005", "--envs", "2", "--iterations", "1", "--train-envs", "2",
+                "--loads", "idle"],
 }
 
 
@@ -32,6 +33,7 @@ def _run(name, args, tmp_path):
     return data
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", sorted(TINY))
 def test_benchmark_runs_and_its_table_renders(name, tmp_path):
     data = _run(name, TINY[name], tmp_path)
@@ -63,6 +65,7 @@ def test_benchmark_runs_and_its_table_renders(name, tmp_path):
         assert all(r["compile"] is False for r in data["results"])  # 1 and 4 envs are below the threshold
 
 
+@pytest.mark.slow
 def test_vmas_comparison_refuses_cleanly_without_vmas(tmp_path):
     """Without the optional extra the script names the install command and exits 2 (no traceback)."""
     code = ("import sys, runpy; sys.modules['vmas'] = None; sys.argv = ['vmas_compare.py']; "

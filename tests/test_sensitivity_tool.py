@@ -3,11 +3,14 @@
 import sys
 from pathlib import Path
 
+import pytest
+
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tools"))
 
 import sensitivity  # noqa: E402
 
 
+@pytest.mark.slow
 def test_points_and_figure(tmp_path):
     pts = [sensitivity.point("hungarian-orca", "clutter-2", "latency_steps", 2, 0.005, 0),
            sensitivity.point("hungarian-orca", "clutter-2", "noise_std", 0.05, 0.005, 0)]

@@ -1,5 +1,7 @@
 """``compare --methods ... --out DIR`` never writes into earlier results unless asked."""
 
+import pytest
+
 from mrtanav.cli import main
 
 
@@ -16,6 +18,7 @@ def test_non_empty_out_needs_overwrite(tmp_path, capsys):
     assert "random" in (out / "table.md").read_text()
 
 
+@pytest.mark.slow
 def test_resume_of_one_scenario_reads_finished_evaluations_back(tmp_path, monkeypatch):
     """``--resume`` on one scenario (not a family) keeps each finished (method, seed) evaluation."""
     import mrtanav.eval.comparison as comparison

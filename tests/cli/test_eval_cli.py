@@ -2,6 +2,8 @@
 
 import json
 
+import pytest
+
 from mrtanav.cli import main
 from mrtanav.eval.metrics import METRICS
 
@@ -10,6 +12,7 @@ KEYS = ("method", "scenario", "episodes", "sim_seconds", "success_rate", "extra_
         "episodes_per_2h", "tai", "n_goals_input", "n_goals")
 
 
+@pytest.mark.slow
 def test_eval_and_compare(tmp_path, capsys):
     a, b = tmp_path / "random", tmp_path / "ng"
     assert main(["eval", "--policy", "random", "--scenario", "paper-test", "--sim-hours", "0.2", "--out", str(a),

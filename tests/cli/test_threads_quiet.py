@@ -22,6 +22,7 @@ def test_every_computing_command_has_threads_and_quiet():
         assert {"--threads", "--quiet"} <= opts, name
 
 
+@pytest.mark.slow
 def test_eval_threads_set_and_quiet_is_silent(tmp_path, capsys):
     out = tmp_path / "ev"
     assert main(["eval", "--policy", "nearest-goal", "--sim-hours", "0.005", "--envs", "2", "--out", str(out),

@@ -18,6 +18,7 @@ def _same(rows):
     return rec, [r for r in rec if abs(r["v"] - r["recorded"][0]) > 1e-9 or abs(r["w"] - r["recorded"][1]) > 1e-9]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("spec, scen, episodes", [("pretrained", "paper-test", 6), ("any-n", "scale-4", 3)])
 def test_replayed_bag_commands_what_the_simulator_did(tmp_path, spec, scen, episodes):
     export(spec, scen, tmp_path / "p.onnx", check=0)

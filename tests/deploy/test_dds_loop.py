@@ -8,6 +8,7 @@ import subprocess
 import sys
 
 import numpy as np
+import pytest
 import torch
 
 from mrtanav.deploy.controller import onnx_actor
@@ -36,6 +37,7 @@ def _reference(onnx_file, episodes: int, seed: int) -> list[tuple]:
     return out
 
 
+@pytest.mark.slow
 def test_closed_loop_over_dds_matches_the_simulator(tmp_path, monkeypatch):
     export("pretrained", "paper-test", tmp_path / "p.onnx", check=0)
     monkeypatch.setenv("CYCLONEDDS_URI", loopback_config())

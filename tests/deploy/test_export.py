@@ -14,6 +14,7 @@ from mrtanav.policies.registry import make_policy
 from tests.tolerance import EPS32, ULPS, argmax_agreement, assert_paths_close, bound
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("spec, scen", [("pretrained", "paper-test"), ("long", "paper-test"), ("any-n", "dense-4")])
 def test_export_matches_torch_on_recorded_observations(tmp_path, spec, scen):
     """Every path (ONNX Runtime and PyTorch, batch 1 and batched) within ULPS float32 epsilons of a

@@ -3,6 +3,7 @@
 import warnings
 
 import numpy as np
+import pytest
 from gymnasium.utils.env_checker import check_env
 
 from mrtanav.env.gym_check import check_vector_env
@@ -10,6 +11,7 @@ from mrtanav.env.gym_vector import MRTAJointEnv, MRTAVectorEnv, vector_to_obs
 from tests.conftest import fixed_scenario, idx_for
 
 
+@pytest.mark.slow
 def test_vector_env_passes_the_checker_flat_and_dict():
     check_vector_env(lambda: MRTAVectorEnv("paper", num_worlds=3, seed=0), steps=300)
     check_vector_env(lambda: MRTAVectorEnv("paper", num_worlds=2, seed=1, flatten=False), steps=300)

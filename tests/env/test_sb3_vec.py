@@ -3,7 +3,6 @@ dropped from the update, and the trained model evaluated by mrtanav (Python and 
 
 import numpy as np
 import pytest
-import torch
 from stable_baselines3 import PPO
 from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
@@ -26,19 +25,35 @@ def test_sb3_checker_passes_on_the_joint_view():
     sb3_check_env(MRTAJointEnv("paper", seed=0), warn=False)
 
 
+def _greedy_reward_per_step(model, scen, steps=400):
+    """The mean reward per robot-step of the model's deterministic actions on 8 seeded worlds."""
+    venv = SB3VecEnv(MRTAVectorEnv(scen, num_worlds=8, seed=123))
+    obs, total = venv.reset(), 0.0
+    for _ in range(steps):
+        obs, r, _, _ = venv.step(model.predict(obs, deterministic=True)[0])
+        total += float(np.sum(r))
+    return total / (steps * 8)
+
+
+@pytest.mark.slow
 def test_ppo_learns_and_its_model_evaluates(tmp_path):
-    venv = SB3VecEnv(MRTAVectorEnv("paper-random-goals", num_worlds=4, seed=0))
-    model = _ppo(venv)
-    before = {k: v.clone() for k, v in model.policy.state_dict().items()}
-    losses = []
-    for _ in range(3):
-        model.learn(total_timesteps=32 * 8, reset_num_timesteps=False)
-        losses.append(model.logger.name_to_value["train/value_loss"])
-    assert all(np.isfinite(losses)) and len(set(losses)) == 3  # the loss moves
-    moved = [k for k, v in model.policy.state_dict().items() if not torch.equal(v, before[k])]
-    assert "action_net.weight" in moved and "value_net.weight" in moved
-    scen = load_scenario("paper-test")
-    res = evaluate(SB3Policy(model, scen, name="sb3-ppo"), scen, 0.01, tmp_path / "py", num_envs=2, seed=0)
+    """A seeded easy setting (one robot, one random goal, 30 s episodes): 24,576 steps of SB3's PPO
+    raise the greedy policy's reward per step from about -2.2 to -1.3 (seeds 0 and 1 here: +0.88 and
+    +1.09). The margin asked, +0.4, is out of reach of a learner that does not learn (no update
+    gives exactly +0; a wrong-signed update lowers it)."""
+    easy = load_scenario("scale-2", n_robots=1, n_goals=1, T_max=30.0)
+    venv = SB3VecEnv(MRTAVectorEnv(easy, num_worlds=8, seed=0))
+    model = PPO("MlpPolicy", venv, n_steps=64, batch_size=256, n_epochs=4, seed=0, device="cpu", learning_rate=1e-3,
+                rollout_buffer_class=ActiveRolloutBuffer, rollout_buffer_kwargs={"venv": venv},
+                policy_kwargs={"net_arch": [64]})
+    before = _greedy_reward_per_step(model, easy)
+    model.learn(total_timesteps=24_576)
+    after = _greedy_reward_per_step(model, easy)
+    print(f"SB3 PPO greedy reward per step: {before:.3f} -> {after:.3f}")
+    assert np.isfinite(model.logger.name_to_value["train/value_loss"])
+    assert after >= before + 0.4
+    scen = easy
+    res = evaluate(SB3Policy(model, scen, name="sb3-ppo"), scen, 0.02, tmp_path / "py", num_envs=2, seed=0)
     assert res["method"] == "sb3-ppo" and res["episodes"] >= 1 and (tmp_path / "py" / "report.html").is_file()
     model.save(tmp_path / "model.zip")
     loaded = load_sb3_zip(tmp_path / "model.zip", scen)  # never unpickled: weights_only + plain JSON

@@ -19,6 +19,7 @@ TINY = {"method": "nearest-free-ppo", "env": {"scenario": "paper-test", "num_env
         "run": {"total_steps": 3 * 16 * 4 * 2, "checkpoint_every": 1}}
 
 
+@pytest.mark.slow
 def test_example_task_trains_and_evaluates(tmp_path):
     trainer = train(TINY, tmp_path / "run", quiet=True, tensorboard=False)
     assert trainer.counters.iteration == 3 and trainer.env.task.name == "nearest-free"

@@ -2,11 +2,14 @@
 
 import json
 
+import pytest
+
 from mrtanav.cli import main
 from mrtanav.eval.comparison import run_comparison
 from tests.mdtable import parse_table
 
 
+@pytest.mark.slow
 def test_comparison_pools_seeds_and_writes_everything(tmp_path):
     out = tmp_path / "cmp"
     table = run_comparison(["hungarian-orca", "nearest-goal"], "paper-test", 0.02, (0, 1), out, num_envs=4,

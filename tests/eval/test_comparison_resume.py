@@ -1,6 +1,7 @@
 """A stopped comparison keeps the evaluations it finished: exact episode logs, the same table."""
 
 import numpy as np
+import pytest
 
 from mrtanav.env.config import load_scenario
 from mrtanav.eval.comparison import run_comparison
@@ -9,6 +10,7 @@ from mrtanav.eval.protocol import run_protocol
 from mrtanav.policies.registry import make_policy
 
 
+@pytest.mark.slow
 def test_episode_log_round_trips_exactly(tmp_path):
     scen = load_scenario("clutter-2")  # random cylinders and boxes: every optional field is there
     log = run_protocol(make_policy("hungarian-orca", scen, seed=1)[0], scen, 0.01, num_envs=4, seed=1).log
@@ -22,6 +24,7 @@ def test_episode_log_round_trips_exactly(tmp_path):
     assert back.world == log.world and back.reward_terms == log.reward_terms and back.dt == log.dt
 
 
+@pytest.mark.slow
 def test_resume_reads_finished_runs_back(tmp_path):
     args = (["nearest-goal", "hungarian-orca"], "paper-test", 0.005, (0, 1))
     full = run_comparison(*args, out=tmp_path / "a", num_envs=4, with_paper=False, log=lambda m: None)

@@ -19,6 +19,7 @@ def test_family_names_resolve_to_bundled_scenarios_sorted_by_n():
         family_scenarios("paper-test,nonsense-3")
 
 
+@pytest.mark.slow
 def test_run_family_writes_rows_ratios_and_skips(tmp_path):
     text = run_family(["nearest-goal", "pretrained", "hungarian-orca"], "paper-test,dense-3", sim_hours=0.01,
                       seeds=(0,), out=tmp_path, num_envs=4, log=lambda s: None)
@@ -47,6 +48,7 @@ def test_cli_compare_accepts_a_family(tmp_path, capsys):
     assert [r["N"] for r in json.loads((tmp_path / "family.json").read_text())["rows"]] == [3, 4]
 
 
+@pytest.mark.slow
 def test_resume_keeps_finished_scenarios_and_runs_the_rest(tmp_path, monkeypatch, capsys):
     import mrtanav.eval.family as family
 

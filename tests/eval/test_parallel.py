@@ -13,6 +13,7 @@ def _rows(path):
     return data["rows"] if "rows" in data else data["methods"]
 
 
+@pytest.mark.slow
 def test_family_with_two_jobs_equals_one_job(tmp_path):
     base = ["compare", "--methods", "nearest-goal", "hungarian-orca", "--scenario", "dense-3,clutter-2",
             "--sim-hours", "0.004", "--seeds", "0", "1", "--envs", "2", "--quiet", "--threads", "1"]
@@ -30,6 +31,7 @@ def test_family_with_two_jobs_equals_one_job(tmp_path):
     assert (tmp_path / "two" / "dense-3" / "summary.json").stat().st_mtime_ns <= first_of_next
 
 
+@pytest.mark.slow
 def test_single_scenario_and_resume_plan(tmp_path):
     args = ["compare", "--methods", "nearest-goal", "--scenario", "dense-3", "--sim-hours", "0.004", "--seeds",
             "0", "1", "--envs", "2", "--quiet", "--threads", "1", "--out", str(tmp_path), "--jobs", "2"]
@@ -55,6 +57,7 @@ def test_refusals(tmp_path, capsys):
         parallel.run_tasks([], 0)
 
 
+@pytest.mark.slow
 def test_overwrite_with_jobs_never_reuses_an_old_summary(tmp_path):
     """--overwrite refreshes every scenario: a finished scenario's summary.json from an earlier run
     (here altered by hand) is not read back just because the evaluations ran in processes."""

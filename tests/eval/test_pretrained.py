@@ -1,10 +1,13 @@
 """The shipped policy loads, holds its model card's level on a short seeded paper-test run (its
 card: success 99.9-100%, collisions 0-0.14%, TAI 1.0 over 2 h x 3 seeds), and beats random."""
 
+import pytest
+
 from mrtanav.eval.run import evaluate
 from mrtanav.pretrained import MODEL_CARD, POLICY_FILE
 
 
+@pytest.mark.slow
 def test_shipped_policy_beats_random():
     assert POLICY_FILE.is_file(), f"no shipped policy at {POLICY_FILE}"
     assert MODEL_CARD.is_file()

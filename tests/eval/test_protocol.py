@@ -105,6 +105,7 @@ def test_ctrl_c_returns_what_finished():
     assert res.interrupted and res.log.n_episodes >= 2 and res.steps == 59
 
 
+@pytest.mark.slow
 def test_paper_protocol_does_not_depend_on_the_number_of_worlds():
     # the check: nearest-goal on paper-test (E_g 5; its Category B crashes repeat a goal pair
     # up to 5 times), the paper's 2 h, the same seed on 8 and 64 worlds: the sequence-level 95%

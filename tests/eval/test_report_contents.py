@@ -4,12 +4,14 @@ scenario, file links, replay controls, and "none" instead of blank charts."""
 import json
 
 import numpy as np
+import pytest
 
 from mrtanav.env.config import load_scenario
 from mrtanav.eval.plots import method_colors
 from mrtanav.eval.run import evaluate, markdown_table, tai_warning
 
 
+@pytest.mark.slow
 def test_report_holds_provenance_paper_rows_config_and_links(tmp_path):
     res = evaluate("nearest-goal", "paper-test", 0.02, tmp_path, num_envs=4, seed=0)
     page = (tmp_path / "report.html").read_text()

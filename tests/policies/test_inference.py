@@ -128,6 +128,7 @@ def test_evaluation_decisions_are_unchanged(spec):
         assert_paths_close(quick, full, what="mean actions")
 
 
+@pytest.mark.slow
 def test_training_checkpoint_and_quick_evals_are_unchanged(tmp_path):
     """Training samples through the full forward and its quick evaluations act inside
     ``training_forward``: neither the weights, the optimizer state, the environment state nor the

@@ -41,6 +41,7 @@ def test_unusable_out_is_refused_up_front(tmp_path, capsys, monkeypatch, kind):
         assert "cannot write there (Permission denied)" in err
 
 
+@pytest.mark.slow
 def test_non_empty_out_needs_overwrite_and_overwrite_removes_stale_files(tmp_path, capsys):
     out = tmp_path / "ev"
     assert main(["eval", *QUICK, "--out", str(out)]) == 0
@@ -88,6 +89,7 @@ def _start_eval(tmp_path):
     return proc, out
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("signals", [[signal.SIGTERM], [signal.SIGINT, signal.SIGINT]], ids=["sigterm", "ctrl-c-twice"])
 def test_interrupted_evaluation_writes_partial_results(tmp_path, signals):
     proc, out = _start_eval(tmp_path)

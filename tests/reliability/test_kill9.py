@@ -16,6 +16,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
 import torch
 import yaml
 
@@ -82,6 +83,7 @@ def _iteration(out: Path) -> int:
     return read_checkpoint(out / CHECKPOINT_NAME).counters.iteration
 
 
+@pytest.mark.slow
 def test_kill9_campaign_resumes_bitwise(tmp_path):
     cfg = tmp_path / "cfg.yaml"
     cfg.write_text(yaml.safe_dump(CFG))

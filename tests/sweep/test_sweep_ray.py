@@ -8,6 +8,7 @@ import subprocess
 import sys
 import time
 
+import pytest
 import yaml
 
 from mrtanav.env.config import load_scenario
@@ -27,6 +28,7 @@ def _sweep(*args: str) -> list[str]:
     return [sys.executable, "-m", "mrtanav.cli", "sweep", *args, "--quiet"]
 
 
+@pytest.mark.slow
 def test_sweep_killed_and_resumed_on_local_ray(tmp_path):
     spec, out = tmp_path / "tiny.yaml", tmp_path / "out"
     # quick and final evaluations on a 6 s-episode copy of paper-random-goals: the trials' evaluations stay tiny

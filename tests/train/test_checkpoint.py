@@ -45,6 +45,7 @@ def test_round_trip_restores_everything(tmp_path):
 CONSTANT = {**SMALL, "ppo": {**SMALL["ppo"], "lr_schedule": "constant"}}
 
 
+@pytest.mark.slow
 def test_resume_is_bit_identical(tmp_path):
     """3 iterations + resume + 2 iterations == 5 uninterrupted iterations (CPU). The lr is constant
     here: a linear schedule spans run.total_steps, so extending a run stretches it."""
@@ -111,6 +112,7 @@ def test_resume_refusals(tmp_path):
         train(SMALL, tmp_path / "b", resume=True, quiet=True, tensorboard=False)
 
 
+@pytest.mark.slow
 def test_interrupt_writes_the_last_finished_iteration(tmp_path, monkeypatch):
     calls = {"n": 0}
     original = Trainer.train_iteration

@@ -2,6 +2,7 @@
 
 import time
 
+import pytest
 import torch
 
 from mrtanav.env import MRTAVecEnv
@@ -32,6 +33,7 @@ def _success_rate(policy, scenario, deterministic=True, envs=32, steps=300, seed
     return float((out == SUCCESS).float().mean()), int(out.numel())
 
 
+@pytest.mark.slow
 def test_trained_policy_beats_random():
     cfg = load_train_config(CONFIG)
     trainer = Trainer(cfg)

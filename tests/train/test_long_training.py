@@ -39,6 +39,7 @@ def test_iteration_updates_the_gaussian_policy():
     assert not torch.equal(before["log_std"], t.policy.net.log_std.detach())
 
 
+@pytest.mark.slow
 def test_resume_is_bit_identical_and_policy_loads(tmp_path):
     train(SMALL, tmp_path / "full", quiet=True, tensorboard=False)
     train(SMALL, tmp_path / "split", steps=2 * PER_IT, quiet=True, tensorboard=False)

@@ -40,6 +40,7 @@ def test_groups_and_robot_steps():
     assert rec.resolved_mix[1]["task"]["T_max"] == 30.0
 
 
+@pytest.mark.slow
 def test_resume_is_bit_identical():
     a = Trainer(load_train_config(MIX))
     a.train_iteration()

@@ -125,6 +125,7 @@ def test_bad_recipes_are_refused_naming_the_key(bad, match):
         load_recipe(bad)
 
 
+@pytest.mark.slow
 def test_any_n_worlds_recipe_is_the_shipped_run():
     """Every stage of the recorded run (docs/results/any-n-worlds/run/recipe.yaml, resolved configs) is
     the bundled recipe's, and the shipped config is that of the stage whose weights ship (shipped.json)."""
