@@ -68,7 +68,7 @@ class ExpertConfig:
     margin_static: float = spec(0.0, range=(0.0, 1.0), doc="m beyond 2R from a parked robot's centre")
     yield_share: float = spec(0.8, range=(0.5, 1.0), doc="avoidance share of the lower-priority robot")
     auction_eps: float = spec(0.01, range=(1e-6, 10.0), doc="m^2: the auction's bid increment (total within N eps)")
-    jam_hold_s: float = spec(15.0, range=(0.0, 1000.0), doc="s a jammed robot follows its own path around "
+    jam_hold_s: float = spec(60.0, range=(0.0, 1000.0), doc="s a jammed robot follows its own path around "
                                                            "the parked robots")
     detour_reach: float = spec(0.5, range=(0.0, 10.0), doc="m: parked robots this near ahead are walked around")
     grid_margin: float = spec(0.28, range=(0.0, 1.0), doc="m: the path grid's clearance from every surface")

@@ -61,6 +61,9 @@ class PriorityORCA:
         self.yield_share, self.keep_right, self.w_weight, self.k_w = yield_share, keep_right, w_weight, k_w
         self.lin_acc, self.ang_acc = lin_acc, ang_acc
         self.shield = shield  # keyword arguments of expert_safety.unsafe (thresholds, sub-steps); None: off
+        self.shortlist = 32  # classes nearest the preferred velocity that are checked (plus v = 0)
+        zero_v = (commands[:, 0].abs() < 1e-6).nonzero().squeeze(-1)
+        self._still = zero_v.view(1, 1, -1)  # (1, 1, K) the standing-still classes (every w)
 
     def reachable(self, vel: torch.Tensor, dt: float) -> torch.Tensor:
         """(B, N, C) the classes reachable within one period from ``vel`` under the acceleration
@@ -101,7 +104,12 @@ class PriorityORCA:
         return point, direction, torch.zeros_like(st_j)
 
     def __call__(self, inp: LocalInput, dt: float) -> torch.Tensor:
-        """Index (B, N) into ``commands`` of every robot's chosen class pair."""
+        """Index (B, N) into ``commands`` of every robot's chosen class pair.
+
+        Every class is scored by its distance to the preferred velocity; the constraints (walls,
+        obstacles, the other robots' half-planes, the safety filter) are then evaluated on the
+        ``shortlist`` best reachable classes and the standing-still column (v = 0, every w) only,
+        which keeps a stop and every turn on the spot available."""
         D = self.D
         yaw = inp.pose[..., 2]
         h = torch.stack((yaw.cos(), yaw.sin()), -1)
@@ -109,34 +117,40 @@ class PriorityORCA:
         e = inp.pose[..., :2] + D * h
         ve = inp.vel[..., :1] * h + D * inp.vel[..., 1:] * hp
         cmd = self.commands
-        cand = cmd[:, :1] * h.unsqueeze(2) + D * cmd[:, 1:] * hp.unsqueeze(2)  # (B, N, C, 2)
-        worst = self.orca._wall_violation(e, cand, inp.bounds)
-        if inp.circles is not None or inp.boxes is not None:
-            worst = torch.maximum(worst, self.orca.obstacle_violation(e, ve, cand, inp.circles, inp.boxes))
         v_pref = inp.v_pref
         if e.shape[1] > 1:
             point, direction, _ = self._robot_planes(e, ve, inp)
-            # det(dir, point - cand) with cand = v h + D w h_perp, linear in the class (v, w): one matmul
-            coef = torch.stack((det(direction, h.unsqueeze(2)), D * det(direction, hp.unsqueeze(2))), -1)
-            viol = det(direction, point).unsqueeze(-1) - coef @ cmd.T  # (B, N, K, C)
-            worst = torch.maximum(worst, viol.amax(2))
             pref_viol = det(direction, point - v_pref.unsqueeze(2)).amax(-1)  # (B, N)
             c, s = math.cos(self.keep_right), math.sin(self.keep_right)
             right = torch.stack((c * v_pref[..., 0] + s * v_pref[..., 1], -s * v_pref[..., 0] + c * v_pref[..., 1]), -1)
             v_pref = torch.where((pref_viol > 1e-6).unsqueeze(-1), right, v_pref)
-        if self.shield is not None:  # the exact one-period rollout against all that does not react
-            pts = rollout(inp.pose, inp.vel, cmd, dt, self.shield["substeps"], self.lin_acc, self.ang_acc)
-            still = torch.where(inp.static.unsqueeze(-1), torch.zeros_like(inp.vel), inp.vel)
-            bad = unsafe(inp.pose, still, pts, inp.bounds, inp.circles, inp.boxes, self.shield["wall"],
-                         self.shield["robot"], dt, self.orca.cfg.max_neighbors)
-            worst = torch.where(bad > 0, worst.clamp_min(0.0) + 1e3 * (1 + bad), worst)
-        worst = worst.masked_fill(~self.reachable(inp.vel, dt), float("inf"))
+        cand = cmd[:, :1] * h.unsqueeze(2) + D * cmd[:, 1:] * hp.unsqueeze(2)  # (B, N, C, 2)
         gap = (cand - v_pref.unsqueeze(2)).pow(2).sum(-1)
         err = torch.atan2(det(h, v_pref), (h * v_pref).sum(-1))
         w_pref = (self.k_w * err).clamp(-float(cmd[:, 1].max()), float(cmd[:, 1].max()))
         gap = gap + self.w_weight * (cmd[:, 1].view(1, 1, -1) - w_pref.unsqueeze(-1)).pow(2)
+        gap = gap.masked_fill(~self.reachable(inp.vel, dt), float("inf"))
+        sel = torch.cat((gap.topk(min(self.shortlist, gap.shape[-1]), -1, largest=False).indices,
+                         self._still.expand(*gap.shape[:2], -1)), -1)  # (B, N, M)
+        gap, c_sel = gap.gather(-1, sel), cmd[sel]  # (B, N, M), (B, N, M, 2)
+        cand = cand.gather(2, sel.unsqueeze(-1).expand(-1, -1, -1, 2))
+        worst = self.orca._wall_violation(e, cand, inp.bounds)
+        if inp.circles is not None or inp.boxes is not None:
+            worst = torch.maximum(worst, self.orca.obstacle_violation(e, ve, cand, inp.circles, inp.boxes))
+        if e.shape[1] > 1:
+            # det(dir, point - cand) with cand = v h + D w h_perp, linear in the class (v, w): one matmul
+            coef = torch.stack((det(direction, h.unsqueeze(2)), D * det(direction, hp.unsqueeze(2))), -1)
+            viol = det(direction, point).unsqueeze(-1) - coef @ c_sel.transpose(-1, -2)  # (B, N, K, M)
+            worst = torch.maximum(worst, viol.amax(2))
+        if self.shield is not None:  # the exact one-period rollout against all that does not react
+            pts = rollout(inp.pose, inp.vel, c_sel, dt, self.shield["substeps"], self.lin_acc, self.ang_acc)
+            still = torch.where(inp.static.unsqueeze(-1), torch.zeros_like(inp.vel), inp.vel)
+            bad = unsafe(inp.pose, still, pts, inp.bounds, inp.circles, inp.boxes, self.shield["wall"],
+                         self.shield["robot"], dt, 4)
+            worst = torch.where(bad > 0, worst.clamp_min(0.0) + 1e3 * (1 + bad), worst)
+        worst = worst.masked_fill(~torch.isfinite(gap), float("inf"))
         score = torch.where(worst <= 1e-6, gap, 1e6 + worst)
-        return score.argmin(-1)
+        return sel.gather(-1, score.argmin(-1, keepdim=True)).squeeze(-1)
 
 
 def static_detour(e: torch.Tensor, v_pref: torch.Tensor, xy: torch.Tensor, static: torch.Tensor, radius: float,

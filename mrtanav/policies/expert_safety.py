@@ -27,15 +27,16 @@ from mrtanav.sim.kinematics import rate_limit, unicycle_step
 def rollout(pose: torch.Tensor, vel: torch.Tensor, cmd: torch.Tensor, dt: float, substeps: int,
             lin_acc: float | None, ang_acc: float | None) -> torch.Tensor:
     """Positions (B, N, C, S, 2) after each of the S = ``substeps`` physics sub-steps of one period
-    for every candidate command ``cmd`` (C, 2) from ``pose`` (B, N, 3) moving at ``vel`` (B, N, 2)."""
+    for every candidate command ``cmd`` ((C, 2) or per robot (B, N, C, 2)) from ``pose`` (B, N, 3)
+    moving at ``vel`` (B, N, 2)."""
     b, n = pose.shape[:2]
-    c = cmd.shape[0]
+    c = cmd.shape[-2]
     h = dt / substeps
     p = pose.unsqueeze(2).expand(b, n, c, 3)
     v, w = vel[..., :1].expand(b, n, c), vel[..., 1:].expand(b, n, c)
     out = []
     for _ in range(substeps):  # the simulator's sub-steps (2 by default), batched
-        v, w = rate_limit(v, cmd[:, 0], lin_acc, h), rate_limit(w, cmd[:, 1], ang_acc, h)
+        v, w = rate_limit(v, cmd[..., 0], lin_acc, h), rate_limit(w, cmd[..., 1], ang_acc, h)
         p = unicycle_step(p, v, w, h)
         out.append(p[..., :2])
     return torch.stack(out, 3)
@@ -94,7 +95,7 @@ def unsafe(pose: torch.Tensor, vel: torch.Tensor, pts: torch.Tensor, bounds: tor
     fut = xy.unsqueeze(2) + head.unsqueeze(2) * times.view(1, 1, s, 1)  # (B, N, S, 2)
     rows = torch.arange(b, device=pts.device).view(b, 1, 1)
     fut_j = fut[rows, nb]  # (B, N, K, S, 2)
-    d_new = (pts.unsqueeze(3) - fut_j.unsqueeze(2)).norm(dim=-1).amin(-1)  # (B, N, C, K)
+    d_new = (pts.unsqueeze(3) - fut_j.unsqueeze(2)).square().sum(-1).amin(-1).sqrt()  # (B, N, C, K)
     depth = torch.where(d_new < d_k.unsqueeze(2), (robot_thr - d_new).clamp_min(0.0), torch.zeros_like(d_new))
     moving_j = (vel[..., 0].abs() > 1e-6)[rows, nb].unsqueeze(2)  # (B, N, 1, K)
     return torch.maximum(bad, torch.where(moving_j, depth, 10 * depth).amax(-1))
