@@ -50,13 +50,52 @@ def masked_entropy(log_p: torch.Tensor) -> torch.Tensor:
     return -(log_p.exp() * log_p).sum(-1)
 
 
-def nearest_allowed(values: torch.Tensor, allowed: torch.Tensor, K: int) -> torch.Tensor:
-    """The admissible joint class (M,) nearest to normalised commands ``values`` (M, 2)."""
+def nearest_allowed(values: torch.Tensor, allowed: torch.Tensor, K: int, tie: torch.Tensor | None = None
+                    ) -> torch.Tensor:
+    """The admissible joint class (M,) nearest to normalised commands ``values`` (M, 2); ``tie``
+    (M, K K), if given, a small cost (below half a class step squared) that breaks distance ties."""
     grid = (2.0 * torch.arange(K, device=values.device, dtype=values.dtype) + 1.0) / K - 1.0
     dv = (values[:, :1] - grid).square()  # (M, K)
     dw = (values[:, 1:] - grid).square()
     cost = (dv.unsqueeze(-1) + dw.unsqueeze(-2)).flatten(1)
+    if tie is not None:
+        cost = cost + tie
     return cost.masked_fill(~allowed, float("inf")).argmin(-1)
+
+
+def nearest_moving(first: torch.Tensor, log_p: torch.Tensor, allowed: torch.Tensor, K: int) -> torch.Tensor:
+    """Deterministic choice (M,): the policy's first choice ``first`` (M,) where admissible, else the
+    admissible class nearest to it in normalised (v, w), ties to the more probable, stop only where
+    nothing else is admissible (stop kept is how a policy behind the shield freezes)."""
+    stop = (K // 2) * K + K // 2
+    moving = allowed.clone()
+    moving[:, stop] = False
+    pool = torch.where(moving.any(-1, keepdim=True), moving, allowed)
+    values = (2.0 * torch.stack((first // K, first % K), -1).to(log_p.dtype) + 1.0) / K - 1.0
+    tie = 1e-5 * (-log_p).clamp(max=100.0)  # < (1/K)^2: never outweighs a class step
+    k = nearest_allowed(values, pool, K, tie)
+    return torch.where(allowed.gather(-1, first.unsqueeze(-1)).squeeze(-1), first, k)
+
+
+def most_probable_moving(log_p: torch.Tensor, allowed: torch.Tensor, K: int) -> torch.Tensor:
+    """Deterministic choice (M,): the most probable admissible class with v != 0 where there is one,
+    else the most probable turn in place (v = 0), else stop."""
+    v0 = torch.zeros(K, K, dtype=torch.bool, device=log_p.device)
+    v0[K // 2] = True
+    v0 = v0.flatten()
+    stop = (K // 2) * K + K // 2
+    score = log_p + torch.where(v0, -1e3, 0.0).to(log_p.dtype)  # masked classes stay at ~-1e9
+    score[:, stop] -= 1e3
+    return score.masked_fill(~allowed, float("-inf")).argmax(-1)
+
+
+def choose(first: torch.Tensor, log_p: torch.Tensor, allowed: torch.Tensor, K: int, mode: str) -> torch.Tensor:
+    """The deterministic class (M,) of a learned policy behind the shield (``ShieldConfig.select``)."""
+    if mode == "nearest":
+        return nearest_moving(first, log_p, allowed, K)
+    if mode == "moving":
+        return most_probable_moving(log_p, allowed, K)
+    return log_p.argmax(-1)
 
 
 class ShieldedPolicy:
@@ -120,7 +159,7 @@ class ShieldedPolicy:
         first = joint_logits(logits).argmax(-1)
         log_p = masked_log_probs(logits, allowed)
         if deterministic:
-            k = log_p.argmax(-1)
+            k = choose(first, log_p, allowed, self.K, self.core.cfg.select)
         else:
             k = torch.multinomial(log_p.exp(), 1, generator=self.inner.generator).squeeze(-1)
         self.last_vetoed = (~allowed.gather(-1, first.unsqueeze(-1))).view(b, n)

@@ -51,6 +51,13 @@ class ShieldConfig:
     gap_per_m: float = spec(0.05, range=(0.0, 1.0))
     robot_extent: float = spec(0.17, range=(0.0, 2.0), doc="m: a segment whose bounding box diagonal is below "
                                                            "this is taken for another robot's LDS housing")
+    escape: float = spec(0.0, range=(0.0, 0.1), doc="m: inside a robot clearance, a class is still admissible if its "
+                                                     "sweep never comes closer to the point than now minus this")
+    located: bool = spec(True, doc="locate the other robots from their goal frames (o_e, o_o) where G >= 2")
+    select: str = spec("nearest", choices=("nearest", "moving", "probable"),
+                       doc="learned policies, a masked first choice goes to: the admissible class nearest to it in "
+                           "(v, w), stop last (nearest); the most probable admissible class that drives (v != 0), "
+                           "then turning, then stop (moving); the most probable admissible class (probable)")
 
 
 @dataclass(frozen=True)
@@ -168,7 +175,8 @@ class ShieldTables:
     """Bit-packed unsafe-class sets per (obstacle type, state, cell); see the module doc.
 
     ``table`` (types x states x (cells + 1), words) int64, the last cell of each block empty (points
-    outside the grid); ``half`` the grid's half side; ``n`` cells per side; ``clearance`` per type.
+    outside the grid); ``half`` the grid's half side; ``n`` cells per side; ``clearance`` per type;
+    ``radius`` per type: no point further than this from the robot centre marks any class unsafe.
     """
 
     table: torch.Tensor
@@ -178,13 +186,15 @@ class ShieldTables:
     states: int
     clearance: tuple[float, ...]
     K: int
+    radius: tuple[float, ...] = ()
 
     @property
     def words(self) -> int:
         return self.table.shape[-1]
 
     def to(self, device: torch.device | str) -> ShieldTables:
-        return ShieldTables(self.table.to(device), self.half, self.cell, self.n, self.states, self.clearance, self.K)
+        return ShieldTables(self.table.to(device), self.half, self.cell, self.n, self.states, self.clearance, self.K,
+                            self.radius)
 
 
 def pack_bits(unsafe: torch.Tensor) -> torch.Tensor:
@@ -197,14 +207,33 @@ def pack_bits(unsafe: torch.Tensor) -> torch.Tensor:
     return (bits * weights).sum(-1)
 
 
+_SHIFTS: dict[torch.device, torch.Tensor] = {}
+
+
 def unpack_bits(words: torch.Tensor, c: int) -> torch.Tensor:
-    """Inverse of :func:`pack_bits`: (..., W) int64 -> (..., c) bool."""
-    k = torch.arange(c, device=words.device)
-    return ((words[..., k // BITS] >> (k % BITS)) & 1).bool()
+    """Inverse of :func:`pack_bits`: (..., W) int64 -> (..., c) bool (through the words' bytes)."""
+    shifts = _SHIFTS.get(words.device)
+    if shifts is None:
+        shifts = _SHIFTS.setdefault(words.device, torch.arange(8, dtype=torch.uint8, device=words.device))
+    w = words.shape[-1]
+    little = words.contiguous().view(torch.uint8).view(words.shape[:-1] + (w, 8))
+    if not _LITTLE:
+        little = little.flip(-1)
+    bits = (little.unsqueeze(-1) >> shifts) & 1  # (..., W, 8 bytes, 8 bits): bit b of the word at 8 byte + b
+    return bits.view(words.shape[:-1] + (w, 64))[..., :BITS].reshape(words.shape[:-1] + (w * BITS,))[..., :c].bool()
 
 
-def build_tables(lim: Limits, clearances: tuple[float, ...], cfg: ShieldConfig) -> ShieldTables:
-    """Rasterise every state's sweep discs onto the grid for each clearance (module doc)."""
+_LITTLE = __import__("sys").byteorder == "little"
+
+
+def build_tables(lim: Limits, clearances: tuple[float, ...], cfg: ShieldConfig,
+                 floors: tuple[float | None, ...] | None = None) -> ShieldTables:
+    """Rasterise every state's sweep discs onto the grid for each clearance (module doc). A type with a
+    ``floors`` entry (m, not None) lets a robot already inside its clearance escape: a class is then
+    unsafe only if its sweep also comes closer to the cell than the cell's centre is now (minus
+    ``cfg.escape``) or within the floor of it; the robot may back away, turn or pass sideways, never
+    close in, and never cross the floor."""
+    floors = floors or (None,) * len(clearances)
     states = [None] if not lim.stateful else list(range(lim.K))
     discs = [sweep_discs(lim, a, cfg) for a in states]
     reach = max(float((c.norm(dim=-1) + r).amax()) for c, r in discs)
@@ -225,7 +254,12 @@ def build_tables(lim: Limits, clearances: tuple[float, ...], cfg: ShieldConfig) 
             hi = min(kk, lo + 32)
             d = torch.cdist(grid.float(), flat_c[lo * t_n:hi * t_n]) - flat_r[lo * t_n:hi * t_n]
             gap[:, lo:hi] = d.view(-1, hi - lo, t_n).amin(-1)
-        for t, clear in enumerate(clearances):
-            blocks[t, s, :-1] = pack_bits(gap < clear + extra)
+        closer = gap < grid.float().norm(dim=-1, keepdim=True) - cfg.escape
+        for t, (clear, floor) in enumerate(zip(clearances, floors)):
+            unsafe = gap < clear + extra
+            if floor is not None:
+                unsafe &= closer | (gap < floor + extra)
+            blocks[t, s, :-1] = pack_bits(unsafe)
+    radius = tuple(c + extra + reach + cfg.cell for c in clearances)
     return ShieldTables(blocks.reshape(-1, blocks.shape[-1]), half, cfg.cell, n, len(states), tuple(clearances),
-                        lim.K)
+                        lim.K, radius)
