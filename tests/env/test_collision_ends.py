@@ -7,6 +7,7 @@ from mrtanav.env.episode import COLLISION
 from mrtanav.env.rules import CAT_A, CAT_C
 from mrtanav.utils.config import ConfigError
 from tests.conftest import fixed_scenario
+from tests.tolerance import EPS32, ULPS
 
 FULL, STOP = 16, 8  # as in test_rules.py: class 16 drives 0.04894 m per 0.2 s step, class 8 stands
 STEP = 0.26 * 16 / 17 * 0.2
@@ -30,7 +31,8 @@ def test_the_others_go_on_after_a_crash(make_env):
     for _ in range(3):
         _, r, term, _, info = env.step(a)
     assert info["collision"][0].tolist() == [CAT_A, 0] and info["reward_terms"]["r_col"][0].tolist() == [-15.0, 0.0]
-    assert r[0, 0].item() == pytest.approx(sum(v[0, 0].item() for v in info["reward_terms"].values()), abs=1e-5)
+    terms = torch.stack([v[0, 0] for v in info["reward_terms"].values()])
+    assert abs(r[0, 0].item() - terms.double().sum().item()) <= ULPS * EPS32 * terms.abs().sum().item()
     assert not bool(term[0]) and info["robot_done"][0].tolist() == [True, False]
     stopped = env.poses[0, 0].clone()
     assert stopped[0].item() == pytest.approx(1.5 + 3 * STEP, abs=1e-4)

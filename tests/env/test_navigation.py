@@ -9,6 +9,7 @@ from mrtanav.env.episode import SUCCESS
 from mrtanav.env.tasks.navigation import NavigationRewardConfig, navigation_reward
 from mrtanav.env.vec_env import NavigationVecEnv
 from tests.conftest import fixed_scenario
+from tests.tolerance import assert_paths_close
 
 
 def make(starts, goals, assignment="index", **kw):
@@ -84,7 +85,7 @@ def test_episode_return_is_long_reward_and_success_ends():
             break
     ep = info["episode"]
     assert ep["outcome"].item() == SUCCESS
-    assert torch.allclose(ep["return"][0], total)
+    assert_paths_close(ep["return"][0], total, what="episode return vs summed rewards")
     # progress 2.5 x (0.5 - 0.2-ish remaining) + 15: between 15.5 and 16.25
     assert 15.5 < total[0].item() < 16.3
 

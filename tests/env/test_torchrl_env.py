@@ -18,10 +18,11 @@ def test_check_env_specs_passes():
 
 def test_steps_match_the_batched_env_and_finished_worlds_restart():
     env = MRTATorchRLEnv("paper", num_envs=3, seed=5)
-    twin = BatchedEnv(load_scenario("paper"), 3, seed=5)  # the oracle: the same worlds driven directly
+    # the oracle: the same worlds driven directly, the same arithmetic: equal bit for bit
+    twin = BatchedEnv(load_scenario("paper"), 3, seed=5)
     td = env.reset()
     obs, _ = twin.reset(seed=5)
-    torch.testing.assert_close(td["agents", "observation"], obs_to_vector(obs, twin.single_observation_space))
+    assert torch.equal(td["agents", "observation"], obs_to_vector(obs, twin.single_observation_space))
     g = torch.Generator().manual_seed(0)
     ends = 0
     for _ in range(250):
@@ -30,15 +31,15 @@ def test_steps_match_the_batched_env_and_finished_worlds_restart():
         out, td = env.step_and_maybe_reset(td)
         obs, reward, term, trunc, info = twin.step(torch.stack([a // 17, a % 17], -1))
         nxt = out["next"]
-        torch.testing.assert_close(nxt["agents", "reward"][..., 0], reward)
+        assert torch.equal(nxt["agents", "reward"][..., 0], reward)
         assert nxt["terminated"][:, 0].tolist() == term.tolist() and nxt["truncated"][:, 0].tolist() == trunc.tolist()
         want = obs_to_vector(obs, twin.single_observation_space)
         if "done_envs" in info:  # the step reports the last observation; the reset hands out the first
             ends += len(info["done_envs"])
             last = want.clone()
             last[info["done_envs"]] = obs_to_vector(info["final_obs"], twin.single_observation_space)
-            torch.testing.assert_close(nxt["agents", "observation"], last)
-        torch.testing.assert_close(td["agents", "observation"], want)
+            assert torch.equal(nxt["agents", "observation"], last)
+        assert torch.equal(td["agents", "observation"], want)
     assert ends > 0
 
 

@@ -29,8 +29,8 @@ def test_gaussian_maths_matches_torch_distributions():
     log_std = torch.tensor([-0.5, 0.1])
     a = torch.tensor([[0.1, 0.4], [1.3, -0.7]])
     ref = torch.distributions.Normal(mean, log_std.exp())
-    assert torch.allclose(gaussian_log_prob(a, mean, log_std), ref.log_prob(a).sum(-1))
-    assert torch.allclose(gaussian_entropy(log_std, 2), ref.entropy().sum(-1))
+    assert_paths_close(gaussian_log_prob(a, mean, log_std), ref.log_prob(a).sum(-1), what="log-prob")
+    assert_paths_close(gaussian_entropy(log_std, 2), ref.entropy().sum(-1), what="entropy")
     # hand value: entropy of N(0, 1) per dim is 0.5 log(2 pi e) = 1.4189
     assert gaussian_entropy(torch.zeros(2), 1).item() == pytest.approx(2 * 1.4189385, abs=1e-6)
 
