@@ -199,8 +199,8 @@ class ShieldCore:
         d2 = dx * dx + dy * dy
         cell = torch.where((d2 < self.drop ** 2).any(1), block - 1, self.cells(x, y))
         words = tab.table.index_select(0, state.index_select(0, robot) * block + cell)  # (T, W)
-        step = 1
-        while step < int(count.max()) if count.numel() else False:  # Hillis-Steele segmented OR
+        step, most = 1, int(count.max()) if count.numel() else 0
+        while step < most:  # Hillis-Steele segmented OR
             same = (robot[step:] == robot[:-step]).unsqueeze(-1)
             words = torch.cat((words[:step], words[step:] | torch.where(same, words[:-step], 0)))
             step *= 2

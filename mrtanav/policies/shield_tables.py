@@ -54,7 +54,7 @@ class ShieldConfig:
     escape: float = spec(0.0, range=(0.0, 0.1), doc="m: inside a robot clearance, a class is still admissible if its "
                                                      "sweep never comes closer to the point than now minus this")
     located: bool = spec(True, doc="locate the other robots from their goal frames (o_e, o_o) where G >= 2")
-    select: str = spec("nearest", choices=("nearest", "moving", "probable"),
+    select: str = spec("moving", choices=("nearest", "moving", "probable"),
                        doc="learned policies, a masked first choice goes to: the admissible class nearest to it in "
                            "(v, w), stop last (nearest); the most probable admissible class that drives (v != 0), "
                            "then turning, then stop (moving); the most probable admissible class (probable)")

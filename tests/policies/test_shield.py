@@ -12,6 +12,7 @@ from mrtanav.env.config import load_scenario
 from mrtanav.env.rules import CAT_A, CAT_B
 from mrtanav.policies.registry import make_policy
 from mrtanav.policies.shield import ShieldCore, or_fold
+from mrtanav.policies.shield_robots import locate
 from mrtanav.policies.shield_policy import ShieldedPolicy, split_spec
 from mrtanav.policies.shield_tables import pack_bits, unpack_bits
 from mrtanav.sim.world import Simulator
@@ -112,7 +113,7 @@ def test_property_random_static_worlds_and_counter_example() -> None:
     assert int((unshielded & keep & has_masked).sum()) >= 10  # masked classes that do collide
 
 
-@pytest.mark.parametrize("scenario", ["clutter-4", "clutter-4-realistic"])
+@pytest.mark.parametrize("scenario", ["clutter-4", pytest.param("clutter-4-realistic", marks=pytest.mark.slow)])
 def test_closed_loop_random_policy_no_static_collisions(scenario: str) -> None:
     """Random classes behind the shield in the simulator itself for 24 worlds x 4 robots x 120 steps
     (11,520 decisions), under noise, and with latency, acceleration limits and dropouts: no
@@ -176,3 +177,47 @@ def test_continuous_policy_gets_admissible_values() -> None:
     out = policy.act(nav).to_env()[0, 0]
     assert out.dtype == torch.float32 and float(out[0]) <= 1.0 / 17 + 1e-6  # no longer full ahead
     assert bool(policy.last_vetoed[0, 0])
+
+
+def _frames(pose: torch.Tensor, goals: torch.Tensor) -> torch.Tensor:
+    """Normalised goal frame (2, G) of a robot at ``pose`` (x, y, yaw) (the mrta task's o_e row)."""
+    rel = goals - pose[:2]
+    head = torch.atan2(rel[:, 1], rel[:, 0]) - pose[2]
+    head = torch.atan2(torch.sin(head), torch.cos(head))
+    return torch.stack((rel.norm(dim=-1) / 3.5355, head / math.pi))
+
+
+def _two_robots(other: tuple[float, float, float], goals: list[tuple[float, float]]) -> dict[str, torch.Tensor]:
+    """Robot i at the origin facing +x with an empty scan, robot j at ``other``, both standing still
+    (q = 5 identical frames): the observation of robot i."""
+    g = torch.tensor(goals)
+    e = _frames(torch.zeros(3), g).view(1, 1, 1, 2, -1).expand(1, 1, 5, 2, -1)
+    o = _frames(torch.tensor(other), g).view(1, 1, 1, 1, 2, -1).expand(1, 1, 1, 5, 2, -1)
+    return {"o_e": e, "o_o": o, "o_l": torch.ones(1, 1, 5, 360), "o_aux": torch.zeros(1, 1, 3)}
+
+
+def test_locate_other_robots_exactly() -> None:
+    """The goal frames place every other robot at its simulator pose (to float32 rounding) on dense-8."""
+    env = mrtanav.make_vec_env("dense-8", num_envs=2, seed=1)
+    obs, _ = env.reset(seed=1)
+    x, y, parked = locate(obs, 3.5355, math.pi, 0.2, 0.005)
+    poses = env.sim.poses
+    rel = poses[:, None, :, :2] - poses[:, :, None, :2]  # (B, i, j, 2) world offsets j - i
+    c, s = torch.cos(poses[..., 2]).unsqueeze(-1), torch.sin(poses[..., 2]).unsqueeze(-1)
+    tx, ty = c * rel[..., 0] + s * rel[..., 1], -s * rel[..., 0] + c * rel[..., 1]  # in i's frame
+    idx = env.sim.other_idx  # (N, N-1)
+    true_x = torch.stack([tx[:, i, idx[i]] for i in range(8)], 1).reshape(16, 7)
+    true_y = torch.stack([ty[:, i, idx[i]] for i in range(8)], 1).reshape(16, 7)
+    assert torch.allclose(x, true_x, atol=1e-5) and torch.allclose(y, true_y, atol=1e-5)
+    assert not bool(parked.any())  # nobody stands on a goal at the start
+
+
+def test_parked_robot_next_to_a_goal_and_escape() -> None:
+    """A robot parked 0.6 m ahead no longer blocks driving on (the housing rule kept 0.57 m from its
+    returns); at 0.43 m closing in is masked, backing away and turning in place are not."""
+    core = ShieldCore(load_scenario("dense-8"))
+    goals = [(0.7, 0.0), (-1.0, 1.0), (0.0, -1.5)]
+    far = core.allowed(_two_robots((0.65, 0.0, 3.0), goals))[0]
+    assert far[FULL_AHEAD]
+    near = core.allowed(_two_robots((0.43, 0.0, 3.0), goals))[0]
+    assert not near[FULL_AHEAD] and near[0 * K + 8] and near[8 * K + 16] and near[STOP]
