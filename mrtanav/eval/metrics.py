@@ -95,6 +95,25 @@ def _success(log: EpisodeLog, ctx: MetricContext):
     return log.reached.astype(np.float64).sum(1), np.ones(log.n_episodes) * log.n_robots
 
 
+def solved(log: EpisodeLog) -> np.ndarray:
+    """(E,) bool: every robot parked on a goal, the goals all different, no collision, before T_max.
+
+    Computed from the log alone: ``outcome`` SUCCESS (the episode ended with every robot parked,
+    before T_max: a time-out is TIMEOUT), no episode or robot collision category, every robot's
+    ``goal`` >= 0 and the N goal indices distinct (docs/metrics.md). The simulator's rules already
+    imply the last three for a SUCCESS episode; they are checked so that a log from elsewhere
+    (an older file, another simulator) cannot count an unclaimed or shared goal as solved."""
+    goal = log.goal.reshape(log.n_episodes, -1)
+    ordered = np.sort(goal, axis=1)
+    distinct = (np.diff(ordered, axis=1) != 0).all(1)
+    no_crash = (log.category == 0) & (log.robot_category.reshape(log.n_episodes, -1) == 0).all(1)
+    return (log.outcome == SUCCESS) & no_crash & (goal >= 0).all(1) & distinct
+
+
+def _solved(log: EpisodeLog, ctx: MetricContext):
+    return solved(log).astype(np.float64), np.ones(log.n_episodes)
+
+
 def _extra_time(log: EpisodeLog, ctx: MetricContext):
     r = log.reached
     extra = np.where(r, log.arrival_time_s - _straight(log, ctx) / ctx.v_max, 0.0)
@@ -143,6 +162,8 @@ for _m in (  # in table order
     Metric("episodes_per_2h", "episodes / 2 h", "", _episodes_per_2h, doc="7200 s / mean episode duration"),
     Metric("success_rate", "success", "%", _success, scale=100.0, figure=True,
            doc="robots that reached a goal / robots started"),
+    Metric("solved_rate", "solved", "%", _solved, scale=100.0, figure=True,
+           doc="episodes in which every robot parked on a unique goal, no collision, before T_max"),
     Metric("collision_pct", "collisions", "%", _pct(lambda lg: lg.outcome == COLLISION), figure=True,
            doc="episodes ending in a collision"),
     Metric("category_a_pct", "Cat. A", "%", _pct(lambda lg: lg.category == CAT_A), doc="wall / obstacle"),

@@ -63,7 +63,13 @@ class QuickEval:
         self._write(rows, "w")
 
     def _write(self, rows: list[dict[str, Any]], mode: str) -> None:
-        """``mode`` "w" rewrites the file atomically, "a" appends (with a header if the file is new)."""
+        """``mode`` "w" rewrites the file atomically, "a" appends (with a header if the file is new).
+        A file written before a quick metric was added (another header) is first rewritten with
+        the current columns, its rows keeping their values and leaving the new columns empty."""
+        if mode == "a" and self.path.exists() and self._header() != list(self.fields):
+            with open(self.path, newline="") as fh:
+                rows = list(csv.DictReader(fh)) + rows
+            mode = "w"
         if mode == "w" or not self.path.exists():
             def write(fh) -> None:  # noqa: ANN001
                 w = csv.DictWriter(fh, self.fields, extrasaction="ignore")
@@ -74,6 +80,10 @@ class QuickEval:
             return
         with open(self.path, "a", newline="") as fh:
             csv.DictWriter(fh, self.fields, extrasaction="ignore").writerows(rows)
+
+    def _header(self) -> list[str]:
+        with open(self.path, newline="") as fh:
+            return next(csv.reader(fh), [])
 
     def __call__(self, trainer: Any, row: dict[str, Any]) -> dict[str, Any] | None:
         it = trainer.counters.iteration

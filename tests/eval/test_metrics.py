@@ -13,6 +13,9 @@ from tests.eval.synthetic import synthetic_log
 #   e0 r1: 6 s, 1.2 m -> 2, 0.2, 0.8;   e1 r0: 4 s, 1.1 m -> 0, 0.1, 1.1
 EXPECTED = {
     "success_rate": 3 / 10,
+    # solved: only e0 (SUCCESS, both robots parked on goals 0 and 1, no collision); e1 has one robot
+    # parked and a crash, e2 timed out, e3/e4 crashed
+    "solved_rate": 1 / 5,
     "extra_time_s": (1 + 2 + 0) / 3,
     "extra_distance_m": (0.5 + 0.2 + 0.1) / 3,
     # the paper's literal reference is the goal's centre, 1.2 m (4.8 s at v_max): a robot stopping at
@@ -92,3 +95,55 @@ def test_bootstrap_resamples_goal_sequences():
     assert grouped["success_rate"] == lone["success_rate"]  # the point estimate is unchanged
     width = lambda m: m["success_rate_ci95"][1] - m["success_rate_ci95"][0]  # noqa: E731
     assert width(grouped) > width(lone)
+
+
+def test_solved_by_hand():
+    """solved = SUCCESS, no collision category, every robot parked, the goal indices distinct: each
+    condition alone makes an otherwise solved episode unsolved (the simulator never writes these
+    logs; the definition must not lean on it)."""
+    from mrtanav.env.episode import SUCCESS
+    from mrtanav.env.rules import CAT_A
+    from mrtanav.eval.metrics import solved
+
+    log = synthetic_log()
+    assert solved(log).tolist() == [True, False, False, False, False]
+    log.outcome[:] = SUCCESS  # every episode says success ...
+    log.category[:] = 0
+    log.robot_category[:] = 0
+    log.goal[:] = np.array([[0, 1], [0, -1], [1, 1], [1, 0], [0, 1]])  # ... e1 one robot unparked, e2 a shared goal
+    log.arrival_time_s[:] = np.where(log.goal >= 0, 5.0, np.nan)
+    log.category[3] = CAT_A  # e3 an episode collision category
+    log.robot_category[4, 1] = CAT_A  # e4 a robot's own collision category
+    assert solved(log).tolist() == [True, False, False, False, False]
+    out = compute_metrics(log, v_max=0.25, n_goals_input=2, n_boot=200, seed=0)
+    assert out["solved_rate"] == pytest.approx(1 / 5)
+    lo, hi = out["solved_rate_ci95"]
+    assert 0.0 <= lo <= 0.2 <= hi <= 1.0
+
+
+def test_solved_equals_the_share_of_success_outcomes_on_simulator_logs():
+    """On a log the simulator wrote, SUCCESS already means every robot parked on a claimed (so
+    unique) goal with no collision: solved = 1 - collisions - time-outs."""
+    from tests.eval.synthetic import synthetic_log as lg
+
+    out = compute_metrics(lg(), v_max=0.25, n_goals_input=2, n_boot=50, seed=0)
+    assert 100 * out["solved_rate"] == pytest.approx(100 - out["collision_pct"] - out["timeout_pct"])
+
+
+def test_adding_solved_leaves_the_other_metrics_draws_unchanged():
+    """The bootstrap weights are drawn once for all metrics: the others' CIs do not depend on
+    whether solved_rate is registered."""
+    from mrtanav.eval import metrics as reg
+
+    with_it = compute_metrics(synthetic_log(), v_max=0.25, n_goals_input=2, n_boot=300, seed=3)
+    saved = dict(reg.METRICS)
+    try:
+        del reg.METRICS["solved_rate"]
+        without = compute_metrics(synthetic_log(), v_max=0.25, n_goals_input=2, n_boot=300, seed=3)
+    finally:
+        reg.METRICS.clear()
+        reg.METRICS.update(saved)
+    assert "solved_rate" not in without
+    assert all(with_it[k] == v or (v != v and with_it[k] != with_it[k]) for k, v in without.items()
+               if not k.endswith("_ci95"))
+    assert all(with_it[k] == v for k, v in without.items() if k.endswith("_ci95") and v == v)
