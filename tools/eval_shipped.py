@@ -31,8 +31,9 @@ ROOT = Path(__file__).resolve().parent.parent
 RESULTS = ROOT / "docs" / "results"
 SETTINGS = {"paper_test": "paper-test", "random_goals": "paper-random-goals", "scale_2": "scale-2",
             "stage2": "stage2"}
-KEYS = ("success_rate", "collision_pct", "category_a_pct", "category_b_pct", "category_c_pct", "timeout_pct",
-        "episodes_per_2h", "tai", "extra_time_s", "extra_distance_m", "average_speed_ratio", "makespan_s")
+KEYS = ("success_rate", "solved_rate", "collision_pct", "category_a_pct", "category_b_pct", "category_c_pct",
+        "timeout_pct", "episodes_per_2h", "tai", "extra_time_s", "extra_distance_m", "average_speed_ratio",
+        "makespan_s")
 
 
 def aggregate(runs: list[dict]) -> dict:
@@ -64,10 +65,15 @@ def evaluate_shipped(hours: float = 2.0, seeds: tuple[int, ...] = (0, 1, 2), env
                 (folder / "report.html").unlink()
             print(scen, s, {k: runs[-1][k] for k in ("episodes", "success_rate", "collision_pct", "tai")}, flush=True)
         evals[scen], out[key] = runs, aggregate(runs)
-    write_text(RESULTS / "table.md", "\n\n".join(
-        f"## {scen} ({out[key]['split_label']})\n\n" + markdown_table(evals[scen], with_paper=key == "paper_test")
-        for key, scen in SETTINGS.items()) + "\n")
+    write_text(RESULTS / "table.md", tables_md(evals, out))
     return out
+
+
+def tables_md(evals: dict[str, list[dict]], aggregates: dict[str, dict]) -> str:
+    """``table.md``: per setting, one row per seed (``evals``: scenario -> results.json contents)."""
+    return "\n\n".join(f"## {scen} ({aggregates[key]['split_label']})\n\n"
+                       + markdown_table(evals[scen], with_paper=key == "paper_test")
+                       for key, scen in SETTINGS.items()) + "\n"
 
 
 def main() -> None:

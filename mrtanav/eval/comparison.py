@@ -83,12 +83,17 @@ def run_comparison(methods: list[str], scenario: str = "paper-test", sim_hours: 
         write_json(out_dir / "summary.json", {"scenario": scen.name, "sim_hours_per_seed": sim_hours,
                                                "seeds": list(seeds), "num_envs": num_envs, "methods": pooled,
                                                "per_seed": per_seed, "metrics": list(METRICS)})
-        methods_md = "\n".join(f"* `{r['method']}`: {r['description']}" for r in pooled)
-        none = (f"\n\nFigs. 6-7: none for {', '.join(f'`{m}`' for m in clean)} (no episode ended in a collision)."
-                if clean else "")
-        write_text(out_dir / "table.md", _table_header(scen.name, sim_hours, seeds) + table + "\n\nMethods:\n\n"
-                   + methods_md + none + "\n")
+        write_text(out_dir / "table.md", table_page(scen.name, sim_hours, seeds, pooled, table, clean))
     return table
+
+
+def table_page(scenario: str, sim_hours: float, seeds: tuple[int, ...] | list[int], pooled: list[dict], table: str,
+               clean: list[str]) -> str:
+    """``table.md``: the header, the table, the methods and the methods without collisions (``clean``)."""
+    methods_md = "\n".join(f"* `{r['method']}`: {r['description']}" for r in pooled)
+    none = (f"\n\nFigs. 6-7: none for {', '.join(f'`{m}`' for m in clean)} (no episode ended in a collision)."
+            if clean else "")
+    return _table_header(scenario, sim_hours, tuple(seeds)) + table + "\n\nMethods:\n\n" + methods_md + none + "\n"
 
 
 def evaluate_methods(methods: list[str], scen: ScenarioConfig, sim_hours: float, seeds: tuple[int, ...],
@@ -187,6 +192,11 @@ def _finished_run(out_dir: Path | None, spec: str, seed: int, sim_hours: float, 
     for k in METRICS:  # JSON has no NaN: an undefined metric was written as null
         if k in r and r[k] is None:
             r[k] = float("nan")
+    missing = [k for k in METRICS if k not in r]
+    if missing:  # a metric added after this evaluation ran: computed from its episode log (same seed and draws)
+        goal_radius = r.get("scenario_config", {}).get("task", {}).get("goal_radius", 0.2)
+        m = compute_metrics(lg, r["v_max"], r["n_goals_input"], seed=seed, goal_radius=goal_radius)
+        r.update({key: m[key] for k in missing for key in (k, f"{k}_ci95")})
     return r, lg
 
 

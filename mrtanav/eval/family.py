@@ -6,7 +6,7 @@ ordinary comparison (:func:`~mrtanav.eval.comparison.run_comparison`: same seeds
 every method) in ``out/<scenario>/``; a method that cannot run a scenario (the paper's network
 exists for one N) is left out of that scenario and says why. On top, in ``out``:
 
-* ``family.md``: per scenario and method, success, collisions, Category B, timeouts, TAI and
+* ``family.md``: per scenario and method, success, solved, collisions, Category B, timeouts, TAI and
   makespan (95% bootstrap CIs) and the makespan against the reference method on the same
   scenario (default ``hungarian-orca``);
 * ``family_metrics.png``: each metric against N, one line per method, CI whiskers;
@@ -32,7 +32,8 @@ from mrtanav.policies.registry import BaselineConfig, make_policy
 from mrtanav.utils.files import write_json, write_text
 
 REFERENCE = "hungarian-orca"
-COLUMNS = (("success_rate", "success", 100.0, "%"), ("collision_pct", "collisions", 1.0, "%"),
+COLUMNS = (("success_rate", "success", 100.0, "%"), ("solved_rate", "solved", 100.0, "%"),
+           ("collision_pct", "collisions", 1.0, "%"),
            ("category_b_pct", "Cat. B", 1.0, "%"), ("timeout_pct", "timeouts", 1.0, "%"), ("tai", "TAI", 1.0, ""),
            ("makespan_s", "makespan", 1.0, " s"))
 
@@ -140,9 +141,10 @@ def _finished(sub: Path, methods: list[str], seeds: tuple[int, ...], sim_hours: 
 
 
 def _cell(r: dict, key: str, scale: float, unit: str) -> str:
-    v = float(r.get(key, np.nan))
+    v = r.get(key)
+    v = np.nan if v is None else float(v)
     if not np.isfinite(v):
-        return "-"
+        return r.get(f"{key}_na") or "-"  # why it is missing, e.g. "n/a: episodes not kept"
     ci = r.get(f"{key}_ci95")
     digits = 3 if key == "tai" else (1 if scale == 100.0 or key == "makespan_s" else 2)
     txt = f"{v * scale:.{digits}f}{unit}"

@@ -253,7 +253,7 @@ def markdown_table(results: list[dict], with_paper: bool = False) -> str:
         for key, _, scale in columns:
             v = r.get(key)
             if v is None or (isinstance(v, float) and not math.isfinite(v)):
-                cells.append("-")
+                cells.append(r.get(f"{key}_na") or "-")  # why it is missing, e.g. "n/a: episodes not kept"
                 continue
             text = f"{v * scale:.0f}" if key in ("episodes", "episodes_per_2h") else f"{v * scale:.3g}"
             ci = r.get(f"{key}_ci95")
