@@ -2,18 +2,22 @@
 
     python benchmarks/shield_speed.py [--repeats 7] [--calls 50] [--out FILE]
 
-Times :meth:`mrtanav.policies.shield.ShieldCore.allowed` (scan -> points -> segments -> one gather
-of the bit-packed sweep tables -> OR fold -> the (64, 289) admissible mask) on observations
+Times :meth:`mrtanav.policies.shield.ShieldCore.allowed` (other robots located from the goal
+frames -> the near returns only -> one gather of the bit-packed sweep tables -> segmented OR -> the
+(64, 289) admissible mask) on observations
 recorded from a random-policy run of each scenario (64 robots in all: 8 worlds x 8 robots on
 ``dense-8``, 16 x 4 on ``clutter-4``; the ``-realistic`` variants use the 17-state tables of the
 latency and acceleration limits). Each figure is the median over ``repeats`` rounds of the mean of
-``calls`` calls, in microseconds per robot. The target (issue 34): <= 20 us per robot decision.
+``calls`` calls, in microseconds per robot: ``us_per_robot`` wall clock, ``cpu_us_per_robot`` this
+process's CPU time (on a shared machine the wall clock also counts the time other jobs held the
+core). The target (issue 34): <= 20 us per robot decision.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import platform
 import statistics
 import time
@@ -49,13 +53,15 @@ def time_row(name: str, envs: int, repeats: int, calls: int) -> dict:
     with torch.inference_mode():
         for _ in range(5):
             core.allowed(obs)
-        rounds = []
+        rounds, cpu = [], []
         for _ in range(repeats):
-            t = time.perf_counter()
+            t, c = time.perf_counter(), time.process_time()
             for _ in range(calls):
                 ok = core.allowed(obs)
             rounds.append((time.perf_counter() - t) / calls / robots * 1e6)
+            cpu.append((time.process_time() - c) / calls / robots * 1e6)
     return {"scenario": name, "robots": robots, "us_per_robot": round(statistics.median(rounds), 2),
+            "cpu_us_per_robot": round(statistics.median(cpu), 2),
             "us_per_robot_rounds": [round(r, 2) for r in rounds], "table_states": core.tables.states,
             "table_mib": round(core.tables.table.numel() * 8 / 2**20, 2), "table_build_s": round(build_s, 2),
             "clearance_m": [round(c, 4) for c in core.clearance],
@@ -72,7 +78,8 @@ def main() -> None:
     rows = [time_row(name, envs, args.repeats, args.calls) for name, envs in ROWS]
     out = {"benchmark": "shield_speed", "threads": 1, "torch": torch.__version__, "cpu": platform.processor()
            or platform.machine(), "target_us_per_robot": 20.0, "rows": rows,
-           "met": all(r["us_per_robot"] <= 20.0 for r in rows)}
+           "met_cpu": all(r["cpu_us_per_robot"] <= 20.0 for r in rows),
+           "met_wall": all(r["us_per_robot"] <= 20.0 for r in rows), "load_average": list(os.getloadavg())}
     text = json.dumps(out, indent=2)
     print(text)
     if args.out:

@@ -125,6 +125,7 @@ class ShieldCore:
         # beams beyond these ranges cannot mark a class: a wall return, or any return (whole grid)
         self.reach_wall = self.tables.radius[WALL] + abs(self.offset)
         self.reach = self.tables.half * math.sqrt(2) + abs(self.offset)
+        self.wall_inside = self.reach_wall + abs(self.offset) < self.tables.half - self.tables.cell  # no bounds test
         ang = torch.arange(lid.beams, dtype=torch.float64) * (2 * math.pi / lid.beams)
         self.cos_b = torch.cos(ang).float().to(device)
         self.sin_b = torch.sin(ang).float().to(device)
@@ -178,11 +179,14 @@ class ShieldCore:
         row = (kind * tab.states + state.unsqueeze(-1)) * (tab.n * tab.n + 1) + cell
         return or_fold(tab.table.index_select(0, row.flatten()).view(row.shape + (tab.words,)))
 
-    def cells(self, x: torch.Tensor, y: torch.Tensor) -> torch.Tensor:
-        """Grid cell of points (x, y) (any shape); the empty cell ``n n`` outside the grid."""
+    def cells(self, x: torch.Tensor, y: torch.Tensor, near: bool = False) -> torch.Tensor:
+        """Grid cell of points (x, y) (any shape); the empty cell ``n n`` outside the grid. ``near``:
+        the points are near returns (range below ``reach_wall``), inside the grid when ``wall_inside``."""
         tab = self.tables
         ix = torch.floor((x + tab.half) * (1.0 / tab.cell)).long()
         iy = torch.floor((y + tab.half) * (1.0 / tab.cell)).long()
+        if near and self.wall_inside:
+            return ix * tab.n + iy
         inside = (ix >= 0) & (ix < tab.n) & (iy >= 0) & (iy < tab.n)
         return torch.where(inside, ix * tab.n + iy, torch.full_like(ix, tab.n * tab.n))
 
@@ -197,7 +201,7 @@ class ShieldCore:
         robot, x, y, count = self.near_points(scan)
         dx, dy = x.unsqueeze(1) - cx.index_select(0, robot), y.unsqueeze(1) - cy.index_select(0, robot)
         d2 = dx * dx + dy * dy
-        cell = torch.where((d2 < self.drop ** 2).any(1), block - 1, self.cells(x, y))
+        cell = torch.where((d2 < self.drop ** 2).any(1), block - 1, self.cells(x, y, near=True))
         words = tab.table.index_select(0, state.index_select(0, robot) * block + cell)  # (T, W)
         step, most = 1, int(count.max()) if count.numel() else 0
         while step < most:  # Hillis-Steele segmented OR

@@ -5,8 +5,9 @@ robot j's goal frames (``o_o``): the same goals in j's frame. Goal k is at ``g_k
 and at ``u_jk`` in j's, so ``g_k = x_j + R(theta_j) u_jk`` for every k: with two goals or more,
 j's position ``x_j`` and heading ``theta_j`` in i's frame are a 2-D Procrustes fit (exact without
 pose noise, one closed form, no search). Robot j counts as **parked** when it stands within the
-goal radius of a goal and has not moved since the previous frame (parked robots never move again in
-the ``mrta`` task); the shield keeps a moving robot's reach over the horizon on top.
+goal radius of a goal and none of its goal distances changed by more than ``still`` since the
+previous frame (parked robots never move again in the ``mrta`` task); the shield keeps a moving
+robot's reach over the horizon on top.
 """
 
 from __future__ import annotations
@@ -48,8 +49,8 @@ def locate(obs: Observation, dist_norm: float, heading_norm: float, goal_radius:
     e = o_e[..., -1, :, :].reshape((-1,) + o_e.shape[-2:])  # (M, 2, G), newest frame
     o = o_o[..., max(0, q - 2):, :, :].reshape((-1,) + o_o.shape[-4:-3] + (min(q, 2),) + o_o.shape[-2:])
     gx, gy = _cartesian(e.unsqueeze(1), dist_norm, heading_norm)  # (M, 1, G)
-    ux, uy = _cartesian(o.movedim(2, 0), dist_norm, heading_norm)  # (frames, M, N-1, G): before, now
-    x, y = procrustes(gx, gy, ux, uy)  # (frames, M, N-1)
-    moved = (x[-1] - x[0]).square() + (y[-1] - y[0]).square()
-    near_goal = (o[:, :, -1, 0].amin(-1) * dist_norm) < goal_radius
-    return x[-1], y[-1], near_goal & (moved <= still * still)
+    ux, uy = _cartesian(o[:, :, -1], dist_norm, heading_norm)  # (M, N-1, G)
+    x, y = procrustes(gx, gy, ux, uy)
+    dist = o[:, :, :, 0] * dist_norm  # (M, N-1, frames, G)
+    moved = (dist[:, :, -1] - dist[:, :, 0]).abs().amax(-1)  # a goal distance changes by at most the motion
+    return x, y, (dist[:, :, -1].amin(-1) < goal_radius) & (moved <= still)
