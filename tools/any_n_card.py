@@ -63,14 +63,23 @@ def training_block(run: Path = RUN, every: int = 100) -> str:
            "Quick evaluations during training (validation setting: "
            f"`{quick[-1]['scenario']}`, seed {quick[-1]['seed']}, {float(quick[-1]['sim_hours']):g} simulated h "
            f"each; `quick_eval.csv`), every {every} iterations and the last:", "",
-           "| iteration | robot-steps | episodes | robot success | episodes with a collision | TAI |",
-           "|---:|---:|---:|---:|---:|---:|"]
+           "| iteration | robot-steps | episodes | robot success | episodes solved | episodes with a collision | TAI |",
+           "|---:|---:|---:|---:|---:|---:|---:|"]
     for r in quick:
         if int(r["iteration"]) % every == 0 or r is quick[-1]:
             out.append(f"| {r['iteration']} | {int(r['robot_steps']):,} | {r['episodes']} | "
-                       f"{100 * float(r['success_rate']):.1f}% | {float(r['collision_pct']):.1f}% | "
+                       f"{100 * float(r['success_rate']):.1f}% | {_solved(r)} | {float(r['collision_pct']):.1f}% | "
                        f"{float(r['tai']):.3f} |")
     return "\n".join(out)
+
+
+def _solved(r: dict) -> str:
+    """Episodes solved (docs/metrics.md), or why the row has none: rows written before the metric
+    existed, whose episodes were not kept (tools/solved_rerender.py)."""
+    v = r.get("solved_rate")
+    if v in (None, ""):
+        return r.get("solved_rate_na") or "n/a: episodes not kept"
+    return f"{100 * float(v):.1f}%"
 
 
 def _verdict(ok: bool) -> str:
@@ -108,16 +117,17 @@ def targets_block() -> str:
            f"{len(fam['seeds'])} test seeds ({', '.join(map(str, fam['seeds']))}), pooled; targets from "
            "the issue that asked for this policy; makespan relative to `hungarian-orca` on the same scenario."
            + partial, "",
-           "| scenario | episodes | success (target) | collisions (target) | TAI (target) | makespan ratio (target) |",
-           "|---|---:|---|---|---|---|"]
+           "| scenario | episodes | success (target) | solved | collisions (target) | TAI (target) | makespan ratio "
+           "(target) |", "|---|---:|---|---:|---|---|---|"]
     for scen, (s_min, c_max, t_min, m_max) in TARGETS.items():
         r = rows.get((scen, "any-n"))
         if r is None:
-            out.append(f"| {scen} | - | not run yet | not run yet | not run yet | not run yet |")
+            out.append(f"| {scen} | - | not run yet | not run yet | not run yet | not run yet | not run yet |")
             continue
         ratio = r.get("makespan_vs_hungarian-orca", math.nan)
         out.append(f"| {scen} | {r['episodes']} | {100 * r['success_rate']:.1f}% (>= {100 * s_min:g}%: "
-                   f"{_verdict(r['success_rate'] >= s_min)}) | {r['collision_pct']:.2f}% (<= {c_max:g}%: "
+                   f"{_verdict(r['success_rate'] >= s_min)}) | {_solved(r)} | "
+                   f"{r['collision_pct']:.2f}% (<= {c_max:g}%: "
                    f"{_verdict(r['collision_pct'] <= c_max)}) | {r['tai']:.3f} (>= {t_min:g}: "
                    f"{_verdict(r['tai'] >= t_min)}) | {ratio:.2f}x (<= {m_max:g}x: "
                    f"{_verdict(math.isfinite(ratio) and ratio <= m_max)}) |")

@@ -29,6 +29,7 @@ SETTINGS = (("paper_test", "`paper-test` (the paper's 43 goal pairs, E_g 5)"),
             ("random_goals", "`paper-random-goals` (paper starts, goals anywhere free)"),
             ("scale_2", "`scale-2` (random starts and goals)"),
             ("stage2", "`stage2` (ROBOTIS stage 2: four static cylinders)"))
+NA = "n/a: episodes not kept"
 TARGETS = {"collision_pct": ("<=", 2.0), "category_b_pct": ("<=", 1.0), "timeout_pct": ("<=", 0.5),
            "tai": (">=", 0.99), "success_rate": (">=", 0.97), "episodes_per_2h": (">", 425.0)}
 
@@ -51,6 +52,14 @@ def rate(x: float | None, ci: list | None = None) -> str:
     return pct(None if x is None else x / 100, None if not ci else [c / 100 for c in ci])
 
 
+def solved(r: dict) -> str:
+    """The solved share (docs/metrics.md) with its CI where the row has one; where the row's episodes
+    were not kept, the reason (``solved_rate_na``, tools/solved_rerender.py)."""
+    if r.get("solved_rate") is None:
+        return r.get("solved_rate_na") or NA
+    return pct(r["solved_rate"], r.get("solved_rate_ci95"))
+
+
 def _load(path: Path) -> dict:
     if not path.is_file():
         raise SystemExit(f"{path}: missing (run tools/eval_shipped.py / make comparison first)")
@@ -60,15 +69,16 @@ def _load(path: Path) -> dict:
 def shipped_table() -> str:
     """README: the shipped policy on every setting, means over the test seeds."""
     s = _load(RESULTS / "summary.json")
-    lines = ["| setting | what the policy saw there | episodes / 2 h | success | collisions | Category B | "
-             "timeouts | TAI |", "|---|---|---:|---:|---:|---:|---:|---:|"]
+    lines = ["| setting | what the policy saw there | episodes / 2 h | success | solved | collisions | Category B | "
+             "timeouts | TAI |", "|---|---|---:|---:|---:|---:|---:|---:|---:|"]
     for key, label in SETTINGS:
         r = s[key]
         lines.append(f"| {label} | {_saw(r['split'])} | {r['episodes_per_2h']:.0f} | {pct(r['success_rate'])} | "
-                     f"{rate(r['collision_pct'])} | {rate(r['category_b_pct'])} | {rate(r['timeout_pct'])} | "
+                     f"{solved(r)} | {rate(r['collision_pct'])} | {rate(r['category_b_pct'])} | "
+                     f"{rate(r['timeout_pct'])} | "
                      f"{r['tai']:.3f} |")
     for name, row in PAPER_TABLE3.items():
-        lines.append(f"| {name}, its Gazebo run | - | {row['episodes_per_2h']:.0f} | - | "
+        lines.append(f"| {name}, its Gazebo run | - | {row['episodes_per_2h']:.0f} | - | - | "
                      f"{rate(row['collision_pct'])} | {rate(row['category_b_pct'])} | {rate(row['timeout_pct'])} | "
                      f"{row['tai']:.3f} |")
     seeds = ", ".join(map(str, s["paper_test"]["seeds"]))
@@ -89,13 +99,13 @@ def card_tables() -> str:
     for key, label in SETTINGS:
         r = s[key]
         out += [f"**{label}**: {split_label(r['split'])}.", "",
-                "| seed | episodes | episodes / 2 h | success | collisions | Cat. A | Cat. B | Cat. C | timeouts "
-                "| TAI |",
-                "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+                "| seed | episodes | episodes / 2 h | success | solved | collisions | Cat. A | Cat. B | Cat. C "
+                "| timeouts | TAI |",
+                "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
         for seed in r["seeds"]:
             e = _load(RESULTS / f"eval-{r['scenario']}-seed{seed}" / "results.json")
             out.append(f"| {seed} | {e['episodes']} | {e['episodes_per_2h']:.0f} | "
-                       f"{pct(e['success_rate'], e['success_rate_ci95'])} | "
+                       f"{pct(e['success_rate'], e['success_rate_ci95'])} | {solved(e)} | "
                        f"{rate(e['collision_pct'], e['collision_pct_ci95'])} | {rate(e['category_a_pct'])} | "
                        f"{rate(e['category_b_pct'], e['category_b_pct_ci95'])} | {rate(e['category_c_pct'])} | "
                        f"{rate(e['timeout_pct'])} | {e['tai']:.3f} |")
@@ -150,13 +160,13 @@ def comparison_rows(methods: set[str] | None = None) -> str:
     for sub, title in (("", "`paper-test`"), ("random-goals", "`paper-random-goals`")):
         d = _load(RESULTS / "comparison" / sub / "summary.json")
         out += [f"{title}, {d['sim_hours_per_seed']:g} simulated h x seeds {', '.join(map(str, d['seeds']))}, pooled:",
-                "", "| method | what it saw there | episodes / 2 h | success | collisions | Cat. B | Cat. C | "
-                "timeouts | extra time s | makespan s |", "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
+                "", "| method | what it saw there | episodes / 2 h | success | solved | collisions | Cat. B | Cat. C | "
+                "timeouts | extra time s | makespan s |", "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
         for m in d["methods"]:
             if methods is not None and m["method"] not in methods:
                 continue
             out.append(f"| `{m['method']}` | {_saw(m.get('split', {}))} | {m['episodes_per_2h']:.0f} | "
-                       f"{pct(m['success_rate'], m['success_rate_ci95'])} | "
+                       f"{pct(m['success_rate'], m['success_rate_ci95'])} | {solved(m)} | "
                        f"{rate(m['collision_pct'], m['collision_pct_ci95'])} | {rate(m['category_b_pct'])} | "
                        f"{rate(m['category_c_pct'])} | {rate(m['timeout_pct'])} | {m['extra_time_s']:.2f} | "
                        f"{m['makespan_s']:.2f} |")
@@ -165,13 +175,16 @@ def comparison_rows(methods: set[str] | None = None) -> str:
 
 
 SEEDS = RESULTS / "seeds" / "report.json"
-COLUMN_NAMES = {"success_rate": "success", "collision_pct": "collisions", "category_b_pct": "Cat. B",
-                "timeout_pct": "timeouts", "tai": "TAI", "episodes_per_2h": "episodes / 2 h"}
+COLUMN_NAMES = {"success_rate": "success", "solved_rate": "solved", "collision_pct": "collisions",
+                "category_b_pct": "Cat. B", "timeout_pct": "timeouts", "tai": "TAI",
+                "episodes_per_2h": "episodes / 2 h"}
 
 
-def _across_cell(k: str, a: dict) -> str:
-    f = {"success_rate": lambda v: f"{100 * v:.1f}%", "tai": lambda v: f"{v:.3f}",
-         "episodes_per_2h": lambda v: f"{v:.0f}"}.get(k, lambda v: f"{v:.2f}%")
+def _across_cell(k: str, a: dict | None) -> str:
+    if a is None:  # a column the report was written without
+        return NA
+    f = {"success_rate": lambda v: f"{100 * v:.1f}%", "solved_rate": lambda v: f"{100 * v:.1f}%",
+         "tai": lambda v: f"{v:.3f}", "episodes_per_2h": lambda v: f"{v:.0f}"}.get(k, lambda v: f"{v:.2f}%")
     return f(a["iqm"]) + ("" if a["ci95"] is None else f" [{f(a['ci95'][0])}, {f(a['ci95'][1])}]")
 
 
@@ -195,7 +208,7 @@ def across_seeds(up: str = "../../") -> str:
     out += ["| scenario | " + " | ".join(COLUMN_NAMES[k] for k in cols) + " | seeds meeting every target |",
             "|---|" + "---:|" * len(cols) + "---:|"]
     for sc in rep["final_scenarios"]:
-        out.append(f"| `{sc}` | " + " | ".join(_across_cell(k, s["across_seeds"][k][sc]) for k in cols)
+        out.append(f"| `{sc}` | " + " | ".join(_across_cell(k, s["across_seeds"].get(k, {}).get(sc)) for k in cols)
                    + f" | {s['meeting_targets'][sc]} of {n} |")
     out.append("")
     for key, what in (("time_to_paper_level", "the paper's level"), ("time_to_targets", "all our targets")):

@@ -166,16 +166,26 @@ def rows_block(path: Path = FAMILY) -> str:
     state = "finished" if fam is not None and not fam.get("partial") else "in progress"
     out = [f"Status: **{state}, {len(done)} of {len(WORLDS)} rows**"
            + (f" (not run yet: {', '.join(w for w in WORLDS if w not in done)})." if len(done) < len(WORLDS) else "."),
-           "", f"| row | `{SHIPPED}` success | collisions | timeouts | highest success (method) |",
-           "|---|---:|---:|---:|---|"]
+           "", f"| row | `{SHIPPED}` success | solved | collisions | timeouts | highest success (method) |",
+           "|---|---:|---:|---:|---:|---|"]
     for w in done:
         ours = rows.get((w, SHIPPED))
         best = max((r for (s, _), r in rows.items() if s == w), key=lambda r: r["success_rate"])
-        cells = ("-", "-", "-") if ours is None else (f"{100 * ours['success_rate']:.1f}%",
-                                                       f"{ours['collision_pct']:.1f}%", f"{ours['timeout_pct']:.1f}%")
+        cells = ("-", "-", "-", "-") if ours is None else (
+            f"{100 * ours['success_rate']:.1f}%", _solved(ours), f"{ours['collision_pct']:.1f}%",
+            f"{ours['timeout_pct']:.1f}%")
         out.append(f"| [`{w}`]({w}/table.md) | {' | '.join(cells)} | {100 * best['success_rate']:.1f}% "
                    f"(`{best['method']}`) |")
     return "\n".join(out)
+
+
+def _solved(r: dict) -> str:
+    """Episodes solved (docs/metrics.md), or why the row has none: rows written before the metric
+    existed, whose episodes were not kept (tools/solved_rerender.py)."""
+    v = r.get("solved_rate")
+    if v in (None, ""):
+        return r.get("solved_rate_na") or "n/a: episodes not kept"
+    return f"{100 * float(v):.1f}%"
 
 
 def _groups(cfg: dict) -> str:
@@ -220,12 +230,13 @@ def training_block(run: Path = RUN, every: int = 50) -> str:
            f"{float(e['sim_hours']):g} simulated h each; `docs/results/any-n-worlds/run/*/quick_eval.csv`), every "
            f"{every} iterations of a stage and each stage's last. {_shipped(run, rec)}", "",
            "| stage | iteration | robot-steps (all stages) | training wall time | episodes | robot success | "
-           "episodes with a collision | TAI |", "|---|---:|---:|---:|---:|---:|---:|---:|"]
+           "episodes solved | episodes with a collision | TAI |", "|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for i, r in enumerate(rows):
         k = int(r["stage"])
         if int(r["iteration"]) % every == 0 or i + 1 == len(rows) or rows[i + 1]["stage"] != r["stage"]:
             out.append(f"| {k + 1} `{rec['stages'][k]['name']}` | {int(r['iteration'])} | {int(r['robot_steps']):,} | "
                        f"{r['wall_time_s'] / 60:.1f} min | {int(r['episodes'])} | {100 * r['success_rate']:.1f}% | "
+                       f"{_solved(r)} | "
                        f"{r['collision_pct']:.1f}% | {r['tai']:.3f} |")
     return "\n".join(out)
 
