@@ -14,6 +14,8 @@ import torch
 from mrtanav.env.task import TaskSpec
 from mrtanav.policies.actor_critic import ActorCriticPolicy
 from mrtanav.policies.any_n import SetPolicy
+from mrtanav.policies.fast_network import FastActorCritic, FastNetworkConfig
+from mrtanav.policies.fast_policy import FastPolicy
 from mrtanav.policies.long import LongActorCritic, LongPolicy
 from mrtanav.policies.networks import NetworkConfig, PaperActorCritic
 from mrtanav.policies.set_network import SetActorCritic, SetNetworkConfig
@@ -28,14 +30,14 @@ LEGACY_CHECKPOINT_FORMATS = ("mrtanav-checkpoint-v2",)  # payload checksum only;
 OLD_CHECKPOINT_FORMATS = ("mrtanav-checkpoint-v1",)  # before the task seam: their weights still load as policies
 
 
-Net = PaperActorCritic | LongActorCritic | SetActorCritic
+Net = PaperActorCritic | LongActorCritic | SetActorCritic | FastActorCritic
 
 
 def policy_tensors(net: Net, weights: dict[str, torch.Tensor] | None = None
                    ) -> tuple[dict[str, torch.Tensor], dict[str, str]]:
     """``model/<param>`` tensors (``weights``, default the net's own) and the ``policy`` metadata
     (the network kind, its dimensions and config)."""
-    if isinstance(net, (LongActorCritic, SetActorCritic)):
+    if isinstance(net, (LongActorCritic, SetActorCritic, FastActorCritic)):
         meta = net.describe()
     else:
         meta = {"kind": "mrta", "n_robots": net.n_robots, "n_goals": net.n_goals, "q": net.q, "beams": net.beams,
@@ -56,7 +58,10 @@ def _construct(info: dict) -> Net:
     if kind == "set":
         return SetActorCritic(int(info["q"]), int(info["beams"]), int(info["K"]),
                               from_dict(SetNetworkConfig, info["network"], "network"))
-    raise ValueError(f"unknown policy kind {kind!r} (known: 'mrta', 'long', 'set')")
+    if kind == "fast":
+        return FastActorCritic(int(info["q"]), int(info["beams"]), int(info["K"]),
+                               from_dict(FastNetworkConfig, info["network"], "network"))
+    raise ValueError(f"unknown policy kind {kind!r} (known: 'mrta', 'long', 'set', 'fast')")
 
 
 def build_from(tensors: dict[str, torch.Tensor], meta: dict[str, str], path: Path | str,
@@ -131,4 +136,6 @@ def load_policy(path: str | Path, device: str | torch.device = "cpu", seed: int 
         return policy
     if isinstance(net, SetActorCritic):
         return SetPolicy(net, gen, task)
+    if isinstance(net, FastActorCritic):
+        return FastPolicy(net, gen, task)
     return ActorCriticPolicy(net, gen, task)

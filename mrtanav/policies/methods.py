@@ -22,6 +22,7 @@ from mrtanav.env.task import TaskSpec
 from mrtanav.policies.actor_critic import ActorCriticPolicy
 from mrtanav.policies.any_n import SetPolicy
 from mrtanav.policies.base import LearnedPolicy
+from mrtanav.policies.fast_policy import FastPolicy
 from mrtanav.policies.long import LongPolicy, navigation_task
 from mrtanav.utils.registry import lookup, register
 
@@ -69,6 +70,12 @@ def set_network(scenario: ScenarioConfig, cfg: Any, seed: int, device: torch.dev
                                seed=seed, device=device)
 
 
+def fast_network(scenario: ScenarioConfig, cfg: Any, seed: int, device: torch.device) -> FastPolicy:
+    """The fast any-N network (:mod:`mrtanav.policies.fast_network`, issue 35)."""
+    return FastPolicy.build_fast(scenario.observation.q, scenario.lidar.beams, scenario.task.K, cfg.fast_network,
+                                 seed=seed, device=device)
+
+
 def _long_network(scenario: ScenarioConfig, cfg: Any, seed: int, device: torch.device) -> LongPolicy:
     return LongPolicy.build(scenario.lidar.beams, seed=seed, device=device, log_std_init=cfg.long_network.log_std_init,
                             squash=cfg.long_network.squash)
@@ -84,3 +91,6 @@ register_method(Method(
 register_method(Method(
     "any-n", "the any-N attention network (one set of weights for every N and G) on the paper's MRTA task",
     task=lambda cfg: TaskSpec("mrta"), build=set_network, config_sections=("set_network",), any_n=True))
+register_method(Method(
+    "fast-any-n", "the fast any-N network (lidar sectors, local goals and robots, small widths) on the MRTA task",
+    task=lambda cfg: TaskSpec("mrta"), build=fast_network, config_sections=("fast_network",), any_n=True))

@@ -16,6 +16,7 @@ from typing import Any
 from mrtanav.env.assignment import MODES
 from mrtanav.env.config import ScenarioConfig, load_scenario
 from mrtanav.env.tasks.navigation import NavigationRewardConfig
+from mrtanav.policies.fast_network import FastNetworkConfig
 from mrtanav.policies.methods import METHODS, get_method
 from mrtanav.policies.networks import NetworkConfig
 from mrtanav.policies.set_network import SetNetworkConfig
@@ -77,6 +78,10 @@ class PPOConfig:
                                    "discrete methods only")
     shield_penalty: float = spec(0.0, range=(0.0, 1e6), doc="with shield: reward - this where the shield vetoed "
                                                             "the policy's own first choice")
+    value_norm: bool = spec(False, doc="normalise the value targets by running return statistics (MAPPO's "
+                                       "ValueNorm); networks with value_mean / value_var buffers only")
+    value_norm_decay: float = spec(0.9, range=(0.0, 1.0), doc="with value_norm: weight of the old statistics "
+                                                                "per iteration")
 
 
 @dataclass(frozen=True)
@@ -116,6 +121,7 @@ class TrainConfig:
     network: NetworkConfig = field(default_factory=NetworkConfig)
     long_network: LongNetworkConfig = field(default_factory=LongNetworkConfig)
     set_network: SetNetworkConfig = field(default_factory=SetNetworkConfig)
+    fast_network: FastNetworkConfig = field(default_factory=FastNetworkConfig)
     run: RunConfig = field(default_factory=RunConfig)
     resolved_scenario: dict[str, Any] | None = spec(
         None, doc="every value of the scenario this run trains on (written when a run starts); when given, the "

@@ -11,7 +11,11 @@ Deviations from Algorithm 1, each also in ``docs/fidelity.md``:
 * time-outs (t >= T_max) are bootstrapped with V(final observation) when
   ``bootstrap_truncated`` is on; the authors' code (and lambda-return of Alg. 1 read literally)
   treat them as terminal;
-* advantages are normalised per minibatch, as in the authors' code.
+* advantages are normalised per minibatch, as in the authors' code;
+* with ``value_norm`` (off in every config of the paper's network) the value loss is computed on
+  returns and values standardised by running return statistics held in the network
+  (``value_mean`` / ``value_var``, updated once per iteration before the epochs), MAPPO's value
+  normalisation (Yu et al., "The Surprising Effectiveness of PPO in Cooperative Multi-Agent Games").
 """
 
 from __future__ import annotations
@@ -88,6 +92,21 @@ def explained_variance(pred: torch.Tensor, target: torch.Tensor) -> float:
     return float("nan") if var.item() == 0 else float(1 - (target - pred).var() / var)
 
 
+def update_value_norm(net: torch.nn.Module, returns: torch.Tensor, decay: float) -> None:
+    """Move ``net.value_mean`` / ``net.value_var`` toward the mean and variance of ``returns``
+    (exponential average of the first two moments, weight ``decay`` on the old ones)."""
+    if not hasattr(net, "value_mean"):
+        raise ValueError("ppo.value_norm: this network has no value statistics (value_mean / value_var); "
+                         "use a network that de-normalises its values (fast-any-n)")
+    if returns.numel() == 0:
+        return
+    with torch.no_grad():
+        mean = net.value_mean * decay + returns.mean() * (1 - decay)
+        square = (net.value_var + net.value_mean ** 2) * decay + returns.pow(2).mean() * (1 - decay)
+        net.value_mean.copy_(mean)
+        net.value_var.copy_((square - mean ** 2).clamp_min(1e-4))
+
+
 def ppo_update(policy: ActorCriticPolicy, optimizer: torch.optim.Optimizer,
                buffers: RolloutBuffer | Sequence[RolloutBuffer], advantage: torch.Tensor | Sequence[torch.Tensor],
                returns: torch.Tensor | Sequence[torch.Tensor], cfg: PPOConfig,
@@ -115,6 +134,9 @@ def ppo_update(policy: ActorCriticPolicy, optimizer: torch.optim.Optimizer,
         return {**stats, "explained_variance": float("nan"), "minibatches": 0}
     mbs = 0
     params = [p for group in optimizer.param_groups for p in group["params"]]
+    if cfg.value_norm:
+        update_value_norm(policy.net, torch.cat([flat["ret"][valid] for _, valid, flat, _ in groups]),
+                          cfg.value_norm_decay)
     for _ in range(cfg.epochs):
         batches = []
         for g, (_, valid, _, _) in enumerate(groups):
@@ -134,8 +156,12 @@ def ppo_update(policy: ActorCriticPolicy, optimizer: torch.optim.Optimizer,
             for lo in range(0, mb.numel(), cfg.microbatch_size):
                 idx = mb[lo:lo + cfg.microbatch_size]
                 log_prob, entropy, value = policy.evaluate(buf.flat_obs(idx), actions[idx])
+                ret = flat["ret"][idx]
+                if cfg.value_norm:  # the loss on standardised values (the network de-normalises its output)
+                    std = policy.net.value_var.sqrt()
+                    value, ret = (value - policy.net.value_mean) / std, (ret - policy.net.value_mean) / std
                 parts = ppo_loss(log_prob, flat["logp"][idx], adv[lo:lo + cfg.microbatch_size], value,
-                                 flat["ret"][idx], entropy, cfg.clip_eps, cfg.c1, cfg.c2)
+                                 ret, entropy, cfg.clip_eps, cfg.c1, cfg.c2)
                 weight = idx.numel() / mb.numel()
                 (parts.loss * weight).backward()
                 for k in stats:

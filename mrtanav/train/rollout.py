@@ -90,12 +90,15 @@ def collect(env: BatchedEnv, policy: LearnedPolicy, buf: RolloutBuffer,
     """Run ``policy`` (sampling) for ``buf.T`` steps from ``obs``; returns the next obs and the
     finished episodes' stats (added to every collector in ``stats`` when given, else a new one).
     ``on_step(B * N)`` runs after every step (a progress bar). ``veto_penalty`` is subtracted
-    from the reward of acting robots whose first choice a shielded policy vetoed (``last_vetoed``)."""
+    from the reward of acting robots whose first choice a shielded policy vetoed (``last_vetoed``).
+    A policy with ``compact_obs`` acts on, and the buffer stores, that view of each observation."""
     sinks = stats or (EpisodeStats(),)
+    compact = getattr(policy, "compact_obs", None)  # what the network reads (fast-any-n), else the whole obs
     for t in range(buf.T):
-        for k, v in obs.items():
+        seen = obs if compact is None else compact(obs)
+        for k, v in seen.items():
             buf.obs[k][t].copy_(v)
-        out = policy.act(obs, deterministic=False)
+        out = policy.act(seen, deterministic=False)
         buf.actions[t], buf.log_prob[t], buf.value[t] = out.actions, out.log_prob, out.value
         obs, reward, terminated, _, info = env.step(out.to_env())
         active = info["active"]

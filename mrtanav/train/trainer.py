@@ -93,8 +93,9 @@ class Trainer:
             self._init_from(cfg.run.init_from, cfg.run.init_exclude, cfg.run.init_only)
         self.optimizer = make_optimizer(self.policy.net.parameters(), cfg.ppo.lr, cfg.ppo.adam_eps)
         dtype = torch.float32 if self.method.continuous else torch.long
-        self.buffers = [RolloutBuffer(cfg.ppo.rollout_steps, env.B, env.N, obs, self.device, dtype)
-                        for env, obs in zip(self.envs, self.obs_groups)]
+        compact = getattr(self.policy, "compact_obs", None)  # the buffer holds what the network reads
+        self.buffers = [RolloutBuffer(cfg.ppo.rollout_steps, env.B, env.N, obs if compact is None else compact(obs),
+                                      self.device, dtype) for env, obs in zip(self.envs, self.obs_groups)]
         self.counters = Counters()
         self.robot_steps_per_iteration = cfg.ppo.rollout_steps * sum(env.B * env.N for env in self.envs)
 

@@ -1,0 +1,220 @@
+"""A cheap permutation-invariant pi_theta / V_phi for any N (issue 35): the any-N set network's
+reading of the ``mrta`` observation, at a fraction of its cost.
+
+It reads the same observation O = [o_e, o_o, o_l, o_aux] (paper Sec. 4.1.1) as
+:mod:`mrtanav.policies.set_network`, but
+
+* **lidar over sectors**: the last ``frames`` of the q lidar frames, each of its 360 beams
+  min-pooled into ``sectors`` sectors (the nearest return of each sector; the beams are normalised
+  ranges), then one Linear to ``laser_width`` (the set network: two Conv1d over q x 360 and a
+  2,816 x 128 Linear, ~9 MFLOP per sample); the min-pool keeps the closest obstacle of a sector,
+  which is what collision avoidance needs;
+* **fewer frames**: goal features from the last ``frames`` goal frames (x_k = [d^{1..f}, h^{1..f},
+  cos(pi h), sin(pi h), log(d + 0.05)], :func:`~mrtanav.policies.set_network.goal_features`);
+* **a local observation** (:func:`local_view`): the ``k_goals`` goals nearest to the robot and
+  the ``k_robots`` other robots nearest to it, so the cost per robot does not grow with N. The
+  distance to robot j is not observed; its lower bound max_k |d_ik - d_jk| (triangle inequality:
+  both robots see the same goals) ranks the others. With k covering every goal and robot the view
+  *is* the full observation (same tensors);
+* **goal tokens** (widths ``width``): u_jk = ReLU(W_y x_jk + W_x x_k + b) pooled by max over the
+  other robots j; who holds goal k (as the set network: min_j d_jk, 1[min_j d_jk < r_occ],
+  d_k - min_j d_jk); t_k = ReLU(W_t [x_k, held_k, max_j u_jk] + b_t); one DeepSets layer
+  t'_k = ReLU(W_a t_k + W_b max_l t_l + b) instead of self-attention;
+* **pooling**: a learned-score softmax over the goals, c = sum_k softmax_k(w . t'_k) t'_k, and
+  m = max_k t'_k; trunk h = ReLU(W_h [z_l, c, m, o_aux] + b_h) (``hidden``), two K-way heads
+  (Eq. 3-4) and a value.
+
+Every pooling is a max or a softmax over the goals or the other robots, so robot i's outputs do
+not depend on their order (tested), and on robot i's own observation only (decentralized). As in
+the paper's network every weight has a leading dimension 2 (0 = theta, 1 = phi): actor and critic
+run in the same batched products with separate weights; acting computes the theta half only.
+
+The rollout buffer may hold the *prepared* observation (:meth:`FastActorCritic.prepare`: sectors
+instead of 360 beams, the local goals and robots), ~25x fewer numbers per sample; ``forward``
+accepts either form.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import torch
+import torch.nn.functional as F  # noqa: N812 (the usual PyTorch alias)
+from torch import nn
+
+from mrtanav.policies.networks import orthogonal
+from mrtanav.policies.set_network import OCCUPIED, goal_features
+from mrtanav.utils.config import spec
+
+
+@dataclass(frozen=True)
+class FastNetworkConfig:
+    """Sizes of the fast any-N network (module doc)."""
+
+    sectors: int = spec(36, range=(1, 4096), doc="lidar sectors (beams min-pooled; must divide the beam count)")
+    frames: int = spec(2, range=(1, 64), doc="last frames read (of the observation's q)")
+    laser_width: int = spec(64, range=(1, 4096), doc="Linear after the sectors")
+    width: int = spec(32, range=(2, 1024), doc="goal-token width")
+    hidden: int = spec(64, range=(2, 4096), doc="trunk width")
+    k_goals: int = spec(0, range=(0, 10_000), doc="goals read: the k nearest; 0 = every goal")
+    k_robots: int = spec(0, range=(0, 10_000), doc="other robots read: the k nearest; 0 = every robot")
+
+
+def _take(x: torch.Tensor, idx: torch.Tensor, dim: int) -> torch.Tensor:
+    """x gathered along ``dim`` by ``idx`` (idx has x's dims up to ``dim``, size k there)."""
+    shape = list(x.shape)
+    view = list(idx.shape) + [1] * (x.dim() - idx.dim())
+    shape[dim] = idx.shape[-1]
+    return x.gather(dim, idx.view(view).expand(shape))
+
+
+def local_view(o_e: torch.Tensor, o_o: torch.Tensor, k_goals: int, k_robots: int
+               ) -> tuple[torch.Tensor, torch.Tensor]:
+    """The local observation (module doc): o_e (..., f, 2, G) and o_o (..., N-1, f, 2, G) restricted
+    to the ``k_goals`` nearest goals and the ``k_robots`` nearest other robots (0 or at least all:
+    unchanged, the same tensors). Other robots are ranked by max_k |d_ik - d_jk| over every goal
+    (a lower bound of their distance), goals by robot i's current distance."""
+    lead = o_e.dim() - 3
+    n1, g = o_o.shape[-4], o_e.shape[-1]
+    if 0 < k_robots < n1:
+        lb = (o_o[..., -1, 0, :] - o_e[..., -1, 0, :].unsqueeze(-2)).abs().amax(-1)  # (..., N-1)
+        idx = lb.topk(k_robots, -1, largest=False).indices
+        o_o = _take(o_o, idx, lead)
+    if 0 < k_goals < g:
+        idx = o_e[..., -1, 0, :].topk(k_goals, -1, largest=False).indices  # (..., k)
+        o_e = o_e.gather(-1, idx[..., None, None, :].expand(*o_e.shape[:-1], k_goals))
+        o_o = o_o.gather(-1, idx[..., None, None, None, :].expand(*o_o.shape[:-1], k_goals))
+    return o_e, o_o
+
+
+class FastActorCritic(nn.Module):
+    """pi_theta and V_phi of the module doc for ``q`` frames, ``beams`` beams and ``K`` classes per
+    head; N and G are read from each observation.
+
+    ``forward(obs)`` takes flat observations (M, ...) of one team size (raw or :meth:`prepare`-d)
+    and returns logits (M, 2, K) and values (M,); ``actor_logits(obs)`` the logits alone.
+    ``value_mean`` / ``value_var`` hold the running return statistics of value normalisation
+    (``ppo.value_norm``; identity, 0 / 1, when it is off): values come out de-normalised.
+    """
+
+    kind = "fast"
+
+    def __init__(self, q: int, beams: int, K: int, cfg: FastNetworkConfig | None = None, seed: int = 0):
+        super().__init__()
+        cfg = cfg or FastNetworkConfig()
+        if beams % cfg.sectors:
+            raise ValueError(f"fast_network.sectors {cfg.sectors} must divide the {beams} lidar beams")
+        self.q, self.beams, self.K, self.cfg = q, beams, K, cfg
+        self.frames = min(cfg.frames, q)
+        f, d, lw, hd = 2 * self.frames + 3, cfg.width, cfg.laser_width, cfg.hidden
+        relu, lin = math.sqrt(2), 1.0
+        self.shapes = {  # name: (in, out, gain, bias); stored as (2, in, out) and (2, 1, out)
+            "laser_fc": (self.frames * cfg.sectors, lw, relu, True),
+            "pair_own": (f, d, relu, True), "pair_other": (f, d, relu, False),
+            "token_fc": (f + 3 + d, d, relu, True), "set_a": (d, d, relu, True), "set_b": (d, d, relu, False),
+            "score": (d, 1, lin, False), "trunk_fc": (lw + 2 * d + 3, hd, relu, True),
+        }
+        gen = torch.Generator().manual_seed(seed)
+        for name, (n_in, n_out, gain, bias) in self.shapes.items():
+            w = torch.stack([orthogonal((n_out, n_in), gain, gen).T for _ in range(2)])
+            self.register_parameter(f"{name}_weight", nn.Parameter(w))
+            if bias:
+                self.register_parameter(f"{name}_bias", nn.Parameter(torch.zeros(2, 1, n_out)))
+        self.policy_head_weight = nn.Parameter(torch.cat([orthogonal((K, hd), 0.01, gen).T for _ in range(2)], 1))
+        self.policy_head_bias = nn.Parameter(torch.zeros(2 * K))
+        self.value_head_weight = nn.Parameter(orthogonal((1, hd), 1.0, gen).T)
+        self.value_head_bias = nn.Parameter(torch.zeros(1))
+        self.register_buffer("value_mean", torch.zeros(()))
+        self.register_buffer("value_var", torch.ones(()))
+
+    # ------------------------------------------------------------ observation
+    def prepare(self, obs: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+        """What the network reads of a raw observation (any leading dims): ``o_s`` (..., f, sectors)
+        min-pooled lidar, ``o_e`` / ``o_o`` of the last f frames and the local goals and robots,
+        ``o_aux``. A prepared observation is returned as it is."""
+        if "o_s" in obs:
+            return obs
+        f, s = self.frames, self.cfg.sectors
+        o_l = obs["o_l"][..., -f:, :]
+        o_s = o_l.reshape(*o_l.shape[:-1], s, o_l.shape[-1] // s).amin(-1)
+        o_e = obs["o_e"][..., -f:, :, :]
+        lead = o_e.shape[:-3]
+        o_o = obs.get("o_o")
+        o_o = o_e.new_zeros(*lead, 0, *o_e.shape[-3:]) if o_o is None else o_o[..., -f:, :, :]
+        o_e, o_o = local_view(o_e, o_o, self.cfg.k_goals, self.cfg.k_robots)
+        return {"o_s": o_s, "o_e": o_e, "o_o": o_o, "o_aux": obs["o_aux"]}
+
+    # ------------------------------------------------------------------ layers
+    def _lin(self, name: str, x: torch.Tensor, nets: slice) -> torch.Tensor:
+        """x (S, ..., in) -> (S, ..., out) with the weights of networks ``nets`` (S of them)."""
+        w = getattr(self, f"{name}_weight")[nets]
+        shape = x.shape
+        b = getattr(self, f"{name}_bias", None)
+        x3 = x.reshape(shape[0], -1, shape[-1])
+        y = torch.bmm(x3, w) if b is None else torch.baddbmm(b[nets], x3, w)
+        return y.view(*shape[:-1], w.shape[-1])
+
+    def trunk(self, obs: dict[str, torch.Tensor], nets: slice = slice(0, 2)) -> torch.Tensor:
+        """Hidden features (S, M, hidden) of networks ``nets`` (default both: 0 = theta, 1 = phi)."""
+        p = self.prepare(obs)
+        s = len(range(2)[nets])
+        o_e, o_o, aux = p["o_e"], p["o_o"], p["o_aux"]
+        m, n1 = o_e.shape[0], o_o.shape[1]
+        feats = goal_features(torch.cat((o_e.unsqueeze(1), o_o), 1))  # (M, 1 + N-1, G, F): own first
+        x, g = feats[:, 0], feats.shape[2]
+        xs = x.unsqueeze(0).expand(s, *x.shape)
+        if n1 > 0:
+            own = self._lin("pair_own", xs, nets).unsqueeze(2)  # (S, M, 1, G, d)
+            y = feats[:, 1:].unsqueeze(0).expand(s, *feats[:, 1:].shape)
+            pooled = F.relu(self._lin("pair_other", y, nets) + own).amax(2)  # (S, M, G, d)
+            nearest = o_o[:, :, -1, 0, :].amin(1)
+            mine = o_e[:, -1, 0, :]
+            held = torch.stack((nearest, (nearest < OCCUPIED).to(x.dtype), mine - nearest), -1)
+        else:
+            pooled = x.new_zeros(s, m, g, self.cfg.width)
+            held = x.new_zeros(m, g, 3)
+        hx = torch.cat((x, held), -1).unsqueeze(0).expand(s, m, g, x.shape[-1] + 3)
+        t = F.relu(self._lin("token_fc", torch.cat((hx, pooled), -1), nets))  # (S, M, G, d)
+        t = F.relu(self._lin("set_a", t, nets) + self._lin("set_b", t.amax(2, keepdim=True), nets))
+        att = torch.softmax(self._lin("score", t, nets), 2)  # (S, M, G, 1)
+        c = (att * t).sum(2)
+        o_s = p["o_s"].reshape(m, -1).unsqueeze(0).expand(s, m, -1)
+        laser = F.relu(self._lin("laser_fc", o_s, nets))
+        auxs = aux.unsqueeze(0).expand(s, *aux.shape)
+        return F.relu(self._lin("trunk_fc", torch.cat((laser, c, t.amax(2), auxs), -1), nets))
+
+    def _value(self, h: torch.Tensor) -> torch.Tensor:
+        v = torch.addmm(self.value_head_bias, h, self.value_head_weight).squeeze(-1)
+        return v * self.value_var.sqrt() + self.value_mean
+
+    def forward(self, obs: dict[str, torch.Tensor]) -> tuple[torch.Tensor, torch.Tensor]:
+        """Logits (M, 2, K) of the two softmax heads and (de-normalised) values (M,)."""
+        h = self.trunk(obs)
+        logits = torch.addmm(self.policy_head_bias, h[0], self.policy_head_weight).view(-1, 2, self.K)
+        return logits, self._value(h[1])
+
+    def actor_logits(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
+        """pi_theta's logits (M, 2, K) alone (the value network phi is not run)."""
+        h = self.trunk(obs, slice(0, 1))
+        return torch.addmm(self.policy_head_bias, h[0], self.policy_head_weight).view(-1, 2, self.K)
+
+    def critic_value(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
+        """V_phi (M,) alone (the policy network theta is not run)."""
+        return self._value(self.trunk(obs, slice(1, 2))[0])
+
+    def flops_per_sample(self, backward: bool = True, n_robots: int = 2, n_goals: int | None = None) -> int:
+        """Multiply-add FLOPs (2 per MAC) of one sample's forward of both networks (+ backward: 3x)
+        at team size ``n_robots`` and ``n_goals`` goals (default N), after the local view."""
+        g = n_goals or n_robots
+        g = min(g, self.cfg.k_goals) if self.cfg.k_goals else g
+        n1 = n_robots - 1 if not self.cfg.k_robots else min(n_robots - 1, self.cfg.k_robots)
+        mult = {"laser_fc": 1, "pair_own": g if n1 else 0, "pair_other": g * n1, "token_fc": g, "set_a": g,
+                "set_b": 1, "score": g, "trunk_fc": 1}
+        macs = sum(mult[k] * i * o for k, (i, o, _, _) in self.shapes.items()) * 2
+        macs += self.cfg.hidden * (2 * self.K + 1)
+        return 2 * macs * (3 if backward else 1)
+
+    def describe(self) -> dict:
+        return {"kind": self.kind, "q": self.q, "beams": self.beams, "K": self.K,
+                "network": {k: getattr(self.cfg, k) for k in FastNetworkConfig.__dataclass_fields__}}

@@ -1,0 +1,152 @@
+"""The fast any-N network (issue 35): the sampling path draws from the training forward's
+distribution, the local observation, permutation invariance, decentralization, save / load."""
+
+import pytest
+import torch
+
+from mrtanav.env.config import load_scenario
+from mrtanav.env.vec_env import BatchedEnv
+from mrtanav.policies.base import flatten_obs
+from mrtanav.policies.fast_network import FastActorCritic, FastNetworkConfig, local_view
+from mrtanav.policies.fast_policy import FastPolicy
+from mrtanav.policies.io import load_policy, save_policy
+from tests.tolerance import assert_paths_close
+
+
+def _obs(scenario, envs=3, seed=0, steps=4):
+    """Observations after a few random steps (so the frames differ)."""
+    env = BatchedEnv(load_scenario(scenario), envs, seed=seed)
+    obs, _ = env.reset(seed=seed)
+    gen = torch.Generator().manual_seed(seed)
+    for _ in range(steps):
+        obs, *_ = env.step(torch.randint(0, 17, (envs, env.N, 2), generator=gen))
+    return obs
+
+
+def _trained_like(cfg=None, seed=0):
+    """Weights away from their initial values (logits of a few units)."""
+    net = FastActorCritic(5, 360, 17, cfg, seed=seed)
+    gen = torch.Generator().manual_seed(seed + 7)
+    with torch.no_grad():
+        for p in net.parameters():
+            p.add_(0.2 * torch.randn(p.shape, generator=gen))
+    return net
+
+
+def test_sampling_path_draws_from_the_training_distribution():
+    """Seeded chi-square test per head: counts of 40,000 draws of the rollout path against the
+    probabilities of the training forward (with autograd); and the stored log-probabilities equal
+    the training forward's exactly enough to be PPO's theta_old."""
+    net = _trained_like()
+    policy = FastPolicy(net, torch.Generator().manual_seed(3))
+    one = {k: v[:1, :1] for k, v in _obs("paper").items()}
+    draws = 40_000
+    many = {k: v.expand(draws, *v.shape[1:]).contiguous() for k, v in one.items()}
+    out = policy.act(many, deterministic=False)
+    log_prob, _, value = policy.evaluate(flatten_obs(many), out.actions.view(-1, 2).clone())
+    assert_paths_close(out.log_prob.flatten(), log_prob.detach(), what="log pi")
+    assert_paths_close(out.value.flatten(), value.detach(), what="value")
+    probs = torch.softmax(net(flatten_obs(one))[0], -1)[0].detach().double()  # (2, K)
+    assert probs.max() > 0.2  # not a uniform (vacuous) distribution
+    for head in range(2):
+        counts = torch.bincount(out.actions.view(-1, 2)[:, head], minlength=17).double()
+        expected = probs[head] * draws
+        keep = expected >= 5  # the usual validity rule; rare classes pooled into one cell
+        obs_c = torch.cat((counts[keep], counts[~keep].sum().view(1)))
+        exp_c = torch.cat((expected[keep], expected[~keep].sum().view(1)))
+        if exp_c[-1] < 5:
+            obs_c, exp_c = obs_c[:-1], exp_c[:-1]
+        chi2 = float(((obs_c - exp_c) ** 2 / exp_c).sum())
+        dof = obs_c.numel() - 1
+        assert chi2 < dof + 6 * (2 * dof) ** 0.5, (head, chi2, dof)  # ~p < 1e-6 under the null
+
+
+def test_greedy_is_the_argmax_of_the_training_forward():
+    net = _trained_like()
+    obs = _obs("dense-4")
+    logits = net(flatten_obs(obs))[0].detach()
+    acts = FastPolicy(net).act(obs).actions.view(-1, 2)
+    margin = logits.topk(2, -1).values.diff(dim=-1).abs().squeeze(-1)
+    clear = margin > 1e-4
+    assert clear.any() and torch.equal(acts[clear], logits.argmax(-1)[clear])
+
+
+def test_local_view_covering_every_goal_and_robot_is_the_full_observation():
+    f = flatten_obs(_obs("scale-8"))
+    g, n1 = f["o_e"].shape[-1], f["o_o"].shape[1]
+    for kg, kr in ((0, 0), (g, n1), (g + 3, n1 + 5)):
+        o_e, o_o = local_view(f["o_e"], f["o_o"], kg, kr)
+        assert o_e is f["o_e"] and o_o is f["o_o"]
+    full = _trained_like()
+    cover = _trained_like(FastNetworkConfig(k_goals=g, k_robots=n1))
+    assert torch.equal(full(f)[0], cover(f)[0]) and torch.equal(full(f)[1], cover(f)[1])
+
+
+def test_local_view_keeps_the_nearest_goals_and_robots():
+    f = flatten_obs(_obs("scale-8"))
+    o_e, o_o = local_view(f["o_e"], f["o_o"], 3, 2)
+    d = f["o_e"][:, -1, 0, :]
+    assert torch.allclose(o_e[:, -1, 0, :], d.sort(-1).values[:, :3])
+    lb = (f["o_o"][:, :, -1, 0, :] - d.unsqueeze(1)).abs().amax(-1)  # (M, N-1) lower bounds
+    nearest = lb.argsort(-1)[:, :2]
+    for m in range(f["o_e"].shape[0]):
+        goals = d[m].argsort()[:3]
+        want = f["o_o"][m][nearest[m]][..., goals]
+        assert torch.equal(o_o[m], want)
+
+
+@pytest.mark.parametrize("scenario", ["dense-4", "scale-8"])
+def test_shuffling_goals_and_other_robots_changes_nothing(scenario):
+    for cfg in (None, FastNetworkConfig(k_goals=3, k_robots=2)):
+        net = _trained_like(cfg)
+        f = flatten_obs(_obs(scenario))
+        logits, value = net(f)
+        gen = torch.Generator().manual_seed(1)
+        g_perm = torch.randperm(f["o_e"].shape[-1], generator=gen)
+        j_perm = torch.randperm(f["o_o"].shape[1], generator=gen)
+        shuffled = {**f, "o_e": f["o_e"][..., g_perm], "o_o": f["o_o"][:, j_perm][..., g_perm]}
+        logits2, value2 = net(shuffled)
+        assert logits.abs().max() > 0.05
+        assert_paths_close(logits, logits2, what="logits")
+        assert_paths_close(value, value2, what="value")
+
+
+def test_decentralized_each_robot_reads_its_own_observation_only():
+    net = _trained_like()
+    f = flatten_obs(_obs("dense-4", envs=2))
+    base = net(f)[0]
+    other = {k: v.clone() for k, v in f.items()}
+    for v in other.values():
+        v[1:] = v[1:].flip(0) + 0.3  # every robot but robot 0 sees something else
+    assert_paths_close(base[0], net(other)[0][0], what="robot 0's logits")
+    alone = net({k: v[:1] for k, v in f.items()})[0]
+    assert_paths_close(base[:1], alone, what="robot 0 alone")
+
+
+def test_any_team_size_one_network_and_save_load(tmp_path):
+    net = _trained_like(FastNetworkConfig(sectors=60, frames=3, k_goals=4))
+    for scenario in ("scale-2", "dense-6", "scale-8"):
+        logits, value = net(flatten_obs(_obs(scenario, envs=2)))
+        assert logits.shape[1:] == (2, 17) and torch.isfinite(value).all()
+    single = {k: v[:, :1] for k, v in _obs("paper").items()}
+    single["o_o"] = single["o_o"][:, :, :0]  # N = 1: no other robots
+    assert torch.isfinite(net(flatten_obs(single))[0]).all()
+    with torch.no_grad():
+        net.value_mean.fill_(2.0)
+        net.value_var.fill_(9.0)
+    save_policy(tmp_path / "p.safetensors", net)
+    back = load_policy(tmp_path / "p.safetensors")
+    assert isinstance(back, FastPolicy) and back.net.cfg == net.cfg
+    obs = flatten_obs(_obs("dense-4"))
+    assert torch.equal(back.net(obs)[1], net(obs)[1]) and torch.equal(back.net(obs)[0], net(obs)[0])
+
+
+def test_prepared_observation_gives_the_same_outputs_and_is_small():
+    net = _trained_like()
+    obs = _obs("dense-4")
+    prepared = net.prepare(obs)
+    assert prepared["o_s"].shape[-2:] == (2, 36)
+    raw, small = flatten_obs(obs), flatten_obs(prepared)
+    assert torch.equal(net(raw)[0], net(small)[0])
+    assert sum(v[0].numel() for v in small.values()) * 10 < sum(v[0].numel() for v in raw.values())
+    assert net.flops_per_sample() < 9.3e6 / 20
