@@ -65,7 +65,8 @@ def test_a_partial_table_is_read_from_the_finished_rows(tmp_path):
     assert "**Partial table: 2 of 22 rows finished**" in block and "| collisions | clutter-4 | 5.00% | <= 3% |" in block
     status = tool.rows_block(tmp_path / "family.json")
     assert status.startswith("Status: **in progress, 2 of 22 rows** (not run yet: clutter-2, clutter-2-realistic, ")
-    assert "| [`clutter-4`](clutter-4/table.md) | 90.0% | 5.0% | 0.0% | 90.0% (`any-n-worlds`) |" in status
+    assert ("| [`clutter-4`](clutter-4/table.md) | 90.0% | n/a: episodes not kept | 5.0% | 0.0% | 90.0% "
+            "(`any-n-worlds`) |") in status
 
 
 def test_the_table_rows_are_the_makefiles_worlds():

@@ -103,12 +103,16 @@ def without_solved() -> Iterator[None]:
 
 
 def _checked(path: Path, render: Callable[[], str]) -> str:
-    """``render()`` now, after checking that without the new column it is the committed ``path``."""
+    """``render()`` now, after checking that it is the committed ``path``, or that without the new
+    column it is (a file written before solved_rate existed)."""
+    new, committed = render(), path.read_text(encoding="utf-8")
+    if new == committed:
+        return new
     with without_solved():
         old = render()
-    if old != path.read_text(encoding="utf-8"):
+    if old != committed:
         raise SystemExit(f"{path}: re-rendered from its JSON it differs beyond the solved column; not rewritten")
-    return render()
+    return new
 
 
 def comparison_page(folder: Path, s: dict) -> str:
