@@ -193,8 +193,8 @@ class ShieldCore:
     def located_words(self, obs: Observation, scan: torch.Tensor, state: torch.Tensor,
                       found: tuple[torch.Tensor, torch.Tensor, torch.Tensor]) -> torch.Tensor:
         """Unsafe words (M, W) with the other robots located (module doc): the near wall returns, less
-        those on a located robot's housing, OR-ed per robot by a segmented scan over the flat list
-        (log2 of the most returns of one robot steps), and the located centres by a fold."""
+        those on a located robot's housing, copied into per-robot rows padded to a power of 2 (one
+        index_copy, no reduction) and OR-folded, and the located centres by a fold."""
         tab = self.tables
         block = tab.n * tab.n + 1
         cx, cy, parked = found
@@ -203,14 +203,12 @@ class ShieldCore:
         d2 = dx * dx + dy * dy
         cell = torch.where((d2 < self.drop ** 2).any(1), block - 1, self.cells(x, y, near=True))
         words = tab.table.index_select(0, state.index_select(0, robot) * block + cell)  # (T, W)
-        step, most = 1, int(count.max()) if count.numel() else 0
-        while step < most:  # Hillis-Steele segmented OR
-            same = (robot[step:] == robot[:-step]).unsqueeze(-1)
-            words = torch.cat((words[:step], words[step:] | torch.where(same, words[:-step], 0)))
-            step *= 2
-        last = (torch.cumsum(count, 0) - 1).clamp_min(0)
-        walls = torch.where((count > 0).unsqueeze(-1), words.index_select(0, last), 0) if words.shape[0] \
-            else torch.zeros(count.shape[0], tab.words, dtype=torch.long, device=scan.device)
+        most = int(count.max()) if count.numel() else 0
+        width = 1 << max(0, (most - 1).bit_length())  # each robot's returns, padded to a power of 2
+        start = torch.cumsum(count, 0) - count
+        slot = robot * width + torch.arange(robot.shape[0], device=robot.device) - start.index_select(0, robot)
+        padded = words.new_zeros(count.shape[0] * width, tab.words).index_copy_(0, slot, words)
+        walls = or_fold(padded.view(count.shape[0], width, tab.words))
         kind = torch.where(parked, PARKED, MOVING)
         rows = (kind * tab.states + state.unsqueeze(-1)) * block + self.cells(cx, cy)
         centres = or_fold(tab.table.index_select(0, rows.flatten()).view(rows.shape + (tab.words,)))
