@@ -44,7 +44,10 @@ LOWER_IS_BETTER = {"collision_pct", "category_a_pct", "category_b_pct", "categor
 
 
 def meets(row: dict, rules: dict[str, tuple[str, float]]) -> bool:
-    return all((float(row[k]) <= v) if op == "<=" else (float(row[k]) >= v) for k, (op, v) in rules.items())
+    """Every rule holds; a metric the row lacks (a quick_eval.csv row written before that metric
+    existed, e.g. solved_rate) does not."""
+    return all(k in row and ((float(row[k]) <= v) if op == "<=" else (float(row[k]) >= v))
+               for k, (op, v) in rules.items())
 
 
 def quick_curve(trial_dir: Path) -> list[dict[str, float]]:

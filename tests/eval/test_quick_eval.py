@@ -63,3 +63,24 @@ def test_quick_evaluations_reach_tensorboard_against_robot_steps(tmp_path):
     events = acc.Scalars("quick_eval/paper-random-goals/success_rate")
     assert [e.step for e in events] == [200, 400]  # robot-steps, not iterations
     assert [e.value for e in events] == pytest.approx([r["success_rate"] for r in rows])
+
+
+def test_a_quick_eval_csv_without_a_newer_column_is_rewritten_not_misaligned(tmp_path):
+    """quick_eval.csv written before solved_rate existed: appending rewrites it with the current
+    columns (old rows keep their values, the new column empty) instead of shifting every value."""
+    import csv as _csv
+
+    from mrtanav.eval.periodic import QuickEval
+
+    q = QuickEval(tmp_path, every=1, tensorboard=False)
+    old = [f for f in q.fields if f != "solved_rate"]
+    with open(q.path, "w", newline="") as fh:
+        w = _csv.DictWriter(fh, old)
+        w.writeheader()
+        w.writerow({f: (0.5 if f == "success_rate" else 1) for f in old})
+    q._write([{f: (0.25 if f == "solved_rate" else 2) for f in q.fields}], "a")
+    with open(q.path, newline="") as fh:
+        rows = list(_csv.DictReader(fh))
+    assert list(rows[0]) == list(q.fields)
+    assert rows[0]["success_rate"] == "0.5" and rows[0]["solved_rate"] == ""
+    assert rows[1]["solved_rate"] == "0.25" and rows[1]["iteration"] == "2"
