@@ -23,6 +23,7 @@ How the learning check was sized (seeded runs on the easy setting of ``_easy_wor
   -> -2.324, seed 3 -> -1.096; 256 frames per batch, minibatch 128: seed 1 -> -1.734, seed 3 -> -3.342.
 """
 
+import pytest
 import torch
 import yaml
 from benchmarl.algorithms import MappoConfig
@@ -64,6 +65,7 @@ def _config(tmp_path, frames: int, frames_per_batch: int, n_envs: int, minibatch
     return cfg
 
 
+@pytest.mark.slow
 def test_mappo_learns_on_an_easy_setting(tmp_path):
     """8192 seeded frames of MAPPO raise the greedy reward per step by at least 0.5 and to at least
     -2.2 (seed 0: -2.655 -> -1.920; the module docstring has the runs behind these numbers). No
