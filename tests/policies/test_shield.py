@@ -221,3 +221,22 @@ def test_parked_robot_next_to_a_goal_and_escape() -> None:
     assert far[FULL_AHEAD]
     near = core.allowed(_two_robots((0.43, 0.0, 3.0), goals))[0]
     assert not near[FULL_AHEAD] and near[0 * K + 8] and near[8 * K + 16] and near[STOP]
+
+
+def test_masked_first_choice_drives_rather_than_stops() -> None:
+    """``select: moving`` keeps an admissible first choice, else takes the most probable admissible
+    class that drives, and stops only when nothing else is admissible; ``nearest`` goes to the
+    admissible class nearest in (v, w)."""
+    from mrtanav.policies.shield_policy import choose
+
+    log_p = torch.full((3, K * K), -10.0)
+    log_p[:, FULL_AHEAD], log_p[:, STOP], log_p[:, 12 * K + 2] = -0.1, -1.0, -5.0
+    allowed = torch.ones(3, K * K, dtype=torch.bool)
+    allowed[1:, FULL_AHEAD] = False
+    allowed[2] = False
+    allowed[2, STOP] = allowed[2, 8 * K + 3] = True
+    first = log_p.argmax(-1)
+    log_p = log_p.masked_fill(~allowed, -1e9)  # as masked_log_probs leaves it
+    assert choose(first, log_p, allowed, K, "moving").tolist() == [FULL_AHEAD, 12 * K + 2, 8 * K + 3]
+    assert choose(first, log_p, allowed, K, "probable").tolist() == [FULL_AHEAD, STOP, STOP]
+    assert int(choose(first, log_p, allowed, K, "nearest")[1]) in (15 * K + 8, 16 * K + 7, 16 * K + 9)
