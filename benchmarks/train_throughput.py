@@ -1,8 +1,12 @@
 """Training throughput: whole PPO iterations (rollout + update) for the bundled configs (prints JSON).
 
     python benchmarks/train_throughput.py [--configs paper fast] [--iterations 3] [--no-reference]
+    python benchmarks/train_throughput.py --configs fast any-n fast-any-n fast-any-n-mix --interleave
 
-For each config: one warm-up iteration, then ``iterations`` timed ones; reports the median
+For each config: one warm-up iteration, then ``iterations`` timed ones (with ``--interleave``: every
+config's trainer is built and warmed up first, then the timed iterations alternate between the
+configs, round by round, so that a shared machine's load falls on all of them alike, and each
+config's median is also given as a ratio to the first config's); reports the median
 robot-steps (samples) per second of whole iterations, the rollout and update seconds, and the
 update's achieved GFLOP/s (analytic FLOPs of the networks' forward + backward over every sample
 and epoch, divided by the update time) next to a dense fp32 matmul's GFLOP/s measured in the same
@@ -23,6 +27,8 @@ import torch
 import torch.nn.functional as F  # noqa: N812
 from torch import nn
 
+from mrtanav.policies.fast_network import FastActorCritic
+from mrtanav.policies.networks import PaperActorCritic
 from mrtanav.train.config import load_train_config
 from mrtanav.train.ppo import compute_gae, ppo_update
 from mrtanav.train.rollout import collect
@@ -87,21 +93,43 @@ def reference_epoch_s(trainer: Trainer, n_samples: int) -> float:
     return time.perf_counter() - t0
 
 
+def net_flops(trainer: Trainer) -> int | None:
+    """FLOPs per sample of the update (forward + backward), averaged over the groups by robots."""
+    net = trainer.policy.net
+    if isinstance(net, PaperActorCritic):
+        return net.flops_per_sample()
+    if not isinstance(net, FastActorCritic):
+        return None  # the attention network has no analytic count
+    robots = [env.B * env.N for env in trainer.envs]
+    per = [net.flops_per_sample(n_robots=env.N, n_goals=env.G) for env in trainer.envs]
+    return round(sum(r * f for r, f in zip(robots, per)) / sum(robots))
+
+
+def timed(trainer: Trainer) -> tuple[dict, int]:
+    """One iteration's log row and the samples its update went through (samples x epochs)."""
+    before = trainer.counters.samples
+    row = trainer.train_iteration()
+    return row, (trainer.counters.samples - before) * trainer.cfg.ppo.epochs
+
+
 def measure(name: str, iterations: int, reference: bool) -> dict:
-    cfg = load_train_config(name)
-    trainer = Trainer(cfg)
+    trainer = Trainer(load_train_config(name))
     trainer.train_iteration()  # warm-up (allocations, first-touch)
-    rows, samples_per_update = [], []
-    for _ in range(iterations):
-        before = trainer.counters.samples
-        rows.append(trainer.train_iteration())
-        samples_per_update.append((trainer.counters.samples - before) * cfg.ppo.epochs)
-    flops = trainer.policy.net.flops_per_sample()
+    return summarise(name, trainer, [timed(trainer) for _ in range(iterations)], reference)
+
+
+def summarise(name: str, trainer: Trainer, timings: list[tuple[dict, int]], reference: bool) -> dict:
+    cfg = trainer.cfg
+    rows, samples_per_update = [r for r, _ in timings], [s for _, s in timings]
+    iterations = len(rows)
+    flops = net_flops(trainer)
     per_it = trainer.robot_steps_per_iteration
     upd = [r["update_s"] for r in rows]
-    gflops = [s * flops / u / 1e9 for s, u in zip(samples_per_update, upd)]
+    gflops = [s * flops / u / 1e9 for s, u in zip(samples_per_update, upd)] if flops else [float("nan")]
     out = {
-        "config": name, "num_envs": cfg.env.num_envs, "robots": trainer.env.N,
+        "config": name, "method": cfg.method, "groups": len(trainer.envs),
+        "robots_per_env": sorted({env.N for env in trainer.envs}), "num_envs": sum(env.B for env in trainer.envs),
+        "robots": trainer.env.N,
         "robot_steps_per_iteration": per_it, "epochs": cfg.ppo.epochs, "minibatch_size": cfg.ppo.minibatch_size,
         "iterations_timed": iterations,
         "samples_per_s": round(statistics.median(r["samples_per_s"] for r in rows), 1),
@@ -111,7 +139,7 @@ def measure(name: str, iterations: int, reference: bool) -> dict:
         "flops_per_sample": flops,
         "update_gflops": round(statistics.median(gflops), 1),
     }
-    if reference:
+    if reference and isinstance(trainer.policy.net, PaperActorCritic):
         # rerun one epoch of ours on the same data for a same-moment comparison
         buf, c = trainer.buffer, cfg.ppo
         collect(trainer.env, trainer.policy, buf, trainer.obs)
@@ -128,27 +156,48 @@ def measure(name: str, iterations: int, reference: bool) -> dict:
     return out
 
 
+def interleaved(names: list[str], iterations: int, reference: bool) -> list[dict]:
+    """Every config warmed up, then ``iterations`` rounds of one timed iteration per config."""
+    trainers = [Trainer(load_train_config(n)) for n in names]
+    for tr in trainers:
+        tr.train_iteration()
+    timings: list[list[tuple[dict, int]]] = [[] for _ in names]
+    for _ in range(iterations):
+        for tr, out in zip(trainers, timings):
+            out.append(timed(tr))
+    results = [summarise(n, tr, t, reference) for n, tr, t in zip(names, trainers, timings)]
+    for r, t in zip(results, timings):  # per-round ratios to the first config (same moment, same load)
+        ratios = [a["samples_per_s"] / b["samples_per_s"] for (a, _), (b, _) in zip(t, timings[0])]
+        r["ratio_to_first"] = round(statistics.median(ratios), 2)
+    return results
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--configs", nargs="+", default=["paper", "fast"])
     p.add_argument("--iterations", type=int, default=3)
     p.add_argument("--no-reference", action="store_true")
+    p.add_argument("--interleave", action="store_true", help="alternate the configs' timed iterations")
     p.add_argument("--threads", type=int, default=min(2, os.cpu_count() or 1))
     p.add_argument("--out", help="also write the JSON here")
     args = p.parse_args()
     torch.set_num_threads(args.threads)
     tune_malloc()
     mm = matmul_gflops()
-    results = [measure(c, args.iterations, not args.no_reference) for c in args.configs]
+    if args.interleave:
+        results = interleaved(args.configs, args.iterations, not args.no_reference)
+    else:
+        results = [measure(c, args.iterations, not args.no_reference) for c in args.configs]
     mm_after = matmul_gflops()
     matmul = max(mm, mm_after)
     for r in results:
-        r["update_vs_matmul"] = round(r["update_gflops"] / matmul, 3)
+        r["update_vs_matmul"] = round(r["update_gflops"] / matmul, 3) if r["update_gflops"] == r["update_gflops"] \
+            else None
     report = {
         "benchmark": "train_throughput", "torch": torch.__version__, "threads": torch.get_num_threads(),
         "cpu": cpu_name(), "cores": os.cpu_count(),
         "matmul_fp32_gflops": round(matmul, 1), "matmul_fp32_gflops_before_after": [round(mm, 1), round(mm_after, 1)],
-        "target_update_vs_matmul": 0.45, "results": results,
+        "target_update_vs_matmul": 0.45, "interleaved": args.interleave, "results": results,
     }
     print(json.dumps(report, indent=2))
     if args.out:
