@@ -71,7 +71,7 @@ class ExpertConfig:
     jam_hold_s: float = spec(60.0, range=(0.0, 1000.0), doc="s a jammed robot follows its own path around "
                                                            "the parked robots")
     detour_reach: float = spec(0.5, range=(0.0, 10.0), doc="m: parked robots this near ahead are walked around")
-    grid_margin: float = spec(0.28, range=(0.0, 1.0), doc="m: the path grid's clearance from every surface")
+    grid_margin: float = spec(0.25, range=(0.0, 1.0), doc="m: the path grid's clearance from every surface")
     shield_margin: float = spec(0.02, range=(0.0, 1.0), doc="m beyond the collision thresholds kept by the "
                                                             "one-period safety filter (expert_safety)")
     shield: bool = spec(True, doc="the exact one-period safety filter against walls, obstacles, movers, parked robots")

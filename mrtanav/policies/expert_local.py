@@ -61,9 +61,11 @@ class PriorityORCA:
         self.yield_share, self.keep_right, self.w_weight, self.k_w = yield_share, keep_right, w_weight, k_w
         self.lin_acc, self.ang_acc = lin_acc, ang_acc
         self.shield = shield  # keyword arguments of expert_safety.unsafe (thresholds, sub-steps); None: off
-        self.shortlist = 32  # classes nearest the preferred velocity that are checked (plus v = 0)
-        zero_v = (commands[:, 0].abs() < 1e-6).nonzero().squeeze(-1)
-        self._still = zero_v.view(1, 1, -1)  # (1, 1, K) the standing-still classes (every w)
+        self.shortlist = 24  # classes nearest the preferred velocity that are checked, besides the fixed ones
+        k = round(commands.shape[0] ** 0.5)
+        a_v, a_w = torch.arange(k).repeat_interleave(k), torch.arange(k).repeat(k)  # class pair of each row
+        fixed = (a_v == k // 2) | ((a_v % 2 == 0) & (a_w % 2 == 0))  # standing still (every w), a coarse grid
+        self._still = fixed.nonzero().squeeze(-1).view(1, 1, -1)  # (1, 1, F)
 
     def reachable(self, vel: torch.Tensor, dt: float) -> torch.Tensor:
         """(B, N, C) the classes reachable within one period from ``vel`` under the acceleration
@@ -108,8 +110,9 @@ class PriorityORCA:
 
         Every class is scored by its distance to the preferred velocity; the constraints (walls,
         obstacles, the other robots' half-planes, the safety filter) are then evaluated on the
-        ``shortlist`` best reachable classes and the standing-still column (v = 0, every w) only,
-        which keeps a stop and every turn on the spot available."""
+        ``shortlist`` best reachable classes, the standing-still column (v = 0, every w: a stop and
+        every turn on the spot) and every other class of every other row (a coarse grid that keeps
+        reversing and sharp turns available: a shortlist of 32 alone lost 8 points on dense-8)."""
         D = self.D
         yaw = inp.pose[..., 2]
         h = torch.stack((yaw.cos(), yaw.sin()), -1)

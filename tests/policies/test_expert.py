@@ -150,3 +150,17 @@ def test_labels_any_state_from_the_observation_or_the_env():
         a_obs, _ = Expert(sc).label(PrivilegedState.from_obs(obs))
     assert torch.equal(a_env, a_obs)
     assert a_env.shape == (3, sc.n_robots, 2)
+
+
+def test_runs_under_the_realistic_options_without_collisions():
+    # latency 1 period (the pose is predicted through the queued command), acceleration limits,
+    # pose and lidar noise (the expert reads the true state): no collision in 150 periods
+    sc = load_scenario("dense-4-realistic")
+    policy = ExpertPolicy(sc)
+    env = BatchedEnv(sc, num_envs=4, seed=2, task=policy.task)
+    obs, _ = env.reset(seed=2)
+    assert "s_queue" in obs
+    with torch.inference_mode():
+        for _ in range(150):
+            obs, _, _, _, info = env.step(policy.act(obs).actions)
+            assert int(info["collision"].max()) == 0
