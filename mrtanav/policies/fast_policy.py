@@ -5,7 +5,8 @@ behind the paper policy's interface, with a rollout path that does not build aut
   halves of the network in one batched pass (theta's logits to sample from, phi's value for GAE),
   then one categorical draw per head (``torch.multinomial`` on the softmax: the same distribution
   as the training forward's ``log_softmax``; tested with a seeded chi-square test);
-* ``act(obs)`` (evaluation) computes theta's logits alone and takes each head's argmax;
+* ``act(obs)`` (evaluation) computes theta's logits alone (:mod:`mrtanav.policies.fast_actor`:
+  cached 2-D weights, fewer operations) and takes each head's argmax;
 * ``compact_obs(obs)`` is what the trainer stores in the rollout buffer (the network's prepared
   observation: lidar sectors, the last frames, the local goals and robots).
 
@@ -19,6 +20,7 @@ import torch
 from mrtanav.env.task import TaskSpec
 from mrtanav.policies.actor_critic import ActorCriticPolicy, joint_entropy, joint_log_prob
 from mrtanav.policies.base import Observation, PolicyOutput, batch_dims, flatten_obs
+from mrtanav.policies.fast_actor import FastActor
 from mrtanav.policies.fast_network import FastActorCritic, FastNetworkConfig
 
 
@@ -32,6 +34,7 @@ class FastPolicy(ActorCriticPolicy):
         self.net, self.K = net, net.K
         self.generator = generator
         self.task = task or TaskSpec("mrta")
+        self.actor = FastActor(net)
 
     @classmethod
     def build_fast(cls, q: int, beams: int, K: int, cfg: FastNetworkConfig | None = None, seed: int = 0,
@@ -55,7 +58,7 @@ class FastPolicy(ActorCriticPolicy):
     def _act_greedy(self, obs: Observation) -> PolicyOutput:
         """Argmax actions from pi_theta alone; ``log_prob``, ``entropy`` and ``value`` are None."""
         b, n = batch_dims(obs)
-        return PolicyOutput(actions=self.net.actor_logits(flatten_obs(obs)).argmax(-1).view(b, n, 2))
+        return PolicyOutput(actions=self.actor(flatten_obs(obs)).argmax(-1).view(b, n, 2))
 
     @torch.inference_mode()
     def _act_sample(self, obs: Observation) -> PolicyOutput:

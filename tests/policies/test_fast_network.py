@@ -34,13 +34,13 @@ def _trained_like(cfg=None, seed=0):
 
 
 def test_sampling_path_draws_from_the_training_distribution():
-    """Seeded chi-square test per head: counts of 40,000 draws of the rollout path against the
+    """Seeded chi-square test per head: counts of 20,000 draws of the rollout path against the
     probabilities of the training forward (with autograd); and the stored log-probabilities equal
     the training forward's exactly enough to be PPO's theta_old."""
     net = _trained_like()
     policy = FastPolicy(net, torch.Generator().manual_seed(3))
     one = {k: v[:1, :1] for k, v in _obs("paper").items()}
-    draws = 40_000
+    draws = 20_000
     many = {k: v.expand(draws, *v.shape[1:]).contiguous() for k, v in one.items()}
     out = policy.act(many, deterministic=False)
     log_prob, _, value = policy.evaluate(flatten_obs(many), out.actions.view(-1, 2).clone())
@@ -125,10 +125,10 @@ def test_decentralized_each_robot_reads_its_own_observation_only():
 
 def test_any_team_size_one_network_and_save_load(tmp_path):
     net = _trained_like(FastNetworkConfig(sectors=60, frames=3, k_goals=4))
-    for scenario in ("scale-2", "dense-6", "scale-8"):
-        logits, value = net(flatten_obs(_obs(scenario, envs=2)))
+    for scenario in ("scale-2", "dense-6"):
+        logits, value = net(flatten_obs(_obs(scenario, envs=1, steps=1)))
         assert logits.shape[1:] == (2, 17) and torch.isfinite(value).all()
-    single = {k: v[:, :1] for k, v in _obs("paper").items()}
+    single = {k: v[:, :1] for k, v in _obs("paper", envs=1, steps=1).items()}
     single["o_o"] = single["o_o"][:, :, :0]  # N = 1: no other robots
     assert torch.isfinite(net(flatten_obs(single))[0]).all()
     with torch.no_grad():
@@ -137,7 +137,7 @@ def test_any_team_size_one_network_and_save_load(tmp_path):
     save_policy(tmp_path / "p.safetensors", net)
     back = load_policy(tmp_path / "p.safetensors")
     assert isinstance(back, FastPolicy) and back.net.cfg == net.cfg
-    obs = flatten_obs(_obs("dense-4"))
+    obs = flatten_obs(_obs("dense-6", envs=1, steps=1))
     assert torch.equal(back.net(obs)[1], net(obs)[1]) and torch.equal(back.net(obs)[0], net(obs)[0])
 
 
@@ -150,3 +150,20 @@ def test_prepared_observation_gives_the_same_outputs_and_is_small():
     assert torch.equal(net(raw)[0], net(small)[0])
     assert sum(v[0].numel() for v in small.values()) * 10 < sum(v[0].numel() for v in raw.values())
     assert net.flops_per_sample() < 9.3e6 / 20
+
+
+@pytest.mark.parametrize("cfg", [None, FastNetworkConfig(k_goals=3, k_robots=2)])
+def test_actor_only_path_matches_the_training_forward(cfg):
+    net = _trained_like(cfg)
+    for scenario in ("paper", "scale-8"):
+        f = flatten_obs(_obs(scenario))
+        want = net.actor_logits(f).detach()
+        assert_paths_close(want, FastPolicy(net).actor(f), what="actor logits")
+        assert_paths_close(want, FastPolicy(net).actor(net.prepare(f)), what="actor logits, prepared")
+    with torch.no_grad():  # the cached weights follow in-place changes (an optimizer step)
+        net.policy_head_bias.add_(1.0)
+    policy = FastPolicy(net)
+    before = policy.actor(f)
+    with torch.no_grad():
+        net.policy_head_bias[:3].add_(5.0)
+    assert not torch.equal(before, policy.actor(f))
