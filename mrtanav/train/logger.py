@@ -7,6 +7,7 @@ import math
 from pathlib import Path
 
 from mrtanav.utils.files import write_csv
+from mrtanav.utils.progress import bar as progress_bar
 from mrtanav.utils.progress import is_quiet
 
 HEAD = ("iteration", "robot_steps", "samples", "wall_time_s", "episodes", "episode_reward")
@@ -59,10 +60,8 @@ class TrainLogger:
                 self.tb.add_text("hyperparameters", "```\n" + hparams_text + "\n```", start_iteration)
         self.bar = None
         if not (quiet or is_quiet()):
-            from tqdm import tqdm
-
-            self.bar = tqdm(total=total_steps, initial=min(start_steps, total_steps), unit="step",
-                            unit_scale=True, dynamic_ncols=True, desc="train")
+            self.bar = progress_bar("train", total=total_steps, unit="step", initial=min(start_steps, total_steps),
+                                    unit_scale=True)
 
     def advance(self, robot_steps: int) -> None:
         """Move the bar during a rollout (every step, so the first iteration is not silent); the
