@@ -7,7 +7,8 @@ For each scenario, ``envs`` worlds run the ``expert`` (mrtanav/policies/expert.p
 ordinary policy interface (the mrta task with privileged ``s_*`` keys), auto-reset included, for
 ``steps`` control periods after ``warmup`` periods. Reported per scenario (medians over
 ``repeats`` rounds): the real-time factor (simulated seconds of all worlds per wall second,
-environment step included) and the expert's own planning time per step (``Expert.label``: fields,
+environment step included; ``cpu_real_time_factor`` the same per second of this process's CPU
+time, which a loaded machine changes less) and the expert's own planning time per step (``Expert.label``: fields,
 assignment, jam planning, local motion, safety filter), in ms per batched step and us per robot.
 The target (issue 33): >= 100x real time for 32 worlds at N = 8, on the 2-core machine, one thread.
 """
@@ -29,7 +30,7 @@ from mrtanav.policies.expert import ExpertPolicy
 
 def time_row(name: str, envs: int, steps: int, warmup: int, repeats: int) -> dict:
     scen = load_scenario(name)
-    rtf, plan_ms = [], []
+    rtf, cpu_rtf, plan_ms = [], [], []
     with torch.inference_mode():
         for r in range(repeats):
             policy = ExpertPolicy(scen)
@@ -39,15 +40,17 @@ def time_row(name: str, envs: int, steps: int, warmup: int, repeats: int) -> dic
                 obs, *_ = env.step(policy.act(obs).actions)
             e = policy.expert
             e.plan_seconds, e.plan_calls = 0.0, 0
-            t = time.perf_counter()
+            t, c = time.perf_counter(), time.process_time()
             for _ in range(steps):
                 obs, *_ = env.step(policy.act(obs).actions)
-            wall = time.perf_counter() - t
+            wall, cpu = time.perf_counter() - t, time.process_time() - c
             rtf.append(envs * steps * scen.task.dt / wall)
+            cpu_rtf.append(envs * steps * scen.task.dt / cpu)
             plan_ms.append(1e3 * e.plan_seconds / max(1, e.plan_calls))
     ms = statistics.median(plan_ms)
     return {"scenario": name, "envs": envs, "robots": scen.n_robots, "steps": steps,
             "real_time_factor": round(statistics.median(rtf), 1), "real_time_factor_rounds": [round(x, 1) for x in rtf],
+            "cpu_real_time_factor": round(statistics.median(cpu_rtf), 1),
             "plan_ms_per_step": round(ms, 2), "plan_us_per_robot": round(1e3 * ms / (envs * scen.n_robots), 2),
             "plan_ms_rounds": [round(x, 2) for x in plan_ms]}
 

@@ -168,7 +168,7 @@ class Expert:
         current = torch.nn.functional.one_hot(mem.target.clamp_min(0), g).bool() & (mem.target >= 0).unsqueeze(-1)
         d = (dist - cfg.hysteresis * current).clamp_min(0.0)
         cost = d * d + cfg.taboo_cost * (mem.taboo > 0)
-        new, price = auction(cost, free, eps=cfg.auction_eps, price=mem.price)
+        new, price = auction(cost, free, eps=cfg.auction_eps, max_rounds=4 * n + 20, price=mem.price)
         mem.price = torch.where(due.unsqueeze(-1), price, mem.price)
         changed = due.unsqueeze(-1) & (new != mem.target)
         mem.target = torch.where(due.unsqueeze(-1), new, mem.target)

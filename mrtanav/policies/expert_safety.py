@@ -9,8 +9,8 @@ known exactly (the other moving robots are carried along their current velocity:
 each candidate (v, w) is rolled out with the simulator's own kinematics
 (:func:`~mrtanav.sim.kinematics.rate_limit` per physics sub-step, then the exact arc of
 :func:`~mrtanav.sim.kinematics.unicycle_step`) and its clearance at every sub-step compared with
-the task's collision thresholds (Eq. 8-9) plus a small margin. A candidate is *unsafe* when it
-ends a sub-step nearer than that to a surface or a static robot and nearer than the robot
+the task's collision thresholds (Eq. 8-9) plus a small margin (robots at the period's end). A
+candidate is *unsafe* when it ends a sub-step nearer than that to a surface or a static robot and nearer than the robot
 already is (so a robot that starts inside a margin may always leave it, and standing still is
 always safe). This is a one-step shield in the sense of safe RL (Alshiekh et al., AAAI 2018),
 applied to a planner.
@@ -92,10 +92,11 @@ def unsafe(pose: torch.Tensor, vel: torch.Tensor, pts: torch.Tensor, bounds: tor
     d_k, nb = d_now.topk(k, dim=-1, largest=False)  # (B, N, K)
     yaw = pose[..., 2]
     head = torch.stack((yaw.cos(), yaw.sin()), -1) * vel[..., :1]  # (B, N, 2) straight-line carry
-    fut = xy.unsqueeze(2) + head.unsqueeze(2) * times.view(1, 1, s, 1)  # (B, N, S, 2)
+    # robots: at the end of the period only (a robot moves 5 cm in one, against a 0.42 m threshold)
+    fut = xy + head * dt  # (B, N, 2)
     rows = torch.arange(b, device=pts.device).view(b, 1, 1)
-    fut_j = fut[rows, nb]  # (B, N, K, S, 2)
-    d_new = (pts.unsqueeze(3) - fut_j.unsqueeze(2)).square().sum(-1).amin(-1).sqrt()  # (B, N, C, K)
+    fut_j = fut[rows, nb]  # (B, N, K, 2)
+    d_new = (pts[:, :, :, -1].unsqueeze(3) - fut_j.unsqueeze(2)).square().sum(-1).sqrt()  # (B, N, C, K)
     depth = torch.where(d_new < d_k.unsqueeze(2), (robot_thr - d_new).clamp_min(0.0), torch.zeros_like(d_new))
     moving_j = (vel[..., 0].abs() > 1e-6)[rows, nb].unsqueeze(2)  # (B, N, 1, K)
     return torch.maximum(bad, torch.where(moving_j, depth, 10 * depth).amax(-1))
