@@ -5,7 +5,9 @@ Tensors: ``model/*`` (pi_theta and V_phi), ``optim/<i>/<key>`` (Adam moments and
 sampling and shuffling generators). Metadata: the resolved training config (YAML), the counters
 and the optimizer's hyper-parameters (JSON). Written atomically; read back with a checksum, so a
 missing, truncated or corrupt checkpoint is refused (never a silent fresh start). Nothing is
-unpickled.
+unpickled. A state whose weights or optimizer moments are not finite (a diverged update, e.g.
+``ppo.adam_eps: 0``) is never written: :class:`NonFiniteStateError` names the iteration and the
+tensor, and the checkpoint already on disk (the last finite state) stays, so ``--resume`` can go on.
 """
 
 from __future__ import annotations
@@ -30,6 +32,10 @@ from mrtanav.utils.config import ConfigError, to_dict
 from mrtanav.utils.tensorfile import TensorFileError, read_tensors, write_tensors
 
 CHECKPOINT_NAME = "checkpoint.safetensors"
+
+
+class NonFiniteStateError(ValueError):
+    """The training state holds NaN or infinite values: nothing is written."""
 
 
 @dataclass
@@ -76,9 +82,16 @@ def load_optimizer(opt: torch.optim.Optimizer, tensors: dict[str, torch.Tensor],
 def save_checkpoint(path: str | Path, cfg: TrainConfig, net: Net, weights: dict[str, torch.Tensor],
                     optim_state: dict[str, Any], env_state: dict[str, torch.Tensor], rng: dict[str, torch.Tensor],
                     counters: Counters) -> None:
-    """Write ``weights`` (a state dict of ``net``'s architecture) and the rest of the state."""
+    """Write ``weights`` (a state dict of ``net``'s architecture) and the rest of the state; refuse
+    (:class:`NonFiniteStateError`) a non-finite weight or optimizer moment, writing nothing."""
     model, policy_meta = policy_tensors(net, weights)
     optim, groups = optimizer_tensors(optim_state)
+    for name, t in {**model, **optim}.items():
+        if t.is_floating_point() and not bool(torch.isfinite(t).all()):
+            raise NonFiniteStateError(
+                f"training diverged at iteration {counters.iteration} ({counters.robot_steps:,} robot-steps): "
+                f"{name} holds NaN or infinite values, so no checkpoint was written ({Path(path).name} on disk, "
+                "if any, is the last finite state; check ppo.lr, ppo.adam_eps and the reward scale)")
     tensors = {**model, **optim, **{f"env/{k}": v for k, v in env_state.items()},
                **{f"rng/{k}": v for k, v in rng.items()}}
     meta = {**policy_meta, "config": yaml.safe_dump(to_dict(cfg.resolved()), sort_keys=False), "param_groups": groups,
