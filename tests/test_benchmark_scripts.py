@@ -26,7 +26,7 @@ TINY = {
 def _run(name, args, tmp_path):
     out = tmp_path / f"results-{name}.json"
     proc = subprocess.run([sys.executable, str(ROOT / "benchmarks" / f"{name}.py"), *args, "--out", str(out)],
-                          capture_output=True, text=True, timeout=300, cwd=ROOT)
+                          capture_output=True, text=True, timeout=1200, cwd=ROOT)
     assert proc.returncode == 0, proc.stderr[-2000:]
     data = json.loads(out.read_text())
     assert data == json.loads(proc.stdout) and data["benchmark"] == name

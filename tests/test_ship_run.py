@@ -87,6 +87,8 @@ def test_worlds_card_reads_the_record_end_to_end(tmp_path):
     lines = card.training_block(run, every=40).splitlines()
     assert "The shipped weights are stage 2 `b`'s final ones" in lines[0] and "seed 12345," in lines[0]
     rows = [ln for ln in lines if ln.startswith("| 1 ") or ln.startswith("| 2 ")]
-    # stage 1 at 40 (every 40; its last), stage 2's only row: robot-steps and wall time offset by stage 1's
-    assert rows == ["| 1 `a` | 40 | 1,000 | 2.0 min | 12 | 60.0% | 30.0% | 0.950 |",
-                    "| 2 `b` | 20 | 1,600 | 3.0 min | 20 | 75.0% | 20.0% | 1.000 |"]
+    # stage 1 at 40 (every 40; its last), stage 2's only row: robot-steps and wall time offset by stage 1's;
+    # these quick_eval.csv files predate the solved column, so its cell says so
+    na = "n/a: episodes not kept"
+    assert rows == [f"| 1 `a` | 40 | 1,000 | 2.0 min | 12 | 60.0% | {na} | 30.0% | 0.950 |",
+                    f"| 2 `b` | 20 | 1,600 | 3.0 min | 20 | 75.0% | {na} | 20.0% | 1.000 |"]

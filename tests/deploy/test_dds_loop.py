@@ -43,10 +43,10 @@ def test_closed_loop_over_dds_matches_the_simulator(tmp_path, monkeypatch):
     monkeypatch.setenv("CYCLONEDDS_URI", loopback_config())
     domain = random.Random(os.getpid()).randint(1, 200)
     node = subprocess.Popen([sys.executable, "-m", "mrtanav.deploy.dds", "--policy", str(tmp_path / "p.onnx"),
-                             "--robots", "0", "1", "--domain", str(domain), "--seconds", "90"],
+                             "--robots", "0", "1", "--domain", str(domain), "--seconds", "900"],
                             env={**os.environ, "OMP_NUM_THREADS": "1"})
     try:
-        got = serve_sim("paper-test", domain, episodes=2, seed=0, timeout_s=30)
+        got = serve_sim("paper-test", domain, episodes=2, seed=0, timeout_s=300)  # hang guards: seconds when idle
     finally:
         node.kill()
         node.wait(timeout=10)

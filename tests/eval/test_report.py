@@ -31,13 +31,13 @@ def test_report_renders_in_headless_chromium(report, tmp_path):
     shot = tmp_path / "shot.png"
     base = [CHROMIUM, *FLAGS, f"--user-data-dir={tmp_path / 'profile'}", "--window-size=1200,1800",
             "--virtual-time-budget=3000"]
-    dom = subprocess.run([*base, "--dump-dom", report.as_uri()], capture_output=True, text=True, timeout=120)
+    dom = subprocess.run([*base, "--dump-dom", report.as_uri()], capture_output=True, text=True, timeout=600)
     assert dom.returncode == 0, dom.stderr[-2000:]
     assert 'data-replay="ready"' in dom.stdout, "the replay script did not run"
     assert 'id="replay-caption">episode' in dom.stdout
     console = [line for line in dom.stderr.splitlines() if "CONSOLE" in line or "Uncaught" in line]
     assert not console, console
-    run = subprocess.run([*base, f"--screenshot={shot}", report.as_uri()], capture_output=True, text=True, timeout=120)
+    run = subprocess.run([*base, f"--screenshot={shot}", report.as_uri()], capture_output=True, text=True, timeout=600)
     assert run.returncode == 0, run.stderr[-2000:]
     assert shot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and shot.stat().st_size > 20_000
 
@@ -51,7 +51,7 @@ def test_replay_link_opens_an_episode_at_a_step_paused(report, tmp_path):
     second = data["episodes"][1]
     base = [CHROMIUM, *FLAGS, f"--user-data-dir={tmp_path / 'profile'}", "--virtual-time-budget=3000"]
     dom = subprocess.run([*base, "--dump-dom", report.as_uri() + "#episode=1&step=3"], capture_output=True,
-                         text=True, timeout=120)
+                         text=True, timeout=600)
     assert dom.returncode == 0, dom.stderr[-2000:]
     # paused at step 3 of the second episode: 3 x dt after 3 s of (virtual) time
     assert f'id="replay-caption">episode {second["id"]} ({second["outcome"]}), t = {3 * data["dt"]:.1f} s' in dom.stdout

@@ -97,7 +97,7 @@ def test_interrupted_evaluation_writes_partial_results(tmp_path, signals):
     for sig in signals:
         proc.send_signal(sig)
         time.sleep(0.2)
-    _, err = proc.communicate(timeout=120)
+    _, err = proc.communicate(timeout=600)  # a hang guard: seconds when idle
     assert proc.returncode == 130, err[-2000:]
     assert "Traceback" not in err
     res = json.loads((out / "results.json").read_text())

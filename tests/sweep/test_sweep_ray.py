@@ -21,7 +21,9 @@ SPEC = {"name": "tiny", "config": "fast", "steps": 128, "seeds": [0, 1],
         "resources": {"cpu": 1}, "max_concurrent": 2,
         "score": {"scenario": "paper-random-goals", "sim_hours": 0.005, "every": 4, "num_envs": 2},
         "final": {"scenarios": ["paper-test"], "sim_hours": 0.005, "seeds": [0], "num_envs": 4}}
-HANG_GUARD_S = 600
+# hang guards only: the whole test takes about 1 min on an idle 2-core machine and ~5 min at a load
+# average of 10; each wait below is 20x its idle time or more
+HANG_GUARD_S = 1200
 
 
 def _sweep(*args: str) -> list[str]:
@@ -39,8 +41,7 @@ def test_sweep_killed_and_resumed_on_local_ray(tmp_path):
     spec.write_text(yaml.safe_dump(SPEC))
     proc = subprocess.Popen(_sweep(str(spec), "--out", str(out)), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                             text=True)
-    # the event: 2 trials ended (each writes its trial.json when it ends). The deadline is only a hang
-    # guard, 10x the time this takes on an idle 2-core machine (about 1 min): reaching it fails the test
+    # the event: 2 trials ended (each writes its trial.json when it ends); reaching the deadline fails the test
     deadline = time.monotonic() + HANG_GUARD_S
     while len(list(out.glob("trials/*/trial.json"))) < 2 and proc.poll() is None:
         if time.monotonic() > deadline:
@@ -49,7 +50,7 @@ def test_sweep_killed_and_resumed_on_local_ray(tmp_path):
         time.sleep(0.1)
     assert proc.poll() is None, "the sweep ended before the Ctrl-C: " + proc.communicate()[0][-2000:]
     proc.send_signal(signal.SIGINT)  # Ctrl-C
-    text = proc.communicate(timeout=120)[0]
+    text = proc.communicate(timeout=HANG_GUARD_S)[0]
     assert proc.returncode != 0 and "--resume" in text, text[-2000:]
     done = {p.parent.name: p.stat().st_mtime_ns for p in out.glob("trials/*/trial.json")}
     assert 2 <= len(done) < 8, f"{len(done)} trials ended before the Ctrl-C"
@@ -57,7 +58,7 @@ def test_sweep_killed_and_resumed_on_local_ray(tmp_path):
               if p.parent.parent.name not in done and (p.parent / "checkpoint.safetensors").exists()}
 
     res = subprocess.run(_sweep(str(spec), "--out", str(out), "--resume"), capture_output=True, text=True,
-                         timeout=300)
+                         timeout=HANG_GUARD_S)
     assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
     assert f"{len(done)} ended earlier, kept" in res.stdout and "sweep: 8 finished" in res.stdout
     assert {p.parent.name: p.stat().st_mtime_ns for p in out.glob("trials/*/trial.json") if p.parent.name in done} \
@@ -70,14 +71,14 @@ def test_sweep_killed_and_resumed_on_local_ray(tmp_path):
     assert trial["training"]["robot_steps"] == 128 and "success_rate" in trial["final"][str(world)]["0"]
 
     rep = subprocess.run([sys.executable, "-m", "mrtanav.cli", "sweep-report", str(out)], capture_output=True,
-                         text=True, timeout=120)
+                         text=True, timeout=HANG_GUARD_S)
     assert rep.returncode == 0 and rep.stdout.count("2 of 2 seeds finished") == 4, rep.stdout + rep.stderr
 
     spec.write_text(yaml.safe_dump({**SPEC, "max_concurrent": 1}))  # placement may change
     res = subprocess.run(_sweep(str(spec), "--out", str(out), "--resume"), capture_output=True, text=True,
-                         timeout=120)
+                         timeout=HANG_GUARD_S)
     assert res.returncode == 0 and "8 ended earlier, kept" in res.stdout, res.stdout + res.stderr
     spec.write_text(yaml.safe_dump({**SPEC, "seeds": [0, 1, 2]}))
     res = subprocess.run(_sweep(str(spec), "--out", str(out), "--resume"), capture_output=True, text=True,
-                         timeout=120)
+                         timeout=HANG_GUARD_S)
     assert res.returncode == 2 and "the spec differs" in res.stderr
