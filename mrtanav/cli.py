@@ -10,11 +10,14 @@ from pathlib import Path
 from mrtanav import cli_runs as runs
 from mrtanav import cli_tools as handlers
 
+DEMO_MARK = ".mrtanav-demo"  # marks a folder the demo wrote, the only kind it replaces
+
 
 def _demo(args: argparse.Namespace) -> int:
     """The shipped policy on the paper's test protocol: Table 3 next to the paper, and a report."""
     from mrtanav.eval.run import budget_line, evaluate, markdown_table
     from mrtanav.pretrained import POLICY_FILE
+    from mrtanav.utils.files import check_out_folder
     from mrtanav.utils.perf import tune_malloc
 
     tune_malloc()
@@ -22,9 +25,15 @@ def _demo(args: argparse.Namespace) -> int:
     if spec == "pretrained" and not POLICY_FILE.exists():
         print("no shipped policy in this checkout; showing the scripted nearest-goal controller instead")
         spec = "nearest-goal"
+    out = Path(args.out)
+    if out.is_dir() and any(out.iterdir()) and not (out / DEMO_MARK).exists():
+        raise ValueError(f"--out {out} holds files that are not an earlier demo's; the demo replaces only its own "
+                         "folder: choose another --out (or remove that folder)")
     print(f"mrtanav demo: policy {spec!r} on {args.scenario}, {args.sim_hours} simulated h over {args.envs} envs")
-    results = evaluate(spec, args.scenario, args.sim_hours, args.out, num_envs=args.envs, seed=args.seed,
-                       progress=not args.quiet, overwrite=True)  # the demo folder is always replaced
+    check_out_folder(out, "--out")
+    (out / DEMO_MARK).write_text("written by mrtanav demo: this folder is replaced by the next demo\n")
+    results = evaluate(spec, args.scenario, args.sim_hours, out, num_envs=args.envs, seed=args.seed,
+                       progress=not args.quiet, overwrite=True)  # the demo's own folder is replaced
     print(markdown_table([results], with_paper=True))
     print(f"{budget_line(results)} (95% bootstrap CIs in brackets; the paper's rows are its Table 3)")
     print(f"report: {Path(args.out).resolve() / 'report.html'}")
@@ -269,7 +278,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="simulated hours in which episodes start (default 0.6; the paper's protocol: 2)")
     d.add_argument("--envs", type=_positive("--envs"), default=32, help="parallel environments (default 32)")
     d.add_argument("--seed", type=_seed, default=0, help="evaluation seed (0-2 are the test seeds)")
-    d.add_argument("--out", default="demo-output", help="folder for the report (replaced; default demo-output)")
+    d.add_argument("--out", default="demo-output",
+                   help="folder for the report (default demo-output; an earlier demo's folder is replaced, any other "
+                        "non-empty one refused)")
     _common(d)
     d.set_defaults(func=_demo)
     t = sub.add_parser("train", help="train the paper's policy with PPO (Algorithm 1)")

@@ -27,7 +27,7 @@ from mrtanav.policies.base import Policy
 from mrtanav.policies.registry import BaselineConfig, make_policy
 from mrtanav.utils.config import to_dict
 from mrtanav.utils.files import check_out_folder, write_json, write_text
-from mrtanav.utils.lock import LOCK_NAME, FolderLock
+from mrtanav.utils.lock import LOCK_NAME, FolderLock, remove_leftover_temp_files
 from mrtanav.utils.progress import is_quiet, phase
 from mrtanav.utils.provenance import provenance
 
@@ -111,7 +111,8 @@ def prepare_out(out: str | Path, overwrite: bool, remove: bool = True) -> Path:
     """Check an evaluation folder before anything runs: writable, and empty unless ``overwrite``
     (then the previous evaluation's files are removed, so none of them outlives it)."""
     out = check_out_folder(out, "--out")
-    present = [p.name for p in out.iterdir() if p.name != LOCK_NAME and not p.name.startswith(".write-test-")]
+    present = [p.name for p in out.iterdir() if p.name != LOCK_NAME and not p.name.startswith(".write-test-")
+               and not (p.name.startswith(".") and ".tmp-" in p.name)]  # a killed writer's leftovers
     if present and not overwrite:
         raise ValueError(f"--out {out} is not empty ({', '.join(sorted(present)[:4])}"
                          f"{', ...' if len(present) > 4 else ''}); pass --overwrite to replace an earlier evaluation, "
@@ -175,6 +176,7 @@ def evaluate(policy_spec: str | Policy, scenario: str | ScenarioConfig, sim_hour
         prepare_out(out, overwrite, remove=False)  # so is a non-empty one without --overwrite
         policy, about = load()  # and a bad --policy before --overwrite removes anything
         out = prepare_out(out, overwrite)
+        remove_leftover_temp_files(out)  # of a writer killed in this folder earlier (we hold its lock)
         return _evaluate(policy, about, policy_spec, scen, sim_hours, out, num_envs, seed, device, progress,
                          n_goals_input, method)
 
