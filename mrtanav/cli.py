@@ -103,38 +103,49 @@ def _compare(args: argparse.Namespace) -> int:
         raise ValueError("--resume continues a stopped comparison: give --methods and --out")
     if args.jobs > 1 and not (args.methods and args.out):
         raise ValueError("--jobs runs evaluations in processes that write into --out: give --methods and --out")
-    if args.methods and args.out and Path(args.out).is_dir() and any(Path(args.out).iterdir()) and not (
-            args.overwrite or args.resume):
+    if args.methods and args.out and Path(args.out).is_dir() and any(
+            p.name != ".mrtanav.lock" for p in Path(args.out).iterdir()) and not (args.overwrite or args.resume):
         raise ValueError(f"--out {args.out} is not empty; pass --overwrite to refresh the results in it, or choose a "
                          "new folder")
+    if args.methods and args.out:  # one writer per comparison folder (docs/reliability.md)
+        from mrtanav.utils.files import check_out_folder
+        from mrtanav.utils.lock import FolderLock
+
+        with FolderLock(check_out_folder(args.out, "--out"), "compare"):
+            return _compare_methods(args)
     if args.methods:
-        from mrtanav.eval.comparison import run_comparison
-        from mrtanav.eval.family import is_family, run_family
-        from mrtanav.policies.registry import load_baseline_config
-        from mrtanav.train.trainer import resolve_device
-
-        device, baselines = resolve_device(args.device), load_baseline_config(args.baseline_config)
-        if is_family(args.scenario):
-            print(run_family(args.methods, args.scenario, args.sim_hours, tuple(args.seeds), args.out,
-                             num_envs=args.envs, device=device, baselines=baselines, resume=args.resume,
-                             jobs=args.jobs))
-            if args.out:
-                print(f"family.md, family.json, family_metrics.png and one comparison per scenario in {args.out}")
-            return 0
-        from mrtanav.env.config import load_scenario
-
-        on_paper_test = load_scenario(args.scenario).name == "paper-test"  # the paper's Table 3 is of that setting
-        print(run_comparison(args.methods, args.scenario, args.sim_hours, tuple(args.seeds), args.out,
-                             num_envs=args.envs, device=device, with_paper=on_paper_test and not args.no_paper,
-                             baselines=baselines, resume=args.resume, jobs=args.jobs))
-        if args.out:
-            print(f"table.md, summary.json and Figures 5-7 in {args.out}")
-        return 0
+        return _compare_methods(args)
     from mrtanav.eval.run import compare
 
     print(compare(args.runs, out=args.out, with_paper=not args.no_paper))
     if args.out:
         print(f"table.md, fig5_metrics.png and fig7_collision_map.png in {args.out}")
+    return 0
+
+
+def _compare_methods(args: argparse.Namespace) -> int:
+    """``compare --methods``: run every method on a scenario, a list or a family."""
+    from mrtanav.eval.comparison import run_comparison
+    from mrtanav.eval.family import is_family, run_family
+    from mrtanav.policies.registry import load_baseline_config
+    from mrtanav.train.trainer import resolve_device
+
+    device, baselines = resolve_device(args.device), load_baseline_config(args.baseline_config)
+    if is_family(args.scenario):
+        print(run_family(args.methods, args.scenario, args.sim_hours, tuple(args.seeds), args.out,
+                         num_envs=args.envs, device=device, baselines=baselines, resume=args.resume,
+                         jobs=args.jobs))
+        if args.out:
+            print(f"family.md, family.json, family_metrics.png and one comparison per scenario in {args.out}")
+        return 0
+    from mrtanav.env.config import load_scenario
+
+    on_paper_test = load_scenario(args.scenario).name == "paper-test"  # the paper's Table 3 is of that setting
+    print(run_comparison(args.methods, args.scenario, args.sim_hours, tuple(args.seeds), args.out,
+                         num_envs=args.envs, device=device, with_paper=on_paper_test and not args.no_paper,
+                         baselines=baselines, resume=args.resume, jobs=args.jobs))
+    if args.out:
+        print(f"table.md, summary.json and Figures 5-7 in {args.out}")
     return 0
 
 

@@ -40,3 +40,19 @@ def test_paper_rows_beside_paper_test_only(tmp_path, capsys):
     args = ["compare", "--methods", "random", "--sim-hours", "0.005", "--seeds", "0", "--envs", "2", "--quiet"]
     assert main(args) == 0 and "paper: ours (Elfakharany & Ismail)" in capsys.readouterr().out
     assert main([*args, "--no-paper"]) == 0 and "paper: ours" not in capsys.readouterr().out
+
+
+def test_a_second_compare_into_a_folder_in_use_is_refused(tmp_path, capsys):
+    import os
+
+    from mrtanav.utils.lock import FolderLock
+
+    out = tmp_path / "cmp"
+    args = ["compare", "--methods", "random", "--scenario", "paper-test", "--sim-hours", "0.005", "--seeds", "0",
+            "--envs", "2", "--out", str(out), "--quiet"]
+    with FolderLock(out, "compare"):  # another compare (or an eval) writing there
+        assert main(args) == 2
+        err = capsys.readouterr().err
+        assert f"is in use by process {os.getpid()} (compare" in err and "Traceback" not in err
+    assert not (out / "table.md").exists()  # the refused compare wrote nothing
+    assert main(args) == 0 and (out / "table.md").exists()  # the folder holds only the released lock: empty
