@@ -76,7 +76,8 @@ results: venv
 
 # docs/results/scale: every method on the any-N rows (paper-test, scale-N, dense-N), 2 simulated h x 3 seeds per
 # method and scenario (hours on 2 cores: scale-32 episodes last up to 480 s). The paper network runs at N = 2 only.
-SCALE_METHODS := any-n pretrained hungarian-orca minmax-orca greedy-orca long-hungarian fan-hungarian
+# expert: the privileged planner (docs/baselines.md); +shield: the same policy behind the action shield (docs/shield.md)
+SCALE_METHODS := any-n any-n+shield expert pretrained hungarian-orca minmax-orca greedy-orca long-hungarian fan-hungarian
 SCALE_ROWS := paper-test,scale-4,scale-8,dense-4,dense-8,scale-16,scale-32
 # RESUME=1 (with REFRESH=1 or SCALE_OUT=...) continues a stopped run: finished scenarios are kept
 SCALE_OUT := $(if $(REFRESH),docs/results/scale,runs/scale-$(STAMP))
@@ -94,7 +95,7 @@ reproduce-scale: venv
 
 # docs/results/worlds: every method on every complex world, plain and -realistic, 2 simulated h x 3 seeds (many hours
 # on 2 cores; RESUME=1 keeps the finished worlds), then the sensitivity figure (latency, lidar noise) on clutter-4
-WORLD_METHODS := any-n-worlds any-n pretrained hungarian-orca long-hungarian fan-hungarian
+WORLD_METHODS := any-n-worlds any-n-worlds+shield any-n expert pretrained hungarian-orca long-hungarian fan-hungarian
 WORLDS := clutter-2 clutter-4 clutter-8 movers-2 movers-4 movers-8 warehouse-2 warehouse-4 warehouse-8 stage2 dynamic
 empty :=
 space := $(empty) $(empty)
