@@ -22,7 +22,7 @@ from mrtanav.env.render import render_frame
 from mrtanav.eval.protocol import make_eval_env
 from mrtanav.policies.base import Policy
 from mrtanav.policies.registry import BaselineConfig, make_policy
-from mrtanav.utils.files import atomic_path
+from mrtanav.utils.files import atomic_path, check_out_folder
 from mrtanav.utils.progress import phase
 
 FORMATS = (".gif", ".mp4")
@@ -53,8 +53,9 @@ def play(policy_spec: str | Policy, scenario: str | ScenarioConfig, out: str | P
         raise ValueError(f"--episodes must be an integer in [1, 100], got {episodes!r}")
     if not isinstance(fps, int) or not 1 <= fps <= 60:
         raise ValueError(f"--fps must be an integer in [1, 60], got {fps!r}")
-    if not out.parent.is_dir():
-        raise ValueError(f"--out {out}: no such folder {out.parent}")
+    if out.is_dir():
+        raise ValueError(f"--out {out}: is a folder; give a file name ending in {' or '.join(FORMATS)}")
+    check_out_folder(out.parent, "--out")  # a missing folder is created; a file in the way is refused
     scen = scenario if isinstance(scenario, ScenarioConfig) else load_scenario(scenario)
     if isinstance(policy_spec, str):
         policy, _ = make_policy(policy_spec, scen, seed=seed, device=device, baselines=baselines)

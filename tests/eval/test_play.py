@@ -46,8 +46,19 @@ def test_mp4_and_cli(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("args, msg", [(["--out", "v.avi"], "must end in .gif or .mp4"),
-                                       (["--out", "nowhere/v.gif"], "no such folder")])
+                                       (["--out", "f/v.gif"], "--out f: exists and is not a folder"),
+                                       (["--out", "d.gif"], "is a folder")])
 def test_bad_output_refused(tmp_path, monkeypatch, capsys, args, msg):
     monkeypatch.chdir(tmp_path)
+    (tmp_path / "f").write_text("a file")
+    (tmp_path / "d.gif").mkdir()
     assert main(["play", "--policy", "random", *args]) == 2
     assert msg in capsys.readouterr().err
+
+
+def test_play_writes_into_a_missing_folder(tmp_path, monkeypatch):
+    """The README's own command on a fresh clone: `runs/` does not exist yet."""
+    monkeypatch.chdir(tmp_path)
+    assert main(["play", "--policy", "random", "--out", "runs/new/v.gif", "--episodes", "1", "--size", "64",
+                 "--quiet"]) == 0
+    assert (tmp_path / "runs" / "new" / "v.gif").stat().st_size > 0
