@@ -11,6 +11,8 @@ choice of ``ULPS`` and lists the margins measured.
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import torch
 
@@ -46,7 +48,17 @@ def assert_paths_close(a: torch.Tensor | np.ndarray, b: torch.Tensor | np.ndarra
     assert x.shape == y.shape, f"{what}: shapes {x.shape} and {y.shape}"
     diff, scale = float(np.abs(x - y).max(initial=0.0)), magnitude(x, y)
     assert diff <= ulps * EPS32 * scale, f"{what}: max |a - b| = {diff:.3g} > {ulps} eps * {scale:.3g}"
+    _report(what, diff / (EPS32 * scale))
     return diff / (EPS32 * scale)
+
+
+def _report(what: str, units: float) -> None:
+    """With MRTANAV_TOLERANCE_REPORT=FILE set, append each measured margin (docs/testing.md's table)."""
+    path = os.environ.get("MRTANAV_TOLERANCE_REPORT")
+    if path:
+        test = os.environ.get("PYTEST_CURRENT_TEST", "?").split(" ")[0]
+        with open(path, "a", encoding="utf-8") as fh:
+            fh.write(f"{test}\t{what}\t{units:.3f}\n")
 
 
 def path_errors(reference64: torch.Tensor | np.ndarray, ulps: int = ULPS,
@@ -60,6 +72,7 @@ def path_errors(reference64: torch.Tensor | np.ndarray, ulps: int = ULPS,
         err = float(np.abs(_array(p) - ref).max(initial=0.0))
         assert err <= ulps * EPS32 * scale, f"{name}: error {err:.3g} against float64 > {ulps} eps * {scale:.3g}"
         out[name] = err / (EPS32 * scale)
+        _report(name, out[name])
     return out
 
 
