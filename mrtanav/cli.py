@@ -10,6 +10,11 @@ from pathlib import Path
 from mrtanav import cli_runs as runs
 from mrtanav import cli_tools as handlers
 
+# every built-in of mrtanav.policies.registry.BUILTIN (tests/cli/test_eval_cli.py keeps the two in step)
+POLICY_HELP = ("a policy or checkpoint file (.safetensors), sb3:FILE.zip (a Stable-Baselines3 model), or a built-in "
+               "(`mrtanav list`): pretrained, any-n, any-n-worlds, expert, random, nearest-goal, long[-MODE], "
+               "fan[-MODE], MODE-orca (MODE: index, hungarian, minmax, greedy); any of them +shield behind the action "
+               "shield (docs/shield.md)")
 DEMO_MARK = ".mrtanav-demo"  # marks a folder the demo wrote, the only kind it replaces
 
 
@@ -321,9 +326,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="simulated hours per quick evaluation")
     t.set_defaults(func=_train)
     e = sub.add_parser("eval", help="run the paper's test protocol and write metrics, figures and a report")
-    e.add_argument("--policy", required=True,
-                   help="a policy or checkpoint file (.safetensors), or a built-in: pretrained, random, nearest-goal, "
-                        "long[-MODE], fan[-MODE], MODE-orca (MODE: index, hungarian, minmax, greedy)")
+    e.add_argument("--policy", required=True, help=POLICY_HELP)
     e.add_argument("--scenario", type=_scenario_arg, default="paper-test",
                    help="scenario name or YAML path (default paper-test)")
     e.add_argument("--sim-hours", type=_hours, default=2.0,
@@ -345,7 +348,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "ORCAConfig)")
     e.set_defaults(func=_eval)
     v = sub.add_parser("play", help="write a GIF or MP4 of a policy's episodes (the whole world, lidar optional)")
-    v.add_argument("--policy", required=True, help="as for eval (a built-in name, a .safetensors file, sb3:FILE.zip)")
+    v.add_argument("--policy", required=True, help="as for eval: " + POLICY_HELP)
     v.add_argument("--scenario", type=_scenario_arg, default="paper-test", help="scenario (default paper-test)")
     v.add_argument("--out", required=True, help="the video file: NAME.gif (Pillow) or NAME.mp4 (imageio-ffmpeg)")
     v.add_argument("--episodes", type=_int_at_least("--episodes", 1), default=3, help="episodes to play (default 3)")

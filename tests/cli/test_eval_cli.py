@@ -40,3 +40,14 @@ def test_eval_errors(tmp_path, capsys):
     assert "neither a built-in name" in capsys.readouterr().err
     assert main(["compare", str(tmp_path / "missing")]) == 2
     assert "no results.json" in capsys.readouterr().err
+
+
+def test_eval_help_names_every_built_in_policy():
+    """The --policy help is written by hand (no registry import for --help); it must not drift."""
+    from mrtanav.cli import POLICY_HELP
+    from mrtanav.policies.registry import policy_names
+
+    named = POLICY_HELP.replace("[-MODE]", "").replace("MODE-orca", "")
+    missing = [n for n in policy_names() if n not in named and not n.endswith("-orca")]
+    assert not missing, f"eval --help does not name {missing}"
+    assert "sb3:FILE.zip" in POLICY_HELP and "+shield" in POLICY_HELP
