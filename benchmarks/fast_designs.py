@@ -41,9 +41,11 @@ def design(run: Path, budget: int) -> dict:
     at = [r for r in quick if r["robot_steps"] <= budget]
     row = at[-1] if at else None
     paper, targets = first_met(quick, PAPER_LEVEL), first_met(quick, OUR_TARGETS)
-    ppo = cfg["ppo"]
+    ppo, fn = cfg["ppo"], cfg.get("fast_network") or {}
+    label = (f"{fn['sectors']} sectors x {fn['frames']} frames, widths {fn['laser_width']}/{fn['width']}/{fn['hidden']}"
+             f"; {ppo['epochs']} epochs x {ppo['minibatch_size']}{', value norm' if ppo['value_norm'] else ''}")
     return {
-        "run": run.name, "seed": cfg["run"]["seed"], "network": cfg.get("fast_network"),
+        "run": run.name, "design": label, "seed": cfg["run"]["seed"], "network": cfg.get("fast_network"),
         "ppo": {k: ppo[k] for k in ("epochs", "minibatch_size", "value_norm", "rollout_steps")},
         "num_envs": cfg["env"]["num_envs"],
         "mflop_per_sample": round(net.flops_per_sample() / 1e6, 3),

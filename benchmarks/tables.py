@@ -174,11 +174,75 @@ def threads_table(d: dict) -> list[str]:
             ". The default stays 1 thread (docs/threads.md: why, and when to pass `--threads`)."]
 
 
+FAST_TARGETS = {"fast-any-n": 10_000, "fast-any-n-mix": 8_000}  # issue 35: training robot-steps/s
+
+
+def fast_train_table(d: dict) -> list[str]:
+    """Issue 35: old and new recipes' training throughput, interleaved in one run."""
+    rows = [[f"`{r['config']}`", r["method"], f"{r['num_envs']} envs (N = {', '.join(map(str, r['robots_per_env']))})"
+             f", {r['epochs']} epochs, minibatch {r['minibatch_size']}", f"{r['robot_steps_per_iteration']:,}",
+             "-" if r["flops_per_sample"] is None else f"{r['flops_per_sample'] / 1e6:.2f}",
+             f"{r['samples_per_s']:,.0f}", f"{100 * r['update_share']:.0f}%", f"{r['ratio_to_first']:.2f}x"]
+            for r in d["results"]]
+    first = d["results"][0]["config"]
+    verdicts = [f"`{r['config']}` >= {FAST_TARGETS[r['config']]:,}: "
+                f"{_yes(r['samples_per_s'] >= FAST_TARGETS[r['config']])} ({r['samples_per_s']:,.0f})"
+                for r in d["results"] if r["config"] in FAST_TARGETS]
+    return [f"Training the fast any-N network against the earlier recipes (`benchmarks/train_throughput.py "
+            f"--interleave`; {d['cpu']}, {d['threads']} threads, torch {d['torch']}; one warm-up iteration each, then "
+            f"{d['results'][0]['iterations_timed']} rounds of one iteration per config; medians; the ratio is the "
+            f"median of per-round ratios to `{first}`; MFLOP per sample of the update, forward + backward):", "",
+            *_table(["config", "network", "settings", "robot-steps / iteration", "MFLOP / sample",
+                     "robot-steps/s", "update share", f"vs `{first}`"], "lllrrrrr", rows),
+            "", "Targets (robot-steps/s): " + "; ".join(verdicts) + "."]
+
+
+def fast_latency_line(d: dict) -> list[str]:
+    m, t = d["median_us"], d["targets_us"]
+    return [f"One decision of the fast any-N network (`benchmarks/fast_latency.py`; batch 1, one thread, raw "
+            f"observation to argmax classes; {d['cpu']}; median of {d['rounds']} interleaved rounds): PyTorch "
+            f"{m['fast_pytorch']:.1f} us (target <= {t['pytorch']} us: {_yes(d['meets_targets']['pytorch'])}), ONNX "
+            f"Runtime {m['fast_onnxruntime']:.1f} us (target <= {t['onnxruntime']} us: "
+            f"{_yes(d['meets_targets']['onnxruntime'])}); the paper network's actor-only `pretrained` decision in the "
+            f"same rounds: {m['pretrained_pytorch']:.1f} us."]
+
+
+def fast_designs_table(d: dict) -> list[str]:
+    """Issue 35: every design tried, quality after a fixed budget on the validation setting."""
+    def q(r: dict) -> list[str]:
+        b = r["at_budget"]
+        if b is None:
+            return ["-"] * 4
+        return [f"{100 * b['success_rate']:.1f}%", f"{b['collision_pct']:.2f}%", f"{b['timeout_pct']:.2f}%",
+                f"{b['tai']:.3f}"]
+
+    def minutes(v: float | None) -> str:
+        return "not reached" if v is None else f"{v:.2f}"
+
+    rows = [[r["run"], r["design"], f"{r['mflop_per_sample']:.2f}", f"{r['train_robot_steps_per_s']:,}", *q(r),
+             minutes(r["min_to_paper_level"]), minutes(r["min_to_targets"])] for r in d["designs"]]
+    base = [r for r in d["designs"] if r["run"].startswith("n2-s")]
+    fast_p = sum(r["min_to_paper_level"] is not None and r["min_to_paper_level"] <= 2 for r in base)
+    fast_t = sum(r["min_to_targets"] is not None and r["min_to_targets"] <= 5 for r in base)
+    seed0 = next((r for r in base if r["seed"] == 0), None)
+    p0 = seed0 is not None and seed0["min_to_paper_level"] is not None and seed0["min_to_paper_level"] <= 2
+    return [f"Designs tried for the fast any-N network (`benchmarks/fast_designs.py`; N = 2, `fast-any-n`'s PPO "
+            f"unless named; quality: the quick evaluation at {d['designs'][0]['budget_robot_steps']:,} robot-steps "
+            f"on {d['designs'][0]['validation']} (validation); minutes of training, quick evaluations excluded; "
+            "robot-steps/s of the run itself, one thread, on a shared machine):", "",
+            *_table(["run", "design", "MFLOP / sample", "robot-steps/s (run)", "success", "collisions", "time-outs",
+                     "TAI", "min to paper's level", "min to all targets"], "llrrrrrrrr", rows),
+            "", f"Targets: the paper's level in <= 2 min (seed 0): {_yes(p0)}; every target in <= 5 min on >= 4 of 5 "
+                f"seeds: {_yes(fast_t >= 4 and len(base) >= 5)} ({fast_t} of {len(base)} seeds; the paper's level in "
+                f"<= 2 min: {fast_p} of {len(base)})."]
+
+
 def render() -> str:
     parts = [eval_table(load("eval_speed")), decision_table(load("decision_latency")),
              sim_table(load("sim_throughput")), scale_table(load("scale_throughput")), vmas_table(load("vmas_compare")),
              train_table(load("train_throughput")), ppo_table(load("ppo_profile")), threads_table(load("threads")),
-             [NO_GPU]]
+             fast_train_table(load("train_fast")), fast_latency_line(load("fast_latency")),
+             fast_designs_table(load("fast_designs")), [NO_GPU]]
     return "\n\n".join("\n".join(p) for p in parts)
 
 
