@@ -16,6 +16,7 @@ from mrtanav.train.checkpoint import CHECKPOINT_NAME, read_checkpoint
 from mrtanav.train.config import TrainConfig, load_train_config
 from mrtanav.train.diff import differences
 from mrtanav.train.logger import TrainLogger
+from mrtanav.train.ppo import iterations_for, learning_rate
 from mrtanav.train.trainer import Snapshot, Trainer
 from mrtanav.utils.config import to_dict
 from mrtanav.utils.files import check_out_folder, write_text
@@ -29,6 +30,20 @@ RESUMABLE = ("total_steps", "device", "threads", "checkpoint_every", "init_from"
 
 class TrainError(ValueError):
     """A training session cannot start (bad output folder, missing checkpoint, config mismatch)."""
+
+
+def _note_schedule_change(ckpt, cfg: TrainConfig, out: Path) -> None:  # noqa: ANN001 (a Checkpoint)
+    """A resume with another budget stretches a decaying learning rate over the new budget: say so,
+    with the rate the next iteration had and now has (docs/sweeps.md)."""
+    old_steps, new_steps = ckpt.cfg.run.total_steps, cfg.run.total_steps
+    if old_steps == new_steps or cfg.ppo.lr_schedule == "constant" or cfg.ppo.lr_final == cfg.ppo.lr:
+        return
+    it, per = ckpt.counters.iteration, max(1, ckpt.counters.robot_steps // max(1, ckpt.counters.iteration))
+    before = learning_rate(cfg.ppo, it, iterations_for(old_steps, per))
+    after = learning_rate(cfg.ppo, it, iterations_for(new_steps, per))
+    print(f"mrtanav: resuming {out} with {new_steps:,} robot-steps instead of {old_steps:,}: the learning rate "
+          f"decays over the new budget, so iteration {it + 1} uses {after:.3g} (it would have used {before:.3g})",
+          file=sys.stderr)
 
 
 def prepare(config: str | Path | dict | TrainConfig, out: str | Path, steps: int | None = None,
@@ -68,6 +83,7 @@ def prepare(config: str | Path | dict | TrainConfig, out: str | Path, steps: int
     if steps is not None and steps < done:  # say so instead of silently training nothing
         raise TrainError(f"--resume: the run in {out} is already at {done:,} robot-steps, past --steps {steps:,}; "
                          "pass a larger --steps to train on")
+    _note_schedule_change(ckpt, cfg, out)
     if cfg.run.total_steps <= done:  # e.g. killed after its last checkpoint: only the final files are written
         print(f"mrtanav: the run in {out} is already at {done:,} robot-steps (of {cfg.run.total_steps:,}); nothing "
               "to train, writing its final files", file=sys.stderr)
