@@ -149,26 +149,7 @@ def ppo_update(policy: ActorCriticPolicy, optimizer: torch.optim.Optimizer,
             order = torch.randperm(len(batches), generator=generator, device=generator.device).tolist()
             batches = [batches[i] for i in order]
         for g, mb in batches:
-            buf, _, flat, actions = groups[g]
-            adv = flat["adv"][mb]
-            adv = (adv - adv.mean()) / (adv.std() + 1e-8) if mb.numel() > 1 else adv * 0.0
-            optimizer.zero_grad(set_to_none=True)
-            for lo in range(0, mb.numel(), cfg.microbatch_size):
-                idx = mb[lo:lo + cfg.microbatch_size]
-                log_prob, entropy, value = policy.evaluate(buf.flat_obs(idx), actions[idx])
-                ret = flat["ret"][idx]
-                if cfg.value_norm:  # the loss on standardised values (the network de-normalises its output)
-                    std = policy.net.value_var.sqrt()
-                    value, ret = (value - policy.net.value_mean) / std, (ret - policy.net.value_mean) / std
-                parts = ppo_loss(log_prob, flat["logp"][idx], adv[lo:lo + cfg.microbatch_size], value,
-                                 ret, entropy, cfg.clip_eps, cfg.c1, cfg.c2)
-                weight = idx.numel() / mb.numel()
-                (parts.loss * weight).backward()
-                for k in stats:
-                    stats[k] = stats[k] + getattr(parts, k).detach() * weight  # no device sync
-            if cfg.max_grad_norm is not None:
-                torch.nn.utils.clip_grad_norm_(params, cfg.max_grad_norm)
-            optimizer.step()
+            _minibatch_step(policy, optimizer, params, groups[g], mb, cfg, stats)
             mbs += 1
     out: dict[str, float] = {k: float(v) / mbs for k, v in stats.items()}
     v_all = torch.cat([buf.value.flatten()[valid] for buf, valid, _, _ in groups])
@@ -176,6 +157,32 @@ def ppo_update(policy: ActorCriticPolicy, optimizer: torch.optim.Optimizer,
     out["explained_variance"] = explained_variance(v_all, r_all)
     out["minibatches"] = mbs
     return out
+
+
+def _minibatch_step(policy: ActorCriticPolicy, optimizer: torch.optim.Optimizer, params: list[torch.Tensor],
+                    group: tuple, mb: torch.Tensor, cfg: PPOConfig, stats: dict) -> None:
+    """One optimizer step on minibatch ``mb`` of ``group`` (buffer, valid, flat tensors, actions),
+    in ``microbatch_size`` chunks; the loss terms are added to ``stats`` (weighted by chunk size)."""
+    buf, _, flat, actions = group
+    adv = flat["adv"][mb]
+    adv = (adv - adv.mean()) / (adv.std() + 1e-8) if mb.numel() > 1 else adv * 0.0
+    optimizer.zero_grad(set_to_none=True)
+    for lo in range(0, mb.numel(), cfg.microbatch_size):
+        idx = mb[lo:lo + cfg.microbatch_size]
+        log_prob, entropy, value = policy.evaluate(buf.flat_obs(idx), actions[idx])
+        ret = flat["ret"][idx]
+        if cfg.value_norm:  # the loss on standardised values (the network de-normalises its output)
+            std = policy.net.value_var.sqrt()
+            value, ret = (value - policy.net.value_mean) / std, (ret - policy.net.value_mean) / std
+        parts = ppo_loss(log_prob, flat["logp"][idx], adv[lo:lo + cfg.microbatch_size], value,
+                         ret, entropy, cfg.clip_eps, cfg.c1, cfg.c2)
+        weight = idx.numel() / mb.numel()
+        (parts.loss * weight).backward()
+        for k in stats:
+            stats[k] = stats[k] + getattr(parts, k).detach() * weight  # no device sync
+    if cfg.max_grad_norm is not None:
+        torch.nn.utils.clip_grad_norm_(params, cfg.max_grad_norm)
+    optimizer.step()
 
 
 def learning_rate(cfg: PPOConfig, iteration: int, n_iterations: int) -> float:
