@@ -101,9 +101,18 @@ def _eval(args: argparse.Namespace) -> int:
     return 130 if results["interrupted"] else 0
 
 
+def _no_duplicates(option: str, values: list | None) -> None:
+    twice = sorted({str(v) for v in values or [] if values.count(v) > 1})
+    if twice:
+        raise ValueError(f"{option} names {', '.join(twice)} more than once (each would run twice and be pooled)")
+
+
 def _compare(args: argparse.Namespace) -> int:
     if bool(args.runs) == bool(args.methods):
         raise ValueError("give either evaluation folders or --methods NAME ... (not both)")
+    _no_duplicates("--methods", args.methods)
+    _no_duplicates("--seeds", args.seeds)
+    _no_duplicates("evaluation folders", args.runs)
     if args.resume and not (args.methods and args.out):
         raise ValueError("--resume continues a stopped comparison: give --methods and --out")
     if args.jobs > 1 and not (args.methods and args.out):
@@ -230,8 +239,14 @@ def _scenario_arg(text: str) -> str:
     """``--scenario``: a bundled name, a YAML path, or (compare) a family / comma-separated list;
     refused up front with a message naming the option."""
     from mrtanav.env.config import load_scenario
-    from mrtanav.eval.family import is_family
+    from mrtanav.eval.family import family_scenarios, is_family
 
+    if "," in text:  # a list: refused naming what is wrong with it (empty, a name twice, an unknown name)
+        try:
+            family_scenarios(text)
+        except ValueError as err:
+            raise argparse.ArgumentTypeError(str(err)) from None
+        return text
     if is_family(text):
         return text
     try:

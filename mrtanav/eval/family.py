@@ -42,6 +42,11 @@ def family_scenarios(family: str) -> list[str]:
     """The scenarios of ``family``: bundled ``<family>-<N>`` sorted by N, or a comma-separated list."""
     if "," in family:
         names = [s.strip() for s in family.split(",") if s.strip()]
+        if not names:
+            raise ValueError(f"{family!r}: an empty list of scenarios")
+        twice = sorted({n for n in names if names.count(n) > 1})
+        if twice:
+            raise ValueError(f"{family!r} names {', '.join(twice)} more than once (each scenario runs once)")
         for name in names:
             load_scenario(name)  # refuse unknown names before anything runs
         return names

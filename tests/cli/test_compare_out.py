@@ -56,3 +56,22 @@ def test_a_second_compare_into_a_folder_in_use_is_refused(tmp_path, capsys):
         assert f"is in use by process {os.getpid()} (compare" in err and "Traceback" not in err
     assert not (out / "table.md").exists()  # the refused compare wrote nothing
     assert main(args) == 0 and (out / "table.md").exists()  # the folder holds only the released lock: empty
+
+
+@pytest.mark.parametrize("extra, msg", [(["--seeds", "0", "0"], "--seeds names 0 more than once"),
+                                        (["--methods", "random", "random"], "--methods names random more than once"),
+                                        (["--scenario", ","], "an empty list of scenarios"),
+                                        (["--scenario", "scale-2,scale-2"], "names scale-2 more than once")])
+def test_duplicates_and_empty_lists_are_refused(tmp_path, capsys, extra, msg):
+    args = ["compare", "--methods", "nearest-goal", "--sim-hours", "0.005", "--envs", "2", "--out",
+            str(tmp_path / "cmp"), "--quiet"]
+    if extra[0] == "--methods":
+        args[1:3] = extra
+        extra = []
+    code = None
+    try:
+        code = main([*args, *extra])
+    except SystemExit as exc:  # argparse refuses a bad --scenario itself
+        code = exc.code
+    assert code == 2 and msg in capsys.readouterr().err
+    assert not (tmp_path / "cmp" / "table.md").exists()
