@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import argparse
+import errno
+import os
 import re
 import sys
 from pathlib import Path
@@ -434,10 +436,33 @@ def main(argv: list[str] | None = None) -> int:
             from mrtanav.utils.threads import apply_threads
 
             apply_threads(args.threads)  # train: its config's run.threads applies unless --threads is given
-        return args.func(args)
+        code = args.func(args)
+        sys.stdout.flush()  # a full disk or a closed pipe shows here, not as a traceback at exit
+        return code
     except ValueError as err:  # every user error is a ValueError (ConfigError, TensorFileError, ...);
         print(f"mrtanav: error: {err}", file=sys.stderr)  # anything else is a bug and keeps its traceback
         return 2
+    except BrokenPipeError:  # `mrtanav list | head -1`: the reader has gone, which is not an error
+        _stdout_to_devnull()
+        return 0
+    except OSError as err:  # a full disk (or quota) is the user's to fix, not a traceback
+        if err.errno not in (errno.ENOSPC, errno.EDQUOT, errno.EIO):
+            raise
+        where = err.filename if err.filename else "standard output"
+        if not err.filename:
+            _stdout_to_devnull()
+        print(f"mrtanav: error: cannot write to {where} ({err.strerror})", file=sys.stderr)
+        return 2
+
+
+def _stdout_to_devnull() -> None:
+    """Point stdout at /dev/null so that the interpreter's last flush at exit cannot fail again."""
+    try:
+        fd = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(fd, sys.stdout.fileno())
+        os.close(fd)
+    except (OSError, ValueError):
+        pass
 
 
 if __name__ == "__main__":

@@ -50,3 +50,18 @@ def test_every_option_has_help_text():
         for action in sub._actions:
             if not isinstance(action, argparse._HelpAction):
                 assert action.help, f"mrtanav {name} {action.option_strings or action.dest}: no help text"
+
+
+def test_stdout_errors_end_quietly(tmp_path):
+    """`mrtanav list > /dev/full` says why in one line; `mrtanav list | head -1` is not an error."""
+    import subprocess
+    import sys
+
+    cmd = [sys.executable, "-m", "mrtanav.cli", "list"]
+    with open("/dev/full", "w") as full:
+        proc = subprocess.run(cmd, stdout=full, stderr=subprocess.PIPE, text=True, timeout=600)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr
+    assert proc.stderr.strip() == "mrtanav: error: cannot write to standard output (No space left on device)"
+    head = subprocess.run(f"{sys.executable} -m mrtanav.cli list | head -1", shell=True, capture_output=True,
+                          text=True, timeout=600)
+    assert head.stdout == "scenarios:\n" and "Traceback" not in head.stderr and head.stderr == ""
