@@ -12,6 +12,7 @@ from mrtanav.env.assignment import MODES
 from mrtanav.env.config import ScenarioConfig
 from mrtanav.policies.base import Policy
 from mrtanav.policies.fan import FanConfig, FanPolicy
+from mrtanav.policies.fast_network import FastActorCritic
 from mrtanav.policies.io import load_policy
 from mrtanav.policies.long import LongPolicy, navigation_task
 from mrtanav.policies.orca import AssignmentORCAPolicy, ORCAConfig, ORCAController
@@ -163,7 +164,7 @@ def make_policy(spec: str, scenario: ScenarioConfig, seed: int = 0, device: str 
     net = policy.net
     want = {"n_robots": scenario.n_robots, "n_goals": scenario.G, "q": scenario.observation.q,
             "beams": scenario.lidar.beams, "K": K}
-    if isinstance(net, SetActorCritic):  # any N and G
+    if isinstance(net, (SetActorCritic, FastActorCritic)):  # any N and G
         want = {k: want[k] for k in ("q", "beams", "K")}
     have = {k: getattr(net, k) for k in want}
     bad = [f"{k} {have[k]} (scenario: {want[k]})" for k in want if want[k] != have[k]]
@@ -172,5 +173,8 @@ def make_policy(spec: str, scenario: ScenarioConfig, seed: int = 0, device: str 
     policy.name = path.stem if path.stem not in ("policy", "checkpoint") else path.parent.name or path.stem
     if isinstance(net, SetActorCritic):
         return policy, (f"learned (PPO, any-N attention network, width {net.cfg.width}) from {path}; argmax actions")
+    if isinstance(net, FastActorCritic):
+        return policy, (f"learned (PPO, fast any-N network, {net.cfg.sectors} lidar sectors, width {net.cfg.width}) "
+                        f"from {path}; argmax actions")
     return policy, (f"learned (PPO, paper networks, laser width {net.cfg.laser_width}) from {path}; "
                     "argmax actions")
