@@ -167,3 +167,12 @@ def test_actor_only_path_matches_the_training_forward(cfg):
     with torch.no_grad():
         net.policy_head_bias[:3].add_(5.0)
     assert not torch.equal(before, policy.actor(f))
+
+
+def test_a_policy_file_evaluates_through_the_registry(tmp_path):
+    from mrtanav.policies.registry import make_policy
+
+    save_policy(tmp_path / "policy.safetensors", _trained_like())
+    for scenario in ("paper", "dense-6"):
+        policy, what = make_policy(str(tmp_path / "policy.safetensors"), load_scenario(scenario))
+        assert isinstance(policy, FastPolicy) and "fast any-N" in what
