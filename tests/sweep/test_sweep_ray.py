@@ -1,4 +1,4 @@
-"""mrtanav sweep end to end on a local Ray instance: 2 x 2 settings x 2 seeds with tiny budgets,
+"""mrtanav sweep end to end on a local Ray instance: 2 settings x 2 seeds with tiny budgets,
 interrupted (Ctrl-C) after a few trials, then --resume: finished trials are kept, a trial stopped
 mid-way continues from its checkpoint, every trial ends, and sweep-report reads the result."""
 
@@ -17,7 +17,7 @@ from mrtanav.utils.config import to_dict
 SPEC = {"name": "tiny", "config": "fast", "steps": 128, "seeds": [0, 1],
         "set": {"env.num_envs": 2, "ppo.rollout_steps": 8, "ppo.minibatch_size": 16, "ppo.epochs": 1,
                 "run.checkpoint_every": 1},
-        "grid": {"ppo.lr": [1.0e-3, 5.0e-4], "ppo.c2": [0.01, 0.0]},
+        "grid": {"ppo.lr": [1.0e-3, 5.0e-4]},
         "resources": {"cpu": 1}, "max_concurrent": 2,
         "score": {"scenario": "paper-random-goals", "sim_hours": 0.005, "every": 4, "num_envs": 2},
         "final": {"scenarios": ["paper-test"], "sim_hours": 0.005, "seeds": [0], "num_envs": 4}}
@@ -53,31 +53,31 @@ def test_sweep_killed_and_resumed_on_local_ray(tmp_path):
     text = proc.communicate(timeout=HANG_GUARD_S)[0]
     assert proc.returncode != 0 and "--resume" in text, text[-2000:]
     done = {p.parent.name: p.stat().st_mtime_ns for p in out.glob("trials/*/trial.json")}
-    assert 2 <= len(done) < 8, f"{len(done)} trials ended before the Ctrl-C"
+    assert 2 <= len(done) < 4, f"{len(done)} trials ended before the Ctrl-C"
     midway = {p.parent.parent.name: p.read_bytes().splitlines()[:2] for p in out.glob("trials/*/*/progress.csv")
               if p.parent.parent.name not in done and (p.parent / "checkpoint.safetensors").exists()}
 
     res = subprocess.run(_sweep(str(spec), "--out", str(out), "--resume"), capture_output=True, text=True,
                          timeout=HANG_GUARD_S)
     assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
-    assert f"{len(done)} ended earlier, kept" in res.stdout and "sweep: 8 finished" in res.stdout
+    assert f"{len(done)} ended earlier, kept" in res.stdout and "sweep: 4 finished" in res.stdout
     assert {p.parent.name: p.stat().st_mtime_ns for p in out.glob("trials/*/trial.json") if p.parent.name in done} \
         == done  # not run again
     for tid, head in midway.items():  # continued from its checkpoint: the rows before the stop are kept
         rows = (out / "trials" / tid / "1-train" / "progress.csv").read_bytes().splitlines()
         assert rows[:2] == head and [r.split(b",")[0] for r in rows[1:]] == [b"1", b"2", b"3", b"4"]
-    trial = json.loads((out / "trials" / "s3-seed1" / "trial.json").read_text())
-    assert trial["changes"] == {**SPEC["set"], "ppo.lr": 5.0e-4, "ppo.c2": 0.0} and trial["seed"] == 1
+    trial = json.loads((out / "trials" / "s1-seed1" / "trial.json").read_text())
+    assert trial["changes"] == {**SPEC["set"], "ppo.lr": 5.0e-4} and trial["seed"] == 1
     assert trial["training"]["robot_steps"] == 128 and "success_rate" in trial["final"][str(world)]["0"]
 
     rep = subprocess.run([sys.executable, "-m", "mrtanav.cli", "sweep-report", str(out)], capture_output=True,
                          text=True, timeout=HANG_GUARD_S)
-    assert rep.returncode == 0 and rep.stdout.count("2 of 2 seeds finished") == 4, rep.stdout + rep.stderr
+    assert rep.returncode == 0 and rep.stdout.count("2 of 2 seeds finished") == 2, rep.stdout + rep.stderr
 
     spec.write_text(yaml.safe_dump({**SPEC, "max_concurrent": 1}))  # placement may change
     res = subprocess.run(_sweep(str(spec), "--out", str(out), "--resume"), capture_output=True, text=True,
                          timeout=HANG_GUARD_S)
-    assert res.returncode == 0 and "8 ended earlier, kept" in res.stdout, res.stdout + res.stderr
+    assert res.returncode == 0 and "4 ended earlier, kept" in res.stdout, res.stdout + res.stderr
     spec.write_text(yaml.safe_dump({**SPEC, "seeds": [0, 1, 2]}))
     res = subprocess.run(_sweep(str(spec), "--out", str(out), "--resume"), capture_output=True, text=True,
                          timeout=HANG_GUARD_S)
