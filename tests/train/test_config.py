@@ -41,7 +41,8 @@ def test_bad_values_are_refused_by_name(data, needle):
 
 
 def test_unknown_config_name():
-    names = r"bundled: \['any-n', 'any-n-worlds', 'fast', 'fast-any-n', 'fast-any-n-mix', 'long', 'long-stage2', 'long-stage3', 'paper'\]"
+    names = (r"bundled: \['any-n', 'any-n-worlds', 'fast', 'fast-any-n', 'fast-any-n-mix', 'long', 'long-stage2', "
+             r"'long-stage3', 'paper'\]")
     with pytest.raises(ConfigError, match=names):
         load_train_config("papr")
 
