@@ -4,7 +4,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 PIP := $(VENV)/bin/pip
 
-.PHONY: venv demo test test-fast lint bench comparison results scale reproduce-scale worlds seeds clean
+.PHONY: venv demo test test-fast lint bench bench-fast comparison results scale reproduce-scale worlds seeds clean
 
 $(VENV)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -52,6 +52,16 @@ bench: venv
 	$(BENCH)/train_throughput.py --out benchmarks/results-train_throughput.json > /dev/null
 	$(BENCH)/ppo_profile.py --out benchmarks/results-ppo_profile.json > /dev/null
 	$(BENCH)/threads.py --out benchmarks/results-threads.json > /dev/null
+	$(BENCH)/tables.py --write
+
+# issue 35's fast any-N learner: old and new recipes interleaved in one run, batch-1 latency, the design table
+# (from the runs in runs/fast/, docs/results/fast/legs.md), then the tables in benchmarks/README.md
+bench-fast: venv
+	$(PIP) install -q -e ".[dev,deploy]"
+	$(BENCH)/train_throughput.py --interleave --configs fast any-n fast-any-n fast-any-n-mix --no-reference \
+		--out benchmarks/results-train_fast.json > /dev/null
+	$(BENCH)/fast_latency.py --out benchmarks/results-fast_latency.json > /dev/null
+	$(BENCH)/fast_designs.py runs/fast/* --out benchmarks/results-fast_designs.json > /dev/null
 	$(BENCH)/tables.py --write
 
 # every method on paper-test, 2 simulated h x 3 seeds (about 15 min on 2 cores)
