@@ -11,7 +11,9 @@ mrtanav[video]``).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import torch
@@ -24,6 +26,9 @@ from mrtanav.policies.base import Policy
 from mrtanav.policies.registry import BaselineConfig, make_policy
 from mrtanav.utils.files import atomic_path, check_out_folder
 from mrtanav.utils.progress import phase
+
+if TYPE_CHECKING:
+    from mrtanav.env.vec_env import BatchedEnv
 
 FORMATS = (".gif", ".mp4")
 
@@ -42,11 +47,8 @@ def _writer(path: Path, fps: int):  # noqa: ANN202
     return imageio.get_writer(path, mode="I", duration=1000 / fps, loop=0)
 
 
-def play(policy_spec: str | Policy, scenario: str | ScenarioConfig, out: str | Path, episodes: int = 3,
-         seed: int = 0, fps: int = 10, lidar: bool = False, size_px: int = 480, device: str | torch.device = "cpu",
-         baselines: BaselineConfig | None = None, progress: bool = True) -> dict:
-    """Write ``out`` (.gif or .mp4) with ``episodes`` episodes; returns what was played."""
-    out = Path(out)
+def _check_args(out: Path, episodes: int, fps: int) -> None:
+    """Refuse a bad output name, episode count or frame rate; create a missing output folder."""
     if out.suffix.lower() not in FORMATS:
         raise ValueError(f"--out must end in {' or '.join(FORMATS)}, got {out.name!r}")
     if not isinstance(episodes, int) or not 1 <= episodes <= 100:
@@ -56,24 +58,22 @@ def play(policy_spec: str | Policy, scenario: str | ScenarioConfig, out: str | P
     if out.is_dir():
         raise ValueError(f"--out {out}: is a folder; give a file name ending in {' or '.join(FORMATS)}")
     check_out_folder(out.parent, "--out")  # a missing folder is created; a file in the way is refused
-    scen = scenario if isinstance(scenario, ScenarioConfig) else load_scenario(scenario)
-    if isinstance(policy_spec, str):
-        policy, _ = make_policy(policy_spec, scen, seed=seed, device=device, baselines=baselines)
-    else:
-        policy = policy_spec
-    env = make_eval_env(policy, scen, 1, device, seed)
-    obs, _ = env.reset(seed=seed)
-    offset = env.sim.lidar.cfg.offset
-    outcomes: list[str] = []
-    frames = 0
 
-    static = np.asarray(scen.geometry.circles, np.float32).reshape(-1, 3)
 
-    def frame(poses: np.ndarray, trails: list[np.ndarray], caption: str | None, ended: dict | None = None
-              ) -> np.ndarray:
+class _Framer:
+    """Draws one world (env 0 of ``env``) as it is now, or as a finished episode ended."""
+
+    def __init__(self, env: BatchedEnv, scen: ScenarioConfig, lidar: bool, size_px: int) -> None:
+        self.env, self.scen, self.lidar, self.size_px = env, scen, lidar, size_px
+        self.offset = env.sim.lidar.cfg.offset
+        self.static = np.asarray(scen.geometry.circles, np.float32).reshape(-1, 3)
+
+    def __call__(self, poses: np.ndarray, trails: list[np.ndarray], caption: str | None,
+                 ended: dict | None = None) -> np.ndarray:
         """The world now, or (``ended``: the finished episode's summary) as that episode ended."""
+        env, scen = self.env, self.scen
         scan = None
-        if lidar and "lidar" in env.stacks:
+        if self.lidar and "lidar" in env.stacks:
             scan = (env.stacks["lidar"][0, :, -1] * scen.observation.lidar_norm).cpu().numpy()
         if ended is None:
             goals, time_s = env.goals[0].cpu().numpy(), float(env.time_s[0])
@@ -83,15 +83,57 @@ def play(policy_spec: str | Policy, scenario: str | ScenarioConfig, out: str | P
         else:  # the world was already reset for the next episode: draw the one that ended
             goals, time_s = ended["goals"][0].cpu().numpy(), float(ended["time_s"][0])
             extra = ended["obstacles"][0].cpu().numpy() if "obstacles" in ended else np.zeros((0, 3), np.float32)
-            circles = np.concatenate([static, extra[extra[:, 2] > 0]], 0)
+            circles = np.concatenate([self.static, extra[extra[:, 2] > 0]], 0)
             boxes = np.concatenate([np.asarray(scen.geometry.boxes, np.float32).reshape(-1, 4),
                                     ended["obstacle_boxes"][0].cpu().numpy()]) if "obstacle_boxes" in ended else None
             parked = ended["reached"][0].cpu().numpy()
         movers = None
         if env.sim.mover_pos.shape[1]:
             movers = torch.cat([env.sim.mover_pos[0], env.sim.mover_radius.unsqueeze(-1)], -1).cpu().numpy()
-        return render_frame(scen, poses, goals, parked, scan, np.stack(trails, 0), offset, time_s, size_px,
+        return render_frame(scen, poses, goals, parked, scan, np.stack(trails, 0), self.offset, time_s, self.size_px,
                             circles, movers, caption, boxes=boxes)
+
+
+def _play_episodes(env: BatchedEnv, policy: Policy, obs: Any, frame: _Framer, emit: Callable[..., None],
+                   episodes: int, fps: int, bar: Any) -> list[str]:
+    """Step ``env`` until ``episodes`` episodes ended, emitting every frame; returns their outcomes."""
+    outcomes: list[str] = []
+    trails = [env.poses[0].cpu().numpy()]
+    emit(frame(trails[0], trails, f"episode 1/{episodes}"))
+    while len(outcomes) < episodes:
+        obs, _, _, _, info = env.step(policy.act(obs, deterministic=True).to_env())
+        if "done_envs" in info:
+            last = info["final_poses"][0].cpu().numpy()
+            outcome = OUTCOME_NAMES[int(info["episode"]["outcome"][0])]
+            outcomes.append(outcome)
+            # the last frame, held for a second
+            emit(frame(last, [*trails, last], f"episode {len(outcomes)}: {outcome}", info["episode"]), fps)
+            bar.update()
+            trails = [env.poses[0].cpu().numpy()]
+            if len(outcomes) < episodes:
+                emit(frame(trails[0], trails, f"episode {len(outcomes) + 1}/{episodes}"))
+        else:
+            trails.append(env.poses[0].cpu().numpy())
+            emit(frame(trails[-1], trails, f"episode {len(outcomes) + 1}/{episodes}"))
+    return outcomes
+
+
+def play(policy_spec: str | Policy, scenario: str | ScenarioConfig, out: str | Path, episodes: int = 3,
+         seed: int = 0, fps: int = 10, lidar: bool = False, size_px: int = 480, device: str | torch.device = "cpu",
+         baselines: BaselineConfig | None = None, progress: bool = True) -> dict:
+    """Write ``out`` (.gif or .mp4) with ``episodes`` episodes; returns what was played."""
+    out = Path(out)
+    _check_args(out, episodes, fps)
+    scen = scenario if isinstance(scenario, ScenarioConfig) else load_scenario(scenario)
+    if isinstance(policy_spec, str):
+        policy, _ = make_policy(policy_spec, scen, seed=seed, device=device, baselines=baselines)
+    else:
+        policy = policy_spec
+    env = make_eval_env(policy, scen, 1, device, seed)
+    obs, _ = env.reset(seed=seed)
+    frame = _Framer(env, scen, lidar, size_px)
+    outcomes: list[str] = []
+    frames = 0
 
     with atomic_path(out, suffix=out.suffix.lower()) as tmp, phase("play", total=episodes, unit="episode",
                                                                    quiet=None if progress else True) as bar:
@@ -104,23 +146,7 @@ def play(policy_spec: str | Policy, scenario: str | ScenarioConfig, out: str | P
             frames += times
 
         try:
-            trails = [env.poses[0].cpu().numpy()]
-            emit(frame(trails[0], trails, f"episode 1/{episodes}"))
-            while len(outcomes) < episodes:
-                obs, _, _, _, info = env.step(policy.act(obs, deterministic=True).to_env())
-                if "done_envs" in info:
-                    last = info["final_poses"][0].cpu().numpy()
-                    outcome = OUTCOME_NAMES[int(info["episode"]["outcome"][0])]
-                    outcomes.append(outcome)
-                    # the last frame, held for a second
-                    emit(frame(last, [*trails, last], f"episode {len(outcomes)}: {outcome}", info["episode"]), fps)
-                    bar.update()
-                    trails = [env.poses[0].cpu().numpy()]
-                    if len(outcomes) < episodes:
-                        emit(frame(trails[0], trails, f"episode {len(outcomes) + 1}/{episodes}"))
-                else:
-                    trails.append(env.poses[0].cpu().numpy())
-                    emit(frame(trails[-1], trails, f"episode {len(outcomes) + 1}/{episodes}"))
+            outcomes = _play_episodes(env, policy, obs, frame, emit, episodes, fps, bar)
         finally:
             writer.close()
     return {"out": str(out), "episodes": episodes, "outcomes": outcomes, "frames": frames, "fps": fps,
