@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import torch
@@ -43,63 +44,82 @@ def _header(ts, stamp_ns: int, frame: str):  # noqa: ANN001, ANN202
                                                                           nanosec=stamp_ns % 10**9), frame_id=frame)
 
 
+class _BagOut:
+    """A bag's connections (``/goals`` and each robot's scan, odom and cmd_vel), and the messages written to them."""
+
+    def __init__(self, w: Any, ts: Any, n: int) -> None:
+        self.w, self.ts, self.t = w, ts, ts.types
+        self.goals_c = w.add_connection("/goals", "geometry_msgs/msg/PoseArray", typestore=ts)
+        self.conns = [{k: w.add_connection(f"/tb3_{i}/{k}", m, typestore=ts)
+                       for k, m in (("scan", "sensor_msgs/msg/LaserScan"), ("odom", "nav_msgs/msg/Odometry"),
+                                    ("cmd_vel", "geometry_msgs/msg/Twist"))} for i in range(n)]
+
+    def put(self, conn: Any, stamp: int, msg: Any) -> None:
+        self.w.write(conn, stamp, self.ts.serialize_cdr(msg, msg.__msgtype__))
+
+    def vec(self, x: float = 0.0, y: float = 0.0, z: float = 0.0):  # noqa: ANN201
+        return self.t["geometry_msgs/msg/Vector3"](x=x, y=y, z=z)
+
+    def goals(self, stamp: int, goals: np.ndarray) -> None:
+        """The episode's goals, as a PoseArray."""
+        t = self.t
+        self.put(self.goals_c, stamp, t["geometry_msgs/msg/PoseArray"](header=_header(self.ts, stamp, "map"), poses=[
+            t["geometry_msgs/msg/Pose"](position=t["geometry_msgs/msg/Point"](x=float(x), y=float(y), z=0.0),
+                                        orientation=t["geometry_msgs/msg/Quaternion"](x=0.0, y=0.0, z=0.0, w=1.0))
+            for x, y in goals]))
+
+    def sensors(self, stamp: int, poses: np.ndarray, readings: np.ndarray, scen: ScenarioConfig) -> None:
+        """Each robot's scan (``readings`` in metres) then its odometry (``poses`` (N, 3), in ``map``)."""
+        t, lid = self.t, scen.lidar
+        inc = 2 * math.pi / lid.beams
+        for i in range(scen.n_robots):
+            self.put(self.conns[i]["scan"], stamp, t["sensor_msgs/msg/LaserScan"](
+                header=_header(self.ts, stamp, f"tb3_{i}/base_scan"), angle_min=0.0, angle_max=2 * math.pi - inc,
+                angle_increment=inc, time_increment=0.0, scan_time=0.2, range_min=lid.range_min,
+                range_max=lid.range_max, ranges=readings[i].astype(np.float32),
+                intensities=np.zeros(0, np.float32)))
+            x, y, yaw = (float(v) for v in poses[i])
+            pose = t["geometry_msgs/msg/Pose"](position=t["geometry_msgs/msg/Point"](x=x, y=y, z=0.0),
+                                               orientation=t["geometry_msgs/msg/Quaternion"](
+                                                   x=0.0, y=0.0, z=math.sin(yaw / 2), w=math.cos(yaw / 2)))
+            self.put(self.conns[i]["odom"], stamp, t["nav_msgs/msg/Odometry"](
+                header=_header(self.ts, stamp, "map"), child_frame_id=f"tb3_{i}/base_footprint",
+                pose=t["geometry_msgs/msg/PoseWithCovariance"](pose=pose, covariance=np.zeros(36)),
+                twist=t["geometry_msgs/msg/TwistWithCovariance"](
+                    twist=t["geometry_msgs/msg/Twist"](linear=self.vec(), angular=self.vec()),
+                    covariance=np.zeros(36))))
+
+    def commands(self, stamp: int, actions: torch.Tensor, parked: torch.Tensor, scen: ScenarioConfig) -> None:
+        """Each robot's applied velocity (zero once parked), as a Twist."""
+        for i in range(scen.n_robots):
+            v, wz = (0.0, 0.0) if bool(parked[i]) else twist(actions[0, i].tolist(), scen)[:2]
+            self.put(self.conns[i]["cmd_vel"], stamp, self.t["geometry_msgs/msg/Twist"](linear=self.vec(x=v),
+                                                                                        angular=self.vec(z=wz)))
+
+
 def record_bag(policy_spec: str, scenario: str | ScenarioConfig, out: str | Path, episodes: int = 5,
                seed: int = 0) -> dict:
     """Run ``policy_spec`` for ``episodes`` episodes of one world and write them as a ROS 2 bag."""
     from rosbags.rosbag2 import Writer
 
     ts = _typestore()
-    t = ts.types
     scen = scenario if isinstance(scenario, ScenarioConfig) else load_scenario(scenario)
     policy, _ = make_policy(policy_spec, scen, seed=seed)
     env = make_env(policy.task, scen, 1, seed=seed)
     obs, _ = env.reset(seed=seed)
-    n, lid = scen.n_robots, scen.lidar
-    inc = 2 * math.pi / lid.beams
+    n = scen.n_robots
     stamp, done, steps = 10**9, 0, 0
     with Writer(Path(out), version=8) as w:
-        goals_c = w.add_connection("/goals", "geometry_msgs/msg/PoseArray", typestore=ts)
-        conns = [{k: w.add_connection(f"/tb3_{i}/{k}", m, typestore=ts)
-                  for k, m in (("scan", "sensor_msgs/msg/LaserScan"), ("odom", "nav_msgs/msg/Odometry"),
-                               ("cmd_vel", "geometry_msgs/msg/Twist"))} for i in range(n)]
-
-        def put(conn, msg) -> None:  # noqa: ANN001
-            w.write(conn, stamp, ts.serialize_cdr(msg, msg.__msgtype__))
-
-        def vec(x: float = 0.0, y: float = 0.0, z: float = 0.0):  # noqa: ANN202
-            return t["geometry_msgs/msg/Vector3"](x=x, y=y, z=z)
-
+        bag = _BagOut(w, ts, n)
         new_episode = True
         while done < episodes:
-            poses, goals = env.poses[0].numpy(), env.goals[0].numpy()
             if new_episode:
-                put(goals_c, t["geometry_msgs/msg/PoseArray"](header=_header(ts, stamp, "map"), poses=[
-                    t["geometry_msgs/msg/Pose"](position=t["geometry_msgs/msg/Point"](x=float(x), y=float(y), z=0.0),
-                                                orientation=t["geometry_msgs/msg/Quaternion"](x=0.0, y=0.0, z=0.0,
-                                                                                              w=1.0))
-                    for x, y in goals]))
+                bag.goals(stamp, env.goals[0].numpy())
                 new_episode = False
-            readings = (env.stacks["lidar"][0, :, -1] * scen.observation.lidar_norm).numpy()
-            for i in range(n):
-                put(conns[i]["scan"], t["sensor_msgs/msg/LaserScan"](
-                    header=_header(ts, stamp, f"tb3_{i}/base_scan"), angle_min=0.0, angle_max=2 * math.pi - inc,
-                    angle_increment=inc, time_increment=0.0, scan_time=0.2, range_min=lid.range_min,
-                    range_max=lid.range_max, ranges=readings[i].astype(np.float32),
-                    intensities=np.zeros(0, np.float32)))
-                x, y, yaw = (float(v) for v in poses[i])
-                pose = t["geometry_msgs/msg/Pose"](position=t["geometry_msgs/msg/Point"](x=x, y=y, z=0.0),
-                                                   orientation=t["geometry_msgs/msg/Quaternion"](
-                                                       x=0.0, y=0.0, z=math.sin(yaw / 2), w=math.cos(yaw / 2)))
-                put(conns[i]["odom"], t["nav_msgs/msg/Odometry"](
-                    header=_header(ts, stamp, "map"), child_frame_id=f"tb3_{i}/base_footprint",
-                    pose=t["geometry_msgs/msg/PoseWithCovariance"](pose=pose, covariance=np.zeros(36)),
-                    twist=t["geometry_msgs/msg/TwistWithCovariance"](
-                        twist=t["geometry_msgs/msg/Twist"](linear=vec(), angular=vec()), covariance=np.zeros(36))))
+            bag.sensors(stamp, env.poses[0].numpy(),
+                        (env.stacks["lidar"][0, :, -1] * scen.observation.lidar_norm).numpy(), scen)
             actions = policy.act(obs, deterministic=True).to_env()
-            parked = env.parked[0]
-            for i in range(n):
-                v, wz = (0.0, 0.0) if bool(parked[i]) else twist(actions[0, i].tolist(), scen)[:2]
-                put(conns[i]["cmd_vel"], t["geometry_msgs/msg/Twist"](linear=vec(x=v), angular=vec(z=wz)))
+            bag.commands(stamp, actions, env.parked[0], scen)
             with torch.no_grad():
                 obs, _, _, _, info = env.step(actions)
             steps += 1

@@ -14,8 +14,15 @@ from __future__ import annotations
 import argparse
 import math
 import time
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+
+if TYPE_CHECKING:
+    import torch
+
+    from mrtanav.env.config import ScenarioConfig
+    from mrtanav.env.vec_env import BatchedEnv
 
 LOOPBACK = ("<CycloneDDS><Domain><General><Interfaces><NetworkInterface address=\"127.0.0.1\"/></Interfaces>"
             "<AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex>"
@@ -100,11 +107,69 @@ def _wait_matched(entities: list, timeout_s: float) -> None:
     raise TimeoutError("DDS discovery: the node processes did not match within the timeout")
 
 
+def _header(scen: ScenarioConfig, step: int, frame: str):  # noqa: ANN202 - a dds_types.Header
+    """The header of everything published at ``step`` (stamps start at 1 s and advance by ``dt``)."""
+    from mrtanav.deploy import dds_types as m
+
+    ns = 10**9 + step * int(round(scen.task.dt * 1e9))
+    return m.Header(stamp=m.Time(sec=ns // 10**9, nanosec=ns % 10**9), frame_id=frame)
+
+
+def _publish_world(env: BatchedEnv, scen: ScenarioConfig, step: int, odom_w: list, scan_w: list,
+                   goals_w: Any | None) -> None:
+    """Publish every robot's odometry and scan at ``step``, and the goals first when ``goals_w`` is given."""
+    from mrtanav.deploy import dds_types as m
+
+    lid = scen.lidar
+    inc = 2 * math.pi / lid.beams
+    poses, goals = env.poses[0].tolist(), env.goals[0].tolist()
+    if goals_w is not None:
+        goals_w.write(m.PoseArray(header=_header(scen, step, "map"), poses=[m.Pose(position=m.Point(x=x, y=y))
+                                                                            for x, y in goals]))
+    for j, (x, y, yaw) in enumerate(poses):
+        rot = m.Quaternion(z=math.sin(yaw / 2), w=math.cos(yaw / 2))
+        pose = m.Pose(position=m.Point(x=x, y=y), orientation=rot)
+        odom_w[j].write(m.Odometry(header=_header(scen, step, "map"), child_frame_id=f"tb3_{j}/base_footprint",
+                                   pose=m.PoseWithCovariance(pose=pose)))
+    readings = (env.stacks["lidar"][0, :, -1] * scen.observation.lidar_norm).tolist()
+    for i in range(scen.n_robots):
+        scan_w[i].write(m.LaserScan(header=_header(scen, step, f"tb3_{i}/base_scan"), angle_min=0.0,
+                                    angle_max=2 * math.pi - inc, angle_increment=inc, scan_time=scen.task.dt,
+                                    range_min=lid.range_min, range_max=lid.range_max, ranges=readings[i]))
+
+
+def _collect_commands(cmd_r: list, step: int, timeout_s: float) -> dict:
+    """One ``cmd_vel`` Twist from each robot, waiting at most ``timeout_s``."""
+    from mrtanav.deploy import dds_types as m
+
+    n = len(cmd_r)
+    cmds: dict[int, m.Twist] = {}
+    end = time.monotonic() + timeout_s
+    while len(cmds) < n:
+        for i in range(n):
+            if i not in cmds:
+                got = [x for x in cmd_r[i].take(N=1) if isinstance(x, m.Twist)]
+                if got:
+                    cmds[i] = got[0]
+        if time.monotonic() > end:
+            raise TimeoutError(f"step {step}: no cmd_vel from robots {sorted(set(range(n)) - set(cmds))}")
+        time.sleep(0.0005)
+    return cmds
+
+
+def _actions_of(cmds: dict, scen: ScenarioConfig) -> torch.Tensor:
+    """The env's discrete actions (1, N, 2) nearest to the robots' (v, w) commands (Eq. 3-4 inverted)."""
+    import torch
+
+    n, k, r = scen.n_robots, scen.task.K, scen.robot
+    c = torch.tensor([[cmds[i].linear.x / r.v_scale, cmds[i].angular.z / r.w_scale] for i in range(n)])
+    return torch.round(((c + 1) * k - 1) / 2).clamp(0, k - 1).long().unsqueeze(0)  # Eq. 3-4 inverted
+
+
 def serve_sim(scenario: str, domain: int, episodes: int, seed: int = 0, timeout_s: float = 30.0) -> list[tuple]:
     """The simulator side of a software-in-the-loop run: publish every robot's scan and odometry (and
     the goals at each episode start) on DDS, apply the ``cmd_vel`` that comes back, for ``episodes``
     episodes; returns their (outcome, length in steps)."""
-    import torch
     from cyclonedds.domain import DomainParticipant
     from cyclonedds.pub import DataWriter
     from cyclonedds.sub import DataReader
@@ -116,7 +181,7 @@ def serve_sim(scenario: str, domain: int, episodes: int, seed: int = 0, timeout_
     from mrtanav.env.vec_env import BatchedEnv
 
     scen = load_scenario(scenario)
-    n, lid, k = scen.n_robots, scen.lidar, scen.task.K
+    n = scen.n_robots
     dp = DomainParticipant(domain)
     q = qos()
     goals_w = DataWriter(dp, Topic(dp, m.topic("goals"), m.PoseArray), qos=q)
@@ -126,44 +191,12 @@ def serve_sim(scenario: str, domain: int, episodes: int, seed: int = 0, timeout_
     _wait_matched([goals_w, *odom_w, *scan_w, *cmd_r], timeout_s)
     env = BatchedEnv(scen, 1, seed=seed)
     env.reset(seed=seed)
-    inc = 2 * math.pi / lid.beams
     step, new_episode, out = 0, True, []
-
-    def header(frame: str) -> m.Header:
-        ns = 10**9 + step * int(round(scen.task.dt * 1e9))
-        return m.Header(stamp=m.Time(sec=ns // 10**9, nanosec=ns % 10**9), frame_id=frame)
-
     while len(out) < episodes:
-        poses, goals = env.poses[0].tolist(), env.goals[0].tolist()
-        if new_episode:
-            goals_w.write(m.PoseArray(header=header("map"), poses=[m.Pose(position=m.Point(x=x, y=y))
-                                                                   for x, y in goals]))
-            new_episode = False
-        for j, (x, y, yaw) in enumerate(poses):
-            rot = m.Quaternion(z=math.sin(yaw / 2), w=math.cos(yaw / 2))
-            pose = m.Pose(position=m.Point(x=x, y=y), orientation=rot)
-            odom_w[j].write(m.Odometry(header=header("map"), child_frame_id=f"tb3_{j}/base_footprint",
-                                       pose=m.PoseWithCovariance(pose=pose)))
-        readings = (env.stacks["lidar"][0, :, -1] * scen.observation.lidar_norm).tolist()
-        for i in range(n):
-            scan_w[i].write(m.LaserScan(header=header(f"tb3_{i}/base_scan"), angle_min=0.0,
-                                        angle_max=2 * math.pi - inc, angle_increment=inc, scan_time=scen.task.dt,
-                                        range_min=lid.range_min, range_max=lid.range_max, ranges=readings[i]))
-        cmds: dict[int, m.Twist] = {}
-        end = time.monotonic() + timeout_s
-        while len(cmds) < n:
-            for i in range(n):
-                if i not in cmds:
-                    got = [x for x in cmd_r[i].take(N=1) if isinstance(x, m.Twist)]
-                    if got:
-                        cmds[i] = got[0]
-            if time.monotonic() > end:
-                raise TimeoutError(f"step {step}: no cmd_vel from robots {sorted(set(range(n)) - set(cmds))}")
-            time.sleep(0.0005)
-        r = scen.robot
-        c = torch.tensor([[cmds[i].linear.x / r.v_scale, cmds[i].angular.z / r.w_scale] for i in range(n)])
-        actions = torch.round(((c + 1) * k - 1) / 2).clamp(0, k - 1).long().unsqueeze(0)  # Eq. 3-4 inverted
-        _, _, _, _, info = env.step(actions)
+        _publish_world(env, scen, step, odom_w, scan_w, goals_w if new_episode else None)
+        new_episode = False
+        cmds = _collect_commands(cmd_r, step, timeout_s)
+        _, _, _, _, info = env.step(_actions_of(cmds, scen))
         step += 1
         if "done_envs" in info:
             out.append((OUTCOME_NAMES[int(info["episode"]["outcome"][0])], int(info["episode"]["length"][0])))
