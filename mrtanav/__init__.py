@@ -45,7 +45,7 @@ def make_nav_env(scenario: Any = "paper-test", num_envs: int = 1, device: Any = 
 def make_parallel_env(scenario: Any = "paper", seed: int | None = None, render_mode: str | None = None,
                       **overrides: Any):
     """PettingZoo ``ParallelEnv`` of one world (agents ``robot_0`` .. ``robot_{N-1}``)."""
-    from mrtanav.env.pettingzoo_env import MRTAParallelEnv
+    from mrtanav.integrations.pettingzoo import MRTAParallelEnv
 
     return MRTAParallelEnv(scenario, seed=seed, render_mode=render_mode, **overrides)
 

@@ -6,8 +6,7 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-from mrtanav.env.gym_check import check_vector_env
-from mrtanav.env.gym_vector import MRTAJointEnv, MRTAVectorEnv, vector_to_obs
+from mrtanav.integrations.gymnasium import MRTAJointEnv, MRTAVectorEnv, check_vector_env, vector_to_obs
 from tests.conftest import fixed_scenario, idx_for
 
 

@@ -7,11 +7,10 @@ from stable_baselines3 import PPO
 from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
 from mrtanav.env.config import load_scenario
-from mrtanav.env.gym_vector import MRTAJointEnv, MRTAVectorEnv
-from mrtanav.env.sb3_vec import ActiveRolloutBuffer, SB3VecEnv
 from mrtanav.eval.run import evaluate
+from mrtanav.integrations.gymnasium import MRTAJointEnv, MRTAVectorEnv
+from mrtanav.integrations.sb3 import ActiveRolloutBuffer, SB3Policy, SB3VecEnv, load_sb3_zip
 from mrtanav.policies.registry import make_policy
-from mrtanav.policies.sb3 import SB3Policy, load_sb3_zip
 from tests.conftest import fixed_scenario
 
 

@@ -31,14 +31,14 @@ from benchmarl.experiment import Experiment, ExperimentConfig
 from benchmarl.models.mlp import MlpConfig
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 
-from mrtanav.env.benchmarl_task import MRTATask
 from mrtanav.env.config import load_scenario
-from mrtanav.env.torchrl_env import MRTATorchRLEnv
+from mrtanav.integrations.benchmarl import MRTABenchMARLTask
+from mrtanav.integrations.torchrl import MRTATorchRLEnv
 from mrtanav.utils.config import to_dict
 
 
 def _easy_world(tmp_path) -> str:
-    """One robot, one random goal, 30 s episodes (the setting SB3's PPO learns in tests/env/test_sb3_vec.py)."""
+    """One robot, one random goal, 30 s episodes (the setting SB3's PPO learns in tests/integrations/test_sb3.py)."""
     world = tmp_path / "easy.yaml"
     world.write_text(yaml.safe_dump({**to_dict(load_scenario("scale-2", n_robots=1, n_goals=1, T_max=30.0)),
                                      "name": "easy"}))
@@ -78,7 +78,7 @@ def test_mappo_learns_on_an_easy_setting(tmp_path):
     algo.lmbda = 0.95
     mlp = MlpConfig.get_from_yaml()
     mlp.num_cells = [64]
-    exp = Experiment(task=MRTATask.PAPER.get_task(config={"scenario": world}), algorithm_config=algo,
+    exp = Experiment(task=MRTABenchMARLTask.PAPER.get_task(config={"scenario": world}), algorithm_config=algo,
                      model_config=mlp, critic_model_config=mlp, seed=0, config=cfg)
     exp.losses["agents"].normalize_advantage = True  # per minibatch, as SB3's PPO does
     before = _greedy_reward_per_step(exp.policy, world)
@@ -92,7 +92,7 @@ def test_mappo_learns_on_an_easy_setting(tmp_path):
 
 def test_mappo_experiment_writes_csv_logs(tmp_path):
     cfg = _config(tmp_path, frames=200, frames_per_batch=200, n_envs=4, minibatch=100, iters=1)
-    task = MRTATask.PAPER.get_task(config={"scenario": "paper"})
+    task = MRTABenchMARLTask.PAPER.get_task(config={"scenario": "paper"})
     exp = Experiment(task=task, algorithm_config=MappoConfig.get_from_yaml(), model_config=MlpConfig.get_from_yaml(),
                      critic_model_config=MlpConfig.get_from_yaml(), seed=0, config=cfg)
     before = [p.clone() for p in exp.policy.parameters()]

@@ -6,9 +6,9 @@ from tensordict import TensorDict
 from torchrl.envs.utils import check_env_specs
 
 from mrtanav.env.config import load_scenario
-from mrtanav.env.gym_vector import obs_to_vector
-from mrtanav.env.torchrl_env import MRTATorchRLEnv
 from mrtanav.env.vec_env import BatchedEnv
+from mrtanav.integrations.gymnasium import obs_to_vector
+from mrtanav.integrations.torchrl import MRTATorchRLEnv
 
 
 def test_check_env_specs_passes():
