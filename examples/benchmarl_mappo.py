@@ -4,7 +4,7 @@
     python examples/benchmarl_mappo.py --algorithm mappo --frames 60000 --out runs/benchmarl
 
 BenchMARL builds the experiment (collector, MLP actor and critic, loss, CSV logs) from its own
-YAML defaults; this script only swaps in our task (``mrtanav.env.benchmarl_task``) and sizes the
+YAML defaults; this script only swaps in our task (``mrtanav.integrations.benchmarl``) and sizes the
 run for a small CPU. Results land in ``--out`` as BenchMARL writes them (csv and json).
 """
 
@@ -18,7 +18,7 @@ from benchmarl.algorithms import IppoConfig, MappoConfig
 from benchmarl.experiment import Experiment, ExperimentConfig
 from benchmarl.models.mlp import MlpConfig
 
-from mrtanav.env.benchmarl_task import MRTATask
+from mrtanav.integrations.benchmarl import MRTABenchMARLTask
 
 ALGORITHMS = {"mappo": MappoConfig, "ippo": IppoConfig}
 
@@ -50,7 +50,7 @@ def main() -> None:
     cfg.save_folder = args.out
     cfg.checkpoint_at_end = True
     cfg.sampling_device = cfg.train_device = cfg.buffer_device = "cpu"
-    experiment = Experiment(task=MRTATask.PAPER.get_task(config={"scenario": args.scenario}),
+    experiment = Experiment(task=MRTABenchMARLTask.PAPER.get_task(config={"scenario": args.scenario}),
                             algorithm_config=ALGORITHMS[args.algorithm].get_from_yaml(),
                             model_config=MlpConfig.get_from_yaml(), critic_model_config=MlpConfig.get_from_yaml(),
                             seed=args.seed, config=cfg)

@@ -19,10 +19,9 @@ import torch
 from stable_baselines3 import PPO
 
 from mrtanav.env.config import load_scenario
-from mrtanav.env.gym_vector import MRTAVectorEnv
-from mrtanav.env.sb3_vec import ActiveRolloutBuffer, SB3VecEnv
 from mrtanav.eval.run import evaluate, markdown_table
-from mrtanav.policies.sb3 import SB3Policy
+from mrtanav.integrations.gymnasium import MRTAVectorEnv
+from mrtanav.integrations.sb3 import ActiveRolloutBuffer, SB3Policy, SB3VecEnv
 
 
 def main() -> None:
