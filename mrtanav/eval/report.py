@@ -147,13 +147,8 @@ def _provenance(results: dict) -> str:
             f"{html.escape(str(p.get('machine', '?')))}, {html.escape(str(p.get('threads', '?')))} threads")
 
 
-def write_report(path: str | Path, results: dict, log: EpisodeLog, figures: dict[str, Path],
-                 description: dict[str, str], replay_episodes: int = 6, empty: dict[str, str] | None = None) -> Path:
-    """Write ``report.html`` (atomically) and return its path. ``empty`` names the figures left out
-    because they would show nothing (figure -> why), listed as "none" instead of a blank chart."""
-    import yaml
-
-    path = Path(path)
+def _figures_html(figures: dict[str, Path], empty: dict[str, str] | None) -> str:
+    """The table of figures left out (if any), then every figure inline as a base64 PNG."""
     imgs = []
     for title, fig in figures.items():
         b64 = base64.b64encode(Path(fig).read_bytes()).decode()
@@ -162,11 +157,21 @@ def write_report(path: str | Path, results: dict, log: EpisodeLog, figures: dict
     none = "".join(f"<tr><td>{html.escape(t)}</td><td>none: {html.escape(why)}</td></tr>"
                    for t, why in (empty or {}).items())
     none_table = f"<table><tr><th>figure</th><th>not drawn</th></tr>{none}</table>" if none else ""
-    desc = "".join(f"<tr><th>{html.escape(k)}</th><td>{html.escape(str(v))}</td></tr>" for k, v in description.items())
+    return f"{none_table}\n{''.join(imgs)}"
+
+
+def _replay_data(log: EpisodeLog, replay_episodes: int) -> str:
+    """The replay's JSON: step, robot colours, the world and the first ``replay_episodes`` episodes."""
     colors = [to_hex(c) for c in ROBOT_COLORS]
     world = {"boxes": [], "circles": [], "movers": [], "goal_radius": 0.2, **log.world}
-    data = json.dumps({"dt": log.dt, "colors": colors, "world": world,
+    return json.dumps({"dt": log.dt, "colors": colors, "world": world,
                        "episodes": _replay_episodes(log, replay_episodes)})
+
+
+def _sections(results: dict, folder: Path) -> tuple[str, str, str]:
+    """The paper's Table 3 (on paper-test), the resolved scenario, and links to the run's files in ``folder``."""
+    import yaml
+
     paper = ""
     if results.get("scenario") == "paper-test":
         paper = ("<h2>Table 3: this run next to the paper's</h2><p>The paper's rows are its published Table 3 "
@@ -175,8 +180,13 @@ def write_report(path: str | Path, results: dict, log: EpisodeLog, figures: dict
     config_html = ("<details><summary>resolved scenario (every value this run used)</summary><pre>"
                    + html.escape(yaml.safe_dump(config, sort_keys=False)) + "</pre></details>") if config else ""
     files = " · ".join(f"<a href='{f}'>{f}</a>" for f in ("results.json", "episodes.csv", "world.json",
-                                                          "trajectories.npz") if (path.parent / f).exists())
-    page = f"""<!DOCTYPE html>
+                                                          "trajectories.npz") if (folder / f).exists())
+    return paper, config_html, files
+
+
+def _page(results: dict, desc: str, config_html: str, files: str, paper: str, figures_html: str, data: str) -> str:
+    """The whole HTML page from its parts."""
+    return f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>mrtanav evaluation: {html.escape(str(results.get('method')))}</title>
 <style>
 body {{ font-family: sans-serif; margin: 2em; max-width: 1100px; color: #222; }}
@@ -205,11 +215,21 @@ canvas {{ border: 1px solid #ccc; background: #fafafa; }} .small {{ color: #555;
 <input id="replay-time" type="range" min="0" max="0" value="0" aria-label="time step"></div>
 <canvas id="replay" width="420" height="420"></canvas><div id="replay-caption"></div>
 <h2>Figures</h2>
-{none_table}
-{''.join(imgs)}
+{figures_html}
 <script type="application/json" id="replay-data">{data}</script>
 <script>{_SCRIPT}</script>
 </body></html>
 """
-    write_text(path, page)
+
+
+def write_report(path: str | Path, results: dict, log: EpisodeLog, figures: dict[str, Path],
+                 description: dict[str, str], replay_episodes: int = 6, empty: dict[str, str] | None = None) -> Path:
+    """Write ``report.html`` (atomically) and return its path. ``empty`` names the figures left out
+    because they would show nothing (figure -> why), listed as "none" instead of a blank chart."""
+    path = Path(path)
+    figures_html = _figures_html(figures, empty)
+    desc = "".join(f"<tr><th>{html.escape(k)}</th><td>{html.escape(str(v))}</td></tr>" for k, v in description.items())
+    data = _replay_data(log, replay_episodes)
+    paper, config_html, files = _sections(results, path.parent)
+    write_text(path, _page(results, desc, config_html, files, paper, figures_html, data))
     return path

@@ -38,26 +38,16 @@ def _type_name(tp: Any) -> str:
     return str(tp).replace("typing.", "")
 
 
+_SCALARS = (bool, int, float, str)
+
+
 def _coerce(value: Any, tp: Any, key: str) -> Any:
     """Check ``value`` against annotation ``tp``; return it (ints are accepted for floats)."""
     origin = get_origin(tp)
     if tp is Any:
         return value
     if origin in (Union, types.UnionType):
-        args = get_args(tp)
-        if value is None and type(None) in args:
-            return None
-        sections = [a for a in args if dataclasses.is_dataclass(a)]
-        if len(sections) == 1 and isinstance(value, Mapping):  # an optional section: its own, precise errors
-            return _coerce(value, sections[0], key)
-        for arg in args:
-            if arg is type(None):
-                continue
-            try:
-                return _coerce(value, arg, key)
-            except ConfigError:
-                continue
-        raise ConfigError(f"{key}: {value!r} is not one of {_type_name(tp)}")
+        return _coerce_union(value, tp, key)
     if dataclasses.is_dataclass(tp):
         if isinstance(value, tp):
             return value
@@ -65,20 +55,53 @@ def _coerce(value: Any, tp: Any, key: str) -> Any:
             raise ConfigError(f"{key}: expected a mapping for section {tp.__name__}, got {value!r}")
         return from_dict(tp, value, prefix=key)
     if origin in (list, tuple):
-        if not isinstance(value, (list, tuple)):
-            raise ConfigError(f"{key}: expected a list, got {value!r}")
-        args = get_args(tp)
-        if origin is tuple and args and args[-1] is not Ellipsis:
-            if len(value) != len(args):
-                raise ConfigError(f"{key}: expected {len(args)} items, got {len(value)} ({value!r})")
-            return tuple(_coerce(v, a, f"{key}[{i}]") for i, (v, a) in enumerate(zip(value, args)))
-        inner = args[0] if args else Any
-        items = [_coerce(v, inner, f"{key}[{i}]") for i, v in enumerate(value)]
-        return tuple(items) if origin is tuple else items
+        return _coerce_sequence(value, tp, origin, key)
     if origin is dict:
         if not isinstance(value, Mapping):
             raise ConfigError(f"{key}: expected a mapping, got {value!r}")
         return dict(value)
+    if any(tp is t for t in _SCALARS):
+        return _coerce_scalar(value, tp, key)
+    if isinstance(tp, type) and not isinstance(value, tp):
+        raise ConfigError(f"{key}: expected {_type_name(tp)}, got {value!r}")
+    return value
+
+
+def _coerce_union(value: Any, tp: Any, key: str) -> Any:
+    """``value`` as the first member of the union ``tp`` that takes it (None for an optional)."""
+    args = get_args(tp)
+    if value is None and type(None) in args:
+        return None
+    sections = [a for a in args if dataclasses.is_dataclass(a)]
+    if len(sections) == 1 and isinstance(value, Mapping):  # an optional section: its own, precise errors
+        return _coerce(value, sections[0], key)
+    for arg in args:
+        if arg is type(None):
+            continue
+        try:
+            return _coerce(value, arg, key)
+        except ConfigError:
+            continue
+    raise ConfigError(f"{key}: {value!r} is not one of {_type_name(tp)}")
+
+
+def _coerce_sequence(value: Any, tp: Any, origin: Any, key: str) -> list | tuple:
+    """``value`` as the list or tuple ``tp`` (a fixed-length tuple, or items of one type)."""
+    if not isinstance(value, (list, tuple)):
+        raise ConfigError(f"{key}: expected a list, got {value!r}")
+    args = get_args(tp)
+    if origin is tuple and args and args[-1] is not Ellipsis:
+        if len(value) != len(args):
+            raise ConfigError(f"{key}: expected {len(args)} items, got {len(value)} ({value!r})")
+        return tuple(_coerce(v, a, f"{key}[{i}]") for i, (v, a) in enumerate(zip(value, args)))
+    inner = args[0] if args else Any
+    items = [_coerce(v, inner, f"{key}[{i}]") for i, v in enumerate(value)]
+    return tuple(items) if origin is tuple else items
+
+
+
+def _coerce_scalar(value: Any, tp: type, key: str) -> Any:
+    """``value`` as the scalar ``tp`` (bool, int, float or str): no bool for a number, no NaN or inf."""
     if tp is bool:
         if not isinstance(value, bool):
             raise ConfigError(f"{key}: expected true/false, got {value!r}")
@@ -93,12 +116,8 @@ def _coerce(value: Any, tp: Any, key: str) -> Any:
         if not math.isfinite(float(value)):
             raise ConfigError(f"{key}: expected a finite number, got {value!r}")
         return float(value)
-    if tp is str:
-        if not isinstance(value, str):
-            raise ConfigError(f"{key}: expected a string, got {value!r}")
-        return value
-    if isinstance(tp, type) and not isinstance(value, tp):
-        raise ConfigError(f"{key}: expected {_type_name(tp)}, got {value!r}")
+    if not isinstance(value, str):
+        raise ConfigError(f"{key}: expected a string, got {value!r}")
     return value
 
 
