@@ -108,7 +108,7 @@ def _robot_legend(fig: plt.Figure, n: int, extra: Sequence[tuple[str, dict]] = (
     fig.legend(handles=handles, loc="lower center", ncol=min(len(handles), 6), fontsize=7, frameon=False)
 
 
-def _save(fig: plt.Figure, path: str | Path) -> Path:
+def save_figure(fig: plt.Figure, path: str | Path) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     with atomic_path(path, suffix=".png") as tmp:
@@ -116,6 +116,9 @@ def _save(fig: plt.Figure, path: str | Path) -> Path:
         fig.savefig(tmp, dpi=110)
     plt.close(fig)
     return path
+
+
+_save = save_figure  # the figures here call this name; tests/eval replace it to capture a figure
 
 
 def _arena_layout(fig: plt.Figure, rows: int, cols: int, panel: float, suptitle: bool = False) -> None:

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from mrtanav.eval.plots import _save, plt
+from mrtanav.eval.plots import plt, save_figure
 from mrtanav.sweep import stats
 
 BAND_REPS = 500
@@ -54,7 +54,7 @@ def curves_figure(rep: dict, path: str | Path) -> Path:
     if ax.get_legend_handles_labels()[0]:
         ax.legend(fontsize=7)
     fig.tight_layout()
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def profiles_figure(rep: dict, path: str | Path) -> Path:
@@ -81,4 +81,4 @@ def profiles_figure(rep: dict, path: str | Path) -> Path:
     ax.set_ylabel("fraction of runs x scenarios > tau")
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    return _save(fig, path)
+    return save_figure(fig, path)

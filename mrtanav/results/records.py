@@ -1,0 +1,231 @@
+"""Typed records of the results files, validated when read.
+
+* :class:`EvalResult`: ``results.json`` of one evaluation (``mrtanav eval --out``), also each
+  per-seed row of a comparison's ``summary.json``;
+* :class:`PooledRow`: one method on one scenario pooled over seeds (``methods`` of a comparison's
+  ``summary.json``, ``rows`` of ``family.json``);
+* :class:`ComparisonSummary`: a comparison's ``summary.json`` (``mrtanav compare --out``);
+* :class:`ShippedSummary`: ``docs/results/summary.json``, the shipped policy's training record and
+  its evaluation on every setting (``tools/ship_policy.py``, ``tools/eval_shipped.py``);
+* :class:`FamilyTable`: ``family.json`` (``mrtanav compare --family``), or, while the family is
+  still running, the finished scenarios' ``summary.json`` files (``partial``).
+
+``load(path)`` / ``from_json(data, where)`` refuse an unknown key, a missing key or a value of the
+wrong type with one line naming the key and the file (:class:`RecordError`). Records keep the
+validated mapping and read like it (``record["success_rate"]``), so tables format the stored values.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from mrtanav.eval.metrics import METRICS
+
+NUM, INT, STR, BOOL, LIST, DICT = "number", "integer", "string", "boolean", "list", "object"
+_CHECK = {NUM: lambda v: isinstance(v, (int, float)) and not isinstance(v, bool),
+          INT: lambda v: isinstance(v, int) and not isinstance(v, bool), STR: lambda v: isinstance(v, str),
+          BOOL: lambda v: isinstance(v, bool), LIST: lambda v: isinstance(v, list), DICT: lambda v: isinstance(v, dict)}
+
+
+class RecordError(ValueError):
+    """A results file that does not hold what its record expects."""
+
+
+@dataclass(frozen=True)
+class Kind:
+    """A key's type; ``null``: it may also be JSON null."""
+
+    type: str
+    null: bool = False
+
+
+def _kinds(**kinds: str) -> dict[str, Kind]:
+    return {k: Kind(v.rstrip("?"), v.endswith("?")) for k, v in kinds.items()}
+
+
+def _metric_keys(per_seed: bool = False) -> dict[str, Kind]:
+    out = {}
+    for m in METRICS:
+        out[m] = Kind(NUM, True)
+        out[f"{m}_per_seed" if per_seed else f"{m}_ci95"] = Kind(LIST, not per_seed)
+    return out
+
+
+def check(data: Any, required: Mapping[str, Kind], optional: Mapping[str, Kind], where: str | Path,
+          prefixes: Mapping[str, Kind] | None = None) -> dict[str, Any]:
+    """``data`` if it is an object with every ``required`` key, only known keys (``optional`` ones, or
+    names starting with a ``prefixes`` key) and values of their kinds; else :class:`RecordError`."""
+    if not isinstance(data, dict):
+        raise RecordError(f"{where}: expected a JSON object, got {type(data).__name__}")
+    prefixes = prefixes or {}
+    for k in data:
+        if k not in required and k not in optional and not any(k.startswith(p) for p in prefixes):
+            raise RecordError(f"{where}: unknown key {k!r}")
+    for k in required:
+        if k not in data:
+            raise RecordError(f"{where}: missing key {k!r}")
+    for k, v in data.items():
+        kind = required.get(k) or optional.get(k) or next(p for n, p in prefixes.items() if k.startswith(n))
+        if not ((v is None and kind.null) or (v is not None and _CHECK[kind.type](v))):
+            raise RecordError(f"{where}: key {k!r} should be {kind.type}{' or null' if kind.null else ''}, "
+                              f"got {type(v).__name__}")
+    return data
+
+
+def read_json(path: str | Path) -> Any:
+    """The JSON in ``path``; :class:`RecordError` naming it if missing or unreadable."""
+    path = Path(path)
+    try:
+        return json.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise RecordError(f"{path}: missing") from None
+    except (OSError, ValueError) as err:
+        raise RecordError(f"{path}: not readable JSON ({err})") from None
+
+
+@dataclass(frozen=True)
+class Record(Mapping[str, Any]):
+    """A validated JSON object: reads like the mapping it was made from."""
+
+    data: dict[str, Any]
+    where: str = field(default="", compare=False)
+
+    def __getitem__(self, key: str) -> Any:
+        return self.data[key]
+
+    def __iter__(self):  # noqa: ANN204
+        return iter(self.data)
+
+    def __len__(self) -> int:
+        return len(self.data)
+
+    @classmethod
+    def from_json(cls, data: Any, where: str | Path = "record") -> Record:
+        return cls(cls.validate(data, str(where)), str(where))
+
+    @classmethod
+    def load(cls, path: str | Path) -> Record:
+        return cls.from_json(read_json(path), path)
+
+    @classmethod
+    def validate(cls, data: Any, where: str) -> dict[str, Any]:
+        raise NotImplementedError
+
+
+_EVAL_REQUIRED = {**_kinds(method="string", scenario="string", split="object", episodes="integer",
+                           sim_seconds="number", n_goals_input="integer", n_goals="integer", n_robots="integer",
+                           num_envs="integer", seed="integer", wall_s="number", steps_per_env="integer",
+                           v_max="number", interrupted="boolean"), **_metric_keys()}
+_EVAL_OPTIONAL = _kinds(sim_hours_budget="number", simulated_s="number", provenance="object",
+                        scenario_config="object", description="string", solved_rate_na="string")
+_POOLED_REQUIRED = {**_kinds(method="string", description="string", scenario="string", seeds="list",
+                             sim_hours_per_seed="number", episodes="integer", n_goals_input="integer",
+                             split="object"), **_metric_keys()}
+_POOLED_OPTIONAL = {**{f"{m}_seed_std": Kind(NUM, True) for m in METRICS}, **_kinds(solved_rate_na="string",
+                                                                                   N="integer")}
+
+
+class EvalResult(Record):
+    """``results.json``: one policy, one scenario, one seed."""
+
+    @classmethod
+    def validate(cls, data: Any, where: str) -> dict[str, Any]:
+        return check(data, _EVAL_REQUIRED, _EVAL_OPTIONAL, where)
+
+
+class PooledRow(Record):
+    """One method on one scenario, pooled over seeds (``makespan_vs_<reference>`` in a family's rows)."""
+
+    @classmethod
+    def validate(cls, data: Any, where: str) -> dict[str, Any]:
+        return check(data, _POOLED_REQUIRED, _POOLED_OPTIONAL, where, {"makespan_vs_": Kind(NUM, True)})
+
+
+def _rows(cls: type[Record], rows: Iterable[Any], where: str) -> list[Record]:
+    return [cls.from_json(r, f"{where} row {i}") for i, r in enumerate(rows)]
+
+
+class ComparisonSummary(Record):
+    """A comparison's ``summary.json``: pooled rows (``methods``) and every seed's (``per_seed``)."""
+
+    @classmethod
+    def validate(cls, data: Any, where: str) -> dict[str, Any]:
+        check(data, _kinds(scenario="string", sim_hours_per_seed="number", seeds="list", num_envs="integer",
+                           methods="list", per_seed="object", metrics="list"), {}, where)
+        return {**data, "methods": _rows(PooledRow, data["methods"], f"{where} methods"),
+                "per_seed": {m: _rows(EvalResult, rs, f"{where} per_seed {m}") for m, rs in data["per_seed"].items()}}
+
+    def method(self, name: str) -> PooledRow | None:
+        return next((r for r in self["methods"] if r["method"] == name), None)
+
+
+SHIPPED_SETTINGS = ("paper_test", "random_goals", "scale_2", "stage2")
+_SETTING = {**_kinds(scenario="string", split="object", split_label="string", seeds="list", episodes="integer",
+                     sim_seconds="number"), **_metric_keys(per_seed=True)}
+_AGGREGATED = ("extra_time_paper_s", "extra_distance_paper_m")  # not among tools/eval_shipped.py's KEYS
+_SETTING = {k: v for k, v in _SETTING.items() if k.removesuffix("_per_seed") not in _AGGREGATED}
+
+
+class ShippedSummary(Record):
+    """``docs/results/summary.json``: the shipped policy's training and its evaluation per setting."""
+
+    @classmethod
+    def validate(cls, data: Any, where: str) -> dict[str, Any]:
+        required = _kinds(run="string", commit="string", machine="string", training="object",
+                          time_to_paper_level="object?", time_to_targets="object?", targets="object",
+                          **{k: "object" for k in SHIPPED_SETTINGS})
+        check(data, required, _kinds(evaluation_commit="string"), where)
+        check(data["training"], _kinds(iterations="integer", robot_steps="integer", wall_time_s="number",
+                                       stage1="object?"), {}, f"{where} training")
+        for k in ("time_to_paper_level", "time_to_targets"):
+            if data[k] is not None:
+                check(data[k], _kinds(iteration="integer", robot_steps="integer", wall_time_s="number"), {},
+                      f"{where} {k}")
+        for k in SHIPPED_SETTINGS:
+            check(data[k], _SETTING, {}, f"{where} {k}")
+        return data
+
+
+class FamilyTable(Record):
+    """``family.json``, or a partial table read from the finished scenarios (``partial``, ``done``)."""
+
+    @classmethod
+    def validate(cls, data: Any, where: str) -> dict[str, Any]:
+        check(data, _kinds(family="string", scenarios="list", sim_hours_per_seed="number", seeds="list",
+                           num_envs="integer", reference="string", skipped="object", rows="list"), {}, where)
+        return {**data, "rows": _rows(PooledRow, data["rows"], f"{where} rows"), "partial": False,
+                "done": list(data["scenarios"])}
+
+    @classmethod
+    def load_partial(cls, path: str | Path, scenarios: Iterable[str], reference: str | None = None
+                     ) -> FamilyTable | None:
+        """``path`` (family.json) if it exists, else the rows of every scenario of ``scenarios`` whose
+        comparison has finished (``<scenario>/summary.json`` beside it), in that order, with
+        ``partial`` True and ``done`` the scenarios read; None while none has finished. ``reference``:
+        add each row's ``makespan_vs_<reference>`` (family.json has it)."""
+        path = Path(path)
+        if path.is_file():
+            return cls.load(path)
+        rows, first, done = [], None, []
+        for scen in scenarios:
+            sub = path.parent / scen / "summary.json"
+            if not sub.is_file():
+                continue
+            s = ComparisonSummary.load(sub)
+            first, ref = first or s, s.method(reference) if reference else None
+            for r in s["methods"]:
+                extra = {} if reference is None else {f"makespan_vs_{reference}": (
+                    r["makespan_s"] / ref["makespan_s"] if ref and ref["makespan_s"] > 0 else float("nan"))}
+                rows.append(PooledRow({**r.data, **extra}, r.where))
+            done.append(scen)
+        if first is None:
+            return None
+        return cls({"sim_hours_per_seed": first["sim_hours_per_seed"], "seeds": first["seeds"], "rows": rows,
+                    "partial": True, "done": done}, str(path))
+
+    def by_scenario_method(self) -> dict[tuple[str, str], PooledRow]:
+        return {(r["scenario"], r["method"]): r for r in self["rows"]}
