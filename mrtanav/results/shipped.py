@@ -61,7 +61,8 @@ def shipped_table() -> str:
 
 def _seed_row(seed: int, e: EvalResult) -> list[str]:
     return [str(seed), str(e["episodes"]), f"{e['episodes_per_2h']:.0f}",
-            pct(e["success_rate"], e["success_rate_ci95"]), solved_with_ci(e), rate(e["collision_pct"], e["collision_pct_ci95"]), rate(e["category_a_pct"]),
+            pct(e["success_rate"], e["success_rate_ci95"]), solved_with_ci(e),
+            rate(e["collision_pct"], e["collision_pct_ci95"]), rate(e["category_a_pct"]),
             rate(e["category_b_pct"], e["category_b_pct_ci95"]), rate(e["category_c_pct"]), rate(e["timeout_pct"]),
             f"{e['tai']:.3f}"]
 
