@@ -20,7 +20,7 @@ splitting its stride-2, width-3 kernel into the "pair" of inputs 2j, 2j+1 and th
 than channel-major; that is a fixed permutation of the Linear layer's input and changes nothing.
 
 Initialisation (authors' code): orthogonal with gain sqrt(2) for hidden layers, 0.01 for the
-policy heads, 1 for the value head; zero biases.
+policy heads, 1 for the value head; zero biases (the heads: :mod:`mrtanav.policies.heads`).
 """
 
 from __future__ import annotations
@@ -32,6 +32,7 @@ import torch
 import torch.nn.functional as F  # noqa: N812 (the usual PyTorch alias)
 from torch import nn
 
+from mrtanav.policies.heads import add_output_heads, orthogonal, output_heads
 from mrtanav.utils.config import spec
 
 CONV1_K, CONV1_S, CONV2_K, CONV2_S, CONV_CH = 5, 2, 3, 2, 32
@@ -73,11 +74,6 @@ def paired_conv_laser(net: nn.Module, o_l: torch.Tensor, nets: slice = slice(0, 
     return F.relu(torch.baddbmm(net.laser_fc_bias[nets], h2.reshape(s, m, -1), w3))
 
 
-def orthogonal(shape_out_in: tuple[int, int], gain: float, gen: torch.Generator) -> torch.Tensor:
-    """Orthogonal (out, in) matrix with ``gain`` (``nn.init.orthogonal_``, seeded by ``gen``)."""
-    return nn.init.orthogonal_(torch.empty(shape_out_in), gain=gain, generator=gen)
-
-
 class PaperActorCritic(nn.Module):
     """pi_theta and V_phi of Fig. 1-2 for ``n_robots`` robots, ``q`` frames, ``beams`` lidar beams
     and ``n_goals`` goals (default ``n_robots``, as the paper).
@@ -107,11 +103,7 @@ class PaperActorCritic(nn.Module):
             w = torch.stack([orthogonal((n_out, n_in), math.sqrt(2), gen).T for _ in range(2)])
             self.register_parameter(f"{name}_weight", nn.Parameter(w))
             self.register_parameter(f"{name}_bias", nn.Parameter(torch.zeros(2, 1, n_out)))
-        self.policy_head_weight = nn.Parameter(torch.cat(
-            [orthogonal((K, TRUNK_WIDTH), 0.01, gen).T for _ in range(2)], 1))  # (256, 2K): linear | angular
-        self.policy_head_bias = nn.Parameter(torch.zeros(2 * K))
-        self.value_head_weight = nn.Parameter(orthogonal((1, TRUNK_WIDTH), 1.0, gen).T)  # (256, 1)
-        self.value_head_bias = nn.Parameter(torch.zeros(1))
+        add_output_heads(self, TRUNK_WIDTH, K, gen)
 
     # ------------------------------------------------------------------ trunk
     def trunk(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
@@ -129,10 +121,7 @@ class PaperActorCritic(nn.Module):
 
     def forward(self, obs: dict[str, torch.Tensor]) -> tuple[torch.Tensor, torch.Tensor]:
         """Logits (M, 2, K) of the two softmax heads and values (M,)."""
-        h = self.trunk(obs)
-        logits = torch.addmm(self.policy_head_bias, h[0], self.policy_head_weight).view(-1, 2, self.K)
-        value = torch.addmm(self.value_head_bias, h[1], self.value_head_weight).squeeze(-1)
-        return logits, value
+        return output_heads(self, self.trunk(obs))
 
     def flops_per_sample(self, backward: bool = True) -> int:
         """Multiply-add FLOPs (2 per MAC) of one sample's forward (+ backward: 2x, except the

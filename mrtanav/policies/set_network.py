@@ -41,6 +41,7 @@ import torch
 import torch.nn.functional as F  # noqa: N812 (the usual PyTorch alias)
 from torch import nn
 
+from mrtanav.policies.heads import add_output_heads, orthogonal, output_heads, policy_logits
 from mrtanav.policies.networks import (
     CONV1_K,
     CONV1_S,
@@ -49,7 +50,6 @@ from mrtanav.policies.networks import (
     CONV_CH,
     TRUNK_WIDTH,
     conv_out_len,
-    orthogonal,
     paired_conv_laser,
 )
 from mrtanav.utils.config import spec
@@ -108,11 +108,7 @@ class SetActorCritic(nn.Module):
             self.register_parameter(f"{name}_weight", nn.Parameter(w))
             if bias:
                 self.register_parameter(f"{name}_bias", nn.Parameter(torch.zeros(2, 1, n_out)))
-        self.policy_head_weight = nn.Parameter(torch.cat(
-            [orthogonal((K, TRUNK_WIDTH), 0.01, gen).T for _ in range(2)], 1))  # (256, 2K): linear | angular
-        self.policy_head_bias = nn.Parameter(torch.zeros(2 * K))
-        self.value_head_weight = nn.Parameter(orthogonal((1, TRUNK_WIDTH), 1.0, gen).T)
-        self.value_head_bias = nn.Parameter(torch.zeros(1))
+        add_output_heads(self, TRUNK_WIDTH, K, gen)
 
     # ------------------------------------------------------------------ layers
     def _lin(self, name: str, x: torch.Tensor, nets: slice) -> torch.Tensor:
@@ -191,15 +187,11 @@ class SetActorCritic(nn.Module):
 
     def forward(self, obs: dict[str, torch.Tensor]) -> tuple[torch.Tensor, torch.Tensor]:
         """Logits (M, 2, K) of the two softmax heads and values (M,)."""
-        h = self.trunk(obs)
-        logits = torch.addmm(self.policy_head_bias, h[0], self.policy_head_weight).view(-1, 2, self.K)
-        value = torch.addmm(self.value_head_bias, h[1], self.value_head_weight).squeeze(-1)
-        return logits, value
+        return output_heads(self, self.trunk(obs))
 
     def actor_logits(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
         """pi_theta's logits (M, 2, K) alone (the value network phi is not run)."""
-        h = self.trunk(obs, slice(0, 1))
-        return torch.addmm(self.policy_head_bias, h[0], self.policy_head_weight).view(-1, 2, self.K)
+        return policy_logits(self, self.trunk(obs, slice(0, 1))[0])
 
     def describe(self) -> dict:
         return {"kind": self.kind, "q": self.q, "beams": self.beams, "K": self.K,
