@@ -152,70 +152,89 @@ def _plain(d: dict) -> dict:
     return {k: v for k, v in (d or {}).items() if isinstance(v, (int, float, str, bool))}
 
 
+def _select_seeds(sw: SweepConfig, seeds: list[int] | None) -> SweepConfig:
+    """``sw`` with only ``seeds`` of its training seeds (all of them when ``seeds`` is None)."""
+    if seeds is None:
+        return sw
+    extra = sorted(set(seeds) - set(sw.seeds))
+    if extra or not seeds or len(set(seeds)) != len(seeds):
+        raise ValueError(f"--seeds {' '.join(map(str, seeds))}: expected distinct seeds among the spec's "
+                         f"{sw.seeds}" + (f" ({extra} are not)" if extra else ""))
+    return replace(sw, seeds=[s for s in sw.seeds if s in seeds])
+
+
+def _check_record(out: Path, path: Path, record: dict, resume: bool) -> None:
+    """Refuse to start over an existing sweep, or to resume one whose record differs from ``record``."""
+    if path.exists() and not resume:
+        raise ValueError(f"{out} already holds a sweep ({path}); pass --resume to continue it, or choose "
+                         "another --out")
+    if resume:
+        if not path.exists():
+            raise ValueError(f"--resume: no sweep in {out} (no {SWEEP_RECORD})")
+        old = yaml.safe_load(path.read_text(encoding="utf-8"))
+        changed = differences(_identity(old), _identity(yaml.safe_load(yaml.safe_dump(record, sort_keys=False))),
+                              names=("recorded", "now"))
+        if changed:
+            shown = "; ".join(c if len(c) <= 160 else c[:157] + "..." for c in changed[:3])
+            raise ValueError(f"--resume: the spec differs from the one {out} was started with ({path}): {shown}; "
+                             f"only {', '.join(PLACEMENT)} may change (start a new sweep in another --out)")
+
+
+def _tune(sw: SweepConfig, out: Path, record: dict, pending: list[str], address: str | None, quiet: bool,
+          log: Callable[[str], None]) -> None:
+    """Run the ``pending`` trials with Ray Tune (on this machine, or joining the cluster at ``address``)."""
+    import ray
+    from ray import tune
+
+    if address:
+        ray.init(address=address, log_to_driver=not quiet)
+    else:
+        ray.init(num_cpus=os.cpu_count(), num_gpus=None, include_dashboard=False, log_to_driver=not quiet)
+    try:
+        s = sw.score
+        scheduler = None
+        if sw.asha is not None:
+            from ray.tune.schedulers import ASHAScheduler
+
+            scheduler = ASHAScheduler(grace_period=sw.asha.grace_period, max_t=sw.asha.max_t,
+                                      reduction_factor=sw.asha.reduction_factor)
+        trainable = tune.with_resources(tune.with_parameters(run_trial, out=str(out), record=record),
+                                        {"cpu": sw.resources.cpu, "gpu": sw.resources.gpu})
+        tuner = tune.Tuner(
+            trainable, param_space={"trial": tune.grid_search(pending)},
+            tune_config=tune.TuneConfig(metric="score", mode=s.mode, scheduler=scheduler,
+                                        max_concurrent_trials=sw.max_concurrent),
+            run_config=tune.RunConfig(name=sw.name, storage_path=str(out / "ray"), verbose=0 if quiet else 1,
+                                      callbacks=[_callback(out, log, len(pending))],
+                                      failure_config=tune.FailureConfig(max_failures=0)))
+        tuner.fit()
+    finally:
+        ray.shutdown()
+
+
 def run_sweep(spec_path: str | Path | dict, out: str | Path, address: str | None = None, resume: bool = False,
               quiet: bool = False, log: Callable[[str], None] = print, seeds: list[int] | None = None) -> dict:
     """Run (or continue, ``resume``) the sweep of ``spec_path`` into ``out``; returns
     ``{trial id: state}`` once Ray Tune has ended every trial of this session. ``seeds``: only these
     of the spec's training seeds (recorded as the sweep's seeds)."""
     try:
-        import ray
-        from ray import tune
+        import ray  # noqa: F401 - checked here, used by _tune
+        from ray import tune  # noqa: F401
     except ImportError:
         raise ValueError("sweep needs Ray Tune: pip install 'mrtanav[ray]'") from None
-    sw = load_sweep(spec_path)
-    if seeds is not None:
-        extra = sorted(set(seeds) - set(sw.seeds))
-        if extra or not seeds or len(set(seeds)) != len(seeds):
-            raise ValueError(f"--seeds {' '.join(map(str, seeds))}: expected distinct seeds among the spec's "
-                             f"{sw.seeds}" + (f" ({extra} are not)" if extra else ""))
-        sw = replace(sw, seeds=[s for s in sw.seeds if s in seeds])
+    sw = _select_seeds(load_sweep(spec_path), seeds)
     out = check_out_folder(out, "--out").resolve()
     with FolderLock(out, "sweep"):
         record = plan(sw)
         path = out / SWEEP_RECORD
-        if path.exists() and not resume:
-            raise ValueError(f"{out} already holds a sweep ({path}); pass --resume to continue it, or choose "
-                             "another --out")
-        if resume:
-            if not path.exists():
-                raise ValueError(f"--resume: no sweep in {out} (no {SWEEP_RECORD})")
-            old = yaml.safe_load(path.read_text(encoding="utf-8"))
-            changed = differences(_identity(old), _identity(yaml.safe_load(yaml.safe_dump(record, sort_keys=False))),
-                                  names=("recorded", "now"))
-            if changed:
-                shown = "; ".join(c if len(c) <= 160 else c[:157] + "..." for c in changed[:3])
-                raise ValueError(f"--resume: the spec differs from the one {out} was started with ({path}): {shown}; "
-                                 f"only {', '.join(PLACEMENT)} may change (start a new sweep in another --out)")
+        _check_record(out, path, record, resume)
         write_text(path, yaml.safe_dump(record, sort_keys=False))
         pending = [t["id"] for t in record["trials"] if trial_state(out, t["id"]) not in ("finished", "stopped")]
         kept = len(record["trials"]) - len(pending)
         log(f"sweep {sw.name}: {len(record['settings'])} settings x {len(sw.seeds)} seeds = "
             f"{len(record['trials'])} trials" + (f"; {kept} ended earlier, kept" if kept else ""))
         if pending:
-            if address:
-                ray.init(address=address, log_to_driver=not quiet)
-            else:
-                ray.init(num_cpus=os.cpu_count(), num_gpus=None, include_dashboard=False, log_to_driver=not quiet)
-            try:
-                s = sw.score
-                scheduler = None
-                if sw.asha is not None:
-                    from ray.tune.schedulers import ASHAScheduler
-
-                    scheduler = ASHAScheduler(grace_period=sw.asha.grace_period, max_t=sw.asha.max_t,
-                                              reduction_factor=sw.asha.reduction_factor)
-                trainable = tune.with_resources(tune.with_parameters(run_trial, out=str(out), record=record),
-                                                {"cpu": sw.resources.cpu, "gpu": sw.resources.gpu})
-                tuner = tune.Tuner(
-                    trainable, param_space={"trial": tune.grid_search(pending)},
-                    tune_config=tune.TuneConfig(metric="score", mode=s.mode, scheduler=scheduler,
-                                                max_concurrent_trials=sw.max_concurrent),
-                    run_config=tune.RunConfig(name=sw.name, storage_path=str(out / "ray"), verbose=0 if quiet else 1,
-                                              callbacks=[_callback(out, log, len(pending))],
-                                              failure_config=tune.FailureConfig(max_failures=0)))
-                tuner.fit()
-            finally:
-                ray.shutdown()
+            _tune(sw, out, record, pending, address, quiet, log)
         states = {t["id"]: trial_state(out, t["id"]) for t in record["trials"]}
         left = any(v in ("failed", "pending") for v in states.values())
         only = "" if seeds is None else " --seeds " + " ".join(map(str, sw.seeds))
