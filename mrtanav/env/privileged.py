@@ -2,8 +2,8 @@
 
 Learned MRTA policies see only their own lidar and goal frames. The expert
 (:mod:`mrtanav.policies.expert`) is a teacher and an upper reference: it reads the true state
-of every environment. :func:`privileged_state` extracts it from any :class:`~mrtanav.env.vec_env.
-BatchedEnv` (whatever task it runs and however it got into that state, e.g. a student's
+of every environment. :func:`privileged_state` extracts it from any :class:`~mrtanav.env.task.
+TaskEnv` (whatever task it runs and however it got into that state, e.g. a student's
 rollout), :func:`privileged_obs` writes the same state as ``s_*`` observation keys with leading
 dims (B, N) (the ``mrta`` task appends them with its ``privileged: true`` option; learned
 policies never read them), and :meth:`PrivilegedState.from_obs` reads them back.
@@ -22,14 +22,12 @@ velocity makes it a mover) or None; ``boxes`` (B, Mb, 4) (cx, cy, half_x, half_y
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 import numpy as np
 import torch
 from gymnasium import spaces
 
-if TYPE_CHECKING:
-    from mrtanav.env.vec_env import BatchedEnv
+from mrtanav.env.task import TaskEnv
 
 
 @dataclass
@@ -67,7 +65,7 @@ class PrivilegedState:
                    queue=obs.get("s_queue"), t=obs["s_t"][:, 0].round().long())
 
 
-def _circles(env: BatchedEnv) -> torch.Tensor | None:
+def _circles(env: TaskEnv) -> torch.Tensor | None:
     """(B, M, 5) static circles (zero velocity) then movers (their true velocity), or None."""
     sim, b = env.sim, env.B
     parts = []
@@ -79,7 +77,7 @@ def _circles(env: BatchedEnv) -> torch.Tensor | None:
     return torch.cat(parts, 1) if parts else None
 
 
-def privileged_state(env: BatchedEnv) -> PrivilegedState:
+def privileged_state(env: TaskEnv) -> PrivilegedState:
     """The true state of every environment of ``env`` (copies; any task, any moment)."""
     pg = env.parked_goal
     held = torch.nn.functional.one_hot(pg.clamp_min(0), env.G).bool() & (pg >= 0).unsqueeze(-1)
@@ -92,7 +90,7 @@ def privileged_state(env: BatchedEnv) -> PrivilegedState:
         queue=env.cmd_queue.clone() if env.latency else None, t=env.t.clone())
 
 
-def privileged_obs(env: BatchedEnv) -> dict[str, torch.Tensor]:
+def privileged_obs(env: TaskEnv) -> dict[str, torch.Tensor]:
     """:func:`privileged_state` as ``s_*`` observation keys, each with leading dims (B, N)."""
     s = privileged_state(env)
     b, n = s.pose.shape[:2]

@@ -14,20 +14,51 @@ evaluation then run it by name (``TaskSpec("my-task")``) without being edited.
 
 from __future__ import annotations
 
+import importlib
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, ClassVar
+from typing import Any, ClassVar, Protocol
 
 import torch
 from gymnasium import spaces
 
 from mrtanav.env.config import ScenarioConfig
+from mrtanav.env.goals import GoalSchedule
 from mrtanav.env.observation import goal_polar
 from mrtanav.env.rules import collisions, reach_goals
+from mrtanav.sim.world import Simulator
 from mrtanav.utils.registry import lookup, register
 
-if TYPE_CHECKING:  # the driver passes itself to the task hooks
-    from mrtanav.env.vec_env import BatchedEnv
+
+class TaskEnv(Protocol):
+    """What a task may read from the batched driver that passes itself to the task hooks.
+
+    This is the whole of the seam: a task imports nothing from the driver module and reads
+    only these attributes (all (B, N, ...) tensors unless noted; the task must not assign them).
+    """
+
+    cfg: ScenarioConfig
+    B: int  # environments
+    N: int  # robots per environment
+    G: int  # goals per environment
+    device: torch.device
+    dt: float  # control period [s]
+    T_max: float  # episode time limit [s]
+    latency: int  # realism.latency_steps
+    sim: Simulator  # the world: poses, lidar, obstacles, distances
+    schedule: GoalSchedule  # goals (B, G, 2), combos, per-episode obstacles
+    stacks: dict[str, torch.Tensor]  # the frame stacks the task asked for (Task.stacks)
+    t: torch.Tensor  # (B,) steps into the episode
+    parked_goal: torch.Tensor  # (B, N) goal each robot is parked on, -1 if none
+    crash_cat: torch.Tensor  # (B, N) collision category of robots stopped by a crash (collision_ends: robot)
+    prev_action: torch.Tensor  # (B, N, 2) last normalised commands
+    obs_poses: torch.Tensor  # (B, N, 3) the poses the robots observe (pose noise applied)
+    cmd_queue: torch.Tensor  # (B, N, latency, 2) commands issued but not executed yet
+
+    @property
+    def time_s(self) -> torch.Tensor:
+        """Episode time (B,) in seconds."""
+        ...
 
 
 @dataclass(frozen=True)
@@ -115,7 +146,7 @@ class Task(ABC):
         """The frame stacks this task needs, by name (``env.stacks[name]``: (B, N, depth, ...))."""
 
     @abstractmethod
-    def frames(self, env: BatchedEnv, scan: torch.Tensor, idx: torch.Tensor | None,
+    def frames(self, env: TaskEnv, scan: torch.Tensor, idx: torch.Tensor | None,
                rules: StepRules | None = None) -> dict[str, torch.Tensor]:
         """The newest frame of every stack for environments ``idx`` (all when None); ``scan`` is
         the lidar scan of those environments divided by ``observation.lidar_norm``. After a step,
@@ -127,31 +158,31 @@ class Task(ABC):
         ``v_scale`` / ``w_scale``). Raises ``ValueError`` naming the problem."""
 
     @abstractmethod
-    def reward(self, env: BatchedEnv, rules: StepRules, commands: torch.Tensor) -> dict[str, torch.Tensor]:
+    def reward(self, env: TaskEnv, rules: StepRules, commands: torch.Tensor) -> dict[str, torch.Tensor]:
         """Every reward term (B, N) by name, in ``reward_terms`` order (the driver zeroes the
         terms of robots that did not act and sums them). May update the task's own running state."""
 
     @abstractmethod
-    def observe(self, env: BatchedEnv) -> dict[str, torch.Tensor]:
+    def observe(self, env: TaskEnv) -> dict[str, torch.Tensor]:
         """The observation dict, every tensor with leading dims (B, N)."""
 
     # ------------------------------------------------------ default behaviour
-    def observe_envs(self, env: BatchedEnv, idx: torch.Tensor, obs: dict[str, torch.Tensor]
+    def observe_envs(self, env: TaskEnv, idx: torch.Tensor, obs: dict[str, torch.Tensor]
                      ) -> dict[str, torch.Tensor]:
         """The observation after environments ``idx`` (E,) were auto-reset, given ``obs``, built this
         step before their reset and not handed out yet. Default: :meth:`observe` again; a task may
         instead rebuild only those rows (the paper's o_o is O(N^2 G) per environment)."""
         return self.observe(env)
 
-    def reset(self, env: BatchedEnv, mask: torch.Tensor) -> None:  # noqa: B027 (optional hook)
+    def reset(self, env: TaskEnv, mask: torch.Tensor) -> None:  # noqa: B027 (optional hook)
         """Reset the task's own per-episode state in the environments ``mask`` (B,)."""
         return None
 
-    def allowed_goals(self, env: BatchedEnv) -> torch.Tensor | None:
+    def allowed_goals(self, env: TaskEnv) -> torch.Tensor | None:
         """(B, N, G) bool: the goals each robot may park on; None (the paper): any free goal."""
         return None
 
-    def rules(self, env: BatchedEnv, active: torch.Tensor) -> StepRules:
+    def rules(self, env: TaskEnv, active: torch.Tensor) -> StepRules:
         """The paper's rules: park on the nearest free goal within ``goal_radius`` (Eq. 7; the
         lower index wins a tie); collision categories of the robots still moving (Eq. 8-9, B > C
         > A); the episode ends on any collision or when every robot has parked."""
@@ -166,11 +197,11 @@ class Task(ABC):
                          task.wall_factor * task.R, task.robot_factor * task.R, stopped)
         return StepRules(dist, heading, reached, goal, parked, cat, parked.all(-1), (cat > 0).any(-1))
 
-    def step_info(self, env: BatchedEnv) -> dict[str, torch.Tensor]:
+    def step_info(self, env: TaskEnv) -> dict[str, torch.Tensor]:
         """Extra per-step ``info`` entries."""
         return {}
 
-    def episode_info(self, env: BatchedEnv, idx: torch.Tensor) -> dict[str, torch.Tensor]:
+    def episode_info(self, env: TaskEnv, idx: torch.Tensor) -> dict[str, torch.Tensor]:
         """Extra entries of the episode summary of the finished environments ``idx``."""
         return {}
 
@@ -184,6 +215,8 @@ class Task(ABC):
 
 
 TASKS: dict[str, type[Task]] = {}
+# the bundled tasks, imported by name on first use: the driver and this module never import them
+BUNDLED_TASKS = {"mrta": "mrtanav.env.tasks.mrta", "navigation": "mrtanav.env.tasks.navigation"}
 
 
 def register_task(cls: type[Task]) -> type[Task]:
@@ -193,6 +226,9 @@ def register_task(cls: type[Task]) -> type[Task]:
 
 
 def task_class(name: str) -> type[Task]:
-    from mrtanav.env import tasks  # noqa: F401  (registers the bundled tasks)
-
+    """The task registered as ``name``; the bundled tasks' modules are imported (and so register
+    themselves) the first time a name is not found."""
+    if name not in TASKS:
+        for module in BUNDLED_TASKS.values():
+            importlib.import_module(module)
     return lookup(TASKS, name, "task")

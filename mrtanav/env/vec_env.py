@@ -8,6 +8,8 @@ may claim) is behind :class:`mrtanav.env.task.Task`.
 
 from __future__ import annotations
 
+import importlib
+import warnings
 from typing import Any
 
 import numpy as np
@@ -19,8 +21,6 @@ from mrtanav.env.goals import GoalSchedule
 from mrtanav.env.reachability import reachable
 from mrtanav.env.rules import episode_category
 from mrtanav.env.task import Task, TaskSpec, task_class
-from mrtanav.env.tasks.mrta import action_values
-from mrtanav.env.tasks.navigation import NavigationRewardConfig
 from mrtanav.sim.kinematics import wrap_angle
 from mrtanav.sim.world import Simulator
 from mrtanav.utils.args import check_bool, check_device, check_seed
@@ -28,7 +28,7 @@ from mrtanav.utils.config import ConfigError
 from mrtanav.utils.memory import check_fits, env_bytes
 from mrtanav.utils.state import check_tensors, generator_state, prefixed, section
 
-__all__ = ["BatchedEnv", "MRTAVecEnv", "NavigationVecEnv", "action_values", "make_env"]
+__all__ = ["BatchedEnv", "MRTAVecEnv", "make_env"]
 
 
 def push_frame(stack: torch.Tensor, frame: torch.Tensor) -> torch.Tensor:
@@ -372,17 +372,19 @@ class BatchedEnv:
 MRTAVecEnv = BatchedEnv  # the paper's task is the default
 
 
-class NavigationVecEnv(BatchedEnv):
-    """The driver running :class:`~mrtanav.env.tasks.navigation.NavigationTask` (pre-assigned goals)."""
-
-    def __init__(self, scenario: ScenarioConfig, num_envs: int = 1, device: str | torch.device = "cpu",
-                 seed: int | None = None, assignment: str = "index", reward: NavigationRewardConfig | None = None,
-                 frames: int = 3, compile: bool | None = None, auto_reset: bool = True):
-        spec = TaskSpec("navigation", {"assignment": assignment, "reward": reward, "frames": frames})
-        super().__init__(scenario, num_envs, device, seed=seed, auto_reset=auto_reset, compile=compile, task=spec)
-
-
 def make_env(task: str | TaskSpec, scenario: ScenarioConfig, num_envs: int = 1, device: str | torch.device = "cpu",
              seed: int | None = None, **kwargs: Any) -> BatchedEnv:
     """The batched driver running ``task`` (a registered task name or a :class:`TaskSpec`)."""
     return BatchedEnv(scenario, num_envs, device, seed=seed, task=task, **kwargs)
+
+
+# names that moved to the task that defines them (kept here for one release)
+_MOVED = {"NavigationVecEnv": "mrtanav.env.tasks.navigation", "action_values": "mrtanav.env.tasks.mrta"}
+
+
+def __getattr__(name: str) -> Any:
+    if name in _MOVED:
+        warnings.warn(f"mrtanav.env.vec_env.{name} is deprecated; use {_MOVED[name]}.{name} "
+                      f"(or mrtanav.env.{name})", DeprecationWarning, stacklevel=2)
+        return getattr(importlib.import_module(_MOVED[name]), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -6,8 +6,7 @@ import pytest
 import torch
 
 from mrtanav.env.episode import SUCCESS
-from mrtanav.env.tasks.navigation import NavigationRewardConfig, navigation_reward
-from mrtanav.env.vec_env import NavigationVecEnv
+from mrtanav.env.tasks.navigation import NavigationRewardConfig, NavigationVecEnv, navigation_reward
 from tests.conftest import fixed_scenario
 from tests.tolerance import assert_paths_close
 

@@ -5,7 +5,7 @@ import math
 import pytest
 import torch
 
-from mrtanav.env.vec_env import NavigationVecEnv
+from mrtanav.env.tasks.navigation import NavigationVecEnv
 from mrtanav.policies.fan import PID, RL, SAFE, FanConfig, FanPolicy, hybrid_mode, pid_actions
 from mrtanav.policies.long import LongPolicy
 from tests.conftest import fixed_scenario

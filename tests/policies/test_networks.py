@@ -6,7 +6,7 @@ import pytest
 import torch
 import torch.nn.functional as F  # noqa: N812
 
-from mrtanav.env.vec_env import action_values
+from mrtanav.env.tasks.mrta import action_values
 from mrtanav.policies import ActorCriticPolicy, NetworkConfig, PaperActorCritic
 from tests.conftest import fixed_scenario
 from tests.tolerance import assert_paths_close

@@ -6,7 +6,7 @@ import pytest
 import torch
 
 from mrtanav.env.episode import SUCCESS
-from mrtanav.env.vec_env import NavigationVecEnv
+from mrtanav.env.tasks.navigation import NavigationVecEnv
 from mrtanav.policies.orca import AssignmentORCAPolicy, ORCAConfig, ORCAController, det, orca_half_planes
 from tests.conftest import fixed_scenario
 

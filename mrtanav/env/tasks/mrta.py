@@ -8,20 +8,17 @@ Option ``privileged: true`` appends the true world state as ``s_*`` keys
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 import torch
 from gymnasium import spaces
 
-from mrtanav.env import observation as obs_mod
+import mrtanav.env.observation as obs_mod
 from mrtanav.env.privileged import privileged_obs, privileged_spaces
 from mrtanav.env.reward import collision_reward, other_robot_reward, progress_reward, time_reward
 from mrtanav.env.spaces import action_space, observation_space
-from mrtanav.env.task import StackSpec, StepRules, Task, register_task
-
-if TYPE_CHECKING:
-    from mrtanav.env.vec_env import BatchedEnv
+from mrtanav.env.task import StackSpec, StepRules, Task, TaskEnv, register_task
 
 
 def action_values(actions: torch.Tensor, K: int) -> torch.Tensor:
@@ -76,7 +73,7 @@ class MRTATask(Task):
         q = self.cfg.observation.q
         return {"goal": StackSpec(q), "lidar": StackSpec(q)}
 
-    def frames(self, env: BatchedEnv, scan: torch.Tensor, idx: torch.Tensor | None,
+    def frames(self, env: TaskEnv, scan: torch.Tensor, idx: torch.Tensor | None,
                rules: StepRules | None = None) -> dict[str, torch.Tensor]:
         if rules is not None and env.obs_poses is env.sim.poses:  # after a step, no pose noise: the
             dist, heading = rules.dist, rules.heading  # distances the rules computed at the same poses
@@ -89,13 +86,13 @@ class MRTATask(Task):
     def decode_actions(self, actions: Any) -> torch.Tensor:
         return action_values(check_index_actions(actions, self.B, self.N, self.K, self.device), self.K)
 
-    def reset(self, env: BatchedEnv, mask: torch.Tensor) -> None:
+    def reset(self, env: TaskEnv, mask: torch.Tensor) -> None:
         dist, _ = obs_mod.goal_polar(env.sim.poses, env.schedule.goals)
         self.d_min = torch.where(mask.unsqueeze(-1), dist.amin(-1), self.d_min)
         if self.free_progress:
             self.prev_dist = torch.where(mask.view(-1, 1, 1), dist, self.prev_dist)
 
-    def _progress(self, env: BatchedEnv, rules: StepRules) -> torch.Tensor:
+    def _progress(self, env: TaskEnv, rules: StepRules) -> torch.Tensor:
         """r_d (Eq. 6-7). ``progress_goal: nearest_free``: toward the nearest goal that no parked
         robot holds, measured on that goal's own distance before and after the step (so a goal
         taken by another robot changes the target without a jump in the reward)."""
@@ -110,7 +107,7 @@ class MRTATask(Task):
         self.prev_dist = rules.dist
         return progress_reward(d_now, d_prev, rules.reached, env.dt, cfg)
 
-    def reward(self, env: BatchedEnv, rules: StepRules, commands: torch.Tensor) -> dict[str, torch.Tensor]:
+    def reward(self, env: TaskEnv, rules: StepRules, commands: torch.Tensor) -> dict[str, torch.Tensor]:
         cfg = self.cfg
         d_min = rules.dist.amin(-1)
         terms = {
@@ -122,13 +119,13 @@ class MRTATask(Task):
         self.d_min = d_min
         return terms
 
-    def observe(self, env: BatchedEnv) -> dict[str, torch.Tensor]:
+    def observe(self, env: TaskEnv) -> dict[str, torch.Tensor]:
         t_norm = env.t.float() * env.dt / env.T_max
         obs = obs_mod.build_observation(env.stacks["goal"], env.stacks["lidar"], t_norm, env.prev_action,
                                         env.sim.other_idx)
         return {**obs, **privileged_obs(env)} if self.privileged else obs
 
-    def observe_envs(self, env: BatchedEnv, idx: torch.Tensor, obs: dict[str, torch.Tensor]
+    def observe_envs(self, env: TaskEnv, idx: torch.Tensor, obs: dict[str, torch.Tensor]
                      ) -> dict[str, torch.Tensor]:
         """Only the reset environments' rows are rebuilt, in place: ``obs`` was made this step
         (``o_o`` by this step's gather, ``o_e`` / ``o_l`` are the current frame stacks)."""

@@ -22,20 +22,19 @@ summaries are the shared driver's, so the evaluation protocol and metrics apply 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 import torch
 from gymnasium import spaces
 
 from mrtanav.env.assignment import MODES, assign_goals, distance_costs
+from mrtanav.env.config import ScenarioConfig
 from mrtanav.env.observation import goal_polar
-from mrtanav.env.task import StackSpec, StepRules, Task, register_task
+from mrtanav.env.task import StackSpec, StepRules, Task, TaskEnv, TaskSpec, register_task
+from mrtanav.env.vec_env import BatchedEnv
 from mrtanav.utils.config import spec
 from mrtanav.utils.state import load_tensors
-
-if TYPE_CHECKING:
-    from mrtanav.env.vec_env import BatchedEnv
 
 LIDAR_CENTRE = 0.5  # o_z = range / lidar_norm - 0.5, in [-0.5, 0.5] like Long et al.'s scan
 
@@ -136,14 +135,14 @@ class NavigationTask(Task):
     def stacks(self) -> dict[str, StackSpec]:
         return {"lidar": StackSpec(self.n_frames, pad="repeat")}
 
-    def frames(self, env: BatchedEnv, scan: torch.Tensor, idx: torch.Tensor | None,
+    def frames(self, env: TaskEnv, scan: torch.Tensor, idx: torch.Tensor | None,
                rules: StepRules | None = None) -> dict[str, torch.Tensor]:
         return {"lidar": scan}
 
     def decode_actions(self, actions: Any) -> torch.Tensor:
         return check_continuous_actions(actions, self.B, self.N, self.device)
 
-    def allowed_goals(self, env: BatchedEnv) -> torch.Tensor:
+    def allowed_goals(self, env: TaskEnv) -> torch.Tensor:
         return torch.nn.functional.one_hot(self.assigned, self.G).bool()
 
     def _goal_distance(self, poses: torch.Tensor, goals: torch.Tensor) -> torch.Tensor:
@@ -151,7 +150,7 @@ class NavigationTask(Task):
         g = torch.gather(goals, 1, self.assigned.unsqueeze(-1).expand(-1, -1, 2))
         return (g - poses[..., :2]).norm(dim=-1)
 
-    def reset(self, env: BatchedEnv, mask: torch.Tensor) -> None:
+    def reset(self, env: TaskEnv, mask: torch.Tensor) -> None:
         """Pre-assign goals in the environments ``mask`` (B,) from their start poses."""
         idx = mask.nonzero().squeeze(-1)  # only the environments that start an episode
         if idx.numel():
@@ -160,14 +159,14 @@ class NavigationTask(Task):
         d = self._goal_distance(env.sim.poses, env.schedule.goals)
         self.d_prev = torch.where(mask.unsqueeze(-1), d, self.d_prev)
 
-    def reward(self, env: BatchedEnv, rules: StepRules, commands: torch.Tensor) -> dict[str, torch.Tensor]:
+    def reward(self, env: TaskEnv, rules: StepRules, commands: torch.Tensor) -> dict[str, torch.Tensor]:
         d = self._goal_distance(env.sim.poses, env.schedule.goals)
         terms = navigation_terms(d, self.d_prev, rules.reached, rules.collided, commands[..., 1] * self._scale[1],
                                  self.reward_cfg)
         self.d_prev = d
         return terms
 
-    def observe(self, env: BatchedEnv) -> dict[str, torch.Tensor]:
+    def observe(self, env: TaskEnv) -> dict[str, torch.Tensor]:
         poses, goals = env.sim.poses, env.schedule.goals
         b, n = poses.shape[:2]
         dist, heading = goal_polar(env.obs_poses, goals)  # as the robot observes it (realism: with pose noise)
@@ -188,10 +187,10 @@ class NavigationTask(Task):
             out["s_boxes"] = sim.boxes.expand(b, -1, 4).unsqueeze(1).expand(b, n, -1, 4).clone()
         return out
 
-    def step_info(self, env: BatchedEnv) -> dict[str, torch.Tensor]:
+    def step_info(self, env: TaskEnv) -> dict[str, torch.Tensor]:
         return {"assigned": self.assigned.clone()}
 
-    def episode_info(self, env: BatchedEnv, idx: torch.Tensor) -> dict[str, torch.Tensor]:
+    def episode_info(self, env: TaskEnv, idx: torch.Tensor) -> dict[str, torch.Tensor]:
         return {"assigned": self.assigned[idx].clone()}
 
     def state_dict(self) -> dict[str, torch.Tensor]:
@@ -199,3 +198,13 @@ class NavigationTask(Task):
 
     def load_state_dict(self, state: dict[str, torch.Tensor]) -> None:
         load_tensors(self, "task", ("assigned", "d_prev"), state)
+
+
+class NavigationVecEnv(BatchedEnv):
+    """The driver running :class:`~mrtanav.env.tasks.navigation.NavigationTask` (pre-assigned goals)."""
+
+    def __init__(self, scenario: ScenarioConfig, num_envs: int = 1, device: str | torch.device = "cpu",
+                 seed: int | None = None, assignment: str = "index", reward: NavigationRewardConfig | None = None,
+                 frames: int = 3, compile: bool | None = None, auto_reset: bool = True):
+        spec = TaskSpec("navigation", {"assignment": assignment, "reward": reward, "frames": frames})
+        super().__init__(scenario, num_envs, device, seed=seed, auto_reset=auto_reset, compile=compile, task=spec)
