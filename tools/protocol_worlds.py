@@ -7,18 +7,17 @@ Runs the protocol for every seed with each B and reports, per B, the success rat
 their mean and its standard error: with the one-world timeline (``eval.sequences``) the means
 agree within sampling noise. ``nearest-goal`` on ``paper-test`` is the sensitive case: its Category
 B crashes repeat a goal pair up to E_g = 5 times, and the earlier rule (each world counts its share
-of the budget) cut those repeats short when B was large.
+of the budget) cut those repeats short when B was large. The work is ``mrtanav.results.protocol_worlds``.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import statistics
 
 import torch
 
-from mrtanav.eval.run import evaluate
+from mrtanav.results.protocol_worlds import worlds_study
 from mrtanav.utils.files import write_json
 
 
@@ -33,16 +32,7 @@ def main() -> None:
     p.add_argument("--out", default=None)
     args = p.parse_args()
     torch.set_num_threads(args.threads)
-    rows = {}
-    for B in args.worlds:
-        runs = [evaluate(args.policy, args.scenario, args.sim_hours, None, num_envs=B, seed=s) for s in args.seeds]
-        v = [r["success_rate"] for r in runs]
-        rows[str(B)] = {"success_per_seed": v, "mean": statistics.mean(v),
-                        "standard_error": statistics.stdev(v) / len(v) ** 0.5 if len(v) > 1 else None,
-                        "ci95_half_width_mean": statistics.mean(
-                            (r["success_rate_ci95"][1] - r["success_rate_ci95"][0]) / 2 for r in runs)}
-    result = {"policy": args.policy, "scenario": args.scenario, "sim_hours": args.sim_hours, "seeds": args.seeds,
-              "worlds": rows}
+    result = worlds_study(args.policy, args.scenario, args.sim_hours, args.worlds, args.seeds)
     print(json.dumps(result, indent=2))
     if args.out:
         write_json(args.out, result)

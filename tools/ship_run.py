@@ -22,63 +22,11 @@ blocks; the registry entry (``mrtanav/policies/registry.py``) is code. Neither i
 from __future__ import annotations
 
 import argparse
-import json
-import shutil
 import sys
 from pathlib import Path
 
-import yaml
-
-from mrtanav.utils.files import atomic_path, write_json
-
-ROOT = Path(__file__).resolve().parent.parent
-STAGE_FILES = ("progress.csv", "quick_eval.csv")
-
-
-def _copy(src: Path, dst: Path) -> None:
-    dst.parent.mkdir(parents=True, exist_ok=True)
-    with atomic_path(dst) as tmp:
-        shutil.copyfile(src, tmp)
-
-
-def plan(run: Path, name: str, root: Path = ROOT, stage: str | None = None) -> tuple[list[tuple[Path, Path]], str]:
-    """(source, destination) of every file to copy, and the folder of the stage whose weights ship;
-    ValueError names what is missing."""
-    if not name or "/" in name or name.startswith("."):
-        raise ValueError(f"--name {name!r}: a plain folder name, e.g. any-n-worlds")
-    for f in ("recipe.yaml", "stages.json", "policy.safetensors"):
-        if not (run / f).is_file():
-            raise ValueError(f"{run}: no {f}; ship a finished recipe run (`mrtanav train --recipe R --out {run}`)")
-    stages = yaml.safe_load((run / "recipe.yaml").read_text(encoding="utf-8"))["stages"]
-    done = [s["folder"] for s in json.loads((run / "stages.json").read_text(encoding="utf-8"))["stages"]]
-    folders = [s["folder"] for s in stages]
-    if done != folders:
-        raise ValueError(f"{run}: stages.json lists {done}, the recipe {folders}: the run is not finished")
-    if stage is not None and stage not in folders:
-        raise ValueError(f"--stage {stage!r}: not a stage of {run}; one of {folders}")
-    ship, record = root / "mrtanav" / "pretrained" / name, root / "docs" / "results" / name / "run"
-    weights = run / "policy.safetensors" if stage is None else run / stage / "policy.safetensors"
-    chosen = stage or folders[-1]
-    pairs = [(weights, ship / "policy.safetensors"), (run / chosen / "config.yaml", ship / "config.yaml"),
-             (run / "recipe.yaml", record / "recipe.yaml"), (run / "stages.json", record / "stages.json")]
-    pairs += [(run / f / n, record / f / n) for f in folders for n in STAGE_FILES]
-    missing = [str(s) for s, _ in pairs if not s.is_file()]
-    if missing:
-        raise ValueError(f"{run}: missing {', '.join(missing)}")
-    return pairs, chosen
-
-
-def ship(run: Path, name: str, force: bool = False, root: Path = ROOT, stage: str | None = None) -> list[Path]:
-    """Copy the run's files (see the module doc); returns the destinations."""
-    pairs, chosen = plan(run, name, root, stage)
-    policy = pairs[0][1]
-    if policy.exists() and not force:
-        raise ValueError(f"{policy} exists: pass --force to replace the shipped policy")
-    for src, dst in pairs:
-        _copy(src, dst)
-    note = root / "docs" / "results" / name / "run" / "shipped.json"  # which stage's weights ship
-    write_json(note, {"stage": chosen})
-    return [dst for _, dst in pairs] + [note]
+from mrtanav.results.paths import ROOT
+from mrtanav.results.ship_run import ship
 
 
 def main(argv: list[str] | None = None) -> None:

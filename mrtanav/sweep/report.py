@@ -25,7 +25,6 @@ For each setting of the sweep in ``DIR`` (``mrtanav.sweep.runner``), written to 
 
 from __future__ import annotations
 
-import csv
 import json
 from pathlib import Path
 from typing import Any
@@ -34,6 +33,11 @@ import numpy as np
 import yaml
 
 from mrtanav.eval.metrics import METRICS
+from mrtanav.results.markdown import row as md_row
+from mrtanav.results.markdown import rule, table
+from mrtanav.results.quick import quick_curve
+from mrtanav.results.targets import first_met as first_row
+from mrtanav.results.targets import meets_all, targets_from_rules, verdict
 from mrtanav.sweep import stats
 from mrtanav.sweep.spec import SweepConfig
 from mrtanav.utils.config import from_dict
@@ -44,43 +48,16 @@ LOWER_IS_BETTER = {"collision_pct", "category_a_pct", "category_b_pct", "categor
 
 
 def meets(row: dict, rules: dict[str, tuple[str, float]]) -> bool:
-    """Every rule holds; a metric the row lacks (a quick_eval.csv row written before that metric
+    """Every rule (``{metric: (op, value)}``) holds (:meth:`mrtanav.results.targets.Target.meets`:
+    ``>`` and ``<`` strict); a metric the row lacks (a quick_eval.csv row written before that metric
     existed, e.g. solved_rate) does not."""
-    return all(k in row and ((float(row[k]) <= v) if op == "<=" else (float(row[k]) >= v))
-               for k, (op, v) in rules.items())
-
-
-def quick_curve(trial_dir: Path) -> list[dict[str, float]]:
-    """Every quick evaluation of a trial, stages end to end (robot-steps and wall time offset by
-    the earlier stages' final counters, from the trial's ``stages.json`` or checkpoints; ``stage``:
-    the stage's index from 0)."""
-    rec = yaml.safe_load((trial_dir / "recipe.yaml").read_text(encoding="utf-8"))
-    rows, steps0, wall0 = [], 0.0, 0.0
-    done = {}
-    if (trial_dir / "stages.json").is_file():
-        done = {s["folder"]: s for s in json.loads((trial_dir / "stages.json").read_text())["stages"]}
-    for k, st in enumerate(rec["stages"]):
-        path = trial_dir / st["folder"] / "quick_eval.csv"
-        if path.is_file():
-            with open(path, newline="") as fh:
-                for r in csv.DictReader(fh):
-                    row = {k: float(v) for k, v in r.items() if k not in ("scenario",) and v not in ("", None)}
-                    row["robot_steps"] += steps0
-                    row["wall_time_s"] += wall0
-                    row["stage"] = float(k)
-                    rows.append(row)
-        if st["folder"] not in done:
-            break
-        steps0 += done[st["folder"]]["robot_steps"]
-        wall0 += done[st["folder"]]["wall_time_s"]
-    return rows
+    return meets_all(row, targets_from_rules(rules))
 
 
 def first_met(curve: list[dict], rules: dict) -> dict | None:
-    for r in curve:
-        if meets(r, rules):
-            return {"robot_steps": int(r["robot_steps"]), "wall_time_s": round(r["wall_time_s"], 1)}
-    return None
+    """Robot-steps and wall time of the first quick evaluation meeting every rule, or None."""
+    r = first_row(curve, targets_from_rules(rules))
+    return None if r is None else {"robot_steps": int(r["robot_steps"]), "wall_time_s": round(r["wall_time_s"], 1)}
 
 
 def _ci(scores: np.ndarray, seed: int) -> dict:
@@ -227,19 +204,18 @@ def markdown(rep: dict) -> str:
         if not s["per_seed"]:
             continue
         for sc in rep["final_scenarios"]:
-            head = "| seed | " + " | ".join(METRICS[k].label if k in METRICS else k for k in COLUMNS) + " | targets |"
-            out += [f"`{sc}`:", "", head, "|---" * (len(COLUMNS) + 2) + "|"]
+            head = ["seed", *(METRICS[k].label if k in METRICS else k for k in COLUMNS), "targets"]
+            out += [f"`{sc}`:", "", md_row(head), rule("l" * len(head))]
             for p in s["per_seed"]:
                 mark = " (c)" if p.get("carried_from") else ""
-                out.append(f"| {p['seed']}{mark} | " + " | ".join(_fmt(k, p["final"][sc][k]) for k in COLUMNS)
-                           + f" | {'met' if p['meets_targets'][sc] else 'missed'} |")
+                out.append(md_row([f"{p['seed']}{mark}", *(_fmt(k, p["final"][sc][k]) for k in COLUMNS),
+                                verdict(p["meets_targets"][sc], emphasis=False)]))
             cells = []
             for k in COLUMNS:
                 a = s["across_seeds"][k][sc]
                 ci = "" if a["ci95"] is None else f" [{_fmt(k, a['ci95'][0])}, {_fmt(k, a['ci95'][1])}]"
                 cells.append(_fmt(k, a["iqm"]) + ci)
-            out += ["| **IQM** | " + " | ".join(cells) + f" | {s['meeting_targets'][sc]} of {len(s['per_seed'])} |",
-                    ""]
+            out += [md_row(["**IQM**", *cells, f"{s['meeting_targets'][sc]} of {len(s['per_seed'])}"]), ""]
         out.append(f"Targets: {targets}.")
         froms = sorted({p["carried_from"] for p in s["per_seed"] if p.get("carried_from")})
         if froms:
@@ -258,10 +234,10 @@ def markdown(rep: dict) -> str:
                        f"{each}).")
         out.append("")
     if rep["probability_of_improvement"]:
-        out += [f"## Probability of improvement ({rep['metric']})", "", "| X | Y | P(X > Y) | 95% CI |",
-                "|---|---|---:|---|"]
-        out += [f"| {p['x']} | {p['y']} | {p['p']:.2f} | [{p['ci95'][0]:.2f}, {p['ci95'][1]:.2f}] |"
-                for p in rep["probability_of_improvement"]]
+        out += [f"## Probability of improvement ({rep['metric']})", "",
+                *table(["X", "Y", "P(X > Y)", "95% CI"], "llrl",
+                       [[p["x"], p["y"], f"{p['p']:.2f}", f"[{p['ci95'][0]:.2f}, {p['ci95'][1]:.2f}]"]
+                        for p in rep["probability_of_improvement"]])]
         out.append("")
     return "\n".join(out)
 

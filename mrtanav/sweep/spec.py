@@ -17,6 +17,7 @@
     quality:                      # time-to-quality thresholds on the quick evaluations
       paper: {tai: [">=", 0.926], collision_pct: ["<=", 8.955], timeout_pct: ["<=", 0.746]}
       targets: {collision_pct: ["<=", 2.0], tai: [">=", 0.99], success_rate: [">=", 0.97]}
+    # ops: >=, <=, and the strict > and < (mrtanav.results.targets.Target.meets)
 
 A *setting* is one point of grid x search; a *trial* is a setting with one seed. Settings are
 drawn once, when the spec is loaded (``search`` with the spec's own ``seed``), and recorded in
@@ -40,20 +41,18 @@ from typing import Any
 import numpy as np
 
 from mrtanav.eval.metrics import METRICS
-from mrtanav.eval.paper_table import PAPER_TABLE3
 from mrtanav.eval.splits import check_validation
+from mrtanav.results import targets
+from mrtanav.results.targets import OPS, rules_of
 from mrtanav.train.recipe import RecipeConfig, RecipeEvalConfig, StageConfig, load_recipe
 from mrtanav.utils.config import ConfigError, from_dict, spec
 from mrtanav.utils.yamlio import read_yaml_file
 
 DISTRIBUTIONS = ("uniform", "loguniform", "choice")
-_PAPER = PAPER_TABLE3["paper: ours (Elfakharany & Ismail)"]
-# the paper's Table 3 row of its own method: TAI, collisions and time-outs (a policy that only waits has
-# no collisions and a TAI of 1, so time-outs are part of "the paper's level")
-PAPER_LEVEL = {"tai": (">=", _PAPER["tai"]), "collision_pct": ("<=", _PAPER["collision_pct"]),
-               "timeout_pct": ("<=", _PAPER["timeout_pct"])}
-OUR_TARGETS = {"collision_pct": ("<=", 2.0), "category_b_pct": ("<=", 1.0), "timeout_pct": ("<=", 0.5),
-               "tai": (">=", 0.99), "success_rate": (">=", 0.97)}
+# the defaults of ``quality`` (dict form, as specs and reports store them): the paper's level and the
+# sweep's targets, both defined once in mrtanav.results.targets (why the paper's level has time-outs)
+PAPER_LEVEL = rules_of(targets.PAPER_LEVEL)
+OUR_TARGETS = rules_of(targets.SWEEP_TARGETS)
 
 
 @dataclass(frozen=True)
@@ -105,9 +104,10 @@ def _rules(data: dict[str, Any], where: str) -> dict[str, tuple[str, float]]:
     for k, v in data.items():
         if k not in names:
             raise ConfigError(f"{where}.{k}: not a quick-evaluation metric; choose from {names}")
-        if not (isinstance(v, (list, tuple)) and len(v) == 2 and v[0] in ("<=", ">=") and
-                isinstance(v[1], (int, float))):
-            raise ConfigError(f"{where}.{k}: expected [\"<=\" or \">=\", number], got {v!r}")
+        if not (isinstance(v, (list, tuple)) and len(v) == 2 and v[0] in OPS and
+                isinstance(v[1], (int, float)) and not isinstance(v[1], bool)):
+            raise ConfigError(f"{where}.{k}: expected [op, number] with op one of {list(OPS)} (> and < strict), "
+                              f"got {v!r}")
         out[k] = (str(v[0]), float(v[1]))
     return out
 
