@@ -1,0 +1,110 @@
+"""``mrtanav compare``: Table 3 of several evaluations side by side (Fig. 5 and 7), or of methods run now
+on a scenario, a comma-separated list of scenarios or a family."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from mrtanav.cli.common import (
+    SIM_HOURS,
+    add_baseline_config,
+    add_common,
+    add_device,
+    add_envs,
+    int_at_least,
+    scenario_arg,
+)
+
+
+def add_parser(subparsers: argparse._SubParsersAction) -> None:
+    """The ``compare`` command and its options."""
+    c = subparsers.add_parser("compare", help="Table 3 of several evaluations side by side, plus Fig. 5 and 7")
+    c.add_argument("runs", nargs="*", help="folders written by `mrtanav eval`")
+    c.add_argument("--methods", nargs="+", default=None, metavar="POLICY",
+                   help="evaluate these --policy names/files now (e.g. pretrained long fan hungarian-orca)")
+    c.add_argument("--scenario", type=scenario_arg, default="paper-test",
+                   help="with --methods: a scenario (default paper-test), a family (scale, dense: every <family>-N, "
+                        "metrics drawn against N) or a comma-separated list of scenarios")
+    c.add_argument("--sim-hours", type=SIM_HOURS, default=2.0, help="with --methods: simulated hours per seed")
+    c.add_argument("--seeds", type=int_at_least("--seeds", 0), nargs="+", default=[0, 1, 2],
+                   help="with --methods: seeds (default 0 1 2)")
+    add_envs(c, "with --methods: parallel environments")
+    add_device(c, "with --methods")
+    c.add_argument("--out", default=None, help="folder for table.md and the figures")
+    c.add_argument("--no-paper", action="store_true", help="leave out the paper's published numbers")
+    c.add_argument("--overwrite", action="store_true", help="with --methods: write into a non-empty --out "
+                   "(refreshing earlier results there)")
+    c.add_argument("--resume", action="store_true", help="with --methods: keep what a stopped run in --out finished "
+                   "(same methods, seeds, hours, envs: a family's scenarios, each (method, seed) evaluation) and run "
+                   "the rest")
+    add_baseline_config(c, "with --methods: fan / orca settings")
+    c.add_argument("--jobs", type=int_at_least("--jobs", 1), default=1, metavar="J",
+                   help="with --methods and --out: run the evaluations in J processes (each at --threads; the "
+                        "numbers are a sequential run's)")
+    add_common(c)
+    c.set_defaults(func=run)
+
+
+def _no_duplicates(option: str, values: list | None) -> None:
+    """Refuse an option that names one value twice (it would run twice and be pooled)."""
+    twice = sorted({str(v) for v in values or [] if values.count(v) > 1})
+    if twice:
+        raise ValueError(f"{option} names {', '.join(twice)} more than once (each would run twice and be pooled)")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Check the options, then compare finished evaluations or run ``--methods`` (locking ``--out``)."""
+    if bool(args.runs) == bool(args.methods):
+        raise ValueError("give either evaluation folders or --methods NAME ... (not both)")
+    _no_duplicates("--methods", args.methods)
+    _no_duplicates("--seeds", args.seeds)
+    _no_duplicates("evaluation folders", args.runs)
+    if args.resume and not (args.methods and args.out):
+        raise ValueError("--resume continues a stopped comparison: give --methods and --out")
+    if args.jobs > 1 and not (args.methods and args.out):
+        raise ValueError("--jobs runs evaluations in processes that write into --out: give --methods and --out")
+    if args.methods and args.out and Path(args.out).is_dir() and any(
+            p.name != ".mrtanav.lock" for p in Path(args.out).iterdir()) and not (args.overwrite or args.resume):
+        raise ValueError(f"--out {args.out} is not empty; pass --overwrite to refresh the results in it, or choose a "
+                         "new folder")
+    if args.methods and args.out:  # one writer per comparison folder (docs/reliability.md)
+        from mrtanav.utils.files import check_out_folder
+        from mrtanav.utils.lock import FolderLock
+
+        with FolderLock(check_out_folder(args.out, "--out"), "compare"):
+            return _compare_methods(args)
+    if args.methods:
+        return _compare_methods(args)
+    from mrtanav.eval.run import compare
+
+    print(compare(args.runs, out=args.out, with_paper=not args.no_paper))
+    if args.out:
+        print(f"table.md, fig5_metrics.png and fig7_collision_map.png in {args.out}")
+    return 0
+
+
+def _compare_methods(args: argparse.Namespace) -> int:
+    """``compare --methods``: run every method on a scenario, a list or a family."""
+    from mrtanav.eval.comparison import run_comparison
+    from mrtanav.eval.family import is_family, run_family
+    from mrtanav.policies.registry import load_baseline_config
+    from mrtanav.train.trainer import resolve_device
+
+    device, baselines = resolve_device(args.device), load_baseline_config(args.baseline_config)
+    if is_family(args.scenario):
+        print(run_family(args.methods, args.scenario, args.sim_hours, tuple(args.seeds), args.out,
+                         num_envs=args.envs, device=device, baselines=baselines, resume=args.resume,
+                         jobs=args.jobs))
+        if args.out:
+            print(f"family.md, family.json, family_metrics.png and one comparison per scenario in {args.out}")
+        return 0
+    from mrtanav.env.config import load_scenario
+
+    on_paper_test = load_scenario(args.scenario).name == "paper-test"  # the paper's Table 3 is of that setting
+    print(run_comparison(args.methods, args.scenario, args.sim_hours, tuple(args.seeds), args.out,
+                         num_envs=args.envs, device=device, with_paper=on_paper_test and not args.no_paper,
+                         baselines=baselines, resume=args.resume, jobs=args.jobs))
+    if args.out:
+        print(f"table.md, summary.json and Figures 5-7 in {args.out}")
+    return 0

@@ -1,0 +1,30 @@
+"""``mrtanav export``: a learned policy's actor as an ONNX graph, checked against PyTorch."""
+
+from __future__ import annotations
+
+import argparse
+
+from mrtanav.cli.common import add_common, add_seed, int_at_least, scenario_arg
+
+
+def add_parser(subparsers: argparse._SubParsersAction) -> None:
+    """The ``export`` command and its options."""
+    x = subparsers.add_parser("export", help="a learned policy's actor as an ONNX graph, checked against PyTorch")
+    x.add_argument("--policy", required=True, help="a learned policy: pretrained, any-n, long, or a .safetensors file")
+    x.add_argument("--scenario", type=scenario_arg, default="paper-test",
+                   help="sets the observation sizes (N, G, q, beams) and records the parity observations")
+    x.add_argument("--out", required=True, help="FILE.onnx (its inputs, outputs and parity go to FILE.onnx.json)")
+    x.add_argument("--check", type=int_at_least("--check", 0), default=1000,
+                   help="recorded observations for the ONNX Runtime vs PyTorch parity check (0 = none)")
+    add_seed(x, "seed of the episodes the observations come from")
+    add_common(x)
+    x.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Export the graph and print its record."""
+    from mrtanav.deploy.export import export, main_record
+
+    print(main_record(export(args.policy, args.scenario, args.out, check=args.check, seed=args.seed)))
+    print(f"graph in {args.out}; inputs, outputs and parity in {args.out}.json")
+    return 0

@@ -1,0 +1,50 @@
+"""``mrtanav replay``: the deployment core on a ROS 2 bag (scan, odom, goals), its commands to a CSV."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from mrtanav.cli.common import add_common, scenario_arg
+
+
+def add_parser(subparsers: argparse._SubParsersAction) -> None:
+    """The ``replay`` command and its options."""
+    r = subparsers.add_parser("replay", help="run the deployment core on a ROS 2 bag (scan, odom, goals); write its "
+                              "commands")
+    r.add_argument("bag", help="a ROS 2 bag folder (sensor_msgs/LaserScan on /tb3_<i>/scan, nav_msgs/Odometry on "
+                   "/tb3_<i>/odom, geometry_msgs/PoseArray on /goals)")
+    r.add_argument("--policy", required=True, help="the exported graph, FILE.onnx (mrtanav export)")
+    r.add_argument("--scenario", type=scenario_arg, default="paper-test", help="team size, goals and sensor model")
+    r.add_argument("--out", required=True, help="CSV of every robot's command at every scan")
+    r.add_argument("--timeout", type=float, default=0.5, help="inputs older than this (s) stop the robot")
+    add_common(r)
+    r.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Replay the bag through the exported graph and write every command."""
+    import csv
+
+    from mrtanav.deploy.bags import replay_bag
+    from mrtanav.deploy.controller import onnx_actor
+    from mrtanav.utils.files import atomic_write
+
+    if not str(args.policy).endswith(".onnx") or not Path(args.policy).is_file():
+        raise ValueError(f"--policy must be an exported graph FILE.onnx (mrtanav export), got {args.policy!r}")
+    if not Path(args.bag).exists():
+        raise ValueError(f"no such bag {args.bag!r}")
+    rows = replay_bag(args.bag, args.scenario, onnx_actor(args.policy), timeout_s=args.timeout)
+
+    def write(fh) -> None:  # noqa: ANN001
+        w = csv.writer(fh)
+        w.writerow(["stamp_ns", "robot", "v", "w", "claimed_goal", "stale", "recorded_v", "recorded_w"])
+        for r in rows:
+            rec = r.get("recorded", ("", ""))
+            w.writerow([r["stamp_ns"], r["robot"], r["v"], r["w"], r["claimed"], r["stale"], *rec])
+    atomic_write(Path(args.out), write, newline="")
+    rec = [r for r in rows if "recorded" in r]
+    same = sum(abs(r["v"] - r["recorded"][0]) < 1e-9 and abs(r["w"] - r["recorded"][1]) < 1e-9 for r in rec)
+    note = f"; equal to the bag's cmd_vel: {same} of {len(rec)}" if rec else ""
+    print(f"{len(rows)} commands{note}; written to {args.out}")
+    return 0
