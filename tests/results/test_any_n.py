@@ -1,24 +1,20 @@
-"""The any-n model card holds exactly the tables its files give (tools/any_n_card.py)."""
+"""The any-n model card holds exactly the tables its files give (mrtanav.results.any_n, tools/any_n_card.py)."""
 
 import csv
 from pathlib import Path
 
-from tests.scripts import load_script
+from mrtanav.results import any_n
 
-ROOT = Path(__file__).resolve().parent.parent
-
-
-def _tool():
-    return load_script("tools/any_n_card.py", "any_n_card")
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_card_is_up_to_date_with_its_files():
-    tool = _tool()
+    tool = any_n
     assert tool.rendered() == tool.CARD.read_text(encoding="utf-8"), "run python tools/any_n_card.py --write"
 
 
 def test_training_block_matches_the_run_files():
-    tool = _tool()
+    tool = any_n
     with open(tool.RUN / "progress.csv", newline="") as fh:
         last = list(csv.DictReader(fh))[-1]
     with open(tool.RUN / "quick_eval.csv", newline="") as fh:

@@ -1,20 +1,16 @@
-"""The model card's recipe table is what the configs say (tools/recipe_table.py)."""
+"""The model card's recipe table is what the configs say (mrtanav.results.recipe, tools/recipe_table.py)."""
 
 from pathlib import Path
 
-from tests.scripts import load_script
+from mrtanav.results import recipe
 
-ROOT = Path(__file__).resolve().parent.parent
-
-
-def _tool():
-    return load_script("tools/recipe_table.py", "recipe_table")
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_model_card_recipe_table_matches_the_configs():
-    tool = _tool()
+    tool = recipe
     text = tool.CARD.read_text()
-    assert tool.splice(text, tool.render()) == text, "run python tools/recipe_table.py --write"
+    assert tool.spliced(text, tool.render()) == text, "run python tools/recipe_table.py --write"
     rows = {r.split("|")[2].strip(" `"): [c.strip() for c in r.split("|")[3:6]]
             for r in tool.render().splitlines()[2:]}
     assert rows["ppo.c1"] == ["5.0", "0.5", "0.5"] and rows["ppo.adam_eps"] == ["1e-07", "1e-05", "1e-05"]

@@ -1,16 +1,16 @@
-"""tools/reproduce_row.py: the comparison of one eval with a row's pooled CIs, by hand."""
+"""mrtanav.results.reproduce (tools/reproduce_row.py): the comparison of one eval with a row's pooled CIs, by hand."""
 
 from pathlib import Path
 
 import pytest
 
-from tests.scripts import load_script
+from mrtanav.results import reproduce
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def _tool():
-    return load_script("tools/reproduce_row.py", "reproduce_row")
+    return reproduce
 
 
 def test_inside_and_outside_the_pooled_intervals():
@@ -26,7 +26,7 @@ def test_the_shipped_scale_16_row_is_found_and_a_missing_one_is_refused():
     tool = _tool()
     row, summary = tool.card_row("any-n", "scale-16")
     assert all(f"{k}_ci95" in row for k in tool.METRICS) and summary["num_envs"] > 0
-    with pytest.raises(SystemExit, match="no row for 'nobody'"):
+    with pytest.raises(ValueError, match="no row for 'nobody'"):
         tool.card_row("nobody", "scale-16")
-    with pytest.raises(SystemExit, match="not found"):
+    with pytest.raises(ValueError, match="not found"):
         tool.card_row("any-n", "scale-999")

@@ -1,13 +1,8 @@
-"""tools/sensitivity.py: one point of each sweep, tiny budget (the figure's data path)."""
-
-import sys
-from pathlib import Path
+"""mrtanav.results.sensitivity (tools/sensitivity.py): one point of each sweep, tiny budget (the figure's data path)."""
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tools"))
-
-import sensitivity  # noqa: E402
+from mrtanav.results import sensitivity
 
 
 @pytest.mark.slow
@@ -25,7 +20,7 @@ def test_finished_points_are_read_back(tmp_path, monkeypatch):
                                                                           0.02, 0.003, 0)]
     first = sensitivity.run_points(args, tmp_path)
     assert len(list((tmp_path / "sensitivity-points").glob("*.json"))) == 2
-    (tmp_path / "sensitivity-points" / sensitivity._cache(tmp_path, *args[1]).name).unlink()  # stopped before it
+    (tmp_path / "sensitivity-points" / sensitivity.cache_path(tmp_path, *args[1]).name).unlink()  # stopped before it
     ran = []
     real = sensitivity.point
     monkeypatch.setattr(sensitivity, "point", lambda *a: ran.append(a) or real(*a))

@@ -1,12 +1,12 @@
-"""tools/ship_run.py: a finished recipe run becomes a shipped policy and a run record; the worlds card
-reads that record (stages end to end, numbers by hand)."""
+"""mrtanav.results.ship_run (tools/ship_run.py): a finished recipe run becomes a shipped policy and a run
+record; the worlds card reads that record (stages end to end, numbers by hand)."""
 
 import json
 
 import pytest
 import yaml
 
-from tests.scripts import load_script
+from mrtanav.results import ship_run, worlds
 
 QUICK = "iteration,robot_steps,wall_time_s,episodes,success_rate,collision_pct,tai,scenario,seed,sim_hours\n"
 
@@ -40,7 +40,7 @@ def _run(tmp_path, finished=True):
 
 
 def test_ship_copies_policy_config_and_record(tmp_path):
-    tool = load_script("tools/ship_run.py")
+    tool = ship_run
     root = tmp_path / "repo"
     out = tool.ship(_run(tmp_path), "toy-policy", root=root)
     ship = root / "mrtanav" / "pretrained" / "toy-policy"
@@ -65,7 +65,7 @@ def test_ship_copies_policy_config_and_record(tmp_path):
 
 
 def test_ship_refuses_an_unfinished_run_and_a_bad_name(tmp_path):
-    tool = load_script("tools/ship_run.py")
+    tool = ship_run
     run = _run(tmp_path, finished=False)
     with pytest.raises(ValueError, match="not finished"):
         tool.plan(run, "x", root=tmp_path / "repo")
@@ -78,7 +78,7 @@ def test_ship_refuses_an_unfinished_run_and_a_bad_name(tmp_path):
 
 
 def test_worlds_card_reads_the_record_end_to_end(tmp_path):
-    card = load_script("tools/worlds_card.py", "worlds_card")
+    card = worlds
     run = _run(tmp_path)
     (run / "shipped.json").write_text('{"stage": "2-b"}')
     rec = card.recipe_block(run)

@@ -1,26 +1,22 @@
 """The README's, the model cards' and the comparison page's results are the results files
-(tools/results_tables.py), and every row says what the policy saw on that setting."""
+(mrtanav.results.shipped, tools/results_tables.py), and every row says what the policy saw on that setting."""
 
 import json
 from pathlib import Path
 
-from tests.scripts import load_script
+from mrtanav.results import shipped
 
-ROOT = Path(__file__).resolve().parent.parent
-
-
-def _tool():
-    return load_script("tools/results_tables.py", "results_tables")
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_documents_hold_the_tables_of_the_results_files():
-    tool = _tool()
+    tool = shipped
     for path, parts in tool.blocks().items():
         assert tool.rendered(path, parts) == path.read_text(), f"{path}: run python tools/results_tables.py --write"
 
 
 def test_every_shipped_setting_names_its_split():
-    tool = _tool()
+    tool = shipped
     summary = json.loads((ROOT / "docs" / "results" / "summary.json").read_text())
     saw = {key: summary[key]["split"]["policy_saw"] for key, _ in tool.SETTINGS}
     assert saw == {"paper_test": "development", "random_goals": "training", "scale_2": "nothing",

@@ -1,4 +1,4 @@
-"""tools/solved_rerender.py: every committed result shows solved next to success, from the
+"""mrtanav.results.solved (tools/solved_rerender.py): every committed result shows solved next to success, from the
 episodes kept (docs/metrics.md), and only the new keys / column were added."""
 
 import json
@@ -6,15 +6,15 @@ from pathlib import Path
 
 import pytest
 
+from mrtanav.results import solved
 from tests.mdtable import parse_table
-from tests.scripts import load_script
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 RESULTS = ROOT / "docs" / "results"
 
 
 def _tool():
-    return load_script("tools/solved_rerender.py", "solved_rerender")
+    return solved
 
 
 def test_new_keys_go_right_after_success():
@@ -53,5 +53,5 @@ def test_every_committed_result_is_up_to_date():
     """What ``python tools/solved_rerender.py --check`` checks: recomputed from episodes.csv (the
     stored count metrics and CIs must match it) and re-rendered, nothing differs."""
     tool = _tool()
-    stale = [p for p, text in tool.plan().items() if p.read_text().rstrip("\n") != text.rstrip("\n")]
+    stale = tool.stale(tool.plan())
     assert not stale, f"run python tools/solved_rerender.py: {stale}"

@@ -1,17 +1,26 @@
-"""tools/worlds_card.py: the worlds' targets judged on hand-made rows, and the documents up to date."""
+"""mrtanav.results.worlds (tools/worlds_card.py): the worlds' targets judged on hand-made rows, and
+the documents up to date."""
 
 import json
 
-from tests.scripts import load_script
+from mrtanav.results import worlds
+
+FAMILY = json.loads(worlds.FAMILY.read_text(encoding="utf-8"))
 
 
 def _tool():
-    return load_script("tools/worlds_card.py", "worlds_card")
+    return worlds
 
 
 def _row(scen, method, success, coll=0.0, tai=1.0, timeouts=0.0):
-    return {"scenario": scen, "method": method, "success_rate": success, "collision_pct": coll, "tai": tai,
-            "timeout_pct": timeouts}
+    """A complete pooled row (a real one's keys) with these values."""
+    return {**FAMILY["rows"][0], "scenario": scen, "method": method, "success_rate": success, "collision_pct": coll,
+            "tai": tai, "timeout_pct": timeouts}
+
+
+def _summary(scen, rows):
+    return {"scenario": scen, "sim_hours_per_seed": 2.0, "seeds": [0, 1, 2], "num_envs": 32, "methods": rows,
+            "per_seed": {}, "metrics": []}
 
 
 def test_documents_are_up_to_date_with_their_files():
@@ -34,7 +43,7 @@ def test_checks_by_hand(tmp_path):
     assert ("collision_pct", "warehouse-4") not in got  # the warehouse has no collision target
     assert got[("realistic_drop", "clutter-4-realistic")] is False  # 96% -> 93%: 3 points
     assert got[("matches_long-hungarian", "clutter-4")] is False and got[("matches_long-hungarian", "movers-4")]
-    fam = {"sim_hours_per_seed": 2.0, "seeds": [0, 1, 2], "rows": rows}
+    fam = {**FAMILY, "sim_hours_per_seed": 2.0, "seeds": [0, 1, 2], "rows": rows}
     (tmp_path / "family.json").write_text(json.dumps(fam))
     block = tool.targets_block(tmp_path / "family.json")
     assert "| success | clutter-4 | 96.0% | >= 95% | met |" in block
@@ -51,8 +60,7 @@ def test_a_partial_table_is_read_from_the_finished_rows(tmp_path):
                 "clutter-4-realistic": [_row("clutter-4-realistic", "any-n-worlds", 0.885)]}
     for scen, rows in finished.items():
         (tmp_path / scen).mkdir()
-        (tmp_path / scen / "summary.json").write_text(json.dumps({"scenario": scen, "sim_hours_per_seed": 2.0,
-                                                                  "seeds": [0, 1, 2], "methods": rows}))
+        (tmp_path / scen / "summary.json").write_text(json.dumps(_summary(scen, rows)))
     (tmp_path / "not-a-world").mkdir()  # only the table's rows are read
     (tmp_path / "not-a-world" / "summary.json").write_text("{}")
     rows, fam = tool.load_rows(tmp_path / "family.json")
@@ -74,5 +82,5 @@ def test_the_table_rows_are_the_makefiles_worlds():
     from pathlib import Path
 
     tool = _tool()
-    make = (Path(__file__).resolve().parent.parent / "Makefile").read_text(encoding="utf-8")
+    make = (Path(__file__).resolve().parents[2] / "Makefile").read_text(encoding="utf-8")
     assert tuple(re.search(r"^WORLDS := (.*)$", make, re.M).group(1).split()) == tool.PLAIN
