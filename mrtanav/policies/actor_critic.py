@@ -39,7 +39,8 @@ class ActorCriticPolicy:
     n_goals_input: int | None = None  # it sees every goal (N_i = G)
 
     def __init__(self, net: PaperActorCritic, generator: torch.Generator | None = None,
-                 task: TaskSpec | None = None):
+                 task: TaskSpec | None = None, name: str | None = None):
+        self.name = name or type(self).name
         self.net, self.K = net, net.K
         self.generator = generator
         self.task = task or TaskSpec("mrta")

@@ -21,7 +21,8 @@ class SetPolicy(ActorCriticPolicy):
     name = "any-n"
 
     def __init__(self, net: SetActorCritic, generator: torch.Generator | None = None,
-                 task: TaskSpec | None = None):
+                 task: TaskSpec | None = None, name: str | None = None):
+        self.name = name or type(self).name
         self.net, self.K = net, net.K
         self.generator = generator
         self.task = task or TaskSpec("mrta")

@@ -74,7 +74,8 @@ class FanPolicy:
     n_goals_input = 1
 
     def __init__(self, long: LongPolicy, lidar_norm: float, v_scale: float, w_scale: float,
-                 cfg: FanConfig | None = None, assignment: str = "index"):
+                 cfg: FanConfig | None = None, assignment: str = "index", name: str | None = None):
+        self.name = name or type(self).name
         self.long, self.cfg = long, cfg or FanConfig()
         self.task = navigation_task(assignment, long.net.frames)
         self.lidar_norm, self.v_scale, self.w_scale = lidar_norm, v_scale, w_scale

@@ -30,7 +30,8 @@ class FastPolicy(ActorCriticPolicy):
     name = "fast-any-n"
 
     def __init__(self, net: FastActorCritic, generator: torch.Generator | None = None,
-                 task: TaskSpec | None = None):
+                 task: TaskSpec | None = None, name: str | None = None):
+        self.name = name or type(self).name
         self.net, self.K = net, net.K
         self.generator = generator
         self.task = task or TaskSpec("mrta")

@@ -119,23 +119,21 @@ def read_task(meta: dict[str, str], path: Path | str) -> TaskSpec | None:
         raise TensorFileError(f"{path}: task description invalid ({err})") from None
 
 
-def load_policy(path: str | Path, device: str | torch.device = "cpu", seed: int = 0
-                ) -> ActorCriticPolicy | LongPolicy:
+def load_policy(path: str | Path, device: str | torch.device = "cpu", seed: int = 0, name: str | None = None,
+                task: TaskSpec | None = None) -> ActorCriticPolicy | LongPolicy:
     """An :class:`ActorCriticPolicy` (a :class:`SetPolicy` for the any-N network, a
-    :class:`LongPolicy` for Long et al.'s) from a policy file or a checkpoint."""
+    :class:`LongPolicy` for Long et al.'s) from a policy file or a checkpoint. ``name`` labels its
+    results (default: its class's); ``task`` replaces the task the file records."""
     tensors, meta = read_tensors(path, (POLICY_FORMAT, CHECKPOINT_FORMAT),
                                  legacy=(*LEGACY_POLICY_FORMATS, *LEGACY_CHECKPOINT_FORMATS, *OLD_CHECKPOINT_FORMATS))
     net = build_from(tensors, meta, path, device)
-    task = read_task(meta, path)
+    task = task or read_task(meta, path)
     gen = torch.Generator(device=device)
     gen.manual_seed(seed)
     if isinstance(net, LongActorCritic):
-        policy = LongPolicy(net, gen)
-        if task is not None:
-            policy.task = task
-        return policy
+        return LongPolicy(net, gen, task=task, name=name)
     if isinstance(net, SetActorCritic):
-        return SetPolicy(net, gen, task)
+        return SetPolicy(net, gen, task, name=name)
     if isinstance(net, FastActorCritic):
-        return FastPolicy(net, gen, task)
-    return ActorCriticPolicy(net, gen, task)
+        return FastPolicy(net, gen, task, name=name)
+    return ActorCriticPolicy(net, gen, task, name=name)

@@ -117,17 +117,20 @@ class LongPolicy:
     name = "long"
     n_goals_input = 1
 
-    def __init__(self, net: LongActorCritic, generator: torch.Generator | None = None, assignment: str = "index"):
+    def __init__(self, net: LongActorCritic, generator: torch.Generator | None = None, assignment: str = "index",
+                 task: TaskSpec | None = None, name: str | None = None):
+        """``task`` (default: the navigation task with goals pre-assigned by ``assignment``)."""
         self.net, self.generator = net, generator
-        self.task = navigation_task(assignment, net.frames)
+        self.task = task or navigation_task(assignment, net.frames)
+        self.name = name or type(self).name
 
     @classmethod
     def build(cls, beams: int = 360, seed: int = 0, device: str | torch.device = "cpu",
-              log_std_init: float = -0.5, squash: bool = False) -> LongPolicy:
+              log_std_init: float = -0.5, squash: bool = False, task: TaskSpec | None = None) -> LongPolicy:
         net = LongActorCritic(beams, FRAMES, log_std_init, seed=seed, squash=squash).to(device)
         gen = torch.Generator(device=device)
         gen.manual_seed(seed)
-        return cls(net, gen)
+        return cls(net, gen, task=task)
 
     @property
     def device(self) -> torch.device:

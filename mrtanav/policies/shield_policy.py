@@ -21,16 +21,9 @@ from mrtanav.policies.actor_critic import ActorCriticPolicy
 from mrtanav.policies.base import Observation, Policy, PolicyOutput, batch_dims, flatten_obs
 from mrtanav.policies.shield import ShieldCore
 from mrtanav.policies.shield_tables import ShieldConfig
+from mrtanav.policies.spec import SHIELD_SUFFIX as SUFFIX
 
-SUFFIX = "+shield"
 MASKED = -1e9  # logit of a masked class: probability exactly 0 in float32, gradients stay finite
-
-
-def split_spec(spec: str) -> tuple[str, bool]:
-    """``any-n+shield`` -> (``any-n``, True); any other spec -> (spec, False)."""
-    if spec.endswith(SUFFIX) and len(spec) > len(SUFFIX):
-        return spec[: -len(SUFFIX)], True
-    return spec, False
 
 
 def joint_logits(logits: torch.Tensor) -> torch.Tensor:

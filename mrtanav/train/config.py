@@ -17,7 +17,7 @@ from mrtanav.env.assignment import MODES
 from mrtanav.env.config import ScenarioConfig, load_scenario
 from mrtanav.env.tasks.navigation import NavigationRewardConfig
 from mrtanav.policies.fast_network import FastNetworkConfig
-from mrtanav.policies.methods import METHODS, get_method
+from mrtanav.policies.methods import METHODS, get_method, trainable_methods
 from mrtanav.policies.networks import NetworkConfig
 from mrtanav.policies.set_network import SetNetworkConfig
 from mrtanav.sim.accel import resolve_compile
@@ -130,8 +130,9 @@ class TrainConfig:
         None, doc="the same for every env.mix group (written when a run starts)")
 
     def __post_init__(self) -> None:
-        if self.method not in METHODS:
-            raise ConfigError(f"method: {self.method!r} is not a registered method; choose one of {sorted(METHODS)}")
+        if self.method not in trainable_methods():
+            raise ConfigError(f"method: {self.method!r} is not a registered method; choose one of "
+                              f"{trainable_methods()}")
 
     def scenario(self) -> ScenarioConfig:
         """The validated scenario with ``env.overrides`` applied."""
