@@ -9,7 +9,9 @@ from __future__ import annotations
 
 from typing import Any
 
-__version__ = "0.1.0"
+from mrtanav.utils.version import VERSION
+
+__version__ = VERSION
 
 
 def make_vec_env(scenario: Any = "paper", num_envs: int = 1, device: Any = "cpu", seed: int | None = None,

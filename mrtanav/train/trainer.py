@@ -19,18 +19,11 @@ from mrtanav.train.config import TrainConfig
 from mrtanav.train.ppo import compute_gae, iterations_for, learning_rate, ppo_update
 from mrtanav.train.rollout import EpisodeStats, RolloutBuffer, collect
 from mrtanav.utils.config import to_dict
+from mrtanav.utils.device import resolve_device
 from mrtanav.utils.memory import check_fits, rollout_bytes
 from mrtanav.utils.state import generator_state
 from mrtanav.utils.tensorfile import TensorFileError
 from mrtanav.utils.threads import apply_threads
-
-
-def resolve_device(name: str) -> torch.device:
-    if name == "auto":
-        return torch.device("cuda" if torch.cuda.is_available() else "cpu")
-    if name == "cuda" and not torch.cuda.is_available():
-        raise ValueError("device 'cuda' requested but CUDA is not available; use --device cpu or auto")
-    return torch.device(name)
 
 
 def make_optimizer(params: Any, lr: float, eps: float) -> torch.optim.Adam:

@@ -8,6 +8,8 @@ import sys
 from functools import lru_cache
 from pathlib import Path
 
+from mrtanav.utils.version import VERSION
+
 ROOT = Path(__file__).resolve().parents[2]
 
 
@@ -29,8 +31,7 @@ def provenance() -> dict[str, str | None]:
     """What ``results.json`` records under ``provenance``."""
     import torch
 
-    from mrtanav import __version__
 
-    return {"mrtanav": __version__, "git_commit": git_commit(), "torch": torch.__version__,
+    return {"mrtanav": VERSION, "git_commit": git_commit(), "torch": torch.__version__,
             "python": sys.version.split()[0], "machine": f"{platform.system()} {platform.machine()}",
             "threads": str(torch.get_num_threads())}
