@@ -144,14 +144,43 @@ class ORCAController:
         obstacles: ``circles`` (B, M, 5) = (x, y, r, vx, vy) (r = 0: none; a non-zero velocity
         makes it a mover) and ``boxes`` (B, Mb, 4) = (cx, cy, half_x, half_y)."""
         cfg, D = self.cfg, self.cfg.D
-        b, n = pose.shape[:2]
+        n = pose.shape[1]
         yaw = pose[..., 2]
         h = torch.stack((yaw.cos(), yaw.sin()), -1)
         h_perp = torch.stack((-yaw.sin(), yaw.cos()), -1)
         e = pose[..., :2] + D * h
         ve = vel[..., :1] * h + D * vel[..., 1:] * h_perp  # current velocity of E
         ve = torch.where(parked.unsqueeze(-1), torch.zeros_like(ve), ve)
-        # preferred velocity: straight at the goal, slowing down in the last slow_radius
+        v_pref, to_goal = self._preferred(e, goal, bounds, circles, boxes)
+        direction, point, eye = self._neighbour_half_planes(e, ve, parked)
+        # candidates (C) as velocities of E for every robot: (B, N, C, 2)
+        cmd = self.grid(pose.device)
+        cand = cmd[:, :1] * h.unsqueeze(2) + D * cmd[:, 1:] * h_perp.unsqueeze(2)
+        viol = det(direction.unsqueeze(3), point.unsqueeze(3) - cand.unsqueeze(2))  # (B, i, j, C)
+        viol = viol.masked_fill(eye, float("-inf"))
+        worst = viol.max(2).values if n > 1 else torch.full(cand.shape[:3], float("-inf"), device=pose.device)
+        worst = torch.maximum(worst, self._wall_violation(e, cand, bounds))
+        if circles is not None or boxes is not None:
+            worst = torch.maximum(worst, self.obstacle_violation(e, ve, cand, circles, boxes))
+        permitted = worst <= 1e-6
+        v_pref = self._keep_right(v_pref, direction, point, eye, parked)
+        gap = (cand - v_pref.unsqueeze(2)).pow(2).sum(-1)
+        # tie-break towards turning to the goal (else a goal straight behind is a fixed point)
+        err = torch.atan2(det(h, to_goal), (h * to_goal).sum(-1))
+        w_pref = (cfg.k_w * err).clamp(-self.w_max, self.w_max)
+        gap = gap + cfg.w_weight * (cmd[:, 1].view(1, 1, -1) - w_pref.unsqueeze(-1)).pow(2)
+        score = torch.where(permitted, gap, 1e6 + worst)
+        best = score.argmin(-1)  # (B, N)
+        chosen = cmd[best]
+        out = torch.stack((chosen[..., 0] / self.v_scale, chosen[..., 1] / self.w_scale), -1).clamp(-1.0, 1.0)
+        return torch.where(parked.unsqueeze(-1), torch.zeros_like(out), out)
+
+    def _preferred(self, e: torch.Tensor, goal: torch.Tensor, bounds: torch.Tensor, circles: torch.Tensor | None,
+                   boxes: torch.Tensor | None) -> tuple[torch.Tensor, torch.Tensor]:
+        """The preferred velocity of E (B, N, 2), and the direction the heading tie-break turns to:
+        straight at the goal, or along the planned path around static obstacles, slowing down in
+        the last ``slow_radius``."""
+        cfg = self.cfg
         to_goal = goal - e
         dist = to_goal.norm(dim=-1, keepdim=True).clamp_min(1e-9)
         ramp = (dist / cfg.slow_radius).clamp(max=1.0) if cfg.slow_radius > 0 else torch.ones_like(dist)
@@ -163,50 +192,42 @@ class ORCAController:
                 x0, x1, y0, y1 = (float(v) for v in bounds[0])
                 self._planner = WavefrontPlanner(ArenaConfig(xmin=x0, xmax=x1, ymin=y0, ymax=y1), cfg.planner_margin)
             v_pref = self._planner.directions(e, goal, static, boxes) * self.v_max * ramp
-            to_goal = v_pref  # the heading tie-break below turns toward the planned path
-        # half-planes from every other robot (B, i, j), or from the max_neighbors nearest ones
+            to_goal = v_pref  # the heading tie-break turns toward the planned path
+        return v_pref, to_goal
+
+    def _neighbour_half_planes(self, e: torch.Tensor, ve: torch.Tensor, parked: torch.Tensor
+                               ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        """ORCA half-planes (direction, point), each (B, i, j, 2), from every other robot j, or from
+        the ``max_neighbors`` nearest ones, and the mask (1, i, j, 1) of i's own entry."""
+        cfg = self.cfg
+        b, n = e.shape[:2]
         if n - 1 > cfg.max_neighbors:
             d = (e.unsqueeze(1) - e.unsqueeze(2)).norm(dim=-1)
-            d = d + torch.diag(torch.full((n,), float("inf"), device=pose.device))
+            d = d + torch.diag(torch.full((n,), float("inf"), device=e.device))
             nb = d.topk(cfg.max_neighbors, dim=-1, largest=False).indices  # (B, i, k)
-            rows = torch.arange(b, device=pose.device).view(b, 1, 1)
+            rows = torch.arange(b, device=e.device).view(b, 1, 1)
             e_j, ve_j, parked_j = e[rows, nb], ve[rows, nb], parked[rows, nb]  # (B, i, k, ...)
-            eye = torch.zeros(1, n, cfg.max_neighbors, 1, dtype=torch.bool, device=pose.device)
+            eye = torch.zeros(1, n, cfg.max_neighbors, 1, dtype=torch.bool, device=e.device)
         else:
             e_j, ve_j, parked_j = e.unsqueeze(1), ve.unsqueeze(1), parked.unsqueeze(1)
-            eye = torch.eye(n, dtype=torch.bool, device=pose.device).view(1, n, n, 1)
+            eye = torch.eye(n, dtype=torch.bool, device=e.device).view(1, n, n, 1)
         p_rel = e_j - e.unsqueeze(2)  # e_j - e_i at [i, j]
         v_rel = ve.unsqueeze(2) - ve_j
         u, direction = orca_half_planes(p_rel, v_rel, 2 * self.r_eff, cfg.time_horizon, self.dt)
         resp = torch.where(parked_j, 1.0, 0.5).unsqueeze(-1)  # all of it when j is parked
         point = ve.unsqueeze(2) + resp * u
-        # candidates (C) as velocities of E for every robot: (B, N, C, 2)
-        cmd = self.grid(pose.device)
-        cand = cmd[:, :1] * h.unsqueeze(2) + D * cmd[:, 1:] * h_perp.unsqueeze(2)
-        viol = det(direction.unsqueeze(3), point.unsqueeze(3) - cand.unsqueeze(2))  # (B, i, j, C)
-        viol = viol.masked_fill(eye, float("-inf"))
-        worst = viol.max(2).values if n > 1 else torch.full(cand.shape[:3], float("-inf"), device=pose.device)
-        worst = torch.maximum(worst, self._wall_violation(e, cand, bounds))
-        if circles is not None or boxes is not None:
-            worst = torch.maximum(worst, self.obstacle_violation(e, ve, cand, circles, boxes))
-        permitted = worst <= 1e-6
-        # keep right: while the preferred velocity itself is not permitted, prefer it turned right
-        # (breaks the symmetric deadlock of two robots meeting head-on, where both would stop)
+        return direction, point, eye
+
+    def _keep_right(self, v_pref: torch.Tensor, direction: torch.Tensor, point: torch.Tensor, eye: torch.Tensor,
+                    parked: torch.Tensor) -> torch.Tensor:
+        """Keep right: while the preferred velocity itself is not permitted, prefer it turned right
+        (breaks the symmetric deadlock of two robots meeting head-on, where both would stop)."""
+        n = v_pref.shape[1]
         pref_viol = det(direction, point - v_pref.unsqueeze(2)).masked_fill(eye.squeeze(-1), float("-inf"))
         blocked = (pref_viol.max(-1).values > 1e-6) if n > 1 else torch.zeros_like(parked)
-        c, s_ = math.cos(cfg.keep_right), math.sin(cfg.keep_right)
+        c, s_ = math.cos(self.cfg.keep_right), math.sin(self.cfg.keep_right)
         right = torch.stack((c * v_pref[..., 0] + s_ * v_pref[..., 1], -s_ * v_pref[..., 0] + c * v_pref[..., 1]), -1)
-        v_pref = torch.where(blocked.unsqueeze(-1), right, v_pref)
-        gap = (cand - v_pref.unsqueeze(2)).pow(2).sum(-1)
-        # tie-break towards turning to the goal (else a goal straight behind is a fixed point)
-        err = torch.atan2(det(h, to_goal), (h * to_goal).sum(-1))
-        w_pref = (cfg.k_w * err).clamp(-self.w_max, self.w_max)
-        gap = gap + cfg.w_weight * (cmd[:, 1].view(1, 1, -1) - w_pref.unsqueeze(-1)).pow(2)
-        score = torch.where(permitted, gap, 1e6 + worst)
-        best = score.argmin(-1)  # (B, N)
-        chosen = cmd[best]
-        out = torch.stack((chosen[..., 0] / self.v_scale, chosen[..., 1] / self.w_scale), -1).clamp(-1.0, 1.0)
-        return torch.where(parked.unsqueeze(-1), torch.zeros_like(out), out)
+        return torch.where(blocked.unsqueeze(-1), right, v_pref)
 
     def _wall_violation(self, e: torch.Tensor, cand: torch.Tensor, bounds: torch.Tensor) -> torch.Tensor:
         """Largest violation (B, N, C) of the wall half-planes: within ``time_horizon_obst`` the
