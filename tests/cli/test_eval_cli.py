@@ -44,7 +44,7 @@ def test_eval_errors(tmp_path, capsys):
 
 def test_eval_help_names_every_built_in_policy():
     """The --policy help is written by hand (no registry import for --help); it must not drift."""
-    from mrtanav.cli import POLICY_HELP
+    from mrtanav.cli.common import POLICY_HELP
     from mrtanav.policies.registry import policy_names
 
     named = POLICY_HELP.replace("[-MODE]", "").replace("MODE-orca", "")
