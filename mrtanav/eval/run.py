@@ -3,50 +3,36 @@
 from __future__ import annotations
 
 import contextlib
-import json
-import math
 import shutil
 import signal
 import sys
 import threading
 from collections.abc import Iterator
+from dataclasses import replace
 from pathlib import Path
 
 import torch
 
 from mrtanav.env.config import ScenarioConfig, load_scenario
 from mrtanav.env.episode import COLLISION, SUCCESS
-from mrtanav.eval import plots
-from mrtanav.eval.log import EpisodeLog, read_episode_csv
-from mrtanav.eval.metrics import METRICS, compute_metrics
-from mrtanav.eval.paper_table import PAPER_TABLE3, table_columns
+from mrtanav.eval import pipeline, plots
+from mrtanav.eval.evaluated import load_results
+from mrtanav.eval.log import EpisodeLog
+from mrtanav.eval.paper_table import PAPER_TABLE3
 from mrtanav.eval.protocol import ProtocolResult, run_protocol
 from mrtanav.eval.report import write_report
-from mrtanav.eval.splits import split_label, split_of
+from mrtanav.eval.settings import EvalSettings
+from mrtanav.eval.single import summarize
+from mrtanav.eval.tables import markdown_table, tai_note, tai_warning
 from mrtanav.policies.base import Policy
 from mrtanav.policies.registry import BaselineConfig, make_policy
-from mrtanav.utils.config import to_dict
-from mrtanav.utils.files import check_out_folder, write_json, write_text
+from mrtanav.utils.files import check_out_folder, write_json
 from mrtanav.utils.lock import LOCK_NAME, FolderLock, remove_leftover_temp_files
 from mrtanav.utils.progress import is_quiet, phase
-from mrtanav.utils.provenance import provenance
 
-
-def summarize(res: ProtocolResult, scenario: ScenarioConfig, method: str, n_goals_input: int, seed: int,
-              n_boot: int = 2000, policy_spec: str | None = None) -> dict:
-    """results.json content: metadata, the split (for ``policy_spec``, a ``--policy`` name or file:
-    what the policy saw there, ``eval.splits``), every metric and its 95% CI."""
-    metrics = compute_metrics(res.log, scenario.robot.v_max, n_goals_input, n_boot=n_boot, seed=seed,
-                              goal_radius=scenario.task.goal_radius)
-    return {"method": method, "scenario": scenario.name, "split": split_of(scenario.name, seed, policy_spec),
-            "episodes": res.log.n_episodes,
-            "sim_seconds": res.sim_seconds, "sim_hours_budget": res.budget_s / 3600,
-            "simulated_s": res.steps * res.num_envs * scenario.task.dt, "n_goals_input": n_goals_input,
-            "n_goals": scenario.G,
-            "n_robots": scenario.n_robots, "num_envs": res.num_envs, "seed": seed, "wall_s": res.wall_s,
-            "steps_per_env": res.steps, "v_max": scenario.robot.v_max, "interrupted": res.interrupted, **metrics,
-            "provenance": provenance(), "scenario_config": to_dict(scenario)}
-
+# re-exported: callers import these from here (the tables and the results row moved to their own modules)
+__all__ = ["EVAL_OUTPUTS", "PAPER_TABLE3", "budget_line", "compare", "empty_figures", "evaluate", "load_results",
+           "markdown_table", "prepare_out", "summarize", "tai_note", "tai_warning", "write_outputs"]
 
 def write_outputs(out: Path, results: dict, log: EpisodeLog, description: dict[str, str],
                   training_csv: Path | None = None, progress: bool = False) -> dict[str, Path]:
@@ -168,43 +154,43 @@ def evaluate(policy_spec: str | Policy, scenario: str | ScenarioConfig, sim_hour
         with phase(f"start-up: loading {policy_spec}", quiet=not progress or is_quiet()):
             return make_policy(policy_spec, scen, seed=seed, device=device, baselines=baselines)
 
+    settings = EvalSettings(sim_hours=sim_hours, seeds=(seed,), num_envs=num_envs, device=device,
+                            baselines=baselines, overwrite=overwrite, quiet=not progress)
     if out is None:
         policy, about = load()
-        return _evaluate(policy, about, policy_spec, scen, sim_hours, None, num_envs, seed, device, progress,
-                         n_goals_input, method)
+        return _evaluate(policy, about, policy_spec, scen, settings, n_goals_input, method)
     with FolderLock(check_out_folder(out, "--out"), "eval"):  # an unusable --out is refused before anything loads
         prepare_out(out, overwrite, remove=False)  # so is a non-empty one without --overwrite
         policy, about = load()  # and a bad --policy before --overwrite removes anything
         out = prepare_out(out, overwrite)
         remove_leftover_temp_files(out)  # of a writer killed in this folder earlier (we hold its lock)
-        return _evaluate(policy, about, policy_spec, scen, sim_hours, out, num_envs, seed, device, progress,
-                         n_goals_input, method)
+        return _evaluate(policy, about, policy_spec, scen, replace(settings, out=out), n_goals_input, method)
 
 
-def _evaluate(policy: Policy, about: str, policy_spec: str | Policy, scen: ScenarioConfig, sim_hours: float,
-              out: Path | None, num_envs: int, seed: int, device: str | torch.device, progress: bool,
+def _evaluate(policy: Policy, about: str, policy_spec: str | Policy, scen: ScenarioConfig, settings: EvalSettings,
               n_goals_input: int | None, method: str | None) -> dict:
     n_in = n_goals_input or policy.n_goals_input or scen.G
+    seed = settings.seeds[0]
     with _interrupt_once("mrtanav: stopping; writing the partial results (Ctrl-C again is ignored until done)"):
-        res = run_protocol(policy, scen, sim_hours, num_envs=num_envs, seed=seed, device=device, progress=progress)
-        return _finish(res, policy, about, policy_spec, scen, sim_hours, out, num_envs, seed, n_in, method, progress)
+        res = run_protocol(policy, scen, settings.sim_hours, num_envs=settings.num_envs, seed=seed,
+                           device=settings.device, progress=not settings.quiet)
+        results = summarize(res, scen, method or policy.name, n_in, seed,
+                            policy_spec=policy_spec if isinstance(policy_spec, str) else None)
+        if settings.out is not None:
+            _write(res, results, about, policy_spec, scen, settings, n_in)
+        return results
 
 
-def _finish(res: ProtocolResult, policy: Policy, about: str, policy_spec: str | Policy, scen: ScenarioConfig,
-            sim_hours: float, out: Path | None, num_envs: int, seed: int, n_in: int, method: str | None,
-            progress: bool = False) -> dict:
-    results = summarize(res, scen, method or policy.name, n_in, seed,
-                        policy_spec=policy_spec if isinstance(policy_spec, str) else None)
-    if out is not None:
-        description = {"policy": f"{results['method']}: {about}", "scenario": f"{scen.name}: {scen.description}",
-                       "robots / goals": f"{scen.n_robots} / {scen.G}",
-                       "protocol": f"{sim_hours} simulated h over {num_envs} envs, counted as one world's "
-                                   "timeline (goal sequences end to end; every episode started within the "
-                                   "budget is counted); argmax actions",
-                       "goals input N_i": str(n_in), "v_max for the metrics": f"{scen.robot.v_max} m/s"}
-        training_csv = Path(policy_spec).parent / "progress.csv" if isinstance(policy_spec, str) else None
-        write_outputs(Path(out), results, res.log, description, training_csv, progress)
-    return results
+def _write(res: ProtocolResult, results: dict, about: str, policy_spec: str | Policy, scen: ScenarioConfig,
+           settings: EvalSettings, n_in: int) -> None:
+    description = {"policy": f"{results['method']}: {about}", "scenario": f"{scen.name}: {scen.description}",
+                   "robots / goals": f"{scen.n_robots} / {scen.G}",
+                   "protocol": f"{settings.sim_hours} simulated h over {settings.num_envs} envs, counted as one "
+                               "world's timeline (goal sequences end to end; every episode started within the "
+                               "budget is counted); argmax actions",
+                   "goals input N_i": str(n_in), "v_max for the metrics": f"{scen.robot.v_max} m/s"}
+    training_csv = Path(policy_spec).parent / "progress.csv" if isinstance(policy_spec, str) else None
+    write_outputs(Path(settings.out), results, res.log, description, training_csv, not settings.quiet)
 
 
 def budget_line(results: dict) -> str:
@@ -219,82 +205,9 @@ def budget_line(results: dict) -> str:
     return f"{head}: {results['sim_seconds'] / 3600:.2f} simulated h counted{more}, in {results['wall_s']:.1f} s"
 
 
-def tai_warning(row: dict) -> str | None:
-    """Why a TAI figure misleads on its own, or None: Eq. 14 counts only Category B, so TAI stays
-    near 1 for a policy whose episodes mostly time out or end in wall (A) / moving-obstacle (C)
-    collisions. Warned when success is below 50% or more than half the episodes time out."""
-    success, timeouts = row.get("success_rate"), row.get("timeout_pct")
-    if success is not None and math.isfinite(success) and success < 0.5:
-        return "success < 50%"
-    if timeouts is not None and math.isfinite(timeouts) and timeouts > 50.0:
-        return "most episodes time out"
-    return None
-
-
-def tai_note(row: dict) -> str:
-    """What a TAI figure must be read with: the success rate, and a warning (:func:`tai_warning`)."""
-    success = row.get("success_rate")
-    if success is None or not math.isfinite(success):
-        return ""
-    why = tai_warning(row)
-    warn = f"; **{why}: TAI alone misleads**" if why else ""
-    return f" (at {100 * success:.3g}% success{warn})"
-
-
-def markdown_table(results: list[dict], with_paper: bool = False) -> str:
-    rows = list(results)
-    if with_paper:
-        rows += [{"method": k, **v} for k, v in PAPER_TABLE3.items()]
-    columns = table_columns()
-    with_split = any("split" in r for r in rows)  # what the numbers may be read as (docs/splits.md)
-    head = "| method | " + " | ".join(label for _, label, _ in columns) + " |" + (" split |" if with_split else "")
-    sep = "|---|" + "---:|" * len(columns) + ("---|" if with_split else "")
-    lines = [head, sep]
-    for r in rows:
-        cells = []
-        for key, _, scale in columns:
-            v = r.get(key)
-            if v is None or (isinstance(v, float) and not math.isfinite(v)):
-                cells.append(r.get(f"{key}_na") or "-")  # why it is missing, e.g. "n/a: episodes not kept"
-                continue
-            text = f"{v * scale:.0f}" if key in ("episodes", "episodes_per_2h") else f"{v * scale:.3g}"
-            ci = r.get(f"{key}_ci95")
-            if ci and all(c is not None and math.isfinite(c) for c in ci) and key != "episodes":
-                text += f" [{ci[0] * scale:.3g}, {ci[1] * scale:.3g}]"
-            if key == "tai":
-                text += tai_note(r)
-            cells.append(text)
-        if with_split:
-            cells.append(split_label(r["split"]) if "split" in r else "-")
-        lines.append(f"| {r.get('method')} | " + " | ".join(cells) + " |")
-    return "\n".join(lines)
-
-
-def load_results(run_dir: str | Path) -> dict:
-    path = Path(run_dir) / "results.json"
-    if not path.is_file():
-        raise ValueError(f"{run_dir}: no results.json (run `mrtanav eval ... --out {run_dir}` first)")
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except (ValueError, OSError) as err:
-        raise ValueError(f"{run_dir}: results.json cannot be read ({err})") from None
-    if not isinstance(data, dict):
-        raise ValueError(f"{run_dir}: results.json does not hold an evaluation's results")
-    for m in METRICS:
-        if data.get(m) is None:
-            data[m] = float("nan")
-    return data
-
-
 def compare(run_dirs: list[str | Path], out: str | Path | None = None, with_paper: bool = True) -> str:
-    """Table 3 layout (markdown) of several evaluations; writes Fig. 5 and Fig. 7 into ``out``."""
-    results = [load_results(d) for d in run_dirs]
-    table = markdown_table(results, with_paper=with_paper)
-    if out is not None:
-        out = Path(out)
-        out.mkdir(parents=True, exist_ok=True)
-        plots.fig5_metric_bars(results, out / "fig5_metrics.png")
-        logs = {r["method"]: read_episode_csv(Path(d) / "episodes.csv") for r, d in zip(results, run_dirs)}
-        plots.fig7_collision_map(logs, out / "fig7_collision_map.png")
-        write_text(out / "table.md", table + "\n")
-    return table
+    """Deprecated: use :func:`mrtanav.eval.pipeline.compare` with ``target=None``.
+
+    Table 3 layout (markdown) of several evaluations; writes Fig. 5 and Fig. 7 into ``out``."""
+    settings = EvalSettings(out=Path(out) if out is not None else None, with_paper=with_paper)
+    return pipeline.compare(run_dirs, None, settings).text

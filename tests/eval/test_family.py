@@ -50,7 +50,7 @@ def test_cli_compare_accepts_a_family(tmp_path, capsys):
 
 @pytest.mark.slow
 def test_resume_keeps_finished_scenarios_and_runs_the_rest(tmp_path, monkeypatch, capsys):
-    import mrtanav.eval.family as family
+    import mrtanav.eval.pipeline as pipeline
 
     args = ["compare", "--methods", "nearest-goal", "--scenario", "dense-3,dense-4", "--sim-hours", "0.005",
             "--seeds", "1", "--envs", "2", "--out", str(tmp_path), "--quiet"]
@@ -59,8 +59,8 @@ def test_resume_keeps_finished_scenarios_and_runs_the_rest(tmp_path, monkeypatch
     (tmp_path / "dense-4" / "summary.json").unlink()  # as if stopped during dense-4
     (tmp_path / "family.json").unlink()
     ran = []
-    real = family.run_comparison
-    monkeypatch.setattr(family, "run_comparison", lambda methods, scen, *a, **k: ran.append(scen) or real(
+    real = pipeline.compare_scenario
+    monkeypatch.setattr(pipeline, "compare_scenario", lambda methods, scen, *a, **k: ran.append(scen) or real(
         methods, scen, *a, **k))
     assert main(args) == 2 and "pass --overwrite" in capsys.readouterr().err  # a non-empty --out needs a choice
     assert main([*args, "--resume"]) == 0

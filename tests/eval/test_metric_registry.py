@@ -10,7 +10,8 @@ from mrtanav.eval import metrics as m_reg
 from mrtanav.eval.periodic import fields
 from mrtanav.eval.plots import bar_metrics
 from mrtanav.eval.report import results_table
-from mrtanav.eval.run import evaluate, markdown_table
+from mrtanav.eval.run import evaluate
+from mrtanav.eval.tables import markdown_table
 from tests.eval.synthetic import synthetic_log
 from tests.mdtable import parse_table
 

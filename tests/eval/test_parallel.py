@@ -6,6 +6,8 @@ import pytest
 
 from mrtanav.cli import main
 from mrtanav.eval import parallel
+from mrtanav.eval.settings import EvalSettings
+from mrtanav.eval.single import EvalTask
 
 
 def _rows(path):
@@ -38,11 +40,11 @@ def test_single_scenario_and_resume_plan(tmp_path):
     assert main(args) == 0
     first = _rows(tmp_path / "summary.json")
     # both evaluations are on disk: a resumed plan has nothing left to run
-    assert parallel.plan_tasks({"dense-3": ["nearest-goal"]}, (0, 1), 0.004, 2, "cpu", None,
-                               lambda s: tmp_path, resume=True) == []
+    settings = EvalSettings(sim_hours=0.004, seeds=(0, 1), num_envs=2, out=tmp_path, resume=True)
+    tasks = [EvalTask("nearest-goal", "dense-3", seed) for seed in (0, 1)]
+    assert parallel.ProcessExecutor(2).pending(tasks, settings) == []
     (tmp_path / "runs" / "nearest-goal-seed1.json").unlink()  # as if stopped before seed 1 finished
-    left = parallel.plan_tasks({"dense-3": ["nearest-goal"]}, (0, 1), 0.004, 2, "cpu", None, lambda s: tmp_path,
-                               resume=True)
+    left = parallel.ProcessExecutor(2).pending(tasks, settings)
     assert [(t.spec, t.seed) for t in left] == [("nearest-goal", 1)]
     assert main([*args, "--overwrite"]) == 0 and _rows(tmp_path / "summary.json") == first
 
@@ -54,7 +56,7 @@ def test_refusals(tmp_path, capsys):
         main(["compare", "--methods", "nearest-goal", "--jobs", "0", "--out", str(tmp_path)])
     assert "--jobs must be >= 1, got 0" in capsys.readouterr().err
     with pytest.raises(ValueError, match="--jobs must be at least 1"):
-        parallel.run_tasks([], 0)
+        parallel.ProcessExecutor(0)
 
 
 @pytest.mark.slow

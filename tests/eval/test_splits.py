@@ -1,8 +1,9 @@
 """Splits (mrtanav/eval/splits.yaml): labels on every result, TAI read with success."""
 
 from mrtanav.env.config import load_scenario
-from mrtanav.eval.run import evaluate, markdown_table
+from mrtanav.eval.run import evaluate
 from mrtanav.eval.splits import split_label, split_of, splits
+from mrtanav.eval.tables import markdown_table
 
 
 def test_every_family_scenario_exists_and_seeds_are_disjoint():

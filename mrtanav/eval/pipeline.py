@@ -1,0 +1,117 @@
+"""One entry for comparisons: :func:`compare` (``mrtanav compare``).
+
+``compare(methods, target, settings, executor)`` evaluates every method (``--policy`` names or
+files) for every seed of ``settings`` on ``target``:
+
+* one scenario (a bundled name or a YAML path): every method on the same protocol and seeds (the
+  seed fixes the goal sequence and the sensor noise), the seeds' episodes pooled into one row per
+  method (:mod:`mrtanav.eval.aggregate`); written into ``settings.out``: ``table.md``,
+  ``summary.json``, Figures 5-7 and ``runs/<method>-seed<k>.json`` (:mod:`mrtanav.eval.outputs`);
+* a family (``scale``, ``dense``), a comma-separated list or a list of scenarios: that comparison
+  per scenario in ``out/<scenario>/`` (a method that cannot run a scenario is left out of it, with
+  the reason), then ``family.md``, ``family.json`` and ``family_metrics.png`` in ``out``;
+* ``None``: ``methods`` are folders that ``mrtanav eval`` wrote, tabulated as they are.
+
+The evaluations run through ``executor`` (:class:`~mrtanav.eval.executor.SerialExecutor` by
+default, or :class:`~mrtanav.eval.parallel.ProcessExecutor`); each one is cached in ``out/runs``
+(:mod:`mrtanav.eval.single`), so ``settings.resume`` reads back what a stopped run finished.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+from mrtanav.eval.aggregate import ScenarioTable, add_family_columns, pool_scenario
+from mrtanav.eval.evaluated import compare_folders
+from mrtanav.eval.executor import Executor, SerialExecutor
+from mrtanav.eval.families import family_scenarios, is_family, method_fits, render_family_table, scenario_list
+from mrtanav.eval.outputs import finished_scenario, write_family, write_scenario
+from mrtanav.eval.parallel import ProcessExecutor
+from mrtanav.eval.settings import EvalSettings
+from mrtanav.eval.single import EvalTask
+from mrtanav.eval.tables import markdown_table
+from mrtanav.policies.registry import make_policy
+
+
+@dataclass
+class Comparison:
+    """What :func:`compare` returns: the markdown (a scenario's table, or ``family.md``) and the pooled rows."""
+
+    text: str
+    rows: list[dict]
+
+
+def executor_for(jobs: int) -> Executor:
+    """In this process for ``jobs`` <= 1, else in ``jobs`` worker processes (``--jobs``)."""
+    return ProcessExecutor(jobs) if jobs > 1 else SerialExecutor()
+
+
+def compare(methods: Sequence[str | Path], target: str | Sequence[str] | None, settings: EvalSettings | None = None,
+            executor: Executor | None = None, log: Callable[[str], None] = print) -> Comparison:
+    """Compare ``methods`` on ``target`` (a scenario, a family, a list of scenarios, or None for
+    finished ``mrtanav eval`` folders); see the module doc."""
+    settings = settings if settings is not None else EvalSettings()
+    executor = executor if executor is not None else SerialExecutor()
+    if target is None:
+        text, rows = compare_folders(methods, settings)
+        return Comparison(text, rows)
+    if getattr(executor, "needs_out", False) and settings.out is None:
+        raise ValueError("--jobs needs --out: each process writes its evaluations there")
+    if isinstance(target, str) and not is_family(target):
+        text, table = compare_scenario([str(m) for m in methods], target, settings, executor, log)
+        return Comparison(text, table.rows)
+    return compare_family([str(m) for m in methods], target, settings, executor, log)
+
+
+def compare_scenario(methods: list[str], scenario: str, settings: EvalSettings, executor: Executor,
+                     log: Callable[[str], None] = print) -> tuple[str, ScenarioTable]:
+    """Every method on one scenario: the markdown table (with the paper's rows when
+    ``settings.with_paper``) and the pooled rows; the files in ``settings.out`` when set."""
+    if not methods:
+        raise ValueError("give at least one method")
+    scen = settings.load(scenario)
+    for spec in methods:  # refuse unknown names before anything runs
+        make_policy(spec, scen, seed=0, device=settings.device, baselines=settings.baselines)
+    tasks = [EvalTask(spec, scenario, seed) for spec in methods for seed in settings.seeds]
+    table = pool_scenario(methods, scen, executor.run(tasks, settings, log), settings)
+    text = markdown_table(table.rows, with_paper=settings.with_paper)
+    if settings.out is not None:
+        write_scenario(settings.out, table, text, settings)
+    return text, table
+
+
+def compare_family(methods: list[str], family: str | Sequence[str], settings: EvalSettings, executor: Executor,
+                   log: Callable[[str], None] = print) -> Comparison:
+    """Every method on every scenario of ``family``, one scenario after another (each one's files
+    written before the next starts); with ``settings.resume``, a scenario whose folder holds a
+    finished comparison of these settings is read back."""
+    label = family if isinstance(family, str) else ",".join(family)
+    names = family_scenarios(family) if isinstance(family, str) else scenario_list(list(family))
+    cfgs = {s: settings.load(s) for s in names}
+    fits = {s: {m: method_fits(m, cfgs[s], settings) for m in methods} for s in names}
+    plan = {s: [m for m in methods if fits[s][m] is None] for s in names}
+    skipped = {s: {m: why for m, why in fits[s].items() if why is not None} for s in names}
+    rows: list[dict] = []
+    for s in names:
+        if plan[s]:
+            rows.extend(_family_member(plan[s], s, settings, executor, log))
+    add_family_columns(rows, settings.reference, {cfg.name: cfg.n_robots for cfg in cfgs.values()})
+    text = render_family_table(rows, names, settings.sim_hours, settings.seeds, settings.reference, skipped)
+    if settings.out is not None:
+        write_family(settings.out, label, names, rows, skipped, text, settings)
+    return Comparison(text, rows)
+
+
+def _family_member(methods: list[str], scenario: str, settings: EvalSettings, executor: Executor,
+                   log: Callable[[str], None]) -> list[dict]:
+    """The pooled rows of one scenario of a family: read back from ``out/<scenario>`` or run there."""
+    sub = settings.out / scenario if settings.out is not None else None
+    done = finished_scenario(sub, methods, settings) if settings.resume and sub is not None else None
+    if done is not None:
+        log(f"== {scenario}: reusing the finished comparison in {sub}")
+        return done
+    log(f"== {scenario}: {', '.join(methods)}")
+    mine = replace(settings, out=sub, with_paper=settings.with_paper and scenario == "paper-test")
+    return compare_scenario(methods, scenario, mine, executor, log)[1].rows

@@ -1,0 +1,60 @@
+"""The markdown tables of evaluations: Table 3's layout, and how a TAI figure must be read."""
+
+from __future__ import annotations
+
+import math
+
+from mrtanav.eval.paper_table import PAPER_TABLE3, table_columns
+from mrtanav.eval.splits import split_label
+
+
+def tai_warning(row: dict) -> str | None:
+    """Why a TAI figure misleads on its own, or None: Eq. 14 counts only Category B, so TAI stays
+    near 1 for a policy whose episodes mostly time out or end in wall (A) / moving-obstacle (C)
+    collisions. Warned when success is below 50% or more than half the episodes time out."""
+    success, timeouts = row.get("success_rate"), row.get("timeout_pct")
+    if success is not None and math.isfinite(success) and success < 0.5:
+        return "success < 50%"
+    if timeouts is not None and math.isfinite(timeouts) and timeouts > 50.0:
+        return "most episodes time out"
+    return None
+
+
+def tai_note(row: dict) -> str:
+    """What a TAI figure must be read with: the success rate, and a warning (:func:`tai_warning`)."""
+    success = row.get("success_rate")
+    if success is None or not math.isfinite(success):
+        return ""
+    why = tai_warning(row)
+    warn = f"; **{why}: TAI alone misleads**" if why else ""
+    return f" (at {100 * success:.3g}% success{warn})"
+
+
+def markdown_table(results: list[dict], with_paper: bool = False) -> str:
+    """Table 3's layout (markdown) of result rows; with ``with_paper``, the paper's published rows too."""
+    rows = list(results)
+    if with_paper:
+        rows += [{"method": k, **v} for k, v in PAPER_TABLE3.items()]
+    columns = table_columns()
+    with_split = any("split" in r for r in rows)  # what the numbers may be read as (docs/splits.md)
+    head = "| method | " + " | ".join(label for _, label, _ in columns) + " |" + (" split |" if with_split else "")
+    sep = "|---|" + "---:|" * len(columns) + ("---|" if with_split else "")
+    lines = [head, sep]
+    for r in rows:
+        cells = []
+        for key, _, scale in columns:
+            v = r.get(key)
+            if v is None or (isinstance(v, float) and not math.isfinite(v)):
+                cells.append(r.get(f"{key}_na") or "-")  # why it is missing, e.g. "n/a: episodes not kept"
+                continue
+            text = f"{v * scale:.0f}" if key in ("episodes", "episodes_per_2h") else f"{v * scale:.3g}"
+            ci = r.get(f"{key}_ci95")
+            if ci and all(c is not None and math.isfinite(c) for c in ci) and key != "episodes":
+                text += f" [{ci[0] * scale:.3g}, {ci[1] * scale:.3g}]"
+            if key == "tai":
+                text += tai_note(r)
+            cells.append(text)
+        if with_split:
+            cells.append(split_label(r["split"]) if "split" in r else "-")
+        lines.append(f"| {r.get('method')} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
