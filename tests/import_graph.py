@@ -16,7 +16,7 @@ from pathlib import Path
 # (eval sits above train: it reads training run folders and their configs; train never imports eval)
 LAYERS = {"utils": 0, "configs": 0, "scenarios": 0, "pretrained": 0, "sim": 1, "env": 2, "policies": 3,
           "train": 4, "eval": 5, "results": 6, "sweep": 7, "deploy": 7, "integrations": 7, "cli": 8,
-          "": 9, "__main__": 9, "tools": 10}
+          "": 9, "tools": 10}
 ALIAS_MARK = "Deprecated alias"
 
 
@@ -88,7 +88,7 @@ def layer(name: str, package: str) -> str:
     if name.startswith("tools."):
         return "tools"
     parts = name.split(".")
-    return parts[1] if len(parts) > 1 else ""
+    return parts[1] if len(parts) > 1 and parts[1] != "__main__" else ""
 
 
 def cycles(modules: dict[str, Module]) -> list[list[str]]:
@@ -169,3 +169,53 @@ def violations(modules: dict[str, Module], package: str, layers: dict[str, int] 
             out.append(f"{mod.path}:{line}: {mod.name} reads or edits sys.path")
     out += [f"import cycle: {' -> '.join(c)}" for c in cycles(modules)]
     return out
+
+
+def layer_edges(modules: dict[str, Module], package: str) -> dict[tuple[str, str], int]:
+    """How many imports go from each layer to each other layer (aliases left out)."""
+    edges: dict[tuple[str, str], int] = {}
+    for mod in modules.values():
+        if mod.alias or mod.name.startswith("tools."):
+            continue
+        for target, _ in mod.imports:
+            if target in modules and not modules[target].alias:
+                a, b = layer(mod.name, package), layer(target, package)
+                if a != b:
+                    edges[a, b] = edges.get((a, b), 0) + 1
+    return edges
+
+
+def render_layers(modules: dict[str, Module], package: str, layers: dict[str, int] = LAYERS) -> str:
+    """A Mermaid flowchart of the layers (module and line counts) and the imports between them."""
+    sizes: dict[str, list[int]] = {}
+    for mod in modules.values():
+        if not mod.name.startswith("tools.") and not mod.alias:
+            entry = sizes.setdefault(layer(mod.name, package), [0, 0])
+            entry[0] += 1
+            entry[1] += len(mod.path.read_text().splitlines())
+    node = {name: name or "root" for name in sizes}
+    lines = ["```mermaid", "flowchart BT"]
+    for name in sorted(sizes, key=lambda n: (layers.get(n, 99), n)):
+        label = f"{package}/{name}" if name else f"{package} (root)"
+        lines.append(f'  {node[name]}["{label}<br/>{sizes[name][0]} modules, {sizes[name][1]} lines"]')
+    for (a, b), count in sorted(layer_edges(modules, package).items(), key=lambda kv: (layers[kv[0][0]], kv[0])):
+        lines.append(f"  {node[a]} -->|{count}| {node[b]}")
+    lines.append("```")
+    return "\n".join(lines)
+
+
+def long_code(root: Path, max_file: int = 400, max_function: int = 60) -> dict[str, int]:
+    """Files over ``max_file`` lines and functions over ``max_function`` lines (``def`` to its
+    last line), as ``path`` / ``path::function`` -> lines."""
+    found = {}
+    for path in sorted(root.rglob("*.py")):
+        text = path.read_text()
+        rel = path.relative_to(root.parent).as_posix()
+        if len(text.splitlines()) > max_file:
+            found[rel] = len(text.splitlines())
+        for node in ast.walk(ast.parse(text)):
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                size = node.end_lineno - node.lineno + 1
+                if size > max_function:
+                    found[f"{rel}::{node.name}"] = size
+    return found

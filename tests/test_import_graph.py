@@ -3,7 +3,7 @@ catches each kind of breach in a planted package."""
 
 from pathlib import Path
 
-from tests.import_graph import cycles, read_graph, violations
+from tests.import_graph import cycles, long_code, read_graph, render_layers, violations
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -54,3 +54,18 @@ def test_upward_private_alias_and_sys_path_breaches_are_caught(tmp_path):
     assert "pkg.env.task reads or edits sys.path" in found
     assert "pkg.env.user imports the deprecated alias pkg.env.old" in found
     assert "import cycle: pkg.env.task -> pkg.sim.world" in found
+
+
+# files and functions allowed over the limits, each with its reason (docs/architecture.md)
+LONG_CODE_EXCEPTIONS: dict[str, str] = {}
+
+
+def test_files_and_functions_are_small():
+    over = long_code(ROOT / "mrtanav")
+    assert {k: v for k, v in over.items() if k not in LONG_CODE_EXCEPTIONS} == {}
+    assert set(LONG_CODE_EXCEPTIONS) <= set(over)  # an exception that no longer applies is removed
+
+
+def test_architecture_page_shows_the_current_layers():
+    page = (ROOT / "docs" / "architecture.md").read_text()
+    assert render_layers(_graph(), "mrtanav") in page, "regenerate: python -m tests.import_graph --write"

@@ -20,7 +20,7 @@ from mrtanav.env.episode import COLLISION, SUCCESS, TIMEOUT, EpisodeTracker
 from mrtanav.env.goals import GoalSchedule
 from mrtanav.env.reachability import reachable
 from mrtanav.env.rules import episode_category
-from mrtanav.env.task import Task, TaskSpec, task_class
+from mrtanav.env.task import StepRules, Task, TaskSpec, task_class
 from mrtanav.sim.kinematics import wrap_angle
 from mrtanav.sim.world import Simulator
 from mrtanav.utils.args import check_bool, check_device, check_seed
@@ -256,7 +256,7 @@ class BatchedEnv:
         if not self._started:
             raise RuntimeError("call reset() before step()")
         c = self.task.decode_actions(actions)  # raises before any state changes
-        cfg, sched = self.cfg, self.schedule
+        cfg = self.cfg
         active = self.acting  # robots acting this step (B, N)
         c = c.masked_fill(~active.unsqueeze(-1), 0.0)
         xy_before = self.sim.poses[..., :2]
@@ -299,25 +299,33 @@ class BatchedEnv:
         }
         done_idx = done.nonzero().squeeze(-1)
         if done_idx.numel() > 0:
-            outcome = torch.where(rules.any_collision, COLLISION, torch.where(rules.all_parked, SUCCESS, TIMEOUT))
-            info["done_envs"] = done_idx
-            info["final_obs"] = {k: v[done_idx] for k, v in obs.items()}
-            info["final_poses"] = poses[done_idx].clone()
-            info["episode"] = {**self.tracker.summary(
-                done_idx, outcome, episode_category(self.crash_cat if self.robot_crashes else rules.category), self.t,
-                self.dt, self.parked_goal,
-                self.start_poses, sched.goals, sched.combo), **self.task.episode_info(self, done_idx)}
-            if sched.obstacles.shape[1] > 0:
-                info["episode"]["obstacles"] = sched.obstacles[done_idx].clone()
-            if sched.boxes.shape[1] > 0:
-                info["episode"]["obstacle_boxes"] = sched.boxes[done_idx].clone()
-            new_goals = sched.end_episodes(done, rules.all_parked & ~rules.any_collision)
-            if self.auto_reset:
-                self._reset_envs(done, new_goals)
-                obs = self.task.observe_envs(self, done_idx, obs)
-            else:
-                self.pending_goals = self.pending_goals | new_goals
+            obs = self._end_episodes(done, done_idx, rules, obs, info)
         return obs, reward, terminated, truncated, info
+
+    def _end_episodes(self, done: torch.Tensor, done_idx: torch.Tensor, rules: StepRules,
+                      obs: dict[str, torch.Tensor], info: dict[str, Any]) -> dict[str, torch.Tensor]:
+        """Fill ``info`` for the environments that just finished (their final observation and poses,
+        their episode summary), end their episodes in the goal schedule and auto-reset them; returns
+        the observation to hand out (with the reset environments' first observation)."""
+        sched, poses = self.schedule, self.sim.poses
+        outcome = torch.where(rules.any_collision, COLLISION, torch.where(rules.all_parked, SUCCESS, TIMEOUT))
+        info["done_envs"] = done_idx
+        info["final_obs"] = {k: v[done_idx] for k, v in obs.items()}
+        info["final_poses"] = poses[done_idx].clone()
+        info["episode"] = {**self.tracker.summary(
+            done_idx, outcome, episode_category(self.crash_cat if self.robot_crashes else rules.category), self.t,
+            self.dt, self.parked_goal,
+            self.start_poses, sched.goals, sched.combo), **self.task.episode_info(self, done_idx)}
+        if sched.obstacles.shape[1] > 0:
+            info["episode"]["obstacles"] = sched.obstacles[done_idx].clone()
+        if sched.boxes.shape[1] > 0:
+            info["episode"]["obstacle_boxes"] = sched.boxes[done_idx].clone()
+        new_goals = sched.end_episodes(done, rules.all_parked & ~rules.any_collision)
+        if self.auto_reset:
+            self._reset_envs(done, new_goals)
+            return self.task.observe_envs(self, done_idx, obs)
+        self.pending_goals = self.pending_goals | new_goals
+        return obs
 
     # -------------------------------------------------------------- snapshot
     STATE = ("t", "parked_goal", "prev_action", "start_poses", "pending_goals")
