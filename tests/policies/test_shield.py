@@ -13,9 +13,9 @@ from mrtanav.env.rules import CAT_A, CAT_B
 from mrtanav.policies.registry import make_policy
 from mrtanav.policies.shield import ShieldCore, or_fold
 from mrtanav.policies.shield_policy import ShieldedPolicy
-from mrtanav.policies.spec import split_shield as split_spec
 from mrtanav.policies.shield_robots import locate
 from mrtanav.policies.shield_tables import pack_bits, unpack_bits
+from mrtanav.policies.spec import split_shield as split_spec
 from mrtanav.sim.world import Simulator
 
 K = 17
