@@ -26,10 +26,10 @@ COMMANDS = (list_cmd, demo_cmd, train_cmd, eval_cmd, play_cmd, export_cmd, repla
 
 def build_parser() -> argparse.ArgumentParser:
     """The ``mrtanav`` parser: ``--version`` and every command's subparser."""
-    from mrtanav import __version__
+    from mrtanav.utils.version import VERSION
 
     p = argparse.ArgumentParser(prog="mrtanav", description="Multi-robot task allocation and navigation")
-    p.add_argument("--version", action="version", version=f"mrtanav {__version__}")
+    p.add_argument("--version", action="version", version=f"mrtanav {VERSION}")
     sub = p.add_subparsers(dest="command", required=True)
     for command in COMMANDS:
         command.add_parser(sub)

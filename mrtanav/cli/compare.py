@@ -89,7 +89,7 @@ def _compare_methods(args: argparse.Namespace) -> int:
     from mrtanav.eval.comparison import run_comparison
     from mrtanav.eval.family import is_family, run_family
     from mrtanav.policies.registry import load_baseline_config
-    from mrtanav.train.trainer import resolve_device
+    from mrtanav.utils.device import resolve_device
 
     device, baselines = resolve_device(args.device), load_baseline_config(args.baseline_config)
     if is_family(args.scenario):

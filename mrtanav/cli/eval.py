@@ -44,7 +44,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     """Evaluate one policy; 130 when interrupted (the partial results are written)."""
     from mrtanav.eval.run import budget_line, evaluate, markdown_table, tai_warning
-    from mrtanav.train.trainer import resolve_device
+    from mrtanav.utils.device import resolve_device
     from mrtanav.utils.perf import tune_malloc
 
     tune_malloc()

@@ -38,7 +38,7 @@ def run(args: argparse.Namespace) -> int:
     """Play the episodes and write the video."""
     from mrtanav.eval.play import play
     from mrtanav.policies.registry import load_baseline_config
-    from mrtanav.train.trainer import resolve_device
+    from mrtanav.utils.device import resolve_device
 
     res = play(args.policy, args.scenario, args.out, episodes=args.episodes, seed=args.seed, fps=args.fps,
                lidar=args.lidar, size_px=args.size, device=resolve_device(args.device),
