@@ -186,20 +186,17 @@ def layer_edges(modules: dict[str, Module], package: str) -> dict[tuple[str, str
 
 
 def render_layers(modules: dict[str, Module], package: str, layers: dict[str, int] = LAYERS) -> str:
-    """A Mermaid flowchart of the layers (module and line counts) and the imports between them."""
-    sizes: dict[str, list[int]] = {}
-    for mod in modules.values():
-        if not mod.name.startswith("tools.") and not mod.alias:
-            entry = sizes.setdefault(layer(mod.name, package), [0, 0])
-            entry[0] += 1
-            entry[1] += len(mod.path.read_text().splitlines())
-    node = {name: name or "root" for name in sizes}
+    """A Mermaid flowchart of the layers and of which layer imports which (counts left out, so that
+    the picture changes only when the architecture does)."""
+    present = sorted({layer(m.name, package) for m in modules.values()
+                      if not m.alias and not m.name.startswith("tools.")}, key=lambda n: (layers.get(n, 99), n))
+    node = {name: name or "root" for name in present}
     lines = ["```mermaid", "flowchart BT"]
-    for name in sorted(sizes, key=lambda n: (layers.get(n, 99), n)):
+    for name in present:
         label = f"{package}/{name}" if name else f"{package} (root)"
-        lines.append(f'  {node[name]}["{label}<br/>{sizes[name][0]} modules, {sizes[name][1]} lines"]')
-    for (a, b), count in sorted(layer_edges(modules, package).items(), key=lambda kv: (layers[kv[0][0]], kv[0])):
-        lines.append(f"  {node[a]} -->|{count}| {node[b]}")
+        lines.append(f'  {node[name]}["{label}"]')
+    for a, b in sorted(layer_edges(modules, package), key=lambda e: (layers[e[0]], e)):
+        lines.append(f"  {node[a]} --> {node[b]}")
     lines.append("```")
     return "\n".join(lines)
 
@@ -219,3 +216,27 @@ def long_code(root: Path, max_file: int = 400, max_function: int = 60) -> dict[s
                 if size > max_function:
                     found[f"{rel}::{node.name}"] = size
     return found
+
+
+PAGE_TOOL = "python -m tests.import_graph --write"
+
+
+def package_graph(repo: Path) -> dict[str, Module]:
+    """The graph of ``repo``'s package and its tools/ scripts."""
+    tools = {f"tools.{p.stem}": p for p in sorted((repo / "tools").glob("*.py"))}
+    return read_graph(repo / "mrtanav", "mrtanav", tools)
+
+
+if __name__ == "__main__":  # regenerate the layer picture of docs/architecture.md
+    import sys
+
+    from mrtanav.results.markdown import splice
+    from mrtanav.utils.files import write_text
+
+    repo = Path(__file__).resolve().parents[1]
+    page = repo / "docs" / "architecture.md"
+    text = splice(page.read_text(), "layers", render_layers(package_graph(repo), "mrtanav"), PAGE_TOOL, page)
+    if "--write" in sys.argv[1:]:
+        write_text(page, text)
+    else:
+        print(text)

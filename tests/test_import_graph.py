@@ -3,14 +3,13 @@ catches each kind of breach in a planted package."""
 
 from pathlib import Path
 
-from tests.import_graph import cycles, long_code, read_graph, render_layers, violations
+from tests.import_graph import cycles, long_code, package_graph, read_graph, render_layers, violations
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
 def _graph():
-    tools = {f"tools.{p.stem}": p for p in sorted((ROOT / "tools").glob("*.py"))}
-    return read_graph(ROOT / "mrtanav", "mrtanav", tools)
+    return package_graph(ROOT)
 
 
 def test_package_and_tools_follow_the_rules():
