@@ -42,6 +42,11 @@ class SequenceBook:
         seq_start = np.cumsum(total) - total
         return seq_start[self.seq] + self.done_s[self.seq]
 
+    def may_start(self, elapsed_s: np.ndarray) -> np.ndarray:
+        """(B,) whether each world's current episode may still start within the budget (its lower
+        bound, :meth:`starts_lower_bound`, is before it): once False for a world, it stays False."""
+        return self.starts_lower_bound(elapsed_s) < self.budget
+
     def end_episode(self, env: int, duration_s: float, new_sequence: bool, record: int) -> None:
         """Book a finished episode of world ``env`` (``record``: its index in the protocol's records,
         -1 if it was not kept because it cannot count)."""
