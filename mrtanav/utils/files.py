@@ -94,15 +94,6 @@ def check_out_folder(path: str | Path, what: str = "--out") -> Path:
     return path
 
 
-def splice_marked(text: str, block: str, begin: str, end: str, where: str | Path) -> str:
-    """``text`` with the part between the marker lines ``begin`` and ``end`` replaced by ``block``
-    (generated tables in READMEs and model cards); ``ValueError`` naming ``where`` if a marker is missing."""
-    if begin not in text or end not in text:
-        raise ValueError(f"{where}: the markers {begin!r} ... {end!r} are missing")
-    head, rest = text.split(begin, 1)
-    return f"{head}{begin}\n{block}\n{end}{rest.split(end, 1)[1]}"
-
-
 def regenerate(documents: dict[Path, str], mode: str, tool: str, root: Path) -> None:
     """The ``--write`` / ``--check`` step of a table generator: ``documents`` maps each file to its
     regenerated text; "write" rewrites the files that differ, "check" exits with the list of stale
