@@ -14,6 +14,7 @@ from mrtanav.env.config import ScenarioConfig, load_scenario
 from mrtanav.eval.settings import EvalSettings
 from mrtanav.eval.tables import tai_warning
 from mrtanav.policies.registry import make_policy
+from mrtanav.utils.markdown import table
 
 COLUMNS = (("success_rate", "success", 100.0, "%"), ("solved_rate", "solved", 100.0, "%"),
            ("collision_pct", "collisions", 1.0, "%"),
@@ -93,14 +94,14 @@ def render_family_table(rows: list[dict], scenarios: list[str], sim_hours: float
     lines = [f"## {len(scenarios)} scenarios: {sim_hours:g} simulated h x {len(seeds)} seeds "
              f"({', '.join(map(str, seeds))}) per method and scenario", "",
              "95% bootstrap CIs over the pooled episodes in brackets. TAI (Eq. 14) counts only Category B: "
-             "read it with the success rate next to it.", "",
-             "| " + " | ".join(head) + " |", "|" + "|".join("---" if i < 3 else "---:" for i in range(len(head))) + "|"]
+             "read it with the success rate next to it.", ""]
+    body = []
     for scen in scenarios:
         for r in (x for x in rows if x["scenario"] == scen):
             ratio = r.get(f"makespan_vs_{reference}", float("nan"))
-            cells = [scen, str(r["N"]), f"`{r['method']}`", str(r["episodes"]),
-                     *(table_cell(r, k, s, u) for k, _, s, u in columns),
-                     "-" if not np.isfinite(ratio) else f"{ratio:.2f}x"]
-            lines.append("| " + " | ".join(cells) + " |")
+            body.append([scen, str(r["N"]), f"`{r['method']}`", str(r["episodes"]),
+                         *(table_cell(r, k, s, u) for k, _, s, u in columns),
+                         "-" if not np.isfinite(ratio) else f"{ratio:.2f}x"])
+    lines += table(head, "lll" + "r" * (len(head) - 3), body)
     notes = [f"* `{m}` not run on {s}: {why}" for s, d in skipped.items() for m, why in d.items()]
     return "\n".join(lines + ([""] + notes if notes else [])) + "\n"

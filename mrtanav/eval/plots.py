@@ -118,9 +118,6 @@ def save_figure(fig: plt.Figure, path: str | Path) -> Path:
     return path
 
 
-_save = save_figure  # the figures here call this name; tests/eval replace it to capture a figure
-
-
 def _arena_layout(fig: plt.Figure, rows: int, cols: int, panel: float, suptitle: bool = False) -> None:
     """Fixed margins for a grid of ``panel``-inch square arena plots (titles above, tick labels at
     7 pt): the same room ``tight_layout`` finds, without measuring every tick label first (which
@@ -216,7 +213,7 @@ def fig4_training_curve(progress_csv: str | Path | Sequence[str | Path], path: s
     if ax.get_legend_handles_labels()[0]:
         ax.legend(fontsize=8)
     fig.tight_layout()
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def fig5_metric_bars(results: Sequence[dict], path: str | Path) -> Path:
@@ -239,7 +236,7 @@ def fig5_metric_bars(results: Sequence[dict], path: str | Path) -> Path:
         ax.set_title(label, fontsize=9)
         ax.grid(axis="y", alpha=0.3)
     fig.tight_layout()
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def family_metric_lines(rows: Sequence[dict], path: str | Path, panels: Sequence[tuple[str, str, float]]) -> Path:
@@ -288,7 +285,7 @@ def family_metric_lines(rows: Sequence[dict], path: str | Path, panels: Sequence
                                                    title_fontsize=6)
         first.add_artist(methods_legend)
     fig.tight_layout()
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def _family_of(scenario: str) -> str:
@@ -323,7 +320,7 @@ def _episode_grid(log: EpisodeLog, which: np.ndarray, title: str, path: str | Pa
         extra.append(("collision", {"marker": "x", "color": "0.3", "lw": 0, "mew": 2}))
     _robot_legend(fig, log.n_robots, extra)
     fig.subplots_adjust(bottom=fig.subplotpars.bottom + 0.3 / (3.3 * rows))
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def fig6_collision_trajectories(log: EpisodeLog, path: str | Path, max_episodes: int = 6) -> Path:
@@ -353,7 +350,7 @@ def fig7_collision_map(logs: dict[str, EpisodeLog], path: str | Path) -> Path:
                 ax.scatter(log.final[hit, i, 0], log.final[hit, i, 1], marker="x", s=25, color=_color(i))
                 ax.text(0.02, 0.95, f"{int(hit.sum())} collisions", fontsize=7, transform=ax.transAxes)
     _arena_layout(fig, max(1, len(methods)), n, 3.2)
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def fig9_goal_distribution(log: EpisodeLog, path: str | Path) -> Path:
@@ -374,7 +371,7 @@ def fig9_goal_distribution(log: EpisodeLog, path: str | Path) -> Path:
     _robot_legend(fig, n, [("goal reached (area ~ count)", {"marker": "o", "color": "0.5", "alpha": 0.6, "lw": 0}),
                            ("first episode's start", {"marker": "s", "mfc": "none", "mec": "0.3", "lw": 0})])
     fig.subplots_adjust(bottom=fig.subplotpars.bottom + 0.3 / 3.4)
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def fig_reward_terms(log: EpisodeLog, outcome: int, path: str | Path) -> Path:
@@ -400,4 +397,4 @@ def fig_reward_terms(log: EpisodeLog, outcome: int, path: str | Path) -> Path:
     w = 4.2 * n  # fixed margins (inches): y tick labels left, the x label below, the title above
     fig.subplots_adjust(left=0.6 / w, right=1 - 0.15 / w, bottom=0.5 / 3.2, top=1 - 0.32 / 3.2,
                         wspace=0.75 / (4.2 - 0.75))
-    return _save(fig, path)
+    return save_figure(fig, path)

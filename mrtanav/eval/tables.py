@@ -6,6 +6,7 @@ import math
 
 from mrtanav.eval.paper_table import PAPER_TABLE3, table_columns
 from mrtanav.eval.splits import split_label
+from mrtanav.utils.markdown import table
 
 
 def tai_warning(row: dict) -> str | None:
@@ -37,24 +38,21 @@ def markdown_table(results: list[dict], with_paper: bool = False) -> str:
         rows += [{"method": k, **v} for k, v in PAPER_TABLE3.items()]
     columns = table_columns()
     with_split = any("split" in r for r in rows)  # what the numbers may be read as (docs/splits.md)
-    head = "| method | " + " | ".join(label for _, label, _ in columns) + " |" + (" split |" if with_split else "")
-    sep = "|---|" + "---:|" * len(columns) + ("---|" if with_split else "")
-    lines = [head, sep]
-    for r in rows:
-        cells = []
-        for key, _, scale in columns:
-            v = r.get(key)
-            if v is None or (isinstance(v, float) and not math.isfinite(v)):
-                cells.append(r.get(f"{key}_na") or "-")  # why it is missing, e.g. "n/a: episodes not kept"
-                continue
-            text = f"{v * scale:.0f}" if key in ("episodes", "episodes_per_2h") else f"{v * scale:.3g}"
-            ci = r.get(f"{key}_ci95")
-            if ci and all(c is not None and math.isfinite(c) for c in ci) and key != "episodes":
-                text += f" [{ci[0] * scale:.3g}, {ci[1] * scale:.3g}]"
-            if key == "tai":
-                text += tai_note(r)
-            cells.append(text)
-        if with_split:
-            cells.append(split_label(r["split"]) if "split" in r else "-")
-        lines.append(f"| {r.get('method')} | " + " | ".join(cells) + " |")
-    return "\n".join(lines)
+    head = ["method", *(label for _, label, _ in columns), *(["split"] if with_split else [])]
+    body = [[r.get("method"), *(_cell(r, key, scale) for key, _, scale in columns),
+             *([split_label(r["split"]) if "split" in r else "-"] if with_split else [])] for r in rows]
+    return "\n".join(table(head, "l" + "r" * len(columns) + ("l" if with_split else ""), body))
+
+
+def _cell(r: dict, key: str, scale: float) -> str:
+    """One figure of a row in Table 3's format, with its CI; why it is missing, or ``-``."""
+    v = r.get(key)
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return r.get(f"{key}_na") or "-"  # why it is missing, e.g. "n/a: episodes not kept"
+    text = f"{v * scale:.0f}" if key in ("episodes", "episodes_per_2h") else f"{v * scale:.3g}"
+    ci = r.get(f"{key}_ci95")
+    if ci and all(c is not None and math.isfinite(c) for c in ci) and key != "episodes":
+        text += f" [{ci[0] * scale:.3g}, {ci[1] * scale:.3g}]"
+    if key == "tai":
+        text += tai_note(r)
+    return text

@@ -86,18 +86,18 @@ def test_family_lines_keep_scale_and_dense_apart_and_title_each_metric(tmp_path)
     rows = [{"method": "a", "scenario": s, "N": n, "success_rate": v, "success_rate_ci95": [v, v]}
             for s, n, v in (("scale-4", 4, 0.9), ("scale-8", 8, 0.8), ("dense-4", 4, 0.5), ("dense-8", 8, 0.4))]
     captured = {}
-    real_save = plots._save
+    real_save = plots.save_figure
 
     def keep(fig, path):
         captured["fig"] = fig
         return real_save(fig, path)
 
-    plots._save = keep
+    plots.save_figure = keep
     try:
         plots.family_metric_lines(rows, tmp_path / "f.png", [("success_rate", "success", 100.0),
                                                              ("success_rate", "again", 100.0)])
     finally:
-        plots._save = real_save
+        plots.save_figure = real_save
     ax = captured["fig"].axes[0]
     lines = [ln for ln in ax.get_lines() if ln.get_linestyle() != "None"]  # not the CI caps
     assert sorted(tuple(ln.get_ydata()) for ln in lines) == [(50.0, 40.0), (90.0, 80.0)]

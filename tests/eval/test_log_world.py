@@ -47,19 +47,19 @@ def test_episodes_csv_round_trip(result, tmp_path):
 
 def test_figures_draw_the_simulated_arena(result, tmp_path):
     captured = {}
-    real_save = plots._save
+    real_save = plots.save_figure
 
     def spy(fig, path):
         ax = fig.axes[0]
         captured[path.name] = (ax.get_xlim(), ax.get_ylim(), len(ax.patches))
         return real_save(fig, path)
 
-    plots._save = spy
+    plots.save_figure = spy
     try:
         plots.fig8_success_trajectories(result.log, tmp_path / "f8.png")
         plots.fig9_goal_distribution(result.log, tmp_path / "f9.png")
     finally:
-        plots._save = real_save
+        plots.save_figure = real_save
     (x0, x1), (y0, y1), n_patches = captured["f8.png"]
     assert x0 == pytest.approx(-3.25) and x1 == pytest.approx(2.25) and y0 == pytest.approx(-1.25)
     assert y1 == pytest.approx(1.75)
