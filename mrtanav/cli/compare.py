@@ -76,35 +76,33 @@ def run(args: argparse.Namespace) -> int:
             return _compare_methods(args)
     if args.methods:
         return _compare_methods(args)
-    from mrtanav.eval.run import compare
+    from mrtanav.eval.pipeline import compare
+    from mrtanav.eval.settings import EvalSettings
 
-    print(compare(args.runs, out=args.out, with_paper=not args.no_paper))
+    settings = EvalSettings(out=Path(args.out) if args.out else None, with_paper=not args.no_paper)
+    print(compare(args.runs, None, settings).text)
     if args.out:
         print(f"table.md, fig5_metrics.png and fig7_collision_map.png in {args.out}")
     return 0
 
 
 def _compare_methods(args: argparse.Namespace) -> int:
-    """``compare --methods``: run every method on a scenario, a list or a family."""
-    from mrtanav.eval.comparison import run_comparison
-    from mrtanav.eval.family import is_family, run_family
+    """``compare --methods``: run every method on a scenario, a list or a family (one pipeline)."""
+    from mrtanav.env.config import load_scenario
+    from mrtanav.eval.families import is_family
+    from mrtanav.eval.pipeline import compare, executor_for
+    from mrtanav.eval.settings import EvalSettings
     from mrtanav.policies.registry import load_baseline_config
     from mrtanav.utils.device import resolve_device
 
-    device, baselines = resolve_device(args.device), load_baseline_config(args.baseline_config)
-    if is_family(args.scenario):
-        print(run_family(args.methods, args.scenario, args.sim_hours, tuple(args.seeds), args.out,
-                         num_envs=args.envs, device=device, baselines=baselines, resume=args.resume,
-                         jobs=args.jobs))
-        if args.out:
-            print(f"family.md, family.json, family_metrics.png and one comparison per scenario in {args.out}")
-        return 0
-    from mrtanav.env.config import load_scenario
-
-    on_paper_test = load_scenario(args.scenario).name == "paper-test"  # the paper's Table 3 is of that setting
-    print(run_comparison(args.methods, args.scenario, args.sim_hours, tuple(args.seeds), args.out,
-                         num_envs=args.envs, device=device, with_paper=on_paper_test and not args.no_paper,
-                         baselines=baselines, resume=args.resume, jobs=args.jobs))
+    family = is_family(args.scenario)
+    # the paper's Table 3 is of paper-test; a family adds it to its paper-test scenario only
+    with_paper = not args.no_paper and (family or load_scenario(args.scenario).name == "paper-test")
+    settings = EvalSettings(sim_hours=args.sim_hours, seeds=tuple(args.seeds), num_envs=args.envs,
+                            device=resolve_device(args.device), baselines=load_baseline_config(args.baseline_config),
+                            out=Path(args.out) if args.out else None, resume=args.resume, with_paper=with_paper)
+    print(compare(args.methods, args.scenario, settings, executor_for(args.jobs)).text)
     if args.out:
-        print(f"table.md, summary.json and Figures 5-7 in {args.out}")
+        print(f"family.md, family.json, family_metrics.png and one comparison per scenario in {args.out}" if family
+              else f"table.md, summary.json and Figures 5-7 in {args.out}")
     return 0

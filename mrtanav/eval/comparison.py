@@ -8,6 +8,7 @@ signature (the new one, taking :class:`~mrtanav.eval.settings.EvalSettings`, is
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Callable
 from pathlib import Path
 
@@ -34,6 +35,8 @@ def run_comparison(methods: list[str], scenario: str = "paper-test", sim_hours: 
 
     Evaluate ``methods`` (``--policy`` names or files) over ``seeds`` on ``scenario``; returns the
     markdown table (and appends the pooled row of every method to ``rows_out`` when given)."""
+    warnings.warn("mrtanav.eval.comparison.run_comparison is deprecated; use mrtanav.eval.pipeline.compare",
+                  DeprecationWarning, stacklevel=2)
     settings = EvalSettings(sim_hours=sim_hours, seeds=tuple(seeds), num_envs=num_envs, device=device,
                             baselines=baselines, out=Path(out) if out is not None else None, resume=resume,
                             with_paper=with_paper)

@@ -10,6 +10,7 @@ module's ``COLUMNS``, so a caller may set it).
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Callable
 from pathlib import Path
 
@@ -36,6 +37,8 @@ def run_family(methods: list[str], family: str, sim_hours: float = 2.0, seeds: t
     """Deprecated: use :func:`mrtanav.eval.pipeline.compare` with an :class:`EvalSettings`.
 
     Compare ``methods`` on every scenario of ``family``; returns the markdown of ``family.md``."""
+    warnings.warn("mrtanav.eval.family.run_family is deprecated; use mrtanav.eval.pipeline.compare",
+                  DeprecationWarning, stacklevel=2)
     settings = EvalSettings(sim_hours=sim_hours, seeds=tuple(seeds), num_envs=num_envs, device=device,
                             baselines=baselines, out=Path(out) if out is not None else None, resume=resume,
                             reference=reference)

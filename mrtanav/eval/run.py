@@ -7,6 +7,7 @@ import shutil
 import signal
 import sys
 import threading
+import warnings
 from collections.abc import Iterator
 from dataclasses import replace
 from pathlib import Path
@@ -209,5 +210,7 @@ def compare(run_dirs: list[str | Path], out: str | Path | None = None, with_pape
     """Deprecated: use :func:`mrtanav.eval.pipeline.compare` with ``target=None``.
 
     Table 3 layout (markdown) of several evaluations; writes Fig. 5 and Fig. 7 into ``out``."""
+    warnings.warn("mrtanav.eval.run.compare is deprecated; use mrtanav.eval.pipeline.compare(folders, None, settings)",
+                  DeprecationWarning, stacklevel=2)
     settings = EvalSettings(out=Path(out) if out is not None else None, with_paper=with_paper)
     return pipeline.compare(run_dirs, None, settings).text

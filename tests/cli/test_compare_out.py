@@ -21,7 +21,7 @@ def test_non_empty_out_needs_overwrite(tmp_path, capsys):
 @pytest.mark.slow
 def test_resume_of_one_scenario_reads_finished_evaluations_back(tmp_path, monkeypatch):
     """``--resume`` on one scenario (not a family) keeps each finished (method, seed) evaluation."""
-    import mrtanav.eval.comparison as comparison
+    import mrtanav.eval.single as single
 
     out = tmp_path / "cmp"
     args = ["compare", "--methods", "random", "nearest-goal", "--scenario", "dense-3", "--sim-hours", "0.005",
@@ -29,8 +29,8 @@ def test_resume_of_one_scenario_reads_finished_evaluations_back(tmp_path, monkey
     assert main(args) == 0
     first = (out / "table.md").read_text()
     ran = []
-    real = comparison.evaluate_one
-    monkeypatch.setattr(comparison, "evaluate_one", lambda spec, *a, **k: ran.append(spec) or real(spec, *a, **k))
+    real = single.evaluate_one
+    monkeypatch.setattr(single, "evaluate_one", lambda spec, *a, **k: ran.append(spec) or real(spec, *a, **k))
     assert main([*args, "--resume"]) == 0
     assert ran == [] and (out / "table.md").read_text() == first  # both read back: the same table
     assert "paper: ours" not in first  # the paper's Table 3 is of paper-test only
