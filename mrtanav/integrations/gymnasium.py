@@ -27,6 +27,12 @@ declared autoreset mode (``final_obs`` / ``_final_obs`` exactly where an episode
 ``SAME_STEP``); every failure raises ``AssertionError`` naming the rule. Gymnasium's ``check_env``
 passes on the one-world joint view :class:`MRTAJointEnv`.
 
+Importing this module registers ``mrtanav/MRTA-v0`` with Gymnasium: ``gymnasium.make(
+"mrtanav/MRTA-v0", scenario="paper-test")`` is one world as :class:`MRTAJointEnv`, and
+``gymnasium.make_vec("mrtanav/MRTA-v0", num_envs=W, scenario=...)`` is W worlds as
+:class:`MRTAVectorEnv` (W x N sub-envs). Without an import first, name the module in the id:
+``gymnasium.make("mrtanav.integrations.gymnasium:mrtanav/MRTA-v0")``.
+
 (``import gymnasium`` here is the real package: imports are absolute, and this module is
 ``mrtanav.integrations.gymnasium``.)
 """
@@ -175,8 +181,12 @@ def _masked(obs: np.ndarray | dict[str, np.ndarray], mask: np.ndarray) -> np.nda
 
 class MRTAJointEnv(gymnasium.Env):
     """One world as a single Gymnasium ``Env`` with a joint observation (N robots' flat
-    observations, (N, D)) and a joint action (N x [linear, angular] classes): a centralised view,
-    for Gymnasium's ``check_env`` and single-agent tooling. The reward is the robots' sum; the
+    observations, (N, D)) and a joint action: a centralised view, for Gymnasium's ``check_env``
+    and single-agent tooling (``gym.make("mrtanav/MRTA-v0")``; SB3's ``PPO("MlpPolicy", env)``).
+
+    The action space is the flat ``MultiDiscrete([K] * 2N)``, ``[linear_0, angular_0, linear_1,
+    ...]`` (single-agent libraries such as SB3 take one-dimensional ``MultiDiscrete`` only);
+    ``step`` also takes the same classes as an (N, 2) array. The reward is the robots' sum; the
     episode ends when the world's does (a parked robot's entries are ignored)."""
 
     metadata = {"render_modes": []}
@@ -189,7 +199,7 @@ class MRTAJointEnv(gymnasium.Env):
         n = self.env.N
         self.observation_space = spaces.Box(np.broadcast_to(flat.low, (n,) + flat.shape).copy(),
                                             np.broadcast_to(flat.high, (n,) + flat.shape).copy(), dtype=np.float32)
-        self.action_space = spaces.MultiDiscrete(np.full((n, 2), self.scenario.task.K))
+        self.action_space = spaces.MultiDiscrete(np.full(2 * n, self.scenario.task.K))
 
     def _obs(self, obs: dict[str, torch.Tensor]) -> np.ndarray:
         return obs_to_vector(obs, self.dict_space)[0].numpy().astype(np.float32, copy=True)
@@ -202,13 +212,33 @@ class MRTAJointEnv(gymnasium.Env):
         return self._obs(obs), {}
 
     def step(self, action: Any):
-        a = torch.as_tensor(np.asarray(action), dtype=torch.long).reshape(1, self.env.N, 2)
+        a = np.asarray(action)
+        if a.shape not in ((2 * self.env.N,), (self.env.N, 2)):
+            raise ValueError(f"action must have shape ({2 * self.env.N},) or ({self.env.N}, 2) "
+                             f"([linear, angular] class of each robot), got {a.shape}")
+        a = torch.as_tensor(a, dtype=torch.long).reshape(1, self.env.N, 2)
         obs, reward, terminated, truncated, info = self.env.step(a)
         if "done_envs" in info:
             obs = info["final_obs"]
         return (self._obs(obs), float(reward.sum()), bool(terminated[0]), bool(truncated[0]),
                 {"active": info["active"][0].numpy().copy()})
 
+
+ENV_ID = "mrtanav/MRTA-v0"
+
+
+def make_vector_env(num_envs: int = 1, scenario: str | ScenarioConfig | dict = "paper", seed: int | None = None,
+                    device: str | torch.device = "cpu", flatten: bool = True) -> MRTAVectorEnv:
+    """``gymnasium.make_vec(ENV_ID, num_envs=W)``: an :class:`MRTAVectorEnv` of W worlds, that is
+    W x N robot sub-envs (``num_envs`` counts worlds, each the env that ``gymnasium.make`` gives)."""
+    if isinstance(num_envs, bool) or not isinstance(num_envs, int) or num_envs < 1:
+        raise ValueError(f"make_vec({ENV_ID!r}, num_envs=...) counts worlds: a positive integer, got {num_envs!r}")
+    return MRTAVectorEnv(scenario, num_worlds=num_envs, seed=seed, device=device, flatten=flatten)
+
+
+if ENV_ID not in gymnasium.registry:  # importing this module registers it (Gymnasium 1.x has no plugin entry points)
+    gymnasium.register(ENV_ID, entry_point=MRTAJointEnv, vector_entry_point=make_vector_env,
+                       disable_env_checker=False)
 
 
 def _contained(space, value, what: str) -> None:  # noqa: ANN001

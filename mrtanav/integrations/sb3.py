@@ -1,8 +1,14 @@
 """Stable-Baselines3 (``pip install mrtanav[sb3]``): the Gymnasium adapter as an SB3 ``VecEnv``,
 and SB3 policies in mrtanav's evaluation.
 
-Training. SB3 has its own vector-env API (``terminal_observation`` and ``TimeLimit.truncated`` in
-a list of per-env infos); :class:`SB3VecEnv` translates :class:`MRTAVectorEnv` into it, one
+Training. The one-world joint view :class:`~mrtanav.integrations.gymnasium.MRTAJointEnv` is a
+``gymnasium.Env`` (centralised: one joint observation and action), so SB3's own
+``PPO("MlpPolicy", MRTAJointEnv("paper-test"))`` (or ``gymnasium.make("mrtanav/MRTA-v0")``) runs
+as it is. For the paper's decentralised setting, one shared policy for every robot,
+:func:`make_sb3_env` gives the batched worlds as an SB3 ``VecEnv``: SB3 refuses a Gymnasium
+``VectorEnv`` (``MRTAVectorEnv``) as "not a Gymnasium environment". SB3 has its own vector-env
+API (``terminal_observation`` and ``TimeLimit.truncated`` in a list of per-env infos);
+:class:`SB3VecEnv` translates :class:`MRTAVectorEnv` into it, one
 sub-env per robot. Parked robots' *dead steps* (see :mod:`mrtanav.integrations.gymnasium`) must
 not be trained on: pass :class:`ActiveRolloutBuffer` to PPO/A2C
 (``rollout_buffer_class=ActiveRolloutBuffer, rollout_buffer_kwargs={"venv": venv}``). It records
@@ -106,6 +112,15 @@ class SB3VecEnv(VecEnv):
 
     def env_is_wrapped(self, wrapper_class: type, indices: Any = None) -> list[bool]:
         return [False for _ in self._get_indices(indices)]
+
+
+def make_sb3_env(scenario: str | ScenarioConfig | dict = "paper", num_worlds: int = 8, seed: int | None = None,
+                 device: str | torch.device = "cpu") -> SB3VecEnv:
+    """``num_worlds`` worlds of ``scenario`` as an SB3 ``VecEnv`` of B x N robots (what SB3 takes
+    where a Gymnasium ``VectorEnv`` such as :class:`MRTAVectorEnv` is refused). Train with
+    ``PPO("MlpPolicy", venv, rollout_buffer_class=ActiveRolloutBuffer, rollout_buffer_kwargs={"venv": venv})``
+    to keep parked robots' dead steps out of the loss."""
+    return SB3VecEnv(MRTAVectorEnv(scenario, num_worlds=num_worlds, seed=seed, device=device))
 
 
 class ActiveRolloutBuffer(RolloutBuffer):

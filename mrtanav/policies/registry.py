@@ -2,7 +2,7 @@
 
 ``SPEC`` follows the one grammar of :mod:`mrtanav.policies.spec` (a method of the one registry,
 :mod:`mrtanav.policies.methods`, optionally with a ``-MODE``; ``MODE-orca``; a policy or checkpoint
-file; ``sb3:FILE.zip``; any of them ``+shield``). Every policy comes out fully constructed: its
+file; ``sb3:FILE.zip``; ``benchmarl:FILE``; any of them ``+shield``). Every policy comes out fully constructed: its
 ``name`` and ``task`` are constructor arguments.
 """
 
@@ -22,8 +22,13 @@ from mrtanav.policies.spec import PolicySpec, parse_policy_spec
 
 __all__ = ["BUILTIN", "BaselineConfig", "load_baseline_config", "make_policy", "parse", "policy_names"]
 
-# loaders of framework files, found by module name at call time: the core never imports an integration
-SPEC_LOADERS = {"sb3": ("mrtanav.integrations.sb3", "load_sb3_zip", "Stable-Baselines3", "sb3")}
+# loaders of framework files (``FRAMEWORK:FILE``), keyed by the spec's prefix: (module, function,
+# framework, pip extra). Found by module name at call time: the core never imports an integration.
+# Each loader is ``loader(path, scenario, device) -> Policy`` with a ``description``.
+SPEC_LOADERS = {
+    "sb3": ("mrtanav.integrations.sb3", "load_sb3_zip", "Stable-Baselines3", "sb3"),
+    "benchmarl": ("mrtanav.integrations.benchmarl", "load_benchmarl_policy", "BenchMARL", "benchmarl"),
+}
 
 
 def policy_names() -> list[str]:
@@ -38,7 +43,10 @@ def parse(spec: str) -> PolicySpec:
 
 def _load_framework_file(spec: PolicySpec, scenario: ScenarioConfig, device: str | torch.device
                          ) -> tuple[Policy, str]:
-    module, attr, framework, extra = SPEC_LOADERS["sb3"]
+    if spec.framework not in SPEC_LOADERS:
+        raise ValueError(f"--policy {spec.base!r}: no loader for {spec.framework}: files (known: "
+                         f"{', '.join(p + ':FILE' for p in sorted(SPEC_LOADERS))})")
+    module, attr, framework, extra = SPEC_LOADERS[spec.framework]
     try:
         loader = getattr(importlib.import_module(module), attr)
     except ImportError:
@@ -58,7 +66,7 @@ def make_policy(spec: str, scenario: ScenarioConfig, seed: int = 0, device: str 
     ``baselines`` sets the Fan et al. and ORCA constants (default: :class:`BaselineConfig`).
     """
     parsed = parse(spec)
-    if parsed.sb3:
+    if parsed.framework is not None:
         policy, about = _load_framework_file(parsed, scenario, device)
     elif parsed.method is not None:
         method = get_method(parsed.method)

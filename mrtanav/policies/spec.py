@@ -6,8 +6,10 @@
     BASE   := METHOD                           a registered method that can be evaluated by name
             | METHOD "-" MODE                  a method taking a goal-assignment mode (long-hungarian, fan-minmax)
             | MODE "-orca"                     the classical baselines (hungarian-orca, minmax-orca, ...)
-            | "sb3:" FILE                      a Stable-Baselines3 zip (the [sb3] extra)
+            | FRAMEWORK ":" FILE               a file of another framework, loaded by its integration
             | FILE                             a policy or checkpoint file (.safetensors)
+    FRAMEWORK := sb3                           a Stable-Baselines3 zip (the [sb3] extra)
+            | benchmarl                        a BenchMARL checkpoint or exported actor (the [benchmarl] extra)
     MODE   := index | hungarian | minmax | greedy
 
 :func:`parse_policy_spec` turns a string into a :class:`PolicySpec`; it reads which names are
@@ -23,6 +25,8 @@ from mrtanav.env.assignment import MODES
 
 SHIELD_SUFFIX = "+shield"
 SB3_PREFIX = "sb3:"
+# the FRAMEWORK prefixes (each one's loader: mrtanav.policies.registry.SPEC_LOADERS)
+FRAMEWORKS = ("sb3", "benchmarl")
 ORCA_SUFFIX = "-orca"
 
 
@@ -32,7 +36,8 @@ class PolicySpec:
 
     ``base`` is the spec without ``+shield`` (the name results are labelled with for a
     built-in); ``mode`` the goal-assignment mode of ``long-MODE``, ``fan-MODE`` and
-    ``MODE-orca`` (None: the method's default); ``sb3`` whether ``file`` is an SB3 zip.
+    ``MODE-orca`` (None: the method's default); ``framework`` the prefix of ``FRAMEWORK:FILE``
+    (one of :data:`FRAMEWORKS`; None: a file of mrtanav's own, or a method).
     """
 
     text: str
@@ -40,8 +45,13 @@ class PolicySpec:
     method: str | None = None
     mode: str | None = None
     file: str | None = None
-    sb3: bool = False
+    framework: str | None = None
     shield: bool = False
+
+    @property
+    def sb3(self) -> bool:
+        """Whether ``file`` is a Stable-Baselines3 zip (``sb3:FILE``)."""
+        return self.framework == "sb3"
 
 
 def split_shield(spec: str) -> tuple[str, bool]:
@@ -57,8 +67,9 @@ def parse_policy_spec(spec: str, methods: dict[str, tuple[str, ...]]) -> PolicyS
     if not isinstance(spec, str) or not spec:
         raise ValueError(f"--policy must be a non-empty string, got {spec!r}")
     base, shield = split_shield(spec)
-    if base.startswith(SB3_PREFIX):
-        return PolicySpec(spec, base, file=base[len(SB3_PREFIX):], sb3=True, shield=shield)
+    prefix, colon, rest = base.partition(":")
+    if colon and prefix in FRAMEWORKS:
+        return PolicySpec(spec, base, file=rest, framework=prefix, shield=shield)
     if base.endswith(ORCA_SUFFIX) and base[: -len(ORCA_SUFFIX)] in MODES and "orca" in methods:
         return PolicySpec(spec, base, method="orca", mode=base[: -len(ORCA_SUFFIX)], shield=shield)
     name, dash, mode = base.partition("-")
