@@ -14,6 +14,7 @@ from mrtanav.cli.common import (
     add_envs,
     add_seed,
     add_set,
+    positive,
     scenario_arg,
 )
 
@@ -24,9 +25,13 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     e.add_argument("--policy", required=True, help=POLICY_HELP)
     e.add_argument("--scenario", type=scenario_arg, default="paper-test",
                    help="scenario name or YAML path (default paper-test)")
-    e.add_argument("--sim-hours", type=SIM_HOURS, default=2.0,
-                   help="simulated hours in which episodes start, as one world's timeline; each is played to its "
-                        "end (paper: 2)")
+    budget = e.add_mutually_exclusive_group()
+    budget.add_argument("--sim-hours", type=SIM_HOURS, default=None,
+                        help="simulated hours in which episodes start, as one world's timeline; each is played to "
+                             "its end (default and paper: 2)")
+    budget.add_argument("--episodes", type=positive("--episodes"), default=None, metavar="N",
+                        help="instead of --sim-hours: count the first N episodes to start on that timeline, each "
+                             "played to its end")
     e.add_argument("--out", required=True, help="folder for results.json, episodes.csv, figures, report.html")
     add_envs(e)
     add_seed(e, "evaluation seed (0-2 are the test seeds, docs/splits.md)")
@@ -55,14 +60,17 @@ def run(args: argparse.Namespace) -> int:
     scenario = args.scenario
     if args.set:
         scenario = _scenario_with_sets(args.scenario, args.set)
-    results = evaluate(args.policy, scenario, args.sim_hours, args.out, num_envs=args.envs, seed=args.seed,
-                       device=device, progress=not args.quiet, baselines=baselines, overwrite=args.overwrite)
+    hours = 2.0 if args.sim_hours is None and args.episodes is None else args.sim_hours
+    results = evaluate(args.policy, scenario, hours, args.out, num_envs=args.envs, seed=args.seed, device=device,
+                       progress=not args.quiet, baselines=baselines, overwrite=args.overwrite, episodes=args.episodes)
     print(markdown_table([results], with_paper=results["scenario"] == "paper-test"))
     why = tai_warning(results) if results.get("tai") is not None else None
     if why:
         print(f"mrtanav: warning: {why} (success {100 * results['success_rate']:.1f}%, time-outs "
               f"{results['timeout_pct']:.1f}%); TAI (Eq. 14) counts only Category B and must be read with them",
               file=sys.stderr)
+    if results["warnings"]:  # once, one line (also in results.json)
+        print(f"mrtanav: warning: {'; '.join(results['warnings'])}", file=sys.stderr)
     note = " (interrupted: partial results)" if results["interrupted"] else ""
     print(f"{budget_line(results)}{note}; results, episode log, figures and report.html in {args.out}")
     return 130 if results["interrupted"] else 0

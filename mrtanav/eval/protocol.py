@@ -6,8 +6,10 @@ the goals when every robot reached a unique goal or after E_g = 5 episodes, with
 would have played them (:mod:`mrtanav.eval.sequences`): goal sequences (a goal set and its
 repeats) in the order they started, laid end to end; an episode counts if it starts within the
 ``sim_hours`` budget on that timeline, and is then played to its end (counting by start time keeps
-long episodes, time-outs, from being under-counted). The result does not depend on B beyond
-sampling noise (tested). ``sim_seconds`` is the summed duration of the counted episodes.
+long episodes, time-outs, from being under-counted). With an episode budget (``episodes`` = N,
+``mrtanav eval --episodes N``) the first N episodes on that timeline count instead, and the run stops
+once they have all ended. The result does not depend on B beyond sampling noise (tested).
+``sim_seconds`` is the summed duration of the counted episodes.
 
 This module steps the worlds; what is kept of each episode (paths, reward terms, records) is
 :class:`~mrtanav.eval.recorder.EpisodeRecorder`, and what counts (the sequence timeline and its
@@ -17,6 +19,7 @@ bounds) :class:`~mrtanav.eval.sequences.SequenceBook`.
 from __future__ import annotations
 
 import math
+import numbers
 import time
 from dataclasses import dataclass
 from typing import Any
@@ -41,7 +44,8 @@ class ProtocolResult:
     steps: int  # env steps taken (per env)
     num_envs: int
     interrupted: bool = False
-    budget_s: float = 0.0  # the start budget (--sim-hours x 3600)
+    budget_s: float = 0.0  # the start budget (--sim-hours x 3600); 0 with an episode budget
+    budget_episodes: int | None = None  # the episode budget (--episodes N), or None
 
 
 def make_eval_env(policy: Policy, scenario: ScenarioConfig, num_envs: int, device: str | torch.device,
@@ -50,34 +54,54 @@ def make_eval_env(policy: Policy, scenario: ScenarioConfig, num_envs: int, devic
     return BatchedEnv(scenario, num_envs=num_envs, device=device, seed=seed, task=policy.task)
 
 
-def run_protocol(policy: Policy, scenario: ScenarioConfig, sim_hours: float, num_envs: int = 32, seed: int = 0,
-                 device: str | torch.device = "cpu", progress: bool = False) -> ProtocolResult:
+def check_budget(sim_hours: float | None, episodes: int | None) -> None:
+    """Exactly one budget: ``sim_hours`` (a positive number) or ``episodes`` (a positive integer)."""
+    if (sim_hours is None) == (episodes is None):
+        raise ValueError("give one budget: sim_hours (simulated hours) or episodes (a number of episodes), not "
+                         f"{'both' if episodes is not None else 'neither'}")
+    if episodes is not None:
+        if isinstance(episodes, bool) or not isinstance(episodes, numbers.Integral) or episodes < 1:
+            raise ValueError(f"episodes must be a positive integer, got {episodes!r}")
+    elif isinstance(sim_hours, bool) or not isinstance(sim_hours, numbers.Real) or \
+            not (sim_hours > 0 and math.isfinite(sim_hours)):
+        raise ValueError(f"sim_hours must be a positive number, got {sim_hours!r}")
+
+
+def run_protocol(policy: Policy, scenario: ScenarioConfig, sim_hours: float | None, num_envs: int = 32,
+                 seed: int = 0, device: str | torch.device = "cpu", progress: bool = False,
+                 episodes: int | None = None) -> ProtocolResult:
     """Run ``policy`` (argmax actions) on ``scenario``; see the module doc for what is counted.
 
-    Ctrl-C stops early and returns the episodes finished so far (``interrupted=True``). The whole
-    run is in ``torch.inference_mode`` (nothing here needs gradients; it skips autograd's
-    bookkeeping on every tensor operation of the simulator, ~10% of an evaluation): the same
-    kernels, so the same results, and the environment never outlives the call.
+    The budget is ``sim_hours`` of episode starts, or (``episodes`` = N, ``sim_hours`` None) the
+    first N episodes of the timeline, each played to its end. Ctrl-C stops early and returns the
+    episodes finished so far (``interrupted=True``). The whole run is in ``torch.inference_mode``
+    (nothing here needs gradients; it skips autograd's bookkeeping on every tensor operation of the
+    simulator, ~10% of an evaluation): the same kernels, so the same results, and the environment
+    never outlives the call.
     """
-    if not (sim_hours > 0 and math.isfinite(sim_hours)):
-        raise ValueError(f"sim_hours must be a positive number, got {sim_hours!r}")
+    check_budget(sim_hours, episodes)
     with torch.inference_mode():
-        return _run(policy, scenario, sim_hours, num_envs, seed, device, progress)
+        return _run(policy, scenario, sim_hours, episodes, num_envs, seed, device, progress)
 
 
-def _run(policy: Policy, scenario: ScenarioConfig, sim_hours: float, num_envs: int, seed: int,
-         device: str | torch.device, progress: bool) -> ProtocolResult:
+def _run(policy: Policy, scenario: ScenarioConfig, sim_hours: float | None, episodes: int | None, num_envs: int,
+         seed: int, device: str | torch.device, progress: bool) -> ProtocolResult:
     quiet = not progress or is_quiet()
     with phase(f"start-up: {num_envs} worlds of {scenario.name}", leave=False, quiet=quiet):
         env = make_eval_env(policy, scenario, num_envs, device, seed)
         obs, _ = env.reset(seed=seed)
-    budget_s = sim_hours * 3600.0
-    budget = max(1, math.ceil(budget_s / (env.dt * num_envs)))  # steps per world if every world played its share
-    cap = budget + (scenario.goals.E_g + 1) * (env.max_steps + 1) + 1  # plus the longest sequence
+    budget_s = 0.0 if sim_hours is None else sim_hours * 3600.0
+    longest = (scenario.goals.E_g + 1) * (env.max_steps + 1) + 1  # steps of the longest sequence
+    if episodes is None:
+        budget = max(1, math.ceil(budget_s / (env.dt * num_envs)))  # steps per world if every world played its share
+        cap = budget + longest
+    else:  # every step may book an episode that cannot count: the bounds decide from the start
+        budget, cap = 0, (episodes + 1) * (env.max_steps + 1) + longest
     rec = EpisodeRecorder(num_envs, env.N, env.max_steps, env.task.reward_terms, env.poses.cpu().numpy())
-    book = SequenceBook(num_envs, budget_s)
-    bar = progress_bar("eval", total=budget, unit="step", leave=False, quiet=quiet)
-    t0, step, interrupted = time.perf_counter(), 0, False
+    book = SequenceBook(num_envs, budget_s, episodes)
+    bar = progress_bar("eval", total=budget or episodes, unit="step" if episodes is None else "episode", leave=False,
+                       quiet=quiet)
+    t0, step, interrupted, shown = time.perf_counter(), 0, False, 0
     try:
         while True:
             # a lower bound is at most the time all worlds have played, B x step x dt < budget_s before step `budget`
@@ -89,14 +113,17 @@ def _run(policy: Policy, scenario: ScenarioConfig, sim_hours: float, num_envs: i
             obs, _, _, _, info = env.step(policy.act(obs, deterministic=True).to_env())
             step += 1
             _book_step(env, info, rec, book, step, late)
-            _show(bar, step, budget)
+            if episodes is None:
+                _show(bar, step, budget)
+            else:
+                shown = _show_episodes(bar, min(book.kept, episodes), shown)
     except KeyboardInterrupt:
         interrupted = True
     finally:
         bar.close()
     log = rec.log(book.counted(), env.dt, world_of(scenario), env.G)
     return ProtocolResult(log, float(log.time_s.sum()), time.perf_counter() - t0, step, num_envs, interrupted,
-                          budget_s)
+                          budget_s, episodes)
 
 
 def _book_step(env: BatchedEnv, info: dict, rec: EpisodeRecorder, book: SequenceBook, step: int,
@@ -126,3 +153,11 @@ def _show(bar: Any, step: int, budget: int) -> None:
         bar.update(1)
     elif step % 25 == 0:  # past the start budget: the episodes started within it are played to their end
         bar.set_postfix_str(f"+{step - budget} steps finishing the episodes started within the budget")
+
+
+def _show_episodes(bar: Any, done: int, shown: int) -> int:
+    """The progress bar of an episode budget: ``done`` episodes that may count have ended, ``shown``
+    of them are on the bar; returns what the bar shows now."""
+    if done > shown:
+        bar.update(done - shown)
+    return max(done, shown)

@@ -20,7 +20,7 @@ from mrtanav.eval import pipeline, plots
 from mrtanav.eval.evaluated import load_results
 from mrtanav.eval.log import EpisodeLog
 from mrtanav.eval.paper_table import PAPER_TABLE3
-from mrtanav.eval.protocol import ProtocolResult, run_protocol
+from mrtanav.eval.protocol import ProtocolResult, check_budget, run_protocol
 from mrtanav.eval.report import write_report
 from mrtanav.eval.settings import EvalSettings
 from mrtanav.eval.single import summarize
@@ -138,15 +138,18 @@ def _interrupt_once(note: str) -> Iterator[None]:
             signal.signal(sig, handler)
 
 
-def evaluate(policy_spec: str | Policy, scenario: str | ScenarioConfig, sim_hours: float, out: str | Path | None,
-             num_envs: int = 32, seed: int = 0, device: str | torch.device = "cpu", progress: bool = False,
-             n_goals_input: int | None = None, method: str | None = None,
-             baselines: BaselineConfig | None = None, overwrite: bool = False) -> dict:
+def evaluate(policy_spec: str | Policy, scenario: str | ScenarioConfig, sim_hours: float | None,
+             out: str | Path | None, num_envs: int = 32, seed: int = 0, device: str | torch.device = "cpu",
+             progress: bool = False, n_goals_input: int | None = None, method: str | None = None,
+             baselines: BaselineConfig | None = None, overwrite: bool = False, episodes: int | None = None) -> dict:
     """Run the protocol and, if ``out`` is given, write results.json, the logs, figures and report.
 
-    ``out`` is checked (writable; empty unless ``overwrite``) and locked before anything runs.
-    The first Ctrl-C or SIGTERM stops the protocol and keeps the episodes finished so far
-    (``interrupted``); later ones are ignored until the results and report are written."""
+    The budget is ``sim_hours``, or ``episodes`` (N, with ``sim_hours`` None: the first N episodes
+    are counted, ``--episodes``). ``out`` is checked (writable; empty unless ``overwrite``) and
+    locked before anything runs. The first Ctrl-C or SIGTERM stops the protocol and keeps the
+    episodes finished so far (``interrupted``); later ones are ignored until the results and report
+    are written."""
+    check_budget(sim_hours, episodes)
     scen = scenario if isinstance(scenario, ScenarioConfig) else load_scenario(scenario)
 
     def load() -> tuple[Policy, str]:
@@ -155,7 +158,8 @@ def evaluate(policy_spec: str | Policy, scenario: str | ScenarioConfig, sim_hour
         with phase(f"start-up: loading {policy_spec}", quiet=not progress or is_quiet()):
             return make_policy(policy_spec, scen, seed=seed, device=device, baselines=baselines)
 
-    settings = EvalSettings(sim_hours=sim_hours, seeds=(seed,), num_envs=num_envs, device=device,
+    settings = EvalSettings(sim_hours=EvalSettings.sim_hours if sim_hours is None else sim_hours, episodes=episodes,
+                            seeds=(seed,), num_envs=num_envs, device=device,
                             baselines=baselines, overwrite=overwrite, quiet=not progress)
     if out is None:
         policy, about = load()
@@ -173,8 +177,8 @@ def _evaluate(policy: Policy, about: str, policy_spec: str | Policy, scen: Scena
     n_in = n_goals_input or policy.n_goals_input or scen.G
     seed = settings.seeds[0]
     with _interrupt_once("mrtanav: stopping; writing the partial results (Ctrl-C again is ignored until done)"):
-        res = run_protocol(policy, scen, settings.sim_hours, num_envs=settings.num_envs, seed=seed,
-                           device=settings.device, progress=not settings.quiet)
+        res = run_protocol(policy, scen, settings.budget_hours, num_envs=settings.num_envs, seed=seed,
+                           device=settings.device, progress=not settings.quiet, episodes=settings.episodes)
         results = summarize(res, scen, method or policy.name, n_in, seed,
                             policy_spec=policy_spec if isinstance(policy_spec, str) else None)
         if settings.out is not None:
@@ -184,11 +188,12 @@ def _evaluate(policy: Policy, about: str, policy_spec: str | Policy, scen: Scena
 
 def _write(res: ProtocolResult, results: dict, about: str, policy_spec: str | Policy, scen: ScenarioConfig,
            settings: EvalSettings, n_in: int) -> None:
+    budget, counted = (f"{settings.sim_hours} simulated h", "every episode started within the budget is counted") \
+        if settings.episodes is None else (f"{settings.episodes} episodes", "its first episodes are counted")
     description = {"policy": f"{results['method']}: {about}", "scenario": f"{scen.name}: {scen.description}",
                    "robots / goals": f"{scen.n_robots} / {scen.G}",
-                   "protocol": f"{settings.sim_hours} simulated h over {settings.num_envs} envs, counted as one "
-                               "world's timeline (goal sequences end to end; every episode started within the "
-                               "budget is counted); argmax actions",
+                   "protocol": f"{budget} over {settings.num_envs} envs, counted as one world's timeline (goal "
+                               f"sequences end to end; {counted}); argmax actions",
                    "goals input N_i": str(n_in), "v_max for the metrics": f"{scen.robot.v_max} m/s"}
     training_csv = Path(policy_spec).parent / "progress.csv" if isinstance(policy_spec, str) else None
     write_outputs(Path(settings.out), results, res.log, description, training_csv, not settings.quiet)
@@ -199,8 +204,12 @@ def budget_line(results: dict) -> str:
     world's timeline, are played to their end), so the counted hours can exceed it, and the worlds
     simulate a little more than they count (the episodes started past the budget are dropped)."""
     budget = results.get("sim_hours_budget")
-    head = f"{results['episodes']} episodes started within the {budget:g} h budget" if budget else \
-        f"{results['episodes']} episodes"
+    if results.get("budget") == "episodes":
+        head = f"{results['episodes']} episodes (the first {results['episodes_budget']} to start, --episodes)"
+    elif budget:
+        head = f"{results['episodes']} episodes started within the {budget:g} h budget"
+    else:
+        head = f"{results['episodes']} episodes"
     total = results.get("simulated_s")
     more = f"; {total / 3600:.2f} simulated h in all over {results['num_envs']} envs" if total else ""
     return f"{head}: {results['sim_seconds'] / 3600:.2f} simulated h counted{more}, in {results['wall_s']:.1f} s"

@@ -15,6 +15,11 @@ the budget (the same start-time rule as before, now per sequence). Sequences are
 the counted set is distributed as in the paper's single world for every B. A world stops adding
 episodes once its current episode cannot start before the budget any more (the lower bound of its
 virtual start only grows), and the protocol ends when no world can.
+
+With an episode budget (``max_episodes`` = N, ``mrtanav eval --episodes N``) the same timeline
+decides, by count instead of time: the first N episodes in (sequence, position) order are counted,
+and a world stops adding episodes once its current episode's place on the timeline (a lower bound:
+finished sequences count their episodes, running ones at least those begun) is N or later.
 """
 
 from __future__ import annotations
@@ -25,11 +30,14 @@ import numpy as np
 class SequenceBook:
     """Books every finished episode as (sequence, position, duration), and which world is where."""
 
-    def __init__(self, num_envs: int, budget_s: float):
+    def __init__(self, num_envs: int, budget_s: float, max_episodes: int | None = None):
         self.budget = budget_s
+        self.max_episodes = max_episodes  # None: the time budget decides, else the first N episodes count
         self.seq = np.arange(num_envs)  # each world's current sequence
         self.pos = np.zeros(num_envs, np.int64)  # its current episode's place in that sequence
         self.done_s = np.zeros(num_envs, np.float64)  # finished episodes' time, per sequence
+        self.done_n = np.zeros(num_envs, np.int64)  # finished episodes, per sequence
+        self.kept = 0  # episodes booked with a record
         self.next = num_envs
         self.episodes: list[tuple[int, int, float, int]] = []  # (sequence, position, duration, record or -1)
 
@@ -44,8 +52,20 @@ class SequenceBook:
 
     def may_start(self, elapsed_s: np.ndarray) -> np.ndarray:
         """(B,) whether each world's current episode may still start within the budget (its lower
-        bound, :meth:`starts_lower_bound`, is before it): once False for a world, it stays False."""
+        bound, :meth:`starts_lower_bound`, is before it; with ``max_episodes``, its place,
+        :meth:`place_lower_bound`, is before N): once False for a world, it stays False."""
+        if self.max_episodes is not None:
+            return self.place_lower_bound() < self.max_episodes
         return self.starts_lower_bound(elapsed_s) < self.budget
+
+    def place_lower_bound(self) -> np.ndarray:
+        """Lower bound (B,) of each world's current episode's place (0-based) on the virtual timeline:
+        finished sequences count their episodes exactly, running ones those finished plus the one
+        being played. It only grows as the worlds play on."""
+        total = self.done_n.copy()
+        np.add.at(total, self.seq, 1)
+        seq_start = np.cumsum(total) - total
+        return seq_start[self.seq] + self.done_n[self.seq]
 
     def end_episode(self, env: int, duration_s: float, new_sequence: bool, record: int) -> None:
         """Book a finished episode of world ``env`` (``record``: its index in the protocol's records,
@@ -53,17 +73,21 @@ class SequenceBook:
         s, p = int(self.seq[env]), int(self.pos[env])
         self.episodes.append((s, p, float(duration_s), record))
         self.done_s[s] += duration_s
+        self.done_n[s] += 1
+        self.kept += record >= 0
         if new_sequence:
             self.seq[env], self.pos[env] = self.next, 0
             self.next += 1
             self.done_s = np.append(self.done_s, 0.0)
+            self.done_n = np.append(self.done_n, 0)
         else:
             self.pos[env] = p + 1
 
     def counted(self) -> list[int]:
         """Record indices of the counted episodes: those whose start on the virtual timeline (every
-        booked episode laid end to end in (sequence, position) order) is before the budget. After an
-        interruption, the timeline stops at the first episode still being played."""
+        booked episode laid end to end in (sequence, position) order) is before the budget (with
+        ``max_episodes``: the first N on it). After an interruption, the timeline stops at the first
+        episode still being played."""
         if not self.episodes:
             return []
         ep = np.array([(s, p, d, r) for s, p, d, r in self.episodes], dtype=np.float64)
@@ -72,7 +96,8 @@ class SequenceBook:
         out, t = [], 0.0
         for i in order:
             s, p, d, r = int(ep[i, 0]), int(ep[i, 1]), ep[i, 2], int(ep[i, 3])
-            if t >= self.budget or (s, p) > first_missing:
+            full = len(out) >= self.max_episodes if self.max_episodes is not None else t >= self.budget
+            if full or (s, p) > first_missing:
                 break
             if r < 0:
                 raise RuntimeError("an episode that counts was not recorded")  # the lower bound rules this out

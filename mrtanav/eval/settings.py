@@ -26,7 +26,8 @@ REFERENCE = "hungarian-orca"  # a family table's makespan reference
 class EvalSettings:
     """What every (method, scenario, seed) evaluation of a comparison shares.
 
-    ``sim_hours`` is the start budget per seed; ``seeds`` the seeds (each fixes the goals and the
+    ``sim_hours`` is the start budget per seed; ``episodes`` (N), when set, replaces it: the first N
+    episodes of each seed's timeline are counted (``--episodes``); ``seeds`` the seeds (each fixes the goals and the
     noise, the same for every method); ``num_envs`` the parallel worlds; ``threads`` the torch threads
     of each worker process (None: the parent's); ``baselines`` the fan / ORCA settings; ``out`` the
     folder (``out/runs`` holds every finished evaluation); ``resume`` reads back what a stopped run
@@ -36,6 +37,7 @@ class EvalSettings:
     ``scenario_overrides`` are ``(key, value)`` pairs applied to every scenario loaded."""
 
     sim_hours: float = 2.0
+    episodes: int | None = None
     seeds: tuple[int, ...] = (0, 1, 2)
     num_envs: int = 32
     device: str | torch.device = "cpu"
@@ -58,6 +60,11 @@ class EvalSettings:
             object.__setattr__(self, "scenario_overrides", tuple(self.scenario_overrides.items()))
         _check_numbers(self)
         _check_kinds(self)
+
+    @property
+    def budget_hours(self) -> float | None:
+        """The ``sim_hours`` that :func:`~mrtanav.eval.protocol.run_protocol` gets: None with an episode budget."""
+        return None if self.episodes is not None else self.sim_hours
 
     @property
     def progress(self) -> bool:
@@ -84,6 +91,8 @@ def _check_numbers(s: EvalSettings) -> None:
     hours = s.sim_hours
     if isinstance(hours, bool) or not isinstance(hours, numbers.Real) or not (hours > 0 and math.isfinite(hours)):
         raise ValueError(f"sim_hours must be a positive number, got {hours!r}")
+    if s.episodes is not None and (not _is_int(s.episodes) or s.episodes < 1):
+        raise ValueError(f"episodes must be a positive integer or None, got {s.episodes!r}")
     if not isinstance(s.seeds, tuple):
         raise ValueError(f"seeds must be a sequence of integers, got {s.seeds!r}")
     if not s.seeds:

@@ -43,14 +43,37 @@ def summarize(res: ProtocolResult, scenario: ScenarioConfig, method: str, n_goal
     what the policy saw there, ``eval.splits``), every metric and its 95% CI."""
     metrics = compute_metrics(res.log, scenario.robot.v_max, n_goals_input, n_boot=n_boot, seed=seed,
                               goal_radius=scenario.task.goal_radius)
-    return {"method": method, "scenario": scenario.name, "split": split_of(scenario.name, seed, policy_spec),
-            "episodes": res.log.n_episodes,
-            "sim_seconds": res.sim_seconds, "sim_hours_budget": res.budget_s / 3600,
-            "simulated_s": res.steps * res.num_envs * scenario.task.dt, "n_goals_input": n_goals_input,
-            "n_goals": scenario.G,
-            "n_robots": scenario.n_robots, "num_envs": res.num_envs, "seed": seed, "wall_s": res.wall_s,
-            "steps_per_env": res.steps, "v_max": scenario.robot.v_max, "interrupted": res.interrupted, **metrics,
-            "provenance": provenance(), "scenario_config": to_dict(scenario)}
+    budget = {"budget": "sim_hours", "sim_hours_budget": res.budget_s / 3600} if res.budget_episodes is None else \
+        {"budget": "episodes", "episodes_budget": res.budget_episodes}
+    out = {"method": method, "scenario": scenario.name, "split": split_of(scenario.name, seed, policy_spec),
+           "episodes": res.log.n_episodes, "sim_seconds": res.sim_seconds, **budget,
+           "simulated_s": res.steps * res.num_envs * scenario.task.dt, "n_goals_input": n_goals_input,
+           "n_goals": scenario.G,
+           "n_robots": scenario.n_robots, "num_envs": res.num_envs, "seed": seed, "wall_s": res.wall_s,
+           "steps_per_env": res.steps, "v_max": scenario.robot.v_max, "interrupted": res.interrupted, **metrics,
+           "provenance": provenance(), "scenario_config": to_dict(scenario)}
+    out["warnings"] = budget_warnings(out)
+    return out
+
+
+MIN_EPISODES = 30  # fewer counted episodes than this: a warning (the metrics' CIs are wide)
+
+
+def budget_warnings(r: dict) -> list[str]:
+    """What a result row's budget warns of (one sentence each, no prefix): fewer than
+    :data:`MIN_EPISODES` episodes counted, or more than half of the simulated time discarded
+    (episodes that started after the budget, and those still running at the end)."""
+    more = "--episodes" if r.get("budget") == "episodes" else "--sim-hours (or give --episodes N)"
+    out = []
+    if r["episodes"] < MIN_EPISODES:
+        out.append(f"only {r['episodes']} episodes counted (fewer than {MIN_EPISODES}): the metrics are noisy; "
+                   f"raise {more}")
+    total = r.get("simulated_s") or 0.0
+    if total > 0 and (total - r["sim_seconds"]) / total > 0.5:
+        out.append(f"{100 * (total - r['sim_seconds']) / total:.0f}% of the {total / 3600:.2f} simulated h was "
+                   f"discarded (episodes that started after the budget): use fewer --envs (now {r['num_envs']}) or "
+                   f"more {more}")
+    return out
 
 
 def safe_name(spec: str) -> str:
@@ -75,8 +98,8 @@ def evaluate_one(spec: str, scenario: ScenarioConfig, seed: int, settings: EvalS
     ``settings.out/runs`` when ``out`` is set (the log first), where :func:`finished_run` reads them back."""
     policy, about = make_policy(spec, scenario, seed=seed, device=settings.device, baselines=settings.baselines)
     n_in = policy.n_goals_input or scenario.G
-    res = run_protocol(policy, scenario, settings.sim_hours, num_envs=settings.num_envs, seed=seed,
-                       device=settings.device, progress=progress)
+    res = run_protocol(policy, scenario, settings.budget_hours, num_envs=settings.num_envs, seed=seed,
+                       device=settings.device, progress=progress, episodes=settings.episodes)
     if res.interrupted:
         raise KeyboardInterrupt
     r = summarize(res, scenario, spec, n_in, seed, policy_spec=spec)
@@ -85,26 +108,28 @@ def evaluate_one(spec: str, scenario: ScenarioConfig, seed: int, settings: EvalS
         base = run_record(settings.out, spec, seed)
         base.parent.mkdir(parents=True, exist_ok=True)
         save_log(res.log, Path(f"{base}.log.npz"))  # before its record
-        write_json(Path(f"{base}.json"), {**r, "budget_sim_hours": settings.sim_hours})
+        write_json(Path(f"{base}.json"), {**r, "budget_sim_hours": settings.budget_hours,
+                                          "budget_episodes": settings.episodes})
     return r, res.log
 
 
 def finished_run(spec: str, scenario_name: str, seed: int, settings: EvalSettings
                  ) -> tuple[dict, EpisodeLog] | None:
     """The results and episode log of (spec, seed) that a stopped comparison in ``settings.out``
-    finished on ``scenario_name`` with these settings (seed, envs, hours), else None."""
+    finished on ``scenario_name`` with these settings (seed, envs, hours or episodes), else None."""
     if settings.out is None:
         return None
     base = run_record(settings.out, spec, seed)
     try:
         r = json.loads(Path(f"{base}.json").read_text(encoding="utf-8"))
-        if (r.get("seed"), r.get("num_envs"), r.get("budget_sim_hours"), r.get("scenario")) != \
-                (seed, settings.num_envs, settings.sim_hours, scenario_name):
+        if (r.get("seed"), r.get("num_envs"), r.get("budget_sim_hours"), r.get("budget_episodes"), r.get("scenario")) \
+                != (seed, settings.num_envs, settings.budget_hours, settings.episodes, scenario_name):
             return None
         lg = load_log(Path(f"{base}.log.npz"))
     except (OSError, ValueError, KeyError):
         return None
     r.pop("budget_sim_hours", None)
+    r.pop("budget_episodes", None)
     for k in METRICS:  # JSON has no NaN: an undefined metric was written as null
         if k in r and r[k] is None:
             r[k] = float("nan")

@@ -120,7 +120,8 @@ _EVAL_REQUIRED = {**_kinds(method="string", scenario="string", split="object", e
                            sim_seconds="number", n_goals_input="integer", n_goals="integer", n_robots="integer",
                            num_envs="integer", seed="integer", wall_s="number", steps_per_env="integer",
                            v_max="number", interrupted="boolean"), **_metric_keys()}
-_EVAL_OPTIONAL = _kinds(sim_hours_budget="number", simulated_s="number", provenance="object",
+_EVAL_OPTIONAL = _kinds(sim_hours_budget="number", budget="string", episodes_budget="integer", warnings="list",
+                        simulated_s="number", provenance="object",
                         scenario_config="object", description="string", solved_rate_na="string")
 _POOLED_REQUIRED = {**_kinds(method="string", description="string", scenario="string", seeds="list",
                              sim_hours_per_seed="number", episodes="integer", n_goals_input="integer",
