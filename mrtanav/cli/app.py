@@ -15,13 +15,14 @@ import mrtanav.cli.export as export_cmd
 import mrtanav.cli.list as list_cmd
 import mrtanav.cli.play as play_cmd
 import mrtanav.cli.replay as replay_cmd
+import mrtanav.cli.scenario as scenario_cmd
 import mrtanav.cli.sweep as sweep_cmd
 import mrtanav.cli.sweep_report as sweep_report_cmd
 import mrtanav.cli.train as train_cmd
 
 # one module per command, each with add_parser(subparsers) and run(args), in the order of `mrtanav --help`
-COMMANDS = (list_cmd, demo_cmd, train_cmd, eval_cmd, play_cmd, export_cmd, replay_cmd, compare_cmd, sweep_cmd,
-            sweep_report_cmd)
+COMMANDS = (list_cmd, scenario_cmd, demo_cmd, train_cmd, eval_cmd, play_cmd, export_cmd, replay_cmd, compare_cmd,
+            sweep_cmd, sweep_report_cmd)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -34,19 +34,36 @@ def _catalogue(what: str) -> list[tuple[str, str]]:
                                            "hungarian, minmax or greedy"), ("FILE.safetensors", "a policy or "
                                                                             "checkpoint file written by train")]
     if what == "scenarios":
-        from importlib import resources
-
-        from mrtanav.env.config import scenario_names
-        from mrtanav.utils.yamlio import parse_yaml
-
-        files = resources.files("mrtanav.scenarios")
-        return [(name, str(parse_yaml((files / f"{name}.yaml").read_text(encoding="utf-8"), name)
-                           .get("description", ""))) for name in scenario_names()]
+        return _scenario_lines()
     if what == "recipes":
         from mrtanav.train.recipe import load_recipe, recipe_names
 
         return [(name, load_recipe(name).description) for name in recipe_names()]
     return _config_lines()
+
+
+def _scenario_lines() -> list[tuple[str, str]]:
+    """Every bundled scenario file (``random`` as ``random-N`` with its range of N), then the
+    ``NAME-realistic`` variant that every one of them has."""
+    import dataclasses
+    from importlib import resources
+
+    from mrtanav.env.config import REALISTIC, ScenarioConfig, scenario_names
+    from mrtanav.utils.yamlio import parse_yaml
+
+    files = resources.files("mrtanav.scenarios")
+    lo, hi = next(f for f in dataclasses.fields(ScenarioConfig) if f.name == "n_robots").metadata["range"]
+    out = []
+    for name in scenario_names():
+        text = str(parse_yaml((files / f"{name}.yaml").read_text(encoding="utf-8"), name).get("description", ""))
+        if name == "random":
+            name, text = "random-N", re.sub(r"\s*\(any N[^)]*\)", "", text) + f" (N = {lo}..{hi}, e.g. random-4)"
+        out.append((name, text))
+    lat, pose = REALISTIC["realism"]["latency_steps"], REALISTIC["realism"]["pose_noise_std"]
+    out.append(("NAME-realistic", f"any scenario above + real-robot effects ({lat} step latency, acceleration limits, "
+                                  f"{pose:g} m pose noise, {100 * REALISTIC['lidar']['dropout']:g}% lidar dropouts; "
+                                  "docs/worlds.md), e.g. warehouse-4-realistic"))
+    return out
 
 
 def _config_lines() -> list[tuple[str, str]]:

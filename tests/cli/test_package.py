@@ -25,8 +25,8 @@ def _commands() -> dict[str, argparse.ArgumentParser]:
 
 def test_every_command_has_its_own_module_with_add_parser_and_run():
     commands = _commands()
-    assert list(commands) == ["list", "demo", "train", "eval", "play", "export", "replay", "compare", "sweep",
-                              "sweep-report"]
+    assert list(commands) == ["list", "scenario", "demo", "train", "eval", "play", "export", "replay", "compare",
+                              "sweep", "sweep-report"]
     for name, sub in commands.items():
         module = importlib.import_module(f"mrtanav.cli.{name.replace('-', '_')}")
         assert callable(module.add_parser) and callable(module.run), name
