@@ -63,9 +63,15 @@ def robot_legend(fig: plt.Figure, n: int, extra: Sequence[tuple[str, dict]] = ()
 
 
 def legend_room(fig: plt.Figure, legend_rows: int) -> None:
-    """Raise the panels' bottom edge by the height of a ``legend_rows``-row legend under them."""
+    """Make room under the panels for a ``legend_rows``-row legend: its first row is taken from the
+    panels (0.3 in), every further row makes the figure taller, so that the panels keep their size."""
     h = fig.get_figheight()
-    fig.subplots_adjust(bottom=fig.subplotpars.bottom + (0.3 + LEGEND_ROW_IN * (legend_rows - 1)) / h)
+    p = fig.subplotpars
+    extra = LEGEND_ROW_IN * max(0, legend_rows - 1)
+    if extra:
+        fig.set_figheight(h + extra)
+    top_in, bottom_in = (1 - p.top) * h, p.bottom * h + 0.3 + extra
+    fig.subplots_adjust(bottom=bottom_in / (h + extra), top=1 - top_in / (h + extra))
 
 
 def arena_layout(fig: plt.Figure, rows: int, cols: int, panel: float, suptitle: bool = False) -> None:
