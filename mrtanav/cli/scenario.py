@@ -104,9 +104,9 @@ def _check_png(text: str) -> Path:
     from mrtanav.utils.files import check_out_folder
 
     out = Path(text)
+    if str(text).strip() != "" and out.is_dir():
+        raise ValueError(f"--out {text}: is a folder; give a .png file inside it, e.g. {out / 'world.png'}")
     if str(text).strip() == "" or out.suffix.lower() != ".png":
         raise ValueError(f"--out {text!r}: give a .png file, e.g. --out world.png")
-    if out.is_dir():
-        raise ValueError(f"--out {text}: is a folder; give a .png file inside it, e.g. {out / 'world.png'}")
     check_out_folder(out.parent, "--out")  # a missing folder is created; a file in the way is refused
     return out

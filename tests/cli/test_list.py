@@ -65,3 +65,21 @@ def test_stdout_errors_end_quietly(tmp_path):
     head = subprocess.run(f"{sys.executable} -m mrtanav.cli list | head -1", shell=True, capture_output=True,
                           text=True, timeout=600)
     assert head.stdout == "scenarios:\n" and "Traceback" not in head.stderr and head.stderr == ""
+
+
+def test_list_scenarios_names_random_n_with_its_range_and_the_realistic_variants(capsys):
+    """Every name listed loads: the bundled files, random-N (N in the range of n_robots) and NAME-realistic."""
+    from mrtanav.env.config import load_scenario, scenario_names
+
+    assert main(["list", "scenarios"]) == 0
+    lines = {ln.split()[0]: ln for ln in capsys.readouterr().out.splitlines() if ln.startswith("  ")}
+    assert "random" not in lines and "N = 1..64" in lines["random-N"] and "e.g. random-4" in lines["random-N"]
+    assert "NAME-realistic" in lines and "latency" in lines["NAME-realistic"]
+    assert len(lines) == len(scenario_names()) + 1
+    for name in lines:
+        if name not in ("random-N", "NAME-realistic"):
+            assert load_scenario(name).name == name
+            assert load_scenario(f"{name}-realistic").realism.latency_steps == 1
+    assert load_scenario("random-1").n_robots == 1 and load_scenario("random-64").n_robots == 64
+    with pytest.raises(ValueError, match=r"n_robots: 65 is out of range; allowed \[1, 64\]"):
+        load_scenario("random-65")
