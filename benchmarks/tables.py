@@ -1,8 +1,8 @@
-"""The benchmark tables of README.md and benchmarks/README.md, rendered from the results JSON.
+"""The benchmark tables of benchmarks/README.md (linked from README.md), rendered from the results JSON.
 
     python benchmarks/tables.py            # print the tables
-    python benchmarks/tables.py --write    # rewrite the marked blocks of both READMEs
-    python benchmarks/tables.py --check    # exit 1 if a README differs from the JSON
+    python benchmarks/tables.py --write    # rewrite the marked block of benchmarks/README.md
+    python benchmarks/tables.py --check    # exit 1 if it differs from the JSON
 
 Every number in those blocks comes from ``benchmarks/results-*.json`` (written by ``make bench``);
 ``tests/test_benchmark_tables.py`` runs the check, so a hand edit or a stale table fails the suite.
@@ -246,7 +246,7 @@ def _splice(text: str, block: str, path: Path) -> str:
 
 
 def targets() -> list[Path]:
-    return [ROOT / "README.md", HERE / "README.md"]
+    return [HERE / "README.md"]  # the top README links there (its tables moved out of it, issue 37)
 
 
 def main() -> None:

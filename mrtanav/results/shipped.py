@@ -1,4 +1,6 @@
-"""The results tables of the README, the model cards and the comparison page (``tools/results_tables.py``).
+"""The results tables of the README, docs/results.md, the model cards and the comparison page
+(``tools/results_tables.py``). The README holds one short headline table; the full tables are in
+``docs/results.md``.
 
 Sources: ``docs/results/summary.json`` (``tools/eval_shipped.py``: the shipped policy on each
 setting, test seeds), the evaluations' ``results.json`` and ``docs/results/comparison{,/random-goals}/
@@ -21,6 +23,7 @@ from mrtanav.results.targets import ACCEPTANCE_TARGETS, PAPER_LEVEL, verdict
 TOOL = "tools/results_tables.py"
 CARD, LONG_CARD = PRETRAINED / "MODEL_CARD.md", PRETRAINED / "long" / "MODEL_CARD.md"
 COMPARISON = RESULTS / "comparison" / "README.md"
+RESULTS_PAGE = ROOT / "docs" / "results.md"  # every full table of the README moved here
 SETTINGS = (("paper_test", "`paper-test` (the paper's 43 goal pairs, E_g 5)"),
             ("random_goals", "`paper-random-goals` (paper starts, goals anywhere free)"),
             ("scale_2", "`scale-2` (random starts and goals)"),
@@ -40,8 +43,9 @@ def saw(split: dict) -> str:
             "nothing": "**held out**"}.get(split.get("policy_saw"), "unknown")
 
 
-def shipped_table() -> str:
-    """README: the shipped policy on every setting, means over the test seeds."""
+def shipped_table(up: str = "") -> str:
+    """The shipped policy on every setting, means over the test seeds; ``up``: the way from the
+    document to the repository root, for its links."""
     s = summary()
     rows = []
     for key, label in SETTINGS:
@@ -55,7 +59,7 @@ def shipped_table() -> str:
     lines = table(["setting", "what the policy saw there", "episodes / 2 h", "success", "solved", "collisions",
                    "Category B", "timeouts", "TAI"], "llrrrrrrr", rows)
     return (f"Means over the test seeds ({seeds}), 2 simulated hours each, argmax actions (per-seed values with 95% "
-            "bootstrap CIs: [model card](mrtanav/pretrained/MODEL_CARD.md)). TAI counts Category B only: read it "
+            f"bootstrap CIs: [model card]({up}mrtanav/pretrained/MODEL_CARD.md)). TAI counts Category B only: read it "
             "with the success rate.\n\n" + "\n".join(lines))
 
 
@@ -129,6 +133,19 @@ def time_to_quality() -> str:
     return "\n".join(out)
 
 
+def headline_table() -> str:
+    """README: the one short table, the shipped policy on every setting (full tables: docs/results.md)."""
+    s = summary()
+    rows = [[label.split(" (")[0], saw(s[key]["split"]), pct(s[key]["success_rate"]), rate(s[key]["collision_pct"]),
+             f"{s[key]['tai']:.3f}"] for key, label in SETTINGS]
+    paper = PAPER_TABLE3["paper: ours (Elfakharany & Ismail)"]
+    rows.append(["the paper's own policy, its Gazebo run", "-", "-", rate(paper["collision_pct"]),
+                 f"{paper['tai']:.3f}"])
+    seeds = ", ".join(map(str, s["paper_test"]["seeds"]))
+    return (f"The shipped policy (`--policy pretrained`), 2 simulated h x test seeds {seeds}, means:\n\n"
+            + "\n".join(table(["setting", "what the policy saw there", "success", "collisions", "TAI"], "llrrr", rows)))
+
+
 def comparison_rows(methods: set[str] | None = None) -> str:
     """The comparison on paper-test and on paper-random-goals, pooled over seeds, with the split."""
     out = []
@@ -148,7 +165,9 @@ def comparison_rows(methods: set[str] | None = None) -> str:
 
 def blocks() -> dict[Path, dict[str, str]]:
     """Document -> marker name -> its generated block."""
-    return {README: {"results": shipped_table(), "comparison": comparison_rows(), "across-seeds": across_seeds("")},
+    return {README: {"headline": headline_table()},
+            RESULTS_PAGE: {"results": shipped_table("../"), "across-seeds": across_seeds("../"),
+                           "comparison": comparison_rows()},
             CARD: {"training": training_table(), "results": card_tables(), "time-to-quality": time_to_quality(),
                    "across-seeds": across_seeds()},
             LONG_CARD: {"results": comparison_rows(LONG_METHODS)},
