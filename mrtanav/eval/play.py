@@ -4,7 +4,9 @@ The whole world is drawn every step (:func:`mrtanav.env.render.render_frame`): t
 static circles and this episode's random obstacles, moving obstacles (hatched), goals, robots
 with their trails, and optionally each robot's lidar returns. Actions are the policy's
 deterministic ones (as in evaluation). Each episode's last frame is held for a second and
-captioned with its outcome. Frames are streamed to the file (not kept in memory), which is
+captioned with its outcome; it shows that episode's last poses with the scan taken there (the
+world is reset only after it is drawn) and marks each robot that collided with a red X and its
+category (A, B, C). Frames are streamed to the file (not kept in memory), which is
 written atomically. GIF needs only Pillow; MP4 needs ``imageio-ffmpeg`` (``pip install
 mrtanav[video]``).
 """
@@ -13,7 +15,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 import torch
@@ -21,14 +23,11 @@ import torch
 from mrtanav.env.config import ScenarioConfig, load_scenario
 from mrtanav.env.episode import OUTCOME_NAMES
 from mrtanav.env.render import render_frame
-from mrtanav.eval.protocol import make_eval_env
+from mrtanav.env.vec_env import BatchedEnv
 from mrtanav.policies.base import Policy
 from mrtanav.policies.registry import BaselineConfig, make_policy
 from mrtanav.utils.files import atomic_path, check_out_folder
 from mrtanav.utils.progress import phase
-
-if TYPE_CHECKING:
-    from mrtanav.env.vec_env import BatchedEnv
 
 FORMATS = (".gif", ".mp4")
 
@@ -61,60 +60,53 @@ def _check_args(out: Path, episodes: int, fps: int) -> None:
 
 
 class _Framer:
-    """Draws one world (env 0 of ``env``) as it is now, or as a finished episode ended."""
+    """Draws one world (env 0 of ``env``) as it is now: the env does not auto-reset, so at an
+    episode's end it still holds that episode's goals, obstacles and last lidar scan."""
 
     def __init__(self, env: BatchedEnv, scen: ScenarioConfig, lidar: bool, size_px: int) -> None:
         self.env, self.scen, self.lidar, self.size_px = env, scen, lidar, size_px
         self.offset = env.sim.lidar.cfg.offset
-        self.static = np.asarray(scen.geometry.circles, np.float32).reshape(-1, 3)
 
-    def __call__(self, poses: np.ndarray, trails: list[np.ndarray], caption: str | None,
-                 ended: dict | None = None) -> np.ndarray:
-        """The world now, or (``ended``: the finished episode's summary) as that episode ended."""
+    def __call__(self, trails: list[np.ndarray], caption: str | None,
+                 collided: np.ndarray | None = None) -> np.ndarray:
+        """The world now, the robots at ``trails[-1]``; ``collided`` (N,): each robot's collision
+        category (0: none), marked at an episode's end."""
         env, scen = self.env, self.scen
         scan = None
-        if self.lidar and "lidar" in env.stacks:
+        if self.lidar and "lidar" in env.stacks:  # the scan taken at the poses drawn
             scan = (env.stacks["lidar"][0, :, -1] * scen.observation.lidar_norm).cpu().numpy()
-        if ended is None:
-            goals, time_s = env.goals[0].cpu().numpy(), float(env.time_s[0])
-            circles = env.sim.circles[0][env.sim.circle_valid[0]].cpu().numpy()
-            boxes = env.sim.boxes[0].cpu().numpy()
-            parked = env.parked[0].cpu().numpy()
-        else:  # the world was already reset for the next episode: draw the one that ended
-            goals, time_s = ended["goals"][0].cpu().numpy(), float(ended["time_s"][0])
-            extra = ended["obstacles"][0].cpu().numpy() if "obstacles" in ended else np.zeros((0, 3), np.float32)
-            circles = np.concatenate([self.static, extra[extra[:, 2] > 0]], 0)
-            boxes = np.concatenate([np.asarray(scen.geometry.boxes, np.float32).reshape(-1, 4),
-                                    ended["obstacle_boxes"][0].cpu().numpy()]) if "obstacle_boxes" in ended else None
-            parked = ended["reached"][0].cpu().numpy()
+        circles = env.sim.circles[0][env.sim.circle_valid[0]].cpu().numpy()
         movers = None
         if env.sim.mover_pos.shape[1]:
             movers = torch.cat([env.sim.mover_pos[0], env.sim.mover_radius.unsqueeze(-1)], -1).cpu().numpy()
-        return render_frame(scen, poses, goals, parked, scan, np.stack(trails, 0), self.offset, time_s, self.size_px,
-                            circles, movers, caption, boxes=boxes)
+        return render_frame(scen, trails[-1], env.goals[0].cpu().numpy(), env.parked[0].cpu().numpy(), scan,
+                            np.stack(trails, 0), self.offset, float(env.time_s[0]), self.size_px, circles, movers,
+                            caption, boxes=env.sim.boxes[0].cpu().numpy(), collided=collided)
 
 
 def _play_episodes(env: BatchedEnv, policy: Policy, obs: Any, frame: _Framer, emit: Callable[..., None],
                    episodes: int, fps: int, bar: Any) -> list[str]:
-    """Step ``env`` until ``episodes`` episodes ended, emitting every frame; returns their outcomes."""
+    """Step ``env`` until ``episodes`` episodes ended, emitting every frame; returns their outcomes.
+    Each episode's last frame (its last poses, scan and the robots that collided) is held for a
+    second, then the world is reset for the next one."""
     outcomes: list[str] = []
     trails = [env.poses[0].cpu().numpy()]
-    emit(frame(trails[0], trails, f"episode 1/{episodes}"))
+    emit(frame(trails, f"episode 1/{episodes}"))
     while len(outcomes) < episodes:
         obs, _, _, _, info = env.step(policy.act(obs, deterministic=True).to_env())
-        if "done_envs" in info:
-            last = info["final_poses"][0].cpu().numpy()
-            outcome = OUTCOME_NAMES[int(info["episode"]["outcome"][0])]
-            outcomes.append(outcome)
-            # the last frame, held for a second
-            emit(frame(last, [*trails, last], f"episode {len(outcomes)}: {outcome}", info["episode"]), fps)
-            bar.update()
-            trails = [env.poses[0].cpu().numpy()]
-            if len(outcomes) < episodes:
-                emit(frame(trails[0], trails, f"episode {len(outcomes) + 1}/{episodes}"))
-        else:
-            trails.append(env.poses[0].cpu().numpy())
-            emit(frame(trails[-1], trails, f"episode {len(outcomes) + 1}/{episodes}"))
+        trails.append(env.poses[0].cpu().numpy())
+        if "done_envs" not in info:
+            emit(frame(trails, f"episode {len(outcomes) + 1}/{episodes}"))
+            continue
+        outcome = OUTCOME_NAMES[int(info["episode"]["outcome"][0])]
+        outcomes.append(outcome)
+        emit(frame(trails, f"episode {len(outcomes)}: {outcome}", info["episode"]["robot_category"][0].cpu().numpy()),
+             fps)
+        bar.update()
+        obs, _ = env.reset()  # the next episode, as auto-reset would have started it (the goal schedule decides)
+        trails = [env.poses[0].cpu().numpy()]
+        if len(outcomes) < episodes:
+            emit(frame(trails, f"episode {len(outcomes) + 1}/{episodes}"))
     return outcomes
 
 
@@ -129,7 +121,7 @@ def play(policy_spec: str | Policy, scenario: str | ScenarioConfig, out: str | P
         policy, _ = make_policy(policy_spec, scen, seed=seed, device=device, baselines=baselines)
     else:
         policy = policy_spec
-    env = make_eval_env(policy, scen, 1, device, seed)
+    env = BatchedEnv(scen, num_envs=1, device=device, seed=seed, task=policy.task, auto_reset=False)
     obs, _ = env.reset(seed=seed)
     frame = _Framer(env, scen, lidar, size_px)
     outcomes: list[str] = []
