@@ -1,5 +1,6 @@
-"""The files of a comparison: one scenario's (``table.md``, ``summary.json``, Figures 5-7) and a
-family's (``family.md``, ``family.json``, ``family_metrics.png``); and a finished scenario's
+"""The files of a comparison: one scenario's (``table.md``, ``summary.json``, ``report.html``,
+Figures 5-7 and ``timeouts.png``) and a family's (``family.md``, ``family.json``, ``report.html``,
+``family_metrics.png``, ``family_timeouts.png``); and a finished scenario's
 ``summary.json`` read back (what ``--resume`` reuses of a family run).
 """
 
@@ -13,6 +14,7 @@ from mrtanav.eval import plots
 from mrtanav.eval.aggregate import ScenarioTable
 from mrtanav.eval.families import COLUMNS
 from mrtanav.eval.metrics import METRICS
+from mrtanav.eval.report import write_comparison_report
 from mrtanav.eval.settings import EvalSettings
 from mrtanav.eval.single import safe_name
 from mrtanav.utils.files import write_json, write_text
@@ -38,25 +40,33 @@ def table_page(scenario: str, sim_hours: float, seeds: tuple[int, ...] | list[in
 
 
 def write_scenario(out: Path, table: ScenarioTable, text: str, settings: EvalSettings) -> None:
-    """Figures 5-7, ``summary.json`` and ``table.md`` (holding ``text``, the markdown table) in ``out``."""
+    """Figures 5-7 and the time-out figure, ``summary.json``, ``table.md`` (holding ``text``, the
+    markdown table) and ``report.html`` (the table and the figures) in ``out``."""
     out.mkdir(parents=True, exist_ok=True)
     pooled, logs = table.rows, table.logs
     crashed = {spec: lg for spec, lg in logs.items() if bool((lg.outcome == COLLISION).any())}
-    with phase("comparison figures", total=len(crashed) + 2, unit="fig", quiet=settings.bar_quiet) as bar:
-        plots.fig5_metric_bars(pooled, out / "fig5_metrics.png")
+    figures: dict[str, Path] = {}
+    with phase("comparison figures", total=len(crashed) + 3, unit="fig", quiet=settings.bar_quiet) as bar:
+        figures["Fig. 5: metrics"] = plots.fig5_metric_bars(pooled, out / "fig5_metrics.png")
+        bar.update()
+        figures["Time-outs: episodes that timed out"] = plots.fig_timeouts(pooled, out / "timeouts.png")
         bar.update()
         for spec, lg in crashed.items():  # no blank charts: methods without collisions are named below
-            plots.fig6_collision_trajectories(lg, out / f"fig6_collisions_{safe_name(spec)}.png")
+            figures[f"Fig. 6: {spec}, episodes ending in collisions"] = plots.fig6_collision_trajectories(
+                lg, out / f"fig6_collisions_{safe_name(spec)}.png")
             bar.update()
         if crashed:
-            plots.fig7_collision_map(crashed, out / "fig7_collision_map.png")
+            figures["Fig. 7: collision locations"] = plots.fig7_collision_map(crashed, out / "fig7_collision_map.png")
         bar.update()
     clean = [spec for spec in logs if spec not in crashed]
     name = table.scenario.name
     write_json(out / "summary.json", {"scenario": name, "sim_hours_per_seed": settings.sim_hours,
                                       "seeds": list(settings.seeds), "num_envs": settings.num_envs,
                                       "methods": pooled, "per_seed": table.per_seed, "metrics": list(METRICS)})
-    write_text(out / "table.md", table_page(name, settings.sim_hours, settings.seeds, pooled, text, clean))
+    page = table_page(name, settings.sim_hours, settings.seeds, pooled, text, clean)
+    write_text(out / "table.md", page)
+    write_comparison_report(out / "report.html", f"{len(pooled)} methods on {name}", page, figures,
+                            {"table.md": "table.md", "summary.json": "summary.json", "runs/": "runs"})
 
 
 def finished_scenario(sub: Path, methods: list[str], settings: EvalSettings) -> list[dict] | None:
@@ -78,11 +88,20 @@ def finished_scenario(sub: Path, methods: list[str], settings: EvalSettings) -> 
 
 def write_family(out: Path, family: str, scenarios: list[str], rows: list[dict],
                  skipped: dict[str, dict[str, str | None]], text: str, settings: EvalSettings) -> None:
-    """``family_metrics.png``, ``family.json`` and ``family.md`` (holding ``text``) in ``out``."""
+    """``family_metrics.png``, ``family_timeouts.png``, ``family.json``, ``family.md`` (holding
+    ``text``) and ``report.html`` (the table, the figures, links to each scenario's report) in ``out``."""
     out.mkdir(parents=True, exist_ok=True)
-    plots.family_metric_lines(rows, out / "family_metrics.png", [(k, h, s) for k, h, s, _ in COLUMNS])
+    figures = {
+        "metrics against the number of robots": plots.family_metric_lines(
+            rows, out / "family_metrics.png", [(k, h, s) for k, h, s, _ in COLUMNS]),
+        "time-outs against the number of robots": plots.family_metric_lines(
+            rows, out / "family_timeouts.png", [("timeout_pct", "time-outs", 1.0)],
+            ylabels=["episodes timed out [%]"])}
     write_json(out / "family.json", {"family": family, "scenarios": scenarios,
                                      "sim_hours_per_seed": settings.sim_hours, "seeds": list(settings.seeds),
                                      "num_envs": settings.num_envs, "reference": settings.reference,
                                      "skipped": skipped, "rows": rows})
     write_text(out / "family.md", text)
+    links = {"family.md": "family.md", "family.json": "family.json",
+             **{f"{s}/report.html": f"{s}/report.html" for s in scenarios}}
+    write_comparison_report(out / "report.html", f"family {family}", text, figures, links)

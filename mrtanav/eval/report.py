@@ -10,6 +10,7 @@ from __future__ import annotations
 import base64
 import html
 import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -232,4 +233,77 @@ def write_report(path: str | Path, results: dict, log: EpisodeLog, figures: dict
     data = _replay_data(log, replay_episodes)
     paper, config_html, files = _sections(results, path.parent)
     write_text(path, _page(results, desc, config_html, files, paper, figures_html, data))
+    return path
+
+
+def _inline(text: str) -> str:
+    """One line of our generated markdown as HTML: escaped, with `code` and **bold**."""
+    out = html.escape(text, quote=False)
+    out = re.sub(r"`([^`]*)`", r"<code>\1</code>", out)
+    return re.sub(r"\*\*([^*]+)\*\*", r"<b>\1</b>", out)
+
+
+def markdown_html(md: str) -> str:
+    """The markdown that comparisons write (``table.md``, ``family.md``: ``#`` headings, pipe
+    tables, ``*`` lists, paragraphs) as HTML."""
+    out: list[str] = []
+    rows: list[list[str]] = []
+    items: list[str] = []
+
+    def flush() -> None:
+        if rows:
+            head, *body = rows
+            out.append("<table><tr>" + "".join(f"<th>{_inline(c)}</th>" for c in head) + "</tr>"
+                       + "".join("<tr>" + "".join(f"<td>{_inline(c)}</td>" for c in r) + "</tr>" for r in body)
+                       + "</table>")
+            rows.clear()
+        if items:
+            out.append("<ul>" + "".join(f"<li>{_inline(i)}</li>" for i in items) + "</ul>")
+            items.clear()
+
+    for line in md.splitlines():
+        if line.startswith("|"):
+            cells = [c.strip() for c in line.strip().strip("|").split("|")]
+            if not all(c and set(c) <= set("-:") for c in cells):  # not the header rule
+                rows.append(cells)
+            continue
+        if line.startswith("* "):
+            items.append(line[2:])
+            continue
+        flush()
+        if line.startswith("#"):
+            level = min(6, len(line) - len(line.lstrip("#")) + 1)  # one below the page's title
+            out.append(f"<h{level}>{_inline(line.lstrip('#').strip())}</h{level}>")
+        elif line.strip():
+            out.append(f"<p>{_inline(line)}</p>")
+    flush()
+    return "\n".join(out)
+
+
+def write_comparison_report(path: str | Path, title: str, markdown: str, figures: dict[str, Path],
+                            links: dict[str, str] | None = None) -> Path:
+    """Write a comparison's ``report.html`` (atomically) and return its path: ``title``, links to
+    its files (``links``: label -> relative address, those that exist), its table (``markdown``,
+    the text of ``table.md`` or ``family.md``) and every figure inline."""
+    path = Path(path)
+    files = " · ".join(f"<a href='{html.escape(href)}'>{html.escape(label)}</a>"
+                       for label, href in (links or {}).items() if (path.parent / href).exists())
+    page = f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>mrtanav comparison: {html.escape(title)}</title>
+<style>
+body {{ font-family: sans-serif; margin: 2em; max-width: 1400px; color: #222; }}
+table {{ border-collapse: collapse; margin: 1em 0; font-size: 90%; }}
+td, th {{ border: 1px solid #ccc; padding: 3px 8px; text-align: left; }}
+figure {{ margin: 1.5em 0; }} img {{ max-width: 100%; }} figcaption {{ color: #555; font-size: 90%; }}
+.small {{ color: #555; font-size: 90%; }}
+</style></head>
+<body>
+<h1>Comparison: {html.escape(title)}</h1>
+<p class="small">Files: {files}</p>
+{markdown_html(markdown)}
+<h2>Figures</h2>
+{_figures_html(figures, None)}
+</body></html>
+"""
+    write_text(path, page)
     return path

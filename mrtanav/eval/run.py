@@ -58,6 +58,7 @@ def write_outputs(out: Path, results: dict, log: EpisodeLog, description: dict[s
          (log, SUCCESS, fig / "fig10_rewards_success.png"), 1.1),
         ("Fig. 11: reward terms, a collision episode", plots.fig_reward_terms,
          (log, COLLISION, fig / "fig11_rewards_collision.png"), 1.1),
+        ("Time-outs: episodes that timed out", plots.fig_timeouts, ([results], fig / "timeouts.png"), 0.8),
     ]
     empty = empty_figures(log)
     jobs = [j for j in jobs if j[0] not in empty]  # no blank charts: the report says "none" instead

@@ -39,6 +39,7 @@ def test_nothing_to_draw_is_said_not_drawn(tmp_path):
                  "fig11_rewards_collision"):
         assert not (tmp_path / "figures" / f"{name}.png").exists(), name
     assert (tmp_path / "figures" / "fig5_metrics.png").exists()
+    assert (tmp_path / "figures" / "timeouts.png").exists() and "Time-outs: episodes that timed out" in page
     assert "success < 50%: TAI alone misleads" in markdown_table([res])
     assert tai_warning({"success_rate": 0.6, "timeout_pct": 55.0}) == "most episodes time out"
     assert tai_warning({"success_rate": 0.6, "timeout_pct": 20.0}) is None
