@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from mrtanav.cli.common import (
     SIM_HOURS,
@@ -15,6 +16,9 @@ from mrtanav.cli.common import (
     int_at_least,
     scenario_arg,
 )
+
+if TYPE_CHECKING:  # imported where it is used (the command line starts fast)
+    from mrtanav.eval.settings import EvalSettings
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -80,7 +84,7 @@ def run(args: argparse.Namespace) -> int:
     from mrtanav.eval.settings import EvalSettings
 
     settings = EvalSettings(out=Path(args.out) if args.out else None, with_paper=not args.no_paper)
-    print(compare(args.runs, None, settings).text)
+    print(_terminal(compare(args.runs, None, settings).rows, settings))
     if args.out:
         print(f"table.md, fig5_metrics.png and fig7_collision_map.png in {args.out}")
     return 0
@@ -101,8 +105,18 @@ def _compare_methods(args: argparse.Namespace) -> int:
     settings = EvalSettings(sim_hours=args.sim_hours, seeds=tuple(args.seeds), num_envs=args.envs,
                             device=resolve_device(args.device), baselines=load_baseline_config(args.baseline_config),
                             out=Path(args.out) if args.out else None, resume=args.resume, with_paper=with_paper)
-    print(compare(args.methods, args.scenario, settings, executor_for(args.jobs)).text)
+    result = compare(args.methods, args.scenario, settings, executor_for(args.jobs))
+    print(result.text if family else _terminal(result.rows, settings))
     if args.out:
-        print(f"family.md, family.json, family_metrics.png and one comparison per scenario in {args.out}" if family
-              else f"table.md, summary.json and Figures 5-7 in {args.out}")
+        print(f"report.html, family.md, family.json, family_metrics.png, family_timeouts.png and one comparison per "
+              f"scenario in {args.out}" if family
+              else f"report.html, table.md, summary.json, Figures 5-7 and timeouts.png in {args.out}")
     return 0
+
+
+def _terminal(rows: list[dict], settings: EvalSettings) -> str:
+    """The narrow terminal table of a comparison (every column is in table.md)."""
+    from mrtanav.eval.tables import terminal_table
+
+    where = str(settings.out / "table.md") if settings.out is not None else None
+    return terminal_table(rows, with_paper=settings.with_paper, table_md=where)

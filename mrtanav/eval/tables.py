@@ -56,3 +56,30 @@ def _cell(r: dict, key: str, scale: float) -> str:
     if key == "tai":
         text += tai_note(r)
     return text
+
+
+# the columns of the terminal table of ``mrtanav compare`` (table.md keeps every column)
+TERMINAL_COLUMNS = ("episodes", "success_rate", "solved_rate", "collision_pct", "timeout_pct", "extra_time_s", "tai")
+
+
+def terminal_table(results: list[dict], with_paper: bool = False, table_md: str | None = None) -> str:
+    """A narrow table of result rows for the terminal: method and :data:`TERMINAL_COLUMNS` (values
+    without CIs; a TAI that misleads on its own says why), then a line saying where every column is:
+    ``table_md`` (the file's path), or how to write it."""
+    rows = list(results) + ([{"method": k, **v} for k, v in PAPER_TABLE3.items()] if with_paper else [])
+    columns = [(key, label, scale) for key, label, scale in table_columns() if key in TERMINAL_COLUMNS]
+    head = ["method", *(label for _, label, _ in columns)]
+    body = [[r.get("method"), *(_short(r, key, scale) for key, _, scale in columns)] for r in rows]
+    where = (f"all columns, with 95% CIs, in {table_md}" if table_md
+             else "every column with 95% CIs: pass --out DIR to write table.md")
+    return "\n".join([*table(head, "l" + "r" * len(columns), body), "", f"({where})"])
+
+
+def _short(r: dict, key: str, scale: float) -> str:
+    """One figure of a row without its CI (a TAI with the reason it misleads, if it does), or ``-``."""
+    v = r.get(key)
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return "-"
+    text = f"{v * scale:.0f}" if key == "episodes" else f"{v * scale:.3g}"
+    why = tai_warning(r) if key == "tai" else None
+    return f"{text} ({why})" if why else text
