@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 from collections.abc import Callable
 from dataclasses import replace
 from pathlib import Path
@@ -48,6 +49,38 @@ def plan(sw: SweepConfig) -> dict:
               for i, ch in enumerate(settings) for seed in sw.seeds]
     return {"spec": to_dict(sw), "settings": [{"index": i, "label": setting_label(ch), "changes": ch}
                                               for i, ch in enumerate(settings)], "trials": trials}
+
+
+def trial_label(record: dict, trial_id: str) -> str:
+    """The setting of trial ``trial_id`` of ``record`` (:func:`plan`), e.g. ``ppo.lr=0.0005`` (``base``: none)."""
+    t = next((x for x in record["trials"] if x["id"] == trial_id), None)
+    if t is None:
+        ids = [x["id"] for x in record["trials"]]
+        raise ValueError(f"trial {trial_id!r}: not a trial of this sweep (expected one of "
+                         f"{', '.join(ids[:6])}{', ...' if len(ids) > 6 else ''})")
+    return record["settings"][t["setting"]]["label"]
+
+
+def trial_name(record: dict, trial_id: str, width: int = 80) -> str:
+    """The name Ray Tune shows for a trial: its id (setting and seed) and its setting's values,
+    e.g. ``s1-seed0 ppo.lr=0.0005``, cut to ``width`` characters."""
+    name = f"{trial_id} {trial_label(record, trial_id)}"
+    return name if len(name) <= width else name[:width - 3] + "..."
+
+
+def trial_dirname(record: dict, trial_id: str) -> str:
+    """:func:`trial_name` as a folder name for Ray's own trial folders (no ``/``, spaces or commas)."""
+    return re.sub(r"[^A-Za-z0-9._=+-]+", "_", trial_name(record, trial_id)).strip("_")
+
+
+def param_space(record: dict, pending: list[str]) -> dict:
+    """What Ray Tune searches: the ``pending`` trial ids (a grid), and each one's setting, so that
+    Tune's tables and its "best trial" line name the values (``setting``) and not only the id."""
+    from ray import tune
+
+    labels = {tid: trial_label(record, tid) for tid in pending}
+    return {"trial": tune.grid_search(list(pending)),
+            "setting": tune.sample_from(lambda config: labels[config["trial"]])}
 
 
 # spec keys that may change when a sweep is resumed: how trials are placed, not what they run
@@ -201,9 +234,11 @@ def _tune(sw: SweepConfig, out: Path, record: dict, pending: list[str], address:
         trainable = tune.with_resources(tune.with_parameters(run_trial, out=str(out), record=record),
                                         {"cpu": sw.resources.cpu, "gpu": sw.resources.gpu})
         tuner = tune.Tuner(
-            trainable, param_space={"trial": tune.grid_search(pending)},
+            trainable, param_space=param_space(record, pending),
             tune_config=tune.TuneConfig(metric="score", mode=s.mode, scheduler=scheduler,
-                                        max_concurrent_trials=sw.max_concurrent),
+                                        max_concurrent_trials=sw.max_concurrent,
+                                        trial_name_creator=lambda t: trial_name(record, t.config["trial"]),
+                                        trial_dirname_creator=lambda t: trial_dirname(record, t.config["trial"])),
             run_config=tune.RunConfig(name=sw.name, storage_path=str(out / "ray"), verbose=0 if quiet else 1,
                                       callbacks=[_callback(out, log, len(pending))],
                                       failure_config=tune.FailureConfig(max_failures=0)))

@@ -95,3 +95,29 @@ def test_seeds_runs_a_subset_of_the_spec(tmp_path, fake_tune):
         with pytest.raises(ValueError, match=why):
             runner.run_sweep(SPEC, tmp_path / "bad", seeds=bad, log=lambda m: None)
     assert not (tmp_path / "bad" / "sweep.yaml").exists()
+
+
+def test_trials_are_named_by_their_setting_and_seed(tmp_path, fake_tune):
+    """Ray Tune shows ``s1-seed0 ppo.lr=0.0005`` (and a ``setting`` parameter), not only the id."""
+    from ray.tune.search.variant_generator import generate_variants
+
+    record = runner.plan(runner.load_sweep(SPEC))
+    assert runner.trial_name(record, "s1-seed0") == "s1-seed0 ppo.lr=0.0005"
+    assert runner.trial_dirname(record, "s0-seed1") == "s0-seed1_ppo.lr=0.001"
+    long = {**record, "settings": [{**record["settings"][0], "label": "x=" + "9" * 200}]}
+    assert len(runner.trial_name(long, "s0-seed0")) == 80 and runner.trial_name(long, "s0-seed0").endswith("...")
+    with pytest.raises(ValueError, match=r"trial 's9-seed0': not a trial of this sweep \(expected one of s0-seed0"):
+        runner.trial_name(record, "s9-seed0")
+    variants = [v for _, v in generate_variants(runner.param_space(record, ["s0-seed0", "s1-seed1"]))]
+    assert variants == [{"trial": "s0-seed0", "setting": "ppo.lr=0.001"},
+                        {"trial": "s1-seed1", "setting": "ppo.lr=0.0005"}]
+
+    runner.run_sweep(SPEC, tmp_path / "named", log=lambda m: None)  # what the driver hands to Tune
+
+    class Trial:
+        config = {"trial": "s1-seed1", "setting": "ppo.lr=0.0005"}
+
+    cfg = fake_tune["tune_config"]
+    assert cfg.trial_name_creator(Trial()) == "s1-seed1 ppo.lr=0.0005"
+    assert cfg.trial_dirname_creator(Trial()) == "s1-seed1_ppo.lr=0.0005"
+    assert fake_tune["param_space"]["trial"] == {"grid_search": ["s0-seed0", "s0-seed1", "s1-seed0", "s1-seed1"]}
