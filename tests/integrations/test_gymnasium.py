@@ -60,3 +60,40 @@ def test_parked_robot_waits_with_dead_steps_until_its_world_resets():
     assert not np.array_equal(info["final_obs"][1], obs[1])  # obs is the next episode's first
     obs, rew, term, trunc, info = env.step(stop)
     assert info["active"].tolist() == [True, True]  # both act again in the new episode
+
+
+def test_gym_make_gives_the_joint_view_and_passes_check_env():
+    import gymnasium
+
+    env = gymnasium.make("mrtanav/MRTA-v0", scenario="paper-test")  # registered when this module is imported
+    assert isinstance(env.unwrapped, MRTAJointEnv) and env.unwrapped.scenario.name == "paper-test"
+    assert env.action_space.shape == (4,)  # flat MultiDiscrete([K] * 2N): what single-agent libraries take
+    check_env(env.unwrapped, skip_render_check=True)
+    # naming the module in the id works without importing it first
+    named = gymnasium.make("mrtanav.integrations.gymnasium:mrtanav/MRTA-v0", scenario="paper-test")
+    a, _ = env.reset(seed=4)
+    b, _ = named.reset(seed=4)
+    np.testing.assert_array_equal(a, b)
+
+
+def test_joint_actions_flat_or_per_robot_are_the_same():
+    flat_env, pair_env = MRTAJointEnv("paper-test", seed=0), MRTAJointEnv("paper-test", seed=0)
+    flat_env.reset(seed=2)
+    pair_env.reset(seed=2)
+    rng = np.random.default_rng(0)
+    for _ in range(5):
+        act = rng.integers(0, 17, size=4)
+        np.testing.assert_array_equal(flat_env.step(act)[0], pair_env.step(act.reshape(2, 2))[0])
+    with pytest.raises(ValueError, match=r"action must have shape \(4,\) or \(2, 2\)"):
+        flat_env.step(np.zeros(3, int))
+
+
+def test_make_vec_counts_worlds():
+    import gymnasium
+
+    venv = gymnasium.make_vec("mrtanav/MRTA-v0", num_envs=3, scenario="paper-test", seed=0)
+    assert isinstance(venv, MRTAVectorEnv) and venv.num_envs == 3 * 2 and venv.B == 3
+    obs, _ = venv.reset(seed=0)
+    assert obs.shape == (6, venv.single_observation_space.shape[0])
+    with pytest.raises(ValueError, match="counts worlds"):
+        gymnasium.make_vec("mrtanav/MRTA-v0", num_envs=0, scenario="paper-test")

@@ -9,7 +9,7 @@ from stable_baselines3.common.env_checker import check_env as sb3_check_env
 from mrtanav.env.config import load_scenario
 from mrtanav.eval.run import evaluate
 from mrtanav.integrations.gymnasium import MRTAJointEnv, MRTAVectorEnv
-from mrtanav.integrations.sb3 import ActiveRolloutBuffer, SB3Policy, SB3VecEnv, load_sb3_zip
+from mrtanav.integrations.sb3 import ActiveRolloutBuffer, SB3Policy, SB3VecEnv, load_sb3_zip, make_sb3_env
 from mrtanav.policies.registry import make_policy
 from tests.conftest import fixed_scenario
 
@@ -86,3 +86,26 @@ def test_sb3_spec_errors_are_clear(tmp_path):
     bad.write_bytes(b"not a zip")
     with pytest.raises(ValueError, match="not a Stable-Baselines3 model zip"):
         make_policy(f"sb3:{bad}", scen)
+
+
+def test_sb3s_own_ppo_runs_on_gym_make_and_on_make_sb3_env():
+    """What an SB3 user types first: ``PPO("MlpPolicy", env)`` with no other argument, on the
+    registered joint view (centralised) and on :func:`make_sb3_env` (one shared policy per robot)."""
+    import gymnasium
+
+    env = gymnasium.make("mrtanav/MRTA-v0", scenario="paper-test")
+    model = PPO("MlpPolicy", env, n_steps=64, batch_size=64, n_epochs=1, seed=0, device="cpu")
+    model.learn(256)
+    assert model.num_timesteps >= 256
+    venv = make_sb3_env("paper-test", num_worlds=2, seed=0)
+    assert isinstance(venv, SB3VecEnv) and venv.num_envs == 4
+    model = PPO("MlpPolicy", venv, n_steps=64, batch_size=64, n_epochs=1, seed=0, device="cpu",
+                rollout_buffer_class=ActiveRolloutBuffer, rollout_buffer_kwargs={"venv": venv})
+    model.learn(256)
+    assert model.num_timesteps >= 256
+
+
+def test_a_gymnasium_vector_env_is_refused_by_sb3_itself():
+    """Why make_sb3_env exists: SB3 takes its own VecEnv or a gymnasium.Env, never a Gymnasium VectorEnv."""
+    with pytest.raises(ValueError, match="not a Gymnasium environment"):
+        PPO("MlpPolicy", MRTAVectorEnv("paper-test", num_worlds=1, seed=0), device="cpu")
