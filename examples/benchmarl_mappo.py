@@ -2,10 +2,13 @@
 
     pip install -e ".[benchmarl]"
     python examples/benchmarl_mappo.py --algorithm mappo --frames 60000 --out runs/benchmarl
+    mrtanav eval --policy benchmarl:runs/benchmarl/actor.safetensors --scenario paper-random-goals
 
 BenchMARL builds the experiment (collector, MLP actor and critic, loss, CSV logs) from its own
 YAML defaults; this script only swaps in our task (``mrtanav.integrations.benchmarl``) and sizes the
-run for a small CPU. Results land in ``--out`` as BenchMARL writes them (csv and json).
+run for a small CPU. Results land in ``--out`` as BenchMARL writes them (csv and json, and a
+checkpoint at the end); the trained actor is exported to ``--out``/actor.safetensors
+(``mrtanav.integrations.benchmarl.export_policy``) for ``mrtanav eval --policy benchmarl:FILE``.
 """
 
 from __future__ import annotations
@@ -18,7 +21,7 @@ from benchmarl.algorithms import IppoConfig, MappoConfig
 from benchmarl.experiment import Experiment, ExperimentConfig
 from benchmarl.models.mlp import MlpConfig
 
-from mrtanav.integrations.benchmarl import MRTABenchMARLTask
+from mrtanav.integrations.benchmarl import MRTABenchMARLTask, export_policy
 
 ALGORITHMS = {"mappo": MappoConfig, "ippo": IppoConfig}
 
@@ -55,7 +58,9 @@ def main() -> None:
                             model_config=MlpConfig.get_from_yaml(), critic_model_config=MlpConfig.get_from_yaml(),
                             seed=args.seed, config=cfg)
     experiment.run()
+    actor = export_policy(experiment, Path(args.out) / "actor.safetensors")
     print(f"BenchMARL {args.algorithm} on {args.scenario}: {args.frames} frames; logs in {experiment.folder_name}")
+    print(f"score it: mrtanav eval --policy benchmarl:{actor} --scenario {args.scenario}")
 
 
 if __name__ == "__main__":
