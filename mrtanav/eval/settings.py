@@ -27,7 +27,8 @@ class EvalSettings:
     """What every (method, scenario, seed) evaluation of a comparison shares.
 
     ``sim_hours`` is the start budget per seed; ``episodes`` (N), when set, replaces it: the first N
-    episodes of each seed's timeline are counted (``--episodes``); ``seeds`` the seeds (each fixes the goals and the
+    episodes of each seed's timeline are counted (``eval --episodes``; a comparison's tables and
+    ``summary.json`` still name the budget in hours, so ``compare`` does not offer it); ``seeds`` the seeds (each fixes the goals and the
     noise, the same for every method); ``num_envs`` the parallel worlds; ``threads`` the torch threads
     of each worker process (None: the parent's); ``baselines`` the fan / ORCA settings; ``out`` the
     folder (``out/runs`` holds every finished evaluation); ``resume`` reads back what a stopped run

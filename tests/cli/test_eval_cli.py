@@ -51,3 +51,12 @@ def test_eval_help_names_every_built_in_policy():
     missing = [n for n in policy_names() if n not in named and not n.endswith("-orca")]
     assert not missing, f"eval --help does not name {missing}"
     assert "sb3:FILE.zip" in POLICY_HELP and "+shield" in POLICY_HELP
+
+
+def test_eval_help_offers_both_budgets(capsys):
+    import pytest as _pytest
+
+    with _pytest.raises(SystemExit):
+        main(["eval", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "--sim-hours SIM_HOURS | --episodes N" in text and "count the first N episodes" in text
