@@ -28,14 +28,15 @@ class EvalSettings:
 
     ``sim_hours`` is the start budget per seed; ``episodes`` (N), when set, replaces it: the first N
     episodes of each seed's timeline are counted (``eval --episodes``; a comparison's tables and
-    ``summary.json`` still name the budget in hours, so ``compare`` does not offer it); ``seeds`` the seeds (each fixes the goals and the
-    noise, the same for every method); ``num_envs`` the parallel worlds; ``threads`` the torch threads
-    of each worker process (None: the parent's); ``baselines`` the fan / ORCA settings; ``out`` the
-    folder (``out/runs`` holds every finished evaluation); ``resume`` reads back what a stopped run
-    there finished; ``overwrite`` says the caller accepted a non-empty ``out``; ``quiet`` silences bars
-    and status lines (as does ``--quiet``); ``with_paper`` puts the paper's rows beside a table (a
-    family: beside ``paper-test`` only); ``reference`` is a family's makespan reference method;
-    ``scenario_overrides`` are ``(key, value)`` pairs applied to every scenario loaded."""
+    ``summary.json`` still name the budget in hours, so ``compare`` does not offer it); ``seeds`` the
+    seeds (each fixes the goals and the noise, the same for every method); ``num_envs`` the parallel
+    worlds; ``threads`` the torch threads of each worker process (None: the parent's); ``baselines`` the
+    fan / ORCA settings; ``out`` the folder (``out/runs`` holds every finished evaluation); ``resume``
+    reads back what a stopped run there finished; ``overwrite`` says the caller accepted a non-empty
+    ``out``; ``quiet`` silences bars and status lines (as does ``--quiet``); ``with_paper`` puts the
+    paper's rows beside a table (a family: beside ``paper-test`` only); ``reference`` is a family's
+    makespan reference method; ``scenario_overrides`` are ``(key, value)`` pairs applied to every
+    scenario loaded."""
 
     sim_hours: float = 2.0
     episodes: int | None = None
