@@ -53,15 +53,15 @@ def draw_timeouts(results: Sequence[dict]) -> plt.Figure:
     fig, ax = plt.subplots(figsize=(min(12.0, max(4.5, 0.9 * len(results) + 2.5)), 3.6))
     x = np.arange(len(results))
     ax.bar(x, np.nan_to_num(vals), yerr=err, capsize=3, color=method_colors(len(results)))
-    for i, (v, r) in enumerate(zip(vals, results)):
+    for i, (v, up, r) in enumerate(zip(vals, err[1], results)):  # the value and count above the whisker
         ep = r.get("episodes")
         text = ("n/a" if not np.isfinite(v) else f"{v:.3g}%") + (f"\nof {int(ep)}" if ep is not None else "")
-        ax.annotate(text, (i, 0 if not np.isfinite(v) else v), xytext=(0, 3), textcoords="offset points",
+        ax.annotate(text, (i, 0 if not np.isfinite(v) else v + up), xytext=(0, 3), textcoords="offset points",
                     ha="center", va="bottom", fontsize=7)
     ax.set_xticks(x, [n if len(n) <= 24 else "..." + n[-21:] for n in names], rotation=30, ha="right", fontsize=7)
     ax.set_ylabel("episodes timed out [%]")
     top = max([v + e for v, e in zip(np.nan_to_num(vals), err[1])] + [1.0])
-    ax.set_ylim(0, top * 1.25)
+    ax.set_ylim(0, top * 1.3)
     ax.set_title("time-outs (episodes that reached the time limit)", fontsize=9)
     ax.grid(axis="y", alpha=0.3)
     fig.tight_layout()

@@ -23,11 +23,14 @@ ROBOT_COLORS = ROBOT_COLOURS  # robot 0 red, robot 1 green, as in the paper's Fi
 TERM_LABELS = {"r_d": "$r^d$", "r_col": "$r^{col}$", "r_o": "$r^o$", "r_t": "$r^t$"}  # others: their name
 MAX_COLUMNS = 4  # per-robot figures wrap their panels into rows of at most this many
 LEGEND_ROW_IN = 0.17  # inches one more row of the legend under the panels takes
+LEGEND_ENTRY_IN = 1.25  # inches one entry of that legend takes, about
 
 
-def robot_color(i: int) -> str:
-    """Robot i's colour (the robot palette, as in the paper's Fig. 6)."""
-    return ROBOT_COLORS[i % len(ROBOT_COLORS)]
+def robot_color(i: int) -> tuple[float, ...]:
+    """Robot i's colour: the robot palette (as in the paper's Fig. 6) for the first eight robots,
+    then the 20 colours of matplotlib's ``tab20b`` (so that robots 0 and 8 differ), then again."""
+    i %= len(ROBOT_COLORS) + 20
+    return tuple(ROBOT_COLORS[i]) if i < len(ROBOT_COLORS) else plt.get_cmap("tab20b")(i - len(ROBOT_COLORS))
 
 
 def method_colors(n: int) -> list[tuple[float, float, float, float]]:
@@ -52,12 +55,13 @@ def panel_grid(n: int, max_cols: int = MAX_COLUMNS) -> tuple[int, int]:
 
 def robot_legend(fig: plt.Figure, n: int, extra: Sequence[tuple[str, dict]] = ()) -> int:
     """A legend under the panels: robot colours, then ``extra`` (label, Line2D style); returns its
-    number of rows (six entries a row), so that the caller can make room for it."""
+    number of rows (as many entries a row as fit the figure's width, at most six), so that the
+    caller can make room for it (:func:`legend_room`)."""
     from matplotlib.lines import Line2D
 
     handles = [Line2D([], [], color=robot_color(i), marker="o", lw=0, label=f"robot {i}") for i in range(n)]
     handles += [Line2D([], [], label=label, **style) for label, style in extra]
-    ncol = min(len(handles), 6)
+    ncol = max(1, min(len(handles), 6, int(fig.get_figwidth() / LEGEND_ENTRY_IN)))
     fig.legend(handles=handles, loc="lower center", ncol=ncol, fontsize=7, frameon=False)
     return -(-len(handles) // ncol)
 

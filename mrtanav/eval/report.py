@@ -17,6 +17,7 @@ import numpy as np
 from matplotlib.colors import to_hex
 
 from mrtanav.env.episode import COLLISION, OUTCOME_NAMES, SUCCESS, TIMEOUT
+from mrtanav.eval.fig_common import robot_color
 from mrtanav.eval.log import EpisodeLog
 from mrtanav.eval.metrics import METRICS
 from mrtanav.eval.plots import ROBOT_COLORS
@@ -163,7 +164,7 @@ def _figures_html(figures: dict[str, Path], empty: dict[str, str] | None) -> str
 
 def _replay_data(log: EpisodeLog, replay_episodes: int) -> str:
     """The replay's JSON: step, robot colours, the world and the first ``replay_episodes`` episodes."""
-    colors = [to_hex(c) for c in ROBOT_COLORS]
+    colors = [to_hex(robot_color(i)) for i in range(max(len(ROBOT_COLORS), log.n_robots))]  # as in the figures
     world = {"boxes": [], "circles": [], "movers": [], "goal_radius": 0.2, **log.world}
     return json.dumps({"dt": log.dt, "colors": colors, "world": world,
                        "episodes": _replay_episodes(log, replay_episodes)})

@@ -77,3 +77,38 @@ def test_parallel_rendering_writes_the_same_files(tmp_path):
     assert list(one) == list(two) == ["f6", "f9", "f10"]
     for k in one:
         assert one[k].read_bytes() == two[k].read_bytes() and two[k].parent == tmp_path / "two"
+
+
+def test_training_curve_is_a_running_mean_with_a_band(tmp_path):
+    """Fig. 4: a stage of >= 5 points is its running mean with a +-1 s.d. band (not a faint line
+    only), axes labelled; a stage of fewer points is its points joined."""
+    from matplotlib.collections import PolyCollection
+
+    from mrtanav.eval.fig_training import draw_training_curve, rolling_band
+
+    rng = np.random.default_rng(0)
+    files = []
+    for k, n in enumerate((60, 3)):
+        progress = tmp_path / f"s{k}" / "progress.csv"
+        progress.parent.mkdir()
+        with open(progress, "w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(["iteration", "robot_steps", "episode_reward"])
+            for i in range(n):
+                w.writerow([i + 1, 1000 * (i + 1), i + rng.normal(0, 2)])
+        files.append(progress)
+    fig = draw_training_curve(files, labels=["long", "short"])
+    ax = fig.axes[0]
+    bands = [c for c in ax.collections if isinstance(c, PolyCollection)]
+    assert len(bands) == 1  # the long stage's band; the short stage has none
+    assert ax.get_xlabel().startswith("robot-steps [millions]") and ax.get_ylabel() == "mean episode reward per robot"
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert labels == ["long: +-1 s.d. over 3 iterations", "long: running mean", "short"]
+    short = next(ln for ln in ax.get_lines() if ln.get_label() == "short")
+    assert short.get_marker() == "o" and len(short.get_xdata()) == 3
+    plots.plt.close(fig)
+    mean, sd = rolling_band(np.array([1.0, 3.0, 5.0, 7.0]), 2)
+    np.testing.assert_allclose(mean, [2.0, 4.0, 6.0])
+    np.testing.assert_allclose(sd, [1.0, 1.0, 1.0])
+    with pytest.raises(ValueError, match="window"):
+        rolling_band(np.ones(3), 4)
