@@ -40,7 +40,7 @@ test-fast: venv $(VENV)/.test-extras
 lint: venv
 	$(VENV)/bin/ruff check mrtanav tests benchmarks tools examples ros2
 
-# every benchmark -> benchmarks/results-*.json -> the tables in README.md and benchmarks/README.md
+# every benchmark -> benchmarks/results-*.json -> the tables in benchmarks/README.md
 BENCH := $(PY) benchmarks
 bench: venv
 	$(PIP) install -q -e ".[dev,bench]"

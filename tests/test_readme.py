@@ -215,6 +215,24 @@ def test_budgets_are_rewritten_small():
     assert lines == ["mrtanav compare --methods a      --sim-hours 0.5 --out x   # note"]
 
 
+LINK = re.compile(r"\]\(([^)#\s]+)(?:#[^)]*)?\)")
+
+
+@pytest.mark.parametrize("page", ["README.md", "docs/README.md", "docs/results.md"])
+def test_every_relative_link_resolves(page):
+    path = ROOT / page
+    missing = [t for t in LINK.findall(path.read_text(encoding="utf-8"))
+               if "://" not in t and not (path.parent / t).exists()]
+    assert not missing, f"{page}: links to missing files {missing}"
+
+
+def test_docs_index_lists_every_docs_page():
+    index = (ROOT / "docs" / "README.md").read_text(encoding="utf-8")
+    listed = set(LINK.findall(index))
+    pages = {p.name for p in (ROOT / "docs").glob("*.md")} - {"README.md"}
+    assert pages <= listed, f"docs/README.md does not list {sorted(pages - listed)}"
+
+
 # ---------------------------------------------------------------- the README itself
 
 

@@ -1,4 +1,4 @@
-"""The results tables of the README, the model cards and the comparison page, from the results files.
+"""The results tables of the README (one headline table), docs/results.md, the model cards and the comparison page.
 
     python tools/results_tables.py            # print every block
     python tools/results_tables.py --write    # rewrite the marked blocks
