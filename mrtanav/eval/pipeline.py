@@ -6,10 +6,12 @@ files) for every seed of ``settings`` on ``target``:
 * one scenario (a bundled name or a YAML path): every method on the same protocol and seeds (the
   seed fixes the goal sequence and the sensor noise), the seeds' episodes pooled into one row per
   method (:mod:`mrtanav.eval.aggregate`); written into ``settings.out``: ``table.md``,
-  ``summary.json``, Figures 5-7 and ``runs/<method>-seed<k>.json`` (:mod:`mrtanav.eval.outputs`);
+  ``summary.json``, ``report.html``, Figures 5-7, ``timeouts.png`` and ``runs/<method>-seed<k>.json``
+  (:mod:`mrtanav.eval.outputs`);
 * a family (``scale``, ``dense``), a comma-separated list or a list of scenarios: that comparison
   per scenario in ``out/<scenario>/`` (a method that cannot run a scenario is left out of it, with
-  the reason), then ``family.md``, ``family.json`` and ``family_metrics.png`` in ``out``;
+  the reason), then ``family.md``, ``family.json``, ``report.html``, ``family_metrics.png`` and
+  ``family_timeouts.png`` in ``out``;
 * ``None``: ``methods`` are folders that ``mrtanav eval`` wrote, tabulated as they are.
 
 The evaluations run through ``executor`` (:class:`~mrtanav.eval.executor.SerialExecutor` by
