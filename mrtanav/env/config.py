@@ -271,7 +271,24 @@ def _read_yaml(name_or_path: str | Path) -> tuple[dict[str, Any], dict[str, Any]
     data = parse_yaml(res.read_text(encoding="utf-8"), f"scenario {name}")
     if not isinstance(data, dict):
         raise ConfigError(f"scenario {str(name_or_path)!r}: top level must be a mapping")
+    if m and int(m.group(1)) > RANDOM_FULL_N:
+        data = _random_arena(data, int(m.group(1)))
     return data, extra
+
+
+RANDOM_FULL_N = 16  # random-N: the paper arena holds up to 16 robots at the scenario's spacing
+
+
+def _random_arena(data: dict[str, Any], n: int) -> dict[str, Any]:
+    """``random-N`` for N > 16: the arena's sides grow by sqrt(N / 16), so that robots and goals are
+    as dense as at N = 16 (the 3.7 m paper arena cannot place more than about 20 robots 0.45 m
+    apart by random draws)."""
+    scale = math.sqrt(n / RANDOM_FULL_N)
+    geometry = dict(data["geometry"])
+    geometry["arena"] = {k: (v * scale if k in ("xmin", "xmax", "ymin", "ymax") else v)
+                         for k, v in geometry["arena"].items()}
+    return {**data, "geometry": geometry,
+            "description": f"{data.get('description', '')}; arena sides x{scale:.3g} for N = {n}"}
 
 
 # ``<world>-realistic``: every real-robot effect on (values and sources: docs/worlds.md)
