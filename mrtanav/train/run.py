@@ -18,7 +18,7 @@ from mrtanav.train.diff import differences
 from mrtanav.train.logger import TrainLogger
 from mrtanav.train.ppo import iterations_for, learning_rate
 from mrtanav.train.trainer import Snapshot, Trainer
-from mrtanav.utils.config import to_dict
+from mrtanav.utils.config import ConfigError, to_dict
 from mrtanav.utils.files import check_out_folder, write_text
 from mrtanav.utils.lock import FolderLock, remove_leftover_temp_files
 from mrtanav.utils.progress import phase
@@ -44,6 +44,28 @@ def _note_schedule_change(ckpt, cfg: TrainConfig, out: Path) -> None:  # noqa: A
     print(f"mrtanav: resuming {out} with {new_steps:,} robot-steps instead of {old_steps:,}: the learning rate "
           f"decays over the new budget, so iteration {it + 1} uses {after:.3g} (it would have used {before:.3g})",
           file=sys.stderr)
+
+
+def _check_recorded_config(out: Path, expected: dict) -> None:
+    """The run folder's ``config.yaml`` must still say what its checkpoint trains with (the
+    resumable run settings aside): an edited file would be silently ignored, so it is refused,
+    naming the keys."""
+    recorded = out / "config.yaml"
+    if not recorded.is_file():
+        return
+    try:
+        rec = to_dict(load_train_config(recorded).resolved())
+    except (ConfigError, OSError, ValueError) as err:
+        raise TrainError(f"--resume: {recorded} no longer loads ({err}); restore it or start a new run") from None
+    for k in RESUMABLE:
+        rec["run"].pop(k, None)
+    for k in ("name", "description"):
+        rec.pop(k, None)
+    diff = differences(expected, rec, names=("checkpoint", "config.yaml"))
+    if diff:
+        raise TrainError(f"--resume: {recorded} was changed after the run started ({'; '.join(diff[:6])}); the "
+                         "checkpoint trains with its own config: restore the file, or start a new run with the "
+                         "new values")
 
 
 def prepare(config: str | Path | dict | TrainConfig, out: str | Path, steps: int | None = None,
@@ -77,6 +99,7 @@ def prepare(config: str | Path | dict | TrainConfig, out: str | Path, steps: int
     diff = differences(a, b)
     if diff:
         raise TrainError("--resume: the given config differs from the checkpoint's: " + "; ".join(diff[:6]))
+    _check_recorded_config(out, a)
     cfg = ckpt.cfg.with_run(total_steps=steps if steps is not None else given.run.total_steps, device=device,
                             threads=given.run.threads, checkpoint_every=given.run.checkpoint_every)
     done = ckpt.counters.robot_steps

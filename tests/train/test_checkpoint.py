@@ -107,6 +107,16 @@ def test_resume_refusals(tmp_path):
     # --steps below where the run is: said, not a silent run of zero iterations
     with pytest.raises(TrainError, match=f"already at {PER_IT:,} robot-steps, past --steps {PER_IT - 1:,}"):
         train(SMALL, tmp_path / "b", steps=PER_IT - 1, resume=True, quiet=True, tensorboard=False)
+    # the run folder's config.yaml edited after the start (it would be ignored): refused, naming the key
+    recorded = tmp_path / "b" / "config.yaml"
+    original = recorded.read_text()
+    assert "num_envs: 3" in original
+    recorded.write_text(original.replace("num_envs: 3", "num_envs: 8"))
+    with pytest.raises(TrainError, match="config.yaml was changed after the run started .env.num_envs: checkpoint 3 "
+                                         "vs config.yaml 8"):
+        train(SMALL, tmp_path / "b", steps=2 * PER_IT, resume=True, quiet=True, tensorboard=False)
+    recorded.write_text(original)  # restored: the resume goes on
+    train(SMALL, tmp_path / "b", steps=2 * PER_IT, resume=True, quiet=True, tensorboard=False)
     (tmp_path / "b" / CHECKPOINT_NAME).write_bytes(b"12345678")
     with pytest.raises(TensorFileError):
         train(SMALL, tmp_path / "b", resume=True, quiet=True, tensorboard=False)
