@@ -254,9 +254,9 @@ def markdown_html(md: str) -> str:
     def flush() -> None:
         if rows:
             head, *body = rows
-            out.append("<table><tr>" + "".join(f"<th>{_inline(c)}</th>" for c in head) + "</tr>"
+            out.append("<div class='wide'><table><tr>" + "".join(f"<th>{_inline(c)}</th>" for c in head) + "</tr>"
                        + "".join("<tr>" + "".join(f"<td>{_inline(c)}</td>" for c in r) + "</tr>" for r in body)
-                       + "</table>")
+                       + "</table></div>")  # a wide table scrolls, the page does not
             rows.clear()
         if items:
             out.append("<ul>" + "".join(f"<li>{_inline(i)}</li>" for i in items) + "</ul>")
@@ -296,7 +296,7 @@ body {{ font-family: sans-serif; margin: 2em; max-width: 1400px; color: #222; }}
 table {{ border-collapse: collapse; margin: 1em 0; font-size: 90%; }}
 td, th {{ border: 1px solid #ccc; padding: 3px 8px; text-align: left; }}
 figure {{ margin: 1.5em 0; }} img {{ max-width: 100%; }} figcaption {{ color: #555; font-size: 90%; }}
-.small {{ color: #555; font-size: 90%; }}
+.small {{ color: #555; font-size: 90%; }} .wide {{ overflow-x: auto; }}
 </style></head>
 <body>
 <h1>Comparison: {html.escape(title)}</h1>

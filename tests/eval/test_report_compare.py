@@ -75,5 +75,6 @@ def test_markdown_of_comparisons_becomes_html():
     got = markdown_html(md)
     assert got.splitlines() == [
         "<h3>paper-test: 2 h</h3>", "<p>CIs in <code>brackets</code>.</p>",
-        "<table><tr><th>method</th><th>TAI</th></tr><tr><td>a</td><td>0.5 (<b>misleads</b>)</td></tr></table>",
+        "<div class='wide'><table><tr><th>method</th><th>TAI</th></tr><tr><td>a</td><td>0.5 (<b>misleads</b>)</td>"
+        "</tr></table></div>",
         "<p>Methods:</p>", "<ul><li><code>a</code>: one</li><li><code>b</code>: &lt;two&gt;</li></ul>"]
