@@ -4,6 +4,7 @@ on a scenario, a comma-separated list of scenarios or a family."""
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -107,6 +108,7 @@ def _compare_methods(args: argparse.Namespace) -> int:
                             out=Path(args.out) if args.out else None, resume=args.resume, with_paper=with_paper)
     result = compare(args.methods, args.scenario, settings, executor_for(args.jobs))
     print(result.text if family else _terminal(result.rows, settings))
+    _warn_small(result.rows, len(args.seeds))
     if args.out:
         print(f"report.html, family.md, family.json, family_metrics.png, family_timeouts.png and one comparison per "
               f"scenario in {args.out}" if family
@@ -120,3 +122,15 @@ def _terminal(rows: list[dict], settings: EvalSettings) -> str:
 
     where = str(settings.out / "table.md") if settings.out is not None else None
     return terminal_table(rows, with_paper=settings.with_paper, table_md=where)
+
+
+def _warn_small(rows: list[dict], seeds: int) -> None:
+    """One stderr line per (method, scenario) that counted fewer episodes than a trustworthy row
+    needs (``eval.single.MIN_EPISODES``, over all its seeds), with the fix."""
+    from mrtanav.eval.single import MIN_EPISODES
+
+    for r in rows:
+        if isinstance(r.get("episodes"), int) and r["episodes"] < MIN_EPISODES:
+            print(f"mrtanav: warning: {r.get('method')} on {r.get('scenario')}: only {r['episodes']} episodes counted "
+                  f"over {seeds} seed(s) (fewer than {MIN_EPISODES}): the row is noisy; raise --sim-hours or use "
+                  "fewer --envs", file=sys.stderr)

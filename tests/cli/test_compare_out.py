@@ -75,3 +75,13 @@ def test_duplicates_and_empty_lists_are_refused(tmp_path, capsys, extra, msg):
         code = exc.code
     assert code == 2 and msg in capsys.readouterr().err
     assert not (tmp_path / "cmp" / "table.md").exists()
+
+
+def test_a_row_of_too_few_episodes_is_warned_once_with_the_fix(capsys):
+    args = ["compare", "--methods", "random", "nearest-goal", "--sim-hours", "0.003", "--seeds", "0", "--envs", "2",
+            "--quiet", "--no-paper"]
+    assert main(args) == 0
+    err = capsys.readouterr().err
+    for method in ("random", "nearest-goal"):
+        line = [x for x in err.splitlines() if x.startswith(f"mrtanav: warning: {method} on paper-test: only ")]
+        assert len(line) == 1 and "fewer than 30" in line[0] and "raise --sim-hours" in line[0]

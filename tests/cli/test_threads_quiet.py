@@ -29,7 +29,8 @@ def test_eval_threads_set_and_quiet_is_silent(tmp_path, capsys):
                  "--threads", "2", "--quiet"]) == 0
     assert torch.get_num_threads() == 2
     cap = capsys.readouterr()
-    assert cap.err == ""  # no bar, no status line
+    # no bar, no status line: with --quiet only a warning about the budget itself may remain
+    assert [x for x in cap.err.splitlines() if not x.startswith("mrtanav: warning: only ")] == []
     assert "started within the 0.005 h budget" in cap.out and "simulated h in all" in cap.out
     assert main(["eval", "--policy", "nearest-goal", "--sim-hours", "0.005", "--envs", "2", "--out",
                  str(tmp_path / "ev2")]) == 0
