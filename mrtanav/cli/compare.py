@@ -87,7 +87,7 @@ def run(args: argparse.Namespace) -> int:
     settings = EvalSettings(out=Path(args.out) if args.out else None, with_paper=not args.no_paper)
     print(_terminal(compare(args.runs, None, settings).rows, settings))
     if args.out:
-        print(f"table.md, fig5_metrics.png and fig7_collision_map.png in {args.out}")
+        print(f"report.html, table.md, fig5_metrics.png, timeouts.png and fig7_collision_map.png in {args.out}")
     return 0
 
 

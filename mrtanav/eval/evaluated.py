@@ -10,6 +10,7 @@ from pathlib import Path
 from mrtanav.eval import plots
 from mrtanav.eval.log import read_episode_csv
 from mrtanav.eval.metrics import METRICS
+from mrtanav.eval.report import write_comparison_report
 from mrtanav.eval.settings import EvalSettings
 from mrtanav.eval.tables import markdown_table
 from mrtanav.utils.files import write_text
@@ -34,14 +35,17 @@ def load_results(run_dir: str | Path) -> dict:
 
 def compare_folders(run_dirs: Sequence[str | Path], settings: EvalSettings) -> tuple[str, list[dict]]:
     """Table 3 layout (markdown) of the evaluations in ``run_dirs`` and their rows; writes Fig. 5,
-    Fig. 7 and ``table.md`` into ``settings.out`` when set."""
+    the time-out figure, Fig. 7, ``table.md`` and ``report.html`` into ``settings.out`` when set."""
     results = [load_results(d) for d in run_dirs]
     table = markdown_table(results, with_paper=settings.with_paper)
     if settings.out is not None:
         out = settings.out
         out.mkdir(parents=True, exist_ok=True)
-        plots.fig5_metric_bars(results, out / "fig5_metrics.png")
         logs = {r["method"]: read_episode_csv(Path(d) / "episodes.csv") for r, d in zip(results, run_dirs)}
-        plots.fig7_collision_map(logs, out / "fig7_collision_map.png")
+        figures = {"Fig. 5: metrics": plots.fig5_metric_bars(results, out / "fig5_metrics.png"),
+                   "Time-outs: episodes that timed out": plots.fig_timeouts(results, out / "timeouts.png"),
+                   "Fig. 7: collision locations": plots.fig7_collision_map(logs, out / "fig7_collision_map.png")}
         write_text(out / "table.md", table + "\n")
+        write_comparison_report(out / "report.html", f"{len(results)} evaluations", table, figures,
+                                {"table.md": "table.md"})
     return table, results

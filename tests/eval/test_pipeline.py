@@ -37,6 +37,8 @@ def test_one_scenario_equals_run_comparison(tmp_path):
     new = compare(METHODS, "dense-3", EvalSettings(**SETTINGS, out=tmp_path / "new"), log=quiet)
     assert new.text == old and json.dumps(json_safe(new.rows)) == json.dumps(json_safe(rows))
     assert (tmp_path / "new" / "table.md").read_bytes() == (tmp_path / "old" / "table.md").read_bytes()
+    page = (tmp_path / "new" / "report.html").read_text()  # a report of folders too, naming every method
+    assert all(m in page for m in METHODS) and (tmp_path / "new" / "timeouts.png").is_file()
     assert _json(tmp_path / "new" / "summary.json") == _json(tmp_path / "old" / "summary.json")
 
 
