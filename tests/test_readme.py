@@ -38,11 +38,7 @@ SKIPPED = {
     "mrtanav sweep-report": "needs a finished sweep folder: tests/sweep/test_sweep_ray.py runs it on one",
 }
 # Lines whose command is not in the package yet: kept out of the run list until it lands.
-PENDING: dict[str, str] = {
-    # TODO(issue 37): re-enable when examples/benchmarl_mappo.py writes runs/benchmarl/actor.safetensors
-    # (mrtanav.integrations.benchmarl.export_policy) for `mrtanav eval --policy benchmarl:FILE`.
-    "mrtanav eval --policy benchmarl:": "examples/benchmarl_mappo.py does not export actor.safetensors yet",
-}
+PENDING: dict[str, str] = {}
 # Python blocks not run yet, by a line they contain.
 PENDING_PYTHON: dict[str, str] = {}
 
