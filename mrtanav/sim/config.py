@@ -24,7 +24,7 @@ class RobotConfig:
     lin_acc_max: float | None = spec(None, range=(1e-6, None), doc="m/s^2; null = no limit")
     ang_acc_max: float | None = spec(None, range=(1e-6, None), doc="rad/s^2; null = no limit")
     body_radius: float = spec(0.15, range=(0.0, 1.0))
-    substeps: int = spec(2, range=(1, 1000), doc="physics sub-steps per control period")
+    substeps: int = spec(2, range=(1, 64), doc="physics sub-steps per control period")
 
 
 @dataclass(frozen=True)
@@ -57,10 +57,10 @@ class LidarConfig:
 class ArenaConfig:
     """Inner faces of the fence (the paper's 4 m x 4 m arena has 0.15 m walls: free [-1.85, 1.85]^2)."""
 
-    xmin: float = spec(-1.85)
-    xmax: float = spec(1.85)
-    ymin: float = spec(-1.85)
-    ymax: float = spec(1.85)
+    xmin: float = spec(-1.85, range=(-1000.0, 1000.0))
+    xmax: float = spec(1.85, range=(-1000.0, 1000.0))
+    ymin: float = spec(-1.85, range=(-1000.0, 1000.0))
+    ymax: float = spec(1.85, range=(-1000.0, 1000.0))
     wall_thickness: float = spec(0.15, range=(0.0, 10.0), doc="drawn only; robots stay inside")
 
     def __post_init__(self) -> None:

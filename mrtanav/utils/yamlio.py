@@ -4,7 +4,8 @@
 folder, a file that is not UTF-8, a YAML syntax error, a tag that would build a Python object
 (only plain YAML is read: ``yaml.SafeLoader``), a key given twice in one mapping, aliases
 (``*name``: the way "billion laughs" files grow without bound; the message never expands them),
-an empty file and a top level that is not a mapping.
+an empty file, a top level that is not a mapping, anything but a regular file (a FIFO or a
+device would block or never end), more than 1 MiB, and nesting deeper than 32 levels.
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ from yaml.nodes import MappingNode
 from mrtanav.utils.config import ConfigError
 
 MAX_BYTES = 1 << 20  # a config or scenario file is a few KB; anything above 1 MiB is refused unread
+MAX_DEPTH = 32  # mappings and lists nested deeper than this are refused (configs nest 3 levels)
 
 
 class StrictLoader(yaml.SafeLoader):
@@ -40,10 +42,52 @@ class StrictLoader(yaml.SafeLoader):
         return super().construct_mapping(node, deep=deep)
 
 
+def _rough_nesting(text: str) -> int:
+    """An upper bound, in one fast pass, of how deep ``text`` may nest: the deepest ``[``/``{``
+    bracketing plus, per line, its indentation and its leading ``- `` markers. PyYAML's own parser
+    takes minutes on a few thousand levels, so this runs first."""
+    brackets = deepest = 0
+    for ch in text:
+        if ch in "[{":
+            brackets += 1
+            deepest = max(deepest, brackets)
+        elif ch in "]}":
+            brackets -= 1
+    block = 0
+    for line in text.splitlines():
+        body = line.lstrip(" ")
+        dashes = len(body) - len(body.lstrip("- "))
+        block = max(block, len(line) - len(body) + dashes)
+    return deepest + block
+
+
+def _nesting(text: str) -> int:
+    """The deepest nesting of collections in ``text``, from PyYAML's event stream (no objects built)."""
+    rough = _rough_nesting(text)
+    if rough > 4 * MAX_DEPTH:
+        return rough
+    depth = deepest = 0
+    try:
+        for event in yaml.parse(text, Loader=yaml.SafeLoader):
+            if isinstance(event, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
+                depth += 1
+                deepest = max(deepest, depth)
+            elif isinstance(event, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):
+                depth -= 1
+    except yaml.YAMLError:
+        return deepest  # the syntax error is reported by the full parse, with its line
+    return deepest
+
+
 def parse_yaml(text: str, where: str) -> Any:
     """Parse ``text`` strictly; errors name ``where`` and the line."""
+    depth = _nesting(text)
+    if depth > MAX_DEPTH:
+        raise ConfigError(f"{where}: nested {depth} levels deep; config files are limited to {MAX_DEPTH}")
     try:
         return yaml.load(text, Loader=StrictLoader)  # noqa: S506 - StrictLoader is a SafeLoader
+    except RecursionError:
+        raise ConfigError(f"{where}: nested too deeply to read") from None
     except yaml.YAMLError as err:
         mark = getattr(err, "problem_mark", None) or getattr(err, "context_mark", None)
         at = f" (line {mark.line + 1})" if mark is not None else ""
@@ -58,11 +102,17 @@ def read_yaml_file(path: str | Path, what: str = "config") -> dict[str, Any]:
         raise ConfigError(f"{what} file {str(path)!r} does not exist")
     if path.is_dir():
         raise ConfigError(f"{what} {str(path)!r} is a folder, not a YAML file")
+    if not path.is_file():  # a FIFO, a device (/dev/zero, /dev/stdin), a socket: reading could block or never end
+        raise ConfigError(f"{what} {str(path)!r} is not a regular file")
     if path.stat().st_size > MAX_BYTES:
         raise ConfigError(f"{what} file {path}: {path.stat().st_size:,} bytes; config files are limited to "
                           f"{MAX_BYTES:,}")
     try:
-        text = path.read_bytes().decode("utf-8")
+        with open(path, "rb") as fh:
+            raw = fh.read(MAX_BYTES + 1)  # bounded even if the file grows after the check
+        if len(raw) > MAX_BYTES:
+            raise ConfigError(f"{what} file {path}: more than {MAX_BYTES:,} bytes; config files are limited to that")
+        text = raw.decode("utf-8")
     except UnicodeDecodeError as err:
         raise ConfigError(f"{what} file {path}: not UTF-8 text (byte {err.start})") from None
     except OSError as err:
