@@ -194,6 +194,24 @@ class ScenarioConfig:
             raise ConfigError(f"task.dt ({self.task.dt} s) must not exceed task.T_max ({self.task.T_max} s)")
         self._check_places()
 
+    def _check_fixed_starts(self) -> None:
+        """Fixed starts that the rules would score as a collision before any step: robots closer than
+        ``robot_factor R`` (Eq. 9) or within ``wall_factor R`` of a wall or static obstacle (Eq. 8)."""
+        t, a, geo, poses = self.task, self.geometry.arena, self.geometry, self.starts.poses
+        near_robot, near_wall = t.robot_factor * t.R, t.wall_factor * t.R
+        for i, (x, y, *_) in enumerate(poses):
+            gaps = [x - a.xmin, a.xmax - x, y - a.ymin, a.ymax - y]
+            gaps += [math.hypot(x - cx, y - cy) - r for cx, cy, r in geo.circles]
+            gaps += [math.hypot(max(abs(x - cx) - hx, 0.0), max(abs(y - cy) - hy, 0.0)) for cx, cy, hx, hy in geo.boxes]
+            if min(gaps) < near_wall:
+                raise ConfigError(f"starts.poses[{i}]: ({x:g}, {y:g}) is {min(gaps):.3g} m from a wall or obstacle, "
+                                  f"inside the collision distance wall_factor x R = {near_wall:g} m")
+            for j in range(i):
+                d = math.hypot(x - poses[j][0], y - poses[j][1])
+                if d <= near_robot:
+                    raise ConfigError(f"starts.poses[{j}] and [{i}] are {d:.3g} m apart, inside the collision "
+                                      f"distance robot_factor x R = {near_robot:g} m")
+
     def _check_places(self) -> None:
         """Fixed starts and goals lie inside the free arena, outside static obstacles, and goals that
         are used together are distinct."""
@@ -215,6 +233,14 @@ class ScenarioConfig:
             for i, p in enumerate(self.starts.poses):
                 if (bad := where(p)) is not None:
                     raise ConfigError(f"starts.poses[{i}]: {bad}")
+            self._check_fixed_starts()
+        for i, m in enumerate(geo.movers):
+            for name, xy in (("position", m.position), *((f"waypoints[{j}]", w) for j, w in enumerate(m.waypoints))):
+                if not (a.xmin < xy[0] < a.xmax and a.ymin < xy[1] < a.ymax):
+                    raise ConfigError(f"geometry.movers[{i}].{name}: ({xy[0]:g}, {xy[1]:g}) is outside the free arena")
+            if math.hypot(*m.velocity) > MAX_MOVER_SPEED:
+                raise ConfigError(f"geometry.movers[{i}].velocity: {math.hypot(*m.velocity):g} m/s; moving obstacles "
+                                  f"are limited to {MAX_MOVER_SPEED:g} m/s")
         g = self.goals
         sets: list[tuple[str, list[tuple[float, float]]]] = []
         if g.mode == "fixed":
@@ -276,6 +302,7 @@ def _read_yaml(name_or_path: str | Path) -> tuple[dict[str, Any], dict[str, Any]
     return data, extra
 
 
+MAX_MOVER_SPEED = 5.0  # m/s: a moving obstacle faster than this crosses the paper arena in under a second
 RANDOM_FULL_N = 16  # random-N: the paper arena holds up to 16 robots at the scenario's spacing
 
 
