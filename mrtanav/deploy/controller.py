@@ -14,6 +14,7 @@ publishes).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -34,6 +35,18 @@ class Command:
     w: float
     claimed: int | None
     stale: list[str] = field(default_factory=list)
+
+
+def sensor_mismatch(scan: Scan, beams: int) -> str | None:
+    """Why ``scan`` does not fit a policy trained on ``beams`` beams over a full turn, or None: its rays
+    are more than 1.5 x the policy's beam spacing apart (most of the policy's beams would repeat
+    one reading, and obstacles between rays would be invisible)."""
+    want = 2 * math.pi / beams
+    step = abs(scan.angle_increment) if math.isfinite(scan.angle_increment) else float("inf")
+    if step > 1.5 * want:
+        return (f"scan: {len(scan.ranges)} rays {math.degrees(step):.3g} deg apart do not match the policy's "
+                f"{beams} beams ({math.degrees(want):.3g} deg apart); the robot is stopped")
+    return None
 
 
 def onnx_actor(path: str) -> Actor:
@@ -58,6 +71,7 @@ class RobotController:
         self.cfg, self.robot, self.actor, self.timeout_s = scenario, robot, actor, float(timeout_s)
         self.builder = ObservationBuilder(scenario, robot)
         self.scan: tuple[np.ndarray, float] | None = None
+        self.sensor_fault: str | None = None  # why the last scan could not be used (it stops the robot)
         self.poses: dict[int, tuple[np.ndarray, float]] = {}
         self.goals: tuple[np.ndarray, float] | None = None
         self._new_episode = False
@@ -66,7 +80,14 @@ class RobotController:
         self.parked = False
 
     def on_scan(self, scan: Scan, stamp: float) -> None:
+        """Take a LaserScan. One coarser than the policy's sensor model (its rays further apart than
+        1.5 x the policy's beam spacing, e.g. 10 rays for a 360-beam policy) is not used: the robot
+        stops until a matching scan arrives, and the reason is reported (``Command.stale``)."""
         lid = self.cfg.lidar
+        self.sensor_fault = sensor_mismatch(scan, lid.beams)
+        if self.sensor_fault is not None:
+            self.scan = None
+            return
         self.scan = (scan_to_beams(scan, lid.beams, lid.range_min, lid.range_max), float(stamp))
 
     def on_pose(self, robot: int, pose: tuple[float, float, float], stamp: float) -> None:
@@ -83,7 +104,9 @@ class RobotController:
 
     def _stale(self, now: float) -> list[str]:
         old = []
-        if self.scan is None or now - self.scan[1] > self.timeout_s:
+        if self.sensor_fault is not None:
+            old.append(self.sensor_fault)
+        elif self.scan is None or now - self.scan[1] > self.timeout_s:
             old.append("scan")
         for j in range(self.cfg.n_robots):
             if j not in self.poses or now - self.poses[j][1] > self.timeout_s:

@@ -60,3 +60,30 @@ def test_stale_inputs_stop_the_robot():
     assert (cmd.v, cmd.w) == (0.0, 0.0) and cmd.stale == ["pose of robot 1"] and len(calls) == 2
     with pytest.raises(ValueError, match="robots 0..1"):
         ctrl.on_pose(2, (0, 0, 0), 0.0)
+
+
+def test_a_scan_of_another_sensor_model_stops_the_robot():
+    """A 10-ray scan for a 360-beam policy is not resampled into commands: the robot stops and the
+    reason is reported, until a matching scan arrives."""
+    scen = load_scenario("paper-test")
+    calls = []
+    ctrl = RobotController(scen, 0, lambda obs: calls.append(1) or [16, 8], timeout_s=0.5)
+    ctrl.on_goals([[1.0, 1.0], [-1.0, -1.0]], 0.0)
+    ctrl.on_pose(0, (0.0, 0.0, 0.0), 0.0)
+    ctrl.on_pose(1, (0.5, -1.5, 0.0), 0.0)
+    ctrl.on_scan(Scan([2.0] * 10, 0.0, 2 * 3.141592653589793 / 10, 0.12, 3.5), 0.0)
+    cmd = ctrl.tick(0.0)
+    assert (cmd.v, cmd.w) == (0.0, 0.0) and calls == []
+    assert cmd.stale == ["scan: 10 rays 36 deg apart do not match the policy's 360 beams (1 deg apart); "
+                         "the robot is stopped"]
+    ctrl.on_scan(Scan([2.0] * 720, 0.0, 2 * 3.141592653589793 / 720, 0.12, 3.5), 0.1)  # finer is fine
+    assert ctrl.tick(0.1).v > 0 and calls == [1]
+
+
+def test_replaying_a_bag_of_a_coarser_lidar_commands_only_stops(tmp_path):
+    coarse = load_scenario("paper-test", lidar_beams=10)  # the bag's robots carried a 10-ray lidar
+    record_bag("nearest-goal", coarse, tmp_path / "bag", episodes=1)
+    calls = []
+    rows = replay_bag(tmp_path / "bag", "paper-test", lambda obs: calls.append(1) or [16, 8])
+    assert rows and calls == [] and all((r["v"], r["w"]) == (0.0, 0.0) for r in rows)
+    assert all(r["stale"].startswith("scan: 10 rays 36 deg apart") for r in rows)
