@@ -42,13 +42,52 @@ def int_at_least(name: str, lo: int) -> Callable[[str], int]:
     return parse
 
 
+def int_in_range(name: str, lo: int, hi: int, hi_text: str | None = None) -> Callable[[str], int]:
+    """An argparse type: an integer in [``lo``, ``hi``], refused with a message naming the option and
+    the range (``hi_text``: how to write ``hi`` in it, e.g. "2**63 - 1")."""
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be an integer, got {text[:40]!r}") from None
+        if not lo <= value <= hi:
+            shown = text if len(text) <= 40 else text[:20] + "..." + text[-10:]
+            raise argparse.ArgumentTypeError(f"{name} must be an integer in [{lo}, {hi_text or hi}], got {shown}")
+        return value
+    return parse
+
+
+def seconds_for(name: str, hi: float = 3600.0) -> Callable[[str], float]:
+    """An argparse type: a finite number of seconds in (0, ``hi``], refused naming ``name``."""
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be a number of seconds, got {text!r}") from None
+        if not (0 < value <= hi):  # NaN fails this too
+            raise argparse.ArgumentTypeError(f"{name} must be in (0, {hi:g}] seconds, got {text}")
+        return value
+    return parse
+
+
+def nonempty(name: str) -> Callable[[str], str]:
+    """An argparse type: a string that is not empty or blank, refused naming ``name``."""
+    def parse(text: str) -> str:
+        if text.strip() == "":
+            raise argparse.ArgumentTypeError(f"{name} must not be empty")
+        return text
+    return parse
+
+
 def positive(name: str) -> Callable[[str], int]:
     """An argparse type: an integer >= 1, refused with a message naming the option."""
     return int_at_least(name, 1)
 
 
 SIM_HOURS = hours_for("--sim-hours")
-SEED = int_at_least("--seed", 0)
+SEED_MAX = 2**63 - 1  # what mrtanav.utils.args.check_seed allows (torch and numpy take it too)
+SEED = int_in_range("--seed", 0, SEED_MAX, "2**63 - 1")
+SEEDS = int_in_range("--seeds", 0, SEED_MAX, "2**63 - 1")
 
 
 def scenario_arg(text: str) -> str:

@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from mrtanav.cli.common import (
+    SEEDS,
     SIM_HOURS,
     add_baseline_config,
     add_common,
@@ -32,7 +33,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                    help="with --methods: a scenario (default paper-test), a family (scale, dense: every <family>-N, "
                         "metrics drawn against N) or a comma-separated list of scenarios")
     c.add_argument("--sim-hours", type=SIM_HOURS, default=2.0, help="with --methods: simulated hours per seed")
-    c.add_argument("--seeds", type=int_at_least("--seeds", 0), nargs="+", default=[0, 1, 2],
+    c.add_argument("--seeds", type=SEEDS, nargs="+", default=[0, 1, 2],
                    help="with --methods: seeds (default 0 1 2)")
     add_envs(c, "with --methods: parallel environments")
     add_device(c, "with --methods")
@@ -62,6 +63,12 @@ def run(args: argparse.Namespace) -> int:
     """Check the options, then compare finished evaluations or run ``--methods`` (locking ``--out``)."""
     if bool(args.runs) == bool(args.methods):
         raise ValueError("give either evaluation folders or --methods NAME ... (not both)")
+    if args.methods and any(m.strip() == "" for m in args.methods):
+        raise ValueError("--methods must not name an empty policy")
+    if args.out is not None:  # before any work: a file in the way, a long name, no write access
+        from mrtanav.utils.files import check_out_path
+
+        check_out_path(args.out, "--out", "folder")
     _no_duplicates("--methods", args.methods)
     _no_duplicates("--seeds", args.seeds)
     _no_duplicates("evaluation folders", args.runs)

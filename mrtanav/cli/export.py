@@ -4,13 +4,14 @@ from __future__ import annotations
 
 import argparse
 
-from mrtanav.cli.common import add_common, add_seed, int_at_least, scenario_arg
+from mrtanav.cli.common import add_common, add_seed, int_at_least, nonempty, scenario_arg
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
     """The ``export`` command and its options."""
     x = subparsers.add_parser("export", help="a learned policy's actor as an ONNX graph, checked against PyTorch")
-    x.add_argument("--policy", required=True, help="a learned policy: pretrained, any-n, long, or a .safetensors file")
+    x.add_argument("--policy", required=True, type=nonempty("--policy"),
+                   help="a learned policy: pretrained, any-n, long, or a .safetensors file")
     x.add_argument("--scenario", type=scenario_arg, default="paper-test",
                    help="sets the observation sizes (N, G, q, beams) and records the parity observations")
     x.add_argument("--out", required=True, help="FILE.onnx (its inputs, outputs and parity go to FILE.onnx.json)")
@@ -24,7 +25,10 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     """Export the graph and print its record."""
     from mrtanav.deploy.export import export, main_record
+    from mrtanav.utils.files import check_out_file
 
+    check_out_file(args.out, "--out", (".onnx",))  # before any work: a folder, a long name, no write access
+    check_out_file(args.out + ".json", "--out")  # its companion record
     print(main_record(export(args.policy, args.scenario, args.out, check=args.check, seed=args.seed)))
     print(f"graph in {args.out}; inputs, outputs and parity in {args.out}.json")
     return 0

@@ -11,6 +11,7 @@ from mrtanav.cli.common import (
     add_device,
     add_seed,
     int_at_least,
+    nonempty,
     scenario_arg,
 )
 
@@ -19,7 +20,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     """The ``play`` command and its options."""
     v = subparsers.add_parser("play", help="write a GIF or MP4 of a policy's episodes (the whole world, lidar "
                               "optional)")
-    v.add_argument("--policy", required=True, help="as for eval: " + POLICY_HELP)
+    v.add_argument("--policy", required=True, type=nonempty("--policy"), help="as for eval: " + POLICY_HELP)
     v.add_argument("--scenario", type=scenario_arg, default="paper-test", help="scenario (default paper-test)")
     v.add_argument("--out", required=True, help="the video file: NAME.gif (Pillow) or NAME.mp4 (imageio-ffmpeg)")
     v.add_argument("--episodes", type=int_at_least("--episodes", 1), default=3, help="episodes to play (default 3)")
@@ -36,10 +37,12 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Play the episodes and write the video."""
-    from mrtanav.eval.play import play
+    from mrtanav.eval.play import FORMATS, play
     from mrtanav.policies.registry import load_baseline_config
     from mrtanav.utils.device import resolve_device
+    from mrtanav.utils.files import check_out_file
 
+    check_out_file(args.out, "--out", FORMATS)  # before any work: a folder, a long name, no write access
     res = play(args.policy, args.scenario, args.out, episodes=args.episodes, seed=args.seed, fps=args.fps,
                lidar=args.lidar, size_px=args.size, device=resolve_device(args.device),
                baselines=load_baseline_config(args.baseline_config), progress=not args.quiet)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from mrtanav.cli.common import add_common, scenario_arg
+from mrtanav.cli.common import add_common, nonempty, scenario_arg, seconds_for
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -14,10 +14,12 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                               "commands")
     r.add_argument("bag", help="a ROS 2 bag folder (sensor_msgs/LaserScan on /tb3_<i>/scan, nav_msgs/Odometry on "
                    "/tb3_<i>/odom, geometry_msgs/PoseArray on /goals)")
-    r.add_argument("--policy", required=True, help="the exported graph, FILE.onnx (mrtanav export)")
+    r.add_argument("--policy", required=True, type=nonempty("--policy"),
+                   help="the exported graph, FILE.onnx (mrtanav export)")
     r.add_argument("--scenario", type=scenario_arg, default="paper-test", help="team size, goals and sensor model")
     r.add_argument("--out", required=True, help="CSV of every robot's command at every scan")
-    r.add_argument("--timeout", type=float, default=0.5, help="inputs older than this (s) stop the robot")
+    r.add_argument("--timeout", type=seconds_for("--timeout"), default=0.5,
+                   help="inputs older than this (s) stop the robot")
     add_common(r)
     r.set_defaults(func=run)
 
@@ -28,12 +30,14 @@ def run(args: argparse.Namespace) -> int:
 
     from mrtanav.deploy.bags import replay_bag
     from mrtanav.deploy.controller import onnx_actor
-    from mrtanav.utils.files import atomic_write
+    from mrtanav.utils.files import atomic_write, check_out_file, check_out_folder
 
+    check_out_file(args.out, "--out")  # before any work: a folder, a long name, no write access
     if not str(args.policy).endswith(".onnx") or not Path(args.policy).is_file():
         raise ValueError(f"--policy must be an exported graph FILE.onnx (mrtanav export), got {args.policy!r}")
     if not Path(args.bag).exists():
         raise ValueError(f"no such bag {args.bag!r}")
+    check_out_folder(Path(args.out).absolute().parent, "--out")  # a missing folder is created
     rows = replay_bag(args.bag, args.scenario, onnx_actor(args.policy), timeout_s=args.timeout)
 
     def write(fh) -> None:  # noqa: ANN001

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from mrtanav.cli.common import add_common
+from mrtanav.cli.common import SEEDS, add_common
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -18,7 +18,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                    "default: start Ray on this machine")
     w.add_argument("--resume", action="store_true", help="continue the sweep in --out: finished trials are kept, "
                    "the others continue from their checkpoints")
-    w.add_argument("--seeds", type=int, nargs="+", default=None, metavar="SEED",
+    w.add_argument("--seeds", type=SEEDS, nargs="+", default=None, metavar="SEED",
                    help="run only these of the spec's training seeds (e.g. the ones a lost sweep folder had not "
                    "finished; sweep-report --carry keeps the others)")
     add_common(w)
@@ -28,7 +28,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     """Run the sweep: 0 when every trial finished or was stopped by its scheduler, 130 when interrupted."""
     from mrtanav.sweep.runner import run_sweep
+    from mrtanav.utils.files import check_out_path
 
+    check_out_path(args.out, "--out", "folder")  # before Ray starts: a file in the way, a long name, no write access
     try:
         states = run_sweep(args.spec, args.out, address=args.address, resume=args.resume, quiet=args.quiet,
                            seeds=args.seeds)

@@ -23,7 +23,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     """Write the report and print one line per setting."""
     from mrtanav.sweep.report import write_report
+    from mrtanav.utils.files import check_out_path
 
+    check_out_path(args.out if args.out is not None else f"{args.dir}/report", "--out", "folder")  # before any work
     rep = write_report(args.dir, args.out, metric=args.metric, carry=args.carry)
     dest = args.out or f"{args.dir}/report"
     for s in rep["settings"]:

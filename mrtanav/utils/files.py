@@ -124,3 +124,62 @@ def generator_main(doc: str, documents: Callable[[], dict[Path, str]], preview: 
     else:
         print(preview())
 
+
+
+NAME_MAX = 255  # bytes in one name (ext4, xfs, btrfs, tmpfs, APFS)
+PATH_MAX = 4096  # bytes in a whole path (Linux)
+NAME_SPARE = 40  # room a name needs beside it: the temporary file of atomic_path, a companion such as ".json"
+
+
+def check_out_path(path: str | Path, what: str = "--out", kind: str = "file",
+                   suffixes: tuple[str, ...] | None = None) -> Path:
+    """Refuse, before any work starts, an output path that cannot be written, in one line naming
+    ``what``: an empty name, a path over PATH_MAX bytes or a name over NAME_MAX (less the room the
+    temporary file needs), an existing folder where a file is meant (``kind`` "file") or an existing
+    file where a folder is meant (``kind`` "folder"), a file name without one of ``suffixes``, a
+    file in the way of a parent, or a nearest existing parent that cannot be written (tested by
+    creating and deleting a probe file there). Creates nothing; returns the path."""
+    if kind not in ("file", "folder"):
+        raise ValueError(f"kind must be 'file' or 'folder', got {kind!r}")
+    if str(path).strip() == "":
+        raise ValueError(f"{what}: an empty {'file' if kind == 'file' else 'folder'} name")
+    path = Path(path)
+    size = len(os.fsencode(str(path.absolute())))
+    if size > PATH_MAX:
+        raise ValueError(f"{what}: the path is {size} bytes long; at most {PATH_MAX} are allowed")
+    for part in path.parts:
+        if len(os.fsencode(part)) > NAME_MAX - NAME_SPARE:
+            raise ValueError(f"{what}: the name {part[:40]}... is {len(os.fsencode(part))} bytes long; at most "
+                             f"{NAME_MAX - NAME_SPARE} are allowed (file systems allow {NAME_MAX}, less room for "
+                             "the temporary file)")
+    if kind == "file" and path.is_dir():
+        want = f" ending in {' or '.join(suffixes)}" if suffixes else ""
+        raise ValueError(f"{what} {path}: is a folder; give a file name{want}")
+    if kind == "folder" and path.exists() and not path.is_dir():
+        raise ValueError(f"{what} {path}: exists and is not a folder")
+    if suffixes and path.suffix.lower() not in suffixes:
+        raise ValueError(f"{what} must end in {' or '.join(suffixes)}, got {path.name!r}")
+    if path.exists() and not os.access(path, os.W_OK):
+        raise ValueError(f"{what} {path}: exists and cannot be written")
+    _check_parent_writable(path, what)
+    return path
+
+
+def _check_parent_writable(path: Path, what: str) -> None:
+    """The nearest existing parent of ``path`` is a folder in which a file can be created."""
+    for parent in path.absolute().parents:
+        if parent.exists():
+            if not parent.is_dir():
+                raise ValueError(f"{what} {path}: {parent} is a file, not a folder")
+            probe = parent / f".write-test-{os.getpid()}"
+            try:
+                probe.write_bytes(b"")
+                probe.unlink()
+            except OSError as err:
+                raise ValueError(f"{what} {path}: cannot write in {parent} ({err.strerror or err})") from None
+            return
+
+
+def check_out_file(path: str | Path, what: str = "--out", suffixes: tuple[str, ...] | None = None) -> Path:
+    """:func:`check_out_path` of an output file (``suffixes``: the allowed extensions, lower case)."""
+    return check_out_path(path, what, "file", suffixes)
