@@ -167,9 +167,11 @@ def check_out_path(path: str | Path, what: str = "--out", kind: str = "file",
 
 def _check_parent_writable(path: Path, what: str) -> None:
     """The nearest existing parent of ``path`` is a folder in which a file can be created."""
-    for parent in path.absolute().parents:
+    for parent in path.parents:  # as given (a relative path ends at ".", which exists)
         if parent.exists():
             if not parent.is_dir():
+                if parent == path.parent:
+                    raise ValueError(f"{what} {parent}: exists and is not a folder")
                 raise ValueError(f"{what} {path}: {parent} is a file, not a folder")
             probe = parent / f".write-test-{os.getpid()}"
             try:
