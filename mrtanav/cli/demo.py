@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from mrtanav.cli.common import SIM_HOURS, add_common, add_envs, add_seed, scenario_arg
+from mrtanav.cli.common import SIM_HOURS, add_common, add_envs, add_seed, nonempty, scenario_arg
 
 DEMO_MARK = ".mrtanav-demo"  # marks a folder the demo wrote, the only kind it replaces
 
@@ -14,8 +14,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     """The ``demo`` command and its options."""
     d = subparsers.add_parser("demo", help="evaluate the shipped policy on the paper's test protocol and write a "
                               "report")
-    d.add_argument("--policy", default="pretrained", help="policy to show (default: the shipped one; "
-                   "`mrtanav list policies`)")
+    d.add_argument("--policy", default="pretrained", type=nonempty("--policy"),
+                   help="policy to show (default: the shipped one; `mrtanav list policies`)")
     d.add_argument("--scenario", type=scenario_arg, default="paper-test", help="scenario (default paper-test)")
     d.add_argument("--sim-hours", type=SIM_HOURS, default=0.6,
                    help="simulated hours in which episodes start (default 0.6; the paper's protocol: 2)")

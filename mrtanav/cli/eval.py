@@ -14,6 +14,7 @@ from mrtanav.cli.common import (
     add_envs,
     add_seed,
     add_set,
+    nonempty,
     positive,
     scenario_arg,
 )
@@ -22,7 +23,7 @@ from mrtanav.cli.common import (
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
     """The ``eval`` command and its options."""
     e = subparsers.add_parser("eval", help="run the paper's test protocol and write metrics, figures and a report")
-    e.add_argument("--policy", required=True, help=POLICY_HELP)
+    e.add_argument("--policy", required=True, type=nonempty("--policy"), help=POLICY_HELP)
     e.add_argument("--scenario", type=scenario_arg, default="paper-test",
                    help="scenario name or YAML path (default paper-test)")
     budget = e.add_mutually_exclusive_group()

@@ -175,3 +175,13 @@ def test_check_out_file_refuses_a_read_only_folder(tmp_path: Path) -> None:
             check_out_file(ro / "sub" / "g.onnx", "--out")
     finally:
         ro.chmod(0o755)
+
+
+@pytest.mark.parametrize("command", ["eval", "demo"])
+def test_an_empty_policy_is_named_in_eval_and_demo(tmp_path, capsys, command):
+    from mrtanav.cli import main
+
+    with pytest.raises(SystemExit) as exit_info:
+        main([command, "--policy", "", "--out", str(tmp_path / "o")])
+    err = capsys.readouterr().err
+    assert exit_info.value.code == 2 and "--policy must not be empty" in err and "Traceback" not in err
