@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 import torch
 
+from mrtanav.env.checks import check_reset_options
 from mrtanav.env.config import ScenarioConfig
 from mrtanav.env.episode import COLLISION, SUCCESS, TIMEOUT, EpisodeTracker
 from mrtanav.env.goals import GoalSchedule
@@ -26,7 +27,7 @@ from mrtanav.sim.world import Simulator
 from mrtanav.utils.args import check_bool, check_device, check_seed
 from mrtanav.utils.config import ConfigError
 from mrtanav.utils.memory import check_fits, env_bytes
-from mrtanav.utils.state import check_tensors, generator_state, prefixed, section
+from mrtanav.utils.state import check_finite, check_tensors, generator_state, prefixed, section
 
 __all__ = ["BatchedEnv", "MRTAVecEnv", "make_env"]
 
@@ -186,7 +187,7 @@ class BatchedEnv:
         follow the goal schedule (new goals only where the last episode was a full success or
         ``E_g`` episodes were played), as auto-reset does.
         """
-        seed = check_seed(seed)
+        seed, _ = check_seed(seed), check_reset_options(options)  # no reset options exist: {} or None only
         fresh = seed is not None or not self._started
         if seed is not None:
             self.generator.manual_seed(int(seed))
@@ -351,6 +352,7 @@ class BatchedEnv:
 
         Everything is checked before anything changes; a mismatch raises ``ValueError``.
         """
+        check_finite("env", state)  # NaN or inf anywhere (poses, stacks, returns) is refused before any change
         if not self._started:
             self.reset()  # creates the per-episode tensors so that names and shapes can be checked
         known = ("env", "stack", "sim", "schedule", "tracker", "task", "rng")

@@ -51,8 +51,10 @@ from gymnasium.utils.passive_env_checker import check_action_space, check_obs, c
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
+from mrtanav.env.checks import check_reset_options, check_single_seed, integer_classes
 from mrtanav.env.config import ScenarioConfig, load_scenario
 from mrtanav.env.vec_env import BatchedEnv
+from mrtanav.utils.args import check_bool
 
 
 def flat_observation_space(space: spaces.Dict) -> spaces.Box:
@@ -81,12 +83,18 @@ def _scenario(scenario: str | ScenarioConfig | dict) -> ScenarioConfig:
 
 
 class MRTAVectorEnv(gymnasium.vector.VectorEnv):
-    """``num_worlds`` worlds of the scenario's N robots: ``num_envs = num_worlds * N`` sub-envs."""
+    """``num_worlds`` worlds of the scenario's N robots: ``num_envs = num_worlds * N`` sub-envs.
+
+    Actions must be integer-typed class indices (floats, even 3.0, and bools are refused, as
+    ``MultiDiscrete.contains`` refuses them). ``reset(seed=...)`` takes one integer: the worlds share
+    one generator, so a list of per-sub-env seeds is refused rather than reduced to its first entry.
+    ``reset`` takes no options (``None`` or ``{}``)."""
 
     metadata = {"autoreset_mode": AutoresetMode.SAME_STEP, "render_modes": []}
 
     def __init__(self, scenario: str | ScenarioConfig | dict = "paper", num_worlds: int = 8, seed: int | None = None,
                  device: str | torch.device = "cpu", flatten: bool = True):
+        flatten = check_bool(flatten, "flatten")
         self.scenario = _scenario(scenario)
         self.env = BatchedEnv(self.scenario, num_worlds, device, seed=seed)
         self.B, self.N = self.env.B, self.env.N
@@ -111,20 +119,16 @@ class MRTAVectorEnv(gymnasium.vector.VectorEnv):
                 for k, v in obs.items()}
 
     def _actions(self, actions: Any) -> torch.Tensor:
-        a = np.asarray(actions)
+        a = integer_classes(actions, "actions")
         if a.shape != (self.num_envs, 2):
             raise ValueError(f"actions must have shape ({self.num_envs}, 2) (num_envs x [linear, angular] class), "
                              f"got {a.shape}")
-        if not np.issubdtype(a.dtype, np.integer):
-            if not np.all(np.isfinite(a)) or not np.all(a == np.round(a)):
-                raise ValueError("actions must be integer class indices in [0, K)")
-            a = a.astype(np.int64)
         return torch.as_tensor(a, dtype=torch.long, device=self.env.device).reshape(self.B, self.N, 2)
 
     # ------------------------------------------------------------------ API
     def reset(self, *, seed: int | list[int] | None = None, options: dict | None = None):
-        if isinstance(seed, list):  # one seed for the whole batch (its worlds share one generator)
-            seed = seed[0] if seed else None
+        seed = check_single_seed(seed, self.num_envs)  # checked before anything changes
+        check_reset_options(options)
         if seed is not None:
             self._seed = seed
         obs, _ = self.env.reset(seed=seed if seed is not None or self._started else self._seed)
@@ -205,6 +209,7 @@ class MRTAJointEnv(gymnasium.Env):
         return obs_to_vector(obs, self.dict_space)[0].numpy().astype(np.float32, copy=True)
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
+        check_reset_options(options)
         super().reset(seed=seed)
         if seed is None and not self.env._started:
             seed = int(self.np_random.integers(2**31))
@@ -212,7 +217,7 @@ class MRTAJointEnv(gymnasium.Env):
         return self._obs(obs), {}
 
     def step(self, action: Any):
-        a = np.asarray(action)
+        a = integer_classes(action, "action")
         if a.shape not in ((2 * self.env.N,), (self.env.N, 2)):
             raise ValueError(f"action must have shape ({2 * self.env.N},) or ({self.env.N}, 2) "
                              f"([linear, angular] class of each robot), got {a.shape}")
@@ -231,6 +236,7 @@ def make_vector_env(num_envs: int = 1, scenario: str | ScenarioConfig | dict = "
                     device: str | torch.device = "cpu", flatten: bool = True) -> MRTAVectorEnv:
     """``gymnasium.make_vec(ENV_ID, num_envs=W)``: an :class:`MRTAVectorEnv` of W worlds, that is
     W x N robot sub-envs (``num_envs`` counts worlds, each the env that ``gymnasium.make`` gives)."""
+    flatten = check_bool(flatten, "flatten")
     if isinstance(num_envs, bool) or not isinstance(num_envs, int) or num_envs < 1:
         raise ValueError(f"make_vec({ENV_ID!r}, num_envs=...) counts worlds: a positive integer, got {num_envs!r}")
     return MRTAVectorEnv(scenario, num_worlds=num_envs, seed=seed, device=device, flatten=flatten)

@@ -14,6 +14,7 @@ import torch
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
+from mrtanav.env.checks import integer_classes
 from mrtanav.env.config import load_scenario
 from mrtanav.env.vec_env import MRTAVecEnv
 
@@ -21,7 +22,9 @@ from mrtanav.env.vec_env import MRTAVecEnv
 class MRTAParallelEnv(ParallelEnv):
     """Agents ``robot_0`` .. ``robot_{N-1}``; a robot that parks on a goal is terminated and leaves
     ``agents``; a collision terminates everybody, T_max truncates everybody. Observations are dicts
-    of float32 arrays (``o_e``, ``o_o``, ``o_l``, ``o_aux``), actions ``MultiDiscrete([K, K])``."""
+    of float32 arrays (``o_e``, ``o_o``, ``o_l``, ``o_aux``), actions ``MultiDiscrete([K, K])`` as
+    two integers (floats, even 3.0, and bools are refused). ``reset``'s ``options`` is accepted and
+    unused (there are none; PettingZoo's ``parallel_api_test`` passes a dummy dict)."""
 
     metadata = {"name": "mrtanav_parallel_v0", "render_modes": ["rgb_array"], "render_fps": 5}
 
@@ -53,6 +56,7 @@ class MRTAParallelEnv(ParallelEnv):
         return out
 
     def reset(self, seed: int | None = None, options: dict | None = None):
+        # ``options`` is accepted and unused: PettingZoo's parallel_api_test resets with options={"options": 1}
         obs, _ = self.env.reset(seed=seed)
         self.agents = list(self.possible_agents)
         self._trails = [self.env.sim.poses[0, :, :2].numpy().copy()]
@@ -76,8 +80,8 @@ class MRTAParallelEnv(ParallelEnv):
         batch = np.zeros((1, self.cfg.n_robots, 2), dtype=np.int64)
         for agent, act in actions.items():
             try:
-                a = np.asarray(act)
-            except (TypeError, ValueError):  # ragged sequences and other objects numpy cannot hold
+                a = integer_classes(act, f"action of {agent}")  # floats (3.0, 3.7) and bools refused
+            except ValueError:
                 a = np.asarray(None)
             if a.shape != (2,) or not np.issubdtype(a.dtype, np.integer) or a.min() < 0 or a.max() >= self.cfg.task.K:
                 raise ValueError(f"action of {agent} must be 2 integers [linear, angular] in "

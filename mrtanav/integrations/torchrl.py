@@ -7,7 +7,8 @@ TensorDicts with batch size ``(B,)`` on the env's device, one group ``agents`` o
   adapter does (:func:`~mrtanav.integrations.gymnasium.obs_to_vector`);
 * ``("agents", "active")`` (B, N) bool: the robot acts (it has not parked on a goal yet);
 * ``("agents", "action")`` (B, N) long in [0, K^2): the joint class ``linear * K + angular``
-  of Eq. 3-4 (one categorical, as BenchMARL's discrete algorithms expect);
+  of Eq. 3-4 (one categorical, as BenchMARL's discrete algorithms expect); an integer dtype
+  (float or bool actions are refused, never truncated);
 * ``("agents", "reward")`` (B, N, 1); ``done`` / ``terminated`` / ``truncated`` (B, 1) per world
   (collision or every robot parked: terminated; ``T_max``: truncated).
 
@@ -25,6 +26,7 @@ from tensordict import TensorDict, TensorDictBase
 from torchrl.data import Bounded, Categorical, Composite, Unbounded
 from torchrl.envs import EnvBase
 
+from mrtanav.env.checks import check_integer_tensor
 from mrtanav.env.config import ScenarioConfig, load_scenario
 from mrtanav.env.vec_env import BatchedEnv
 from mrtanav.integrations.gymnasium import flat_observation_space, obs_to_vector
@@ -91,7 +93,7 @@ class MRTATorchRLEnv(EnvBase):
         a = tensordict.get(("agents", "action"))
         if a.shape != (self.B, self.N):
             raise ValueError(f"('agents', 'action') must have shape ({self.B}, {self.N}), got {tuple(a.shape)}")
-        a = a.long()
+        a = check_integer_tensor(a, "('agents', 'action')")  # 3.7 or True is never truncated to a class
         if bool(((a < 0) | (a >= self.K * self.K)).any()):
             raise ValueError(f"('agents', 'action') must be joint classes in [0, {self.K * self.K})")
         active = self.env.acting

@@ -35,6 +35,20 @@ def check_tensors(owner: str, current: dict[str, torch.Tensor], given: dict[str,
                              f"{tuple(current[key].shape)} {current[key].dtype}")
 
 
+def check_finite(owner: str, state: dict[str, Any]) -> None:
+    """Raise ``ValueError`` naming the first entry that is not a tensor, or a float tensor with a
+    NaN or an infinity (a snapshot never holds one: poses, returns and stacks are finite)."""
+    if not isinstance(state, dict):
+        raise ValueError(f"state {owner} must be a dict of tensors (a state_dict()), got {type(state).__name__}")
+    for key, value in state.items():
+        if not isinstance(value, torch.Tensor):
+            raise ValueError(f"state {owner}: entry {key!r} must be a tensor, got {type(value).__name__}")
+        if (value.is_floating_point() or value.is_complex()) and not bool(torch.isfinite(value).all()):
+            bad = int((~torch.isfinite(value)).sum())
+            raise ValueError(f"state {owner}: entry {key!r} holds {bad} non-finite value(s) (NaN or inf); "
+                             f"every float entry must be finite")
+
+
 def load_tensors(obj: Any, owner: str, names: Iterable[str], state: dict[str, torch.Tensor]) -> None:
     """Set the tensor attributes ``names`` of ``obj`` from ``state`` (checked first, then copied)."""
     names = tuple(names)
