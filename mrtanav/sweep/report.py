@@ -101,6 +101,25 @@ def _trial_rows(d: Path, record: dict, sw: SweepConfig, rules: dict, scen_names:
     return settings
 
 
+def _check_carried(carried: object, path: str) -> None:
+    """An earlier ``report.json`` has the shape :func:`_carry` reads, or ``ValueError`` naming what is off."""
+    def bad(what: str) -> ValueError:
+        return ValueError(f"--carry {path}: not a sweep report.json ({what})")
+
+    if not isinstance(carried, dict):
+        raise bad(f"the top level is a {type(carried).__name__}, not an object")
+    if not isinstance(carried.get("settings"), list):
+        raise bad("no 'settings' list")
+    for i, cs in enumerate(carried["settings"]):
+        if not (isinstance(cs, dict) and isinstance(cs.get("label"), str) and "changes" in cs
+                and isinstance(cs.get("per_seed"), list)):
+            raise bad(f"settings[{i}] lacks a 'label', 'changes' or 'per_seed' list")
+        if not all(isinstance(p, dict) and isinstance(p.get("seed"), int) for p in cs["per_seed"]):
+            raise bad(f"settings[{i}].per_seed holds an entry without an integer 'seed'")
+        if not isinstance(cs.get("curves", {}), dict):
+            raise bad(f"settings[{i}].curves is not an object")
+
+
 def _carry(settings: list[dict], carried: dict, path: str, sw: SweepConfig, rules: dict, scen_names: list[str]) -> None:
     """Add to ``settings`` the finished seeds of an earlier report (``carried``, read from ``path``) whose
     trial folders are not in the sweep folder: same sweep, final evaluation and quality rules, or refused."""
@@ -148,6 +167,7 @@ def build(sweep_dir: str | Path, metric: str = "success_rate", carry: str | Path
             carried = json.loads(Path(carry).read_text(encoding="utf-8"))
         except (OSError, json.JSONDecodeError) as err:
             raise ValueError(f"--carry {carry}: not a readable report.json ({err})") from None
+        _check_carried(carried, str(carry))
         _carry(rows, carried, str(carry), sw, rules, scen_names)
     settings = []
     for s in rows:

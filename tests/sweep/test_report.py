@@ -93,6 +93,14 @@ def test_cli_report_and_refusals(sweep_dir, tmp_path, capsys):
     assert main(["sweep-report", str(sweep_dir), "--out", str(tmp_path / "c"), "--carry",
                  str(tmp_path / "r" / "report.json")]) == 0  # carrying the same seeds adds nothing
     assert json.loads((tmp_path / "c" / "report.json").read_text())["settings"][0]["seeds"] == [0, 1, 2]
+    capsys.readouterr()
+    # JSON that is not a sweep report: one line naming the file and what is off, never a KeyError
+    for i, content in enumerate(["[1, 2]", '{"settings": 3}', '{"settings": [{"label": "s0"}]}', "not json"]):
+        bad = tmp_path / f"bad{i}.json"
+        bad.write_text(content)
+        assert main(["sweep-report", str(sweep_dir), "--out", str(tmp_path / f"o{i}"), "--carry", str(bad)]) == 2
+        err = capsys.readouterr().err
+        assert f"--carry {bad}: not a" in err and "Traceback" not in err and "KeyError" not in err
 
 
 def test_carry_keeps_an_earlier_reports_seeds(sweep_dir, tmp_path):
