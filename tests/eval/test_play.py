@@ -13,10 +13,12 @@ from mrtanav.eval.play import play
 from mrtanav.eval.protocol import make_eval_env
 from mrtanav.policies.registry import make_policy
 from tests.conftest import fixed_scenario
+from tests.tolerance import assert_paths_close
 
 
-def _oracle(spec, scen, episodes, seed):
-    """Outcomes and lengths of the first episodes of one world, stepped directly."""
+def _oracle(spec, scen, episodes, seed, categories=False):
+    """Outcomes and lengths (or, with ``categories``, per-robot collision categories) of the first
+    episodes of one world, stepped directly."""
     policy, _ = make_policy(spec, scen, seed=seed)
     env = make_eval_env(policy, scen, 1, "cpu", seed)
     obs, _ = env.reset(seed=seed)
@@ -24,7 +26,9 @@ def _oracle(spec, scen, episodes, seed):
     while len(out) < episodes:
         obs, _, _, _, info = env.step(policy.act(obs, deterministic=True).to_env())
         if "done_envs" in info:
-            out.append((OUTCOME_NAMES[int(info["episode"]["outcome"][0])], int(info["episode"]["length"][0])))
+            ep = info["episode"]
+            out.append((OUTCOME_NAMES[int(ep["outcome"][0])],
+                        ep["robot_category"][0].tolist() if categories else int(ep["length"][0])))
     return out
 
 
@@ -103,25 +107,12 @@ def test_end_frame_draws_the_scan_of_its_own_poses(tmp_path, monkeypatch):
     for poses, scan, caption, _ in calls:
         check.sim.reset_envs(torch.ones(1, dtype=torch.bool), torch.as_tensor(poses)[None])
         want = check.sim.scan(check.generator)[0].numpy()
-        assert scan is not None and np.allclose(scan, want, atol=1e-4), caption
+        assert scan is not None, caption
+        assert_paths_close(scan, want, what=caption)  # the same simulator at the same poses
     # the end frame's poses are the episode's last, not the next episode's start
     assert not np.allclose(ends[0][0], np.array([(0.0, 0.0, 0.0), (1.0, 0.0, 0.0)]), atol=1e-3)
-    for (_, _, caption, collided), (_, cat) in zip(ends, _oracle_categories("nearest-goal", scen, 2, 3)):
+    for (_, _, caption, collided), (_, cat) in zip(ends, _oracle("nearest-goal", scen, 2, 3, categories=True)):
         assert collided is not None and collided.tolist() == cat == [CAT_B, 0], caption
-
-
-def _oracle_categories(spec, scen, episodes, seed):
-    """Outcomes and per-robot collision categories of the first episodes of one world, stepped directly."""
-    policy, _ = make_policy(spec, scen, seed=seed)
-    env = make_eval_env(policy, scen, 1, "cpu", seed)
-    obs, _ = env.reset(seed=seed)
-    out = []
-    while len(out) < episodes:
-        obs, _, _, _, info = env.step(policy.act(obs, deterministic=True).to_env())
-        if "done_envs" in info:
-            out.append((OUTCOME_NAMES[int(info["episode"]["outcome"][0])],
-                        info["episode"]["robot_category"][0].tolist()))
-    return out
 
 
 def test_collided_robot_is_marked_in_red():
