@@ -165,7 +165,7 @@ def test_check_out_file_names_the_option(tmp_path: Path) -> None:
         check_out_path(tmp_path, "--out", "socket")
 
 
-@pytest.mark.skipif(os.geteuid() == 0, reason="root writes in a read-only folder")
+@pytest.mark.skipif(os.geteuid() == 0, reason="root ignores folder permissions: no read-only folder to test")
 def test_check_out_file_refuses_a_read_only_folder(tmp_path: Path) -> None:
     ro = tmp_path / "ro"
     ro.mkdir()
