@@ -1,7 +1,10 @@
 """Save and load a learned policy (the network weights and what is needed to rebuild it).
 
 Training checkpoints (``mrtanav.train.checkpoint``) use the same ``model/`` tensors and
-``policy`` metadata, so :func:`load_policy` reads a policy file or a full checkpoint alike.
+``policy`` metadata, so :func:`load_policy` reads a policy file or a full checkpoint alike. A file
+labelled a policy must hold exactly the network's ``model/`` tensors and none of a checkpoint's
+sections or counters: a checkpoint relabelled as a policy (its checksums recomputed) is refused
+by its structure, naming what is off.
 """
 
 from __future__ import annotations
@@ -28,6 +31,7 @@ CHECKPOINT_FORMAT = "mrtanav-checkpoint-v3"
 LEGACY_POLICY_FORMATS = ("mrtanav-policy-v1",)  # payload checksum only; still loaded
 LEGACY_CHECKPOINT_FORMATS = ("mrtanav-checkpoint-v2",)  # payload checksum only; still resumed
 OLD_CHECKPOINT_FORMATS = ("mrtanav-checkpoint-v1",)  # before the task seam: their weights still load as policies
+CHECKPOINT_ONLY_METADATA = ("counters", "param_groups")  # written by save_checkpoint, never by save_policy
 
 
 Net = PaperActorCritic | LongActorCritic | SetActorCritic | FastActorCritic
@@ -93,6 +97,21 @@ def build_from(tensors: dict[str, torch.Tensor], meta: dict[str, str], path: Pat
     return net.to(device)
 
 
+def check_policy_structure(tensors: dict[str, torch.Tensor], meta: dict[str, str], path: Path | str) -> None:
+    """Refuse a file labelled a policy that holds a checkpoint's tensors (``optim/``, ``env/``,
+    ``rng/``) or metadata (counters, optimizer groups); :func:`build_from` then checks that the
+    ``model/`` tensors are exactly the network's."""
+    foreign = sorted(k for k in tensors if not k.startswith("model/"))
+    if foreign:
+        raise TensorFileError(f"{path}: labelled {meta.get('format')} but holds tensor {foreign[0]} ({len(foreign)} "
+                              "tensors that are not network weights in all; optimizer or environment state belongs "
+                              "only in a checkpoint): refused")
+    keys = [k for k in CHECKPOINT_ONLY_METADATA if k in meta]
+    if keys:
+        raise TensorFileError(f"{path}: labelled {meta.get('format')} but holds checkpoint metadata {keys[0]!r}: "
+                              "refused")
+
+
 def save_policy(path: str | Path, net: Net, extra: dict[str, str] | None = None,
                 task: TaskSpec | None = None) -> None:
     """Write the policy file; ``task`` (the task it was trained in) is recorded when it is not the
@@ -126,6 +145,8 @@ def load_policy(path: str | Path, device: str | torch.device = "cpu", seed: int 
     results (default: its class's); ``task`` replaces the task the file records."""
     tensors, meta = read_tensors(path, (POLICY_FORMAT, CHECKPOINT_FORMAT),
                                  legacy=(*LEGACY_POLICY_FORMATS, *LEGACY_CHECKPOINT_FORMATS, *OLD_CHECKPOINT_FORMATS))
+    if meta.get("format") in (POLICY_FORMAT, *LEGACY_POLICY_FORMATS):
+        check_policy_structure(tensors, meta, path)
     net = build_from(tensors, meta, path, device)
     task = task or read_task(meta, path)
     gen = torch.Generator(device=device)

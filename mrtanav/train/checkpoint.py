@@ -32,6 +32,7 @@ from mrtanav.utils.config import ConfigError, to_dict
 from mrtanav.utils.tensorfile import TensorFileError, read_tensors, write_tensors
 
 CHECKPOINT_NAME = "checkpoint.safetensors"
+SECTIONS = ("model", "optim", "env", "rng")  # every tensor of a checkpoint is in one of them
 
 
 class NonFiniteStateError(ValueError):
@@ -123,6 +124,12 @@ def read_checkpoint(path: str | Path) -> Checkpoint:
         raise TensorFileError(f"{path}: a {meta['format']} checkpoint from an older mrtanav; its environment state "
                               "cannot be resumed by this version. Start a new run, optionally from its weights "
                               f"(--init-from {path}); evaluating it with --policy still works")
+    stray = sorted(k for k in tensors if k.split("/", 1)[0] not in SECTIONS or "/" not in k)
+    if stray:
+        raise TensorFileError(f"{path}: tensor {stray[0]!r} is in none of a checkpoint's sections "
+                              f"({', '.join(s + '/' for s in SECTIONS)}): refused")
+    if not any(k.startswith("model/") for k in tensors):
+        raise TensorFileError(f"{path}: a checkpoint without network weights (no model/ tensor): refused")
     try:
         cfg = load_train_config(yaml.safe_load(meta["config"]))
         counters = Counters(**json.loads(meta["counters"]))
