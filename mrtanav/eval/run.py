@@ -2,13 +2,8 @@
 
 from __future__ import annotations
 
-import contextlib
 import shutil
-import signal
-import sys
-import threading
 import warnings
-from collections.abc import Iterator
 from dataclasses import replace
 from pathlib import Path
 
@@ -30,6 +25,7 @@ from mrtanav.policies.registry import BaselineConfig, make_policy
 from mrtanav.utils.files import check_out_folder, write_json
 from mrtanav.utils.lock import LOCK_NAME, FolderLock, remove_leftover_temp_files
 from mrtanav.utils.progress import is_quiet, phase
+from mrtanav.utils.signals import interrupt_guard
 
 # re-exported: callers import these from here (the tables and the results row moved to their own modules)
 __all__ = ["EVAL_OUTPUTS", "PAPER_TABLE3", "budget_line", "compare", "empty_figures", "evaluate", "load_results",
@@ -114,31 +110,6 @@ def prepare_out(out: str | Path, overwrite: bool, remove: bool = True) -> Path:
     return out
 
 
-@contextlib.contextmanager
-def _interrupt_once(note: str) -> Iterator[None]:
-    """The first Ctrl-C or SIGTERM (``kill``, a batch scheduler) raises KeyboardInterrupt, which
-    stops the protocol with the episodes finished so far; later ones only print ``note`` until the
-    block ends, so the results and the report are still written."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    seen: list[int] = []
-
-    def _handle(signum, frame):  # noqa: ANN001
-        seen.append(signum)
-        if len(seen) == 1:
-            raise KeyboardInterrupt
-        if len(seen) == 2:
-            print(note, file=sys.stderr, flush=True)
-
-    prev = {sig: signal.signal(sig, _handle) for sig in (signal.SIGINT, signal.SIGTERM)}
-    try:
-        yield
-    finally:
-        for sig, handler in prev.items():
-            signal.signal(sig, handler)
-
-
 def evaluate(policy_spec: str | Policy, scenario: str | ScenarioConfig, sim_hours: float | None,
              out: str | Path | None, num_envs: int = 32, seed: int = 0, device: str | torch.device = "cpu",
              progress: bool = False, n_goals_input: int | None = None, method: str | None = None,
@@ -149,7 +120,8 @@ def evaluate(policy_spec: str | Policy, scenario: str | ScenarioConfig, sim_hour
     are counted, ``--episodes``). ``out`` is checked (writable; empty unless ``overwrite``) and
     locked before anything runs. The first Ctrl-C or SIGTERM stops the protocol and keeps the
     episodes finished so far (``interrupted``); later ones are ignored until the results and report
-    are written."""
+    are written. SIGHUP (a closed terminal) is handled like SIGTERM, and a signal that arrives
+    while the files are written only delays the exit until they are complete."""
     check_budget(sim_hours, episodes)
     scen = scenario if isinstance(scenario, ScenarioConfig) else load_scenario(scenario)
 
@@ -177,9 +149,11 @@ def _evaluate(policy: Policy, about: str, policy_spec: str | Policy, scen: Scena
               n_goals_input: int | None, method: str | None) -> dict:
     n_in = n_goals_input or policy.n_goals_input or scen.G
     seed = settings.seeds[0]
-    with _interrupt_once("mrtanav: stopping; writing the partial results (Ctrl-C again is ignored until done)"):
+    with interrupt_guard("mrtanav: writing the results; further interrupts are ignored until they are written"
+                         ) as guard:
         res = run_protocol(policy, scen, settings.budget_hours, num_envs=settings.num_envs, seed=seed,
                            device=settings.device, progress=not settings.quiet, episodes=settings.episodes)
+        guard.shield()  # the interrupt ends the protocol, never the writing
         results = summarize(res, scen, method or policy.name, n_in, seed,
                             policy_spec=policy_spec if isinstance(policy_spec, str) else None)
         if settings.out is not None:

@@ -3,9 +3,7 @@
 from __future__ import annotations
 
 import shutil
-import signal
 import sys
-import threading
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -22,6 +20,7 @@ from mrtanav.utils.config import ConfigError, to_dict
 from mrtanav.utils.files import check_out_folder, write_text
 from mrtanav.utils.lock import FolderLock, remove_leftover_temp_files
 from mrtanav.utils.progress import phase
+from mrtanav.utils.signals import interrupt_guard
 from mrtanav.utils.threads import resolve_threads
 
 # run settings that may change when a run is resumed; everything else must match the checkpoint
@@ -160,37 +159,35 @@ def _train_locked(config, out: Path, steps, seed, device, resume, quiet, tensorb
     if on_iteration is not None and hasattr(on_iteration, "begin"):
         on_iteration.begin(c.iteration, c.robot_steps)  # e.g. QuickEval drops rows after the checkpoint, only now
 
-    def _terminate(signum, frame):  # SIGTERM (e.g. `kill`, a batch scheduler) is handled like Ctrl-C
-        raise KeyboardInterrupt
-
-    previous = signal.signal(signal.SIGTERM, _terminate) if threading.current_thread() is threading.main_thread() \
-        else None
-    try:
-        while trainer.counters.iteration < trainer.n_iterations:
-            row = trainer.train_iteration(on_step=logger.advance)
-            logger.log(row)
-            if on_iteration is not None:
-                extra = on_iteration(trainer, row)
-                if extra:
-                    logger.message(" ".join(f"{k}={v}" for k, v in extra.items()))
-            snap = trainer.snapshot()
-            it = trainer.counters.iteration
-            if it % cfg.run.checkpoint_every == 0 or it == trainer.n_iterations:
+    note = "mrtanav: writing the checkpoint and policy; further interrupts are ignored until they are written"
+    with interrupt_guard(note) as guard:  # Ctrl-C, SIGTERM (`kill`, a scheduler) and SIGHUP alike
+        try:
+            while trainer.counters.iteration < trainer.n_iterations:
+                row = trainer.train_iteration(on_step=logger.advance)
+                logger.log(row)
+                if on_iteration is not None:
+                    extra = on_iteration(trainer, row)
+                    if extra:
+                        logger.message(" ".join(f"{k}={v}" for k, v in extra.items()))
+                snap = trainer.snapshot()
+                it = trainer.counters.iteration
+                if it % cfg.run.checkpoint_every == 0 or it == trainer.n_iterations:
+                    with guard.deferred():  # an interrupt during the write takes effect after it
+                        trainer.save(ckpt_path, snap)
+                        saved_at = it
+        except KeyboardInterrupt:
+            guard.shield()
+            if snap is not None and snap.counters.iteration > saved_at:
                 trainer.save(ckpt_path, snap)
-                saved_at = it
-    except KeyboardInterrupt:
-        if snap is not None and snap.counters.iteration > saved_at:
-            trainer.save(ckpt_path, snap)
-            saved_at = snap.counters.iteration
-        logger.message(f"interrupted: checkpoint of iteration {saved_at} in {ckpt_path}; continue with --resume")
-        raise
-    finally:
-        logger.close()
-        if on_iteration is not None and hasattr(on_iteration, "close"):
-            on_iteration.close()
-        if previous is not None:
-            signal.signal(signal.SIGTERM, previous)
-    if saved_at < trainer.counters.iteration or not ckpt_path.exists():
-        trainer.save(ckpt_path)
-    trainer.save_policy(out / "policy.safetensors")
+                saved_at = snap.counters.iteration
+            logger.message(f"interrupted: checkpoint of iteration {saved_at} in {ckpt_path}; continue with --resume")
+            raise
+        finally:
+            logger.close()
+            if on_iteration is not None and hasattr(on_iteration, "close"):
+                on_iteration.close()
+        guard.shield()  # the final files are written whatever arrives now
+        if saved_at < trainer.counters.iteration or not ckpt_path.exists():
+            trainer.save(ckpt_path)
+        trainer.save_policy(out / "policy.safetensors")
     return trainer

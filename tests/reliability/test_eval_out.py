@@ -111,3 +111,57 @@ def test_bad_policy_with_overwrite_keeps_the_earlier_evaluation(tmp_path, capsys
     assert main(["eval", "--policy", "no-such-policy", "--out", str(out), "--overwrite", "--quiet"]) == 2
     assert "no-such-policy" in capsys.readouterr().err
     assert (out / "results.json").read_bytes() == before and (out / "report.html").exists()
+
+
+# the child pauses inside the writing of its outputs (report.html, after results.json and the logs)
+# until the parent has sent its signals and touched GO
+CHILD_WRITING = """
+import sys, time
+from pathlib import Path
+import mrtanav.eval.run as run
+real = run.write_report
+def write_report(*a, **k):
+    Path(sys.argv[1]).touch()
+    deadline = time.monotonic() + 300  # a hang guard only
+    while not Path(sys.argv[2]).exists() and time.monotonic() < deadline:
+        time.sleep(0.02)
+    return real(*a, **k)
+run.write_report = write_report
+from mrtanav.cli import main
+sys.exit(main(sys.argv[3:]))
+"""
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("signals", [[signal.SIGTERM], [signal.SIGHUP], [signal.SIGINT, signal.SIGINT]],
+                         ids=["sigterm", "sighup", "ctrl-c-twice"])
+def test_an_interrupt_while_writing_never_cuts_the_writing(tmp_path, signals):
+    out, writing, go = tmp_path / "ev", tmp_path / "writing", tmp_path / "go"
+    cmd = [sys.executable, "-c", CHILD_WRITING, str(writing), str(go), "eval", *QUICK, "--out", str(out)]
+    proc = subprocess.Popen(cmd, cwd=ROOT, env={**os.environ, "OMP_NUM_THREADS": "1"}, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 300  # a hang guard: seconds when idle
+    while not writing.exists() and proc.poll() is None:
+        assert time.monotonic() < deadline, "hang guard: the evaluation did not reach its writing in 300 s"
+        time.sleep(0.02)
+    for sig in signals:
+        proc.send_signal(sig)
+    time.sleep(0.2)  # not a verdict: only lets the signals land before the writing resumes
+    go.touch()
+    _, err = proc.communicate(timeout=300)
+    assert proc.returncode == 0 and "Traceback" not in err, err[-2000:]
+    assert "further interrupts are ignored" in err
+    res = json.loads((out / "results.json").read_text())
+    assert res["interrupted"] is False and res["episodes"] > 0
+    assert (out / "report.html").stat().st_size > 0 and (out / "episodes.csv").exists()
+    assert not [p.name for p in out.iterdir() if ".tmp-" in p.name]
+
+
+@pytest.mark.slow
+def test_sighup_during_the_protocol_keeps_the_partial_results(tmp_path):
+    proc, out = _start_eval(tmp_path)
+    proc.send_signal(signal.SIGHUP)
+    _, err = proc.communicate(timeout=600)  # a hang guard: seconds when idle
+    assert proc.returncode == 130 and "Traceback" not in err, err[-2000:]
+    res = json.loads((out / "results.json").read_text())
+    assert res["interrupted"] is True and (out / "report.html").exists()

@@ -157,21 +157,55 @@ def test_init_from_starts_with_the_given_weights(tmp_path):
         train(SMALL, tmp_path / "z", init_from=str(tmp_path / "missing.safetensors"), quiet=True, tensorboard=False)
 
 
-def test_sigterm_is_handled_like_ctrl_c(tmp_path, monkeypatch):
+@pytest.mark.parametrize("signame", ["SIGTERM", "SIGHUP"])
+def test_sigterm_and_sighup_are_handled_like_ctrl_c(tmp_path, monkeypatch, signame):
     import os
     import signal
 
+    sig = getattr(signal, signame, None)
+    if sig is None:
+        pytest.skip(f"a platform without {signame}")
+    before = signal.getsignal(sig)
     original = Trainer.train_iteration
     calls = {"n": 0}
 
     def terminated(self, **kwargs):
         calls["n"] += 1
         if calls["n"] == 3:
-            os.kill(os.getpid(), signal.SIGTERM)
+            os.kill(os.getpid(), sig)
         return original(self, **kwargs)
 
     monkeypatch.setattr(Trainer, "train_iteration", terminated)
     with pytest.raises(KeyboardInterrupt):
         train(SMALL, tmp_path / "t", quiet=True, tensorboard=False)
     assert read_checkpoint(tmp_path / "t" / CHECKPOINT_NAME).counters.iteration == 2
-    assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL
+    assert signal.getsignal(sig) == before
+
+
+@pytest.mark.parametrize("when", ["checkpoint", "policy"])
+def test_an_interrupt_while_writing_takes_effect_only_after_the_write(tmp_path, monkeypatch, capsys, when):
+    """A signal inside a periodic checkpoint write: the write finishes, then the run stops with that
+    checkpoint; inside the final policy write: the policy is written and the run ends normally."""
+    import os
+    import signal
+
+    method = {"checkpoint": "save", "policy": "save_policy"}[when]
+    original = getattr(Trainer, method)
+
+    def interrupted(self, path, *args):
+        os.kill(os.getpid(), signal.SIGTERM)  # arrives mid-write
+        return original(self, path, *args)
+
+    monkeypatch.setattr(Trainer, method, interrupted)
+    cfg = {**SMALL, "run": {**SMALL["run"], "checkpoint_every": 1}}
+    out = tmp_path / "t"
+    if when == "checkpoint":
+        with pytest.raises(KeyboardInterrupt):
+            train(cfg, out, quiet=True, tensorboard=False)
+        assert read_checkpoint(out / CHECKPOINT_NAME).counters.iteration == 1  # whole, and the run stopped there
+        assert not (out / "policy.safetensors").exists()
+    else:
+        t = train(cfg, out, quiet=True, tensorboard=False)
+        assert load_policy(out / "policy.safetensors").net.state_dict().keys() == t.policy.net.state_dict().keys()
+        assert "further interrupts are ignored" in capsys.readouterr().err
+    assert not [p.name for p in out.iterdir() if ".tmp-" in p.name]
