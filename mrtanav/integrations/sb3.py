@@ -26,7 +26,9 @@ Loading a zip never unpickles it: SB3's ``model.save`` pickles parts of its ``da
 (spaces, schedules, classes), so :func:`load_sb3_zip` reads only ``policy.pth`` with
 ``torch.load(weights_only=True)`` and the plain-text fields of ``data``, and rebuilds an
 ``ActorCriticPolicy`` (``MlpPolicy``) from the layer shapes, the activation's name and this
-scenario's spaces. Other SB3 policies (CNN, recurrent, custom extractors) are refused.
+scenario's spaces. Other SB3 policies (CNN, recurrent, custom extractors) are refused. Sizes are
+bounded before reading (the zip 512 MiB, ``policy.pth`` 256 MiB, ``data`` 16 MiB uncompressed, as
+declared and as read), so a zip bomb is refused in one line like every other flaw of the file.
 
 Everything SB3 needs is imported here, never from the core package.
 """
@@ -35,8 +37,10 @@ from __future__ import annotations
 
 import io
 import json
+import lzma
 import re
 import zipfile
+import zlib
 from collections.abc import Generator
 from pathlib import Path
 from typing import Any
@@ -158,6 +162,9 @@ class ActiveRolloutBuffer(RolloutBuffer):
 
 
 ACTIVATIONS = ("Tanh", "ReLU", "ELU", "LeakyReLU", "GELU", "SiLU")
+# Bounds on what a model zip may make mrtanav read (an MlpPolicy of this project is well under 1 MB):
+MAX_ZIP_BYTES = 512 * 2**20  # the zip file itself (os.stat, before it is opened)
+MEMBER_BYTES = {"policy.pth": 256 * 2**20, "data": 16 * 2**20}  # each member's uncompressed size
 
 
 class SB3Policy:
@@ -195,14 +202,74 @@ def _layers(state: dict[str, torch.Tensor], prefix: str) -> list[int]:
     return sizes
 
 
+def _read_member(zf: zipfile.ZipFile, path: Path, name: str) -> bytes:
+    """A member's bytes: its declared size bounded (:data:`MEMBER_BYTES`) before anything is read,
+    then a bounded read, so neither a zip bomb nor a header that understates the size gets past."""
+    limit = MEMBER_BYTES[name]
+    try:
+        info = zf.getinfo(name)
+    except KeyError:
+        raise ValueError(f"{path}: not a Stable-Baselines3 model zip (member {name} is missing)") from None
+    if info.file_size > limit:
+        raise ValueError(f"{path}: member {name} declares {info.file_size:,} bytes uncompressed, over the "
+                         f"{limit:,}-byte bound (a zip bomb?); refused before reading")
+    try:
+        with zf.open(info) as fh:
+            blob = fh.read(limit + 1)
+    except (zipfile.BadZipFile, OSError, EOFError, RuntimeError, NotImplementedError, ValueError, zlib.error,
+            lzma.LZMAError) as err:
+        raise ValueError(f"{path}: member {name} is damaged or unreadable ({err})") from None
+    if len(blob) > limit:
+        raise ValueError(f"{path}: member {name} holds over {limit:,} bytes; refused")
+    return blob
+
+
+def _read_state(blob: bytes, path: Path) -> dict[str, torch.Tensor]:
+    """``policy.pth`` as a state dict of tensors, loaded with ``weights_only=True`` (never unpickled)."""
+    try:
+        state = torch.load(io.BytesIO(blob), map_location="cpu", weights_only=True)
+    except Exception:  # torch raises UnpicklingError, RuntimeError, EOFError, ... on what it refuses
+        raise ValueError(f"{path}: member policy.pth is not a plain tensor state dict (pickled objects are never "
+                         "loaded)") from None
+    if not isinstance(state, dict):
+        raise ValueError(f"{path}: member policy.pth holds a {type(state).__name__}, not a tensor state dict")
+    bad = [k for k, v in state.items() if not isinstance(k, str) or not isinstance(v, torch.Tensor)]
+    if bad:
+        raise ValueError(f"{path}: member policy.pth: entry {bad[0]!r} is not a named tensor")
+    return state
+
+
+def _read_data(blob: bytes, path: Path) -> dict[str, Any]:
+    """The ``data`` member as a JSON object whose ``policy_class`` is SB3's serialized-class object."""
+    try:
+        data = json.loads(blob.decode("utf-8"))
+    except UnicodeDecodeError as err:
+        raise ValueError(f"{path}: member data is not UTF-8 text (byte {err.start})") from None
+    except (json.JSONDecodeError, RecursionError) as err:
+        raise ValueError(f"{path}: member data is not JSON ({err})") from None
+    if not isinstance(data, dict):
+        raise ValueError(f"{path}: member data holds a JSON {type(data).__name__}, not SB3's object of fields")
+    if not isinstance(data.get("policy_class", {}), dict):
+        raise ValueError(f"{path}: member data: policy_class is a {type(data['policy_class']).__name__}, not SB3's "
+                         "serialized class object")
+    return data
+
+
 def load_sb3_zip(path: str | Path, scenario: ScenarioConfig, device: str | torch.device = "cpu") -> SB3Policy:
-    """An SB3 ``MlpPolicy`` PPO/A2C zip as an :class:`SB3Policy`, without unpickling anything."""
+    """An SB3 ``MlpPolicy`` PPO/A2C zip as an :class:`SB3Policy`, without unpickling anything.
+    Every flaw is one ``ValueError`` naming the file and the member: the zip larger than
+    :data:`MAX_ZIP_BYTES`, a member missing, declaring more than :data:`MEMBER_BYTES`, damaged,
+    not UTF-8 / JSON of the right shape (``data``), or not a plain state dict of tensors (``policy.pth``)."""
     path = Path(path)
     try:
+        size = path.stat().st_size
+        if size > MAX_ZIP_BYTES:
+            raise ValueError(f"{path}: {size:,} bytes, over the {MAX_ZIP_BYTES:,}-byte bound on a Stable-Baselines3 "
+                             "model zip; refused before reading")
         with zipfile.ZipFile(path) as zf:
-            state = torch.load(io.BytesIO(zf.read("policy.pth")), map_location="cpu", weights_only=True)
-            data = json.loads(zf.read("data").decode("utf-8"))
-    except (OSError, KeyError, zipfile.BadZipFile, json.JSONDecodeError, RuntimeError) as err:
+            state = _read_state(_read_member(zf, path, "policy.pth"), path)
+            data = _read_data(_read_member(zf, path, "data"), path)
+    except (OSError, zipfile.BadZipFile, EOFError) as err:
         raise ValueError(f"{path}: not a Stable-Baselines3 model zip ({err})") from None
     cls = str(data.get("policy_class", {}).get(":type:", "")) + str(data.get("policy_class", {}))
     if "ActorCriticPolicy" not in cls and "MlpPolicy" not in cls:

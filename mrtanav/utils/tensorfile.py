@@ -27,7 +27,6 @@ import torch
 from safetensors.torch import load as st_load
 from safetensors.torch import save as st_save
 
-
 MAX_TENSOR_FILE_BYTES = 4 * 2**30  # a policy is ~1 MB, a checkpoint of the shipped configs a few MB
 MAX_HEADER_BYTES = 100 * 2**20  # safetensors' own bound on the JSON header
 
@@ -36,7 +35,7 @@ class TensorFileError(ValueError):
     """A tensor file is missing, truncated, corrupt or of the wrong kind."""
 
 
-class _DuplicateKey(ValueError):
+class _DuplicateKeyError(ValueError):
     """A JSON object of the header names a key twice."""
 
 
@@ -45,7 +44,7 @@ def _unique(pairs: list[tuple[str, object]]) -> dict:
     out: dict = {}
     for key, value in pairs:
         if key in out:
-            raise _DuplicateKey(key)
+            raise _DuplicateKeyError(key)
         out[key] = value
     return out
 
@@ -53,7 +52,7 @@ def _unique(pairs: list[tuple[str, object]]) -> dict:
 def _parse_header(raw: bytes, path: Path) -> dict:
     try:
         header = json.loads(raw, object_pairs_hook=_unique)
-    except _DuplicateKey as err:
+    except _DuplicateKeyError as err:
         raise TensorFileError(f"{path}: corrupt header: entry {err.args[0]!r} appears twice (a duplicated tensor or "
                               "metadata entry); refused") from None
     except (UnicodeDecodeError, json.JSONDecodeError, RecursionError) as err:
@@ -103,7 +102,8 @@ def _read_bounded(path: Path, max_bytes: int) -> tuple[dict, bytes, bytes]:
         if n > size - 8:
             raise TensorFileError(f"{path}: truncated or corrupt (header of {n} bytes in a {size}-byte file)")
         if n > MAX_HEADER_BYTES:
-            raise TensorFileError(f"{path}: corrupt (a header of {n:,} bytes, over the {MAX_HEADER_BYTES:,}-byte bound)")
+            raise TensorFileError(f"{path}: corrupt (a header of {n:,} bytes, over the "
+                                  f"{MAX_HEADER_BYTES:,}-byte bound)")
         raw = fh.read(n)
         header = _parse_header(raw, path)
         declared, have = _data_length(header, path), size - 8 - n
