@@ -8,7 +8,9 @@ import subprocess
 import sys
 
 import pytest
+import torch
 import yaml
+from safetensors import safe_open
 
 from mrtanav.cli import main
 from mrtanav.env.vec_env import BatchedEnv
@@ -114,3 +116,27 @@ def test_a_trained_policy_is_never_replaced(tmp_path, capsys):
     assert main(["train", cfg, "--out", str(out), "--quiet"]) == 2
     assert "holds a trained policy" in capsys.readouterr().err
     assert (out / "policy.safetensors").read_bytes() == before
+
+
+def _tensors(path):
+    with safe_open(str(path), "pt") as f:
+        return {k: f.get_tensor(k) for k in f.keys()}, f.metadata()
+
+
+def test_a_complete_checkpoint_always_lets_the_run_finish(tmp_path, capsys):
+    """kill -9 inside the final policy write leaves a whole checkpoint at the run's last step and
+    no policy (the atomic write never renamed its temp file): ``--resume`` writes the policy, equal to
+    the one the uninterrupted run wrote, and says that nothing was left to train."""
+    out = tmp_path / "run"
+    cfg = _cfg(tmp_path)
+    assert main(["train", cfg, "--out", str(out), "--quiet", "--steps", "32"]) == 0
+    policy = out / "policy.safetensors"
+    whole = _tensors(policy)
+    policy.rename(out / f".policy.safetensors.tmp-{os.getpid()}")  # what the killed writer left
+    capsys.readouterr()
+    assert main(["train", cfg, "--out", str(out), "--quiet", "--steps", "32", "--resume"]) == 0
+    assert "nothing to train, writing its final files" in capsys.readouterr().err
+    again = _tensors(policy)
+    assert again[1] == whole[1] and again[0].keys() == whole[0].keys()  # metadata, tensor names
+    assert all(torch.equal(again[0][k], v) for k, v in whole[0].items())  # the same weights, bit for bit
+    assert not [p.name for p in out.iterdir() if ".tmp-" in p.name]
