@@ -107,3 +107,44 @@ def test_files_of_the_previous_format_still_load(tmp_path):
     assert all(torch.equal(v, net.state_dict()[k]) for k, v in load_policy(path).net.state_dict().items())
     save_policy(tmp_path / "new.safetensors", net)  # written in the current format, with the header checksum
     assert "sha256_file" in read_tensors(tmp_path / "new.safetensors", POLICY_FORMAT)[1]
+
+
+def _relabel(tensors, meta, path, fmt):
+    """Write ``tensors`` and ``meta`` under format ``fmt``, checksums recomputed (a careful forgery)."""
+    write_tensors(path, tensors, {k: v for k, v in meta.items() if k not in ("format", "sha256", "sha256_file")}, fmt)
+    return path
+
+
+def test_a_checkpoint_relabelled_as_a_policy_is_refused(checkpoint, tmp_path):
+    """The format changed to a policy's and every checksum recomputed: the structure gives it away,
+    and the message names what is off. The checkpoint itself still loads as a policy."""
+    tensors, meta = read_tensors(checkpoint, "mrtanav-checkpoint-v3")
+    bad = _relabel(tensors, meta, tmp_path / "relabelled.safetensors", POLICY_FORMAT)
+    with pytest.raises(TensorFileError, match=rf"{bad}: labelled {POLICY_FORMAT} but holds tensor env/.* tensors that "
+                                              "are not network weights in all; optimizer or environment state"):
+        load_policy(bad)
+    model = {k: v for k, v in tensors.items() if k.startswith("model/")}  # the other sections dropped too
+    _relabel(model, meta, bad, POLICY_FORMAT)
+    with pytest.raises(TensorFileError, match=f"labelled {POLICY_FORMAT} but holds checkpoint metadata 'counters'"):
+        load_policy(bad)
+    load_policy(checkpoint)  # a checkpoint, labelled as one, is still a valid --policy
+
+
+def test_a_policy_must_hold_exactly_the_networks_tensors(checkpoint, tmp_path):
+    path = tmp_path / "policy.safetensors"
+    net = PaperActorCritic(2, 5, 360, 17, seed=4)
+    save_policy(path, net)
+    tensors, meta = read_tensors(path, POLICY_FORMAT)
+    _relabel({**tensors, "model/extra_weight": torch.zeros(3)}, meta, path, POLICY_FORMAT)
+    with pytest.raises(TensorFileError, match="unexpected tensor model/extra_weight for this network"):
+        load_policy(path)
+    ck_tensors, ck_meta = read_tensors(checkpoint, "mrtanav-checkpoint-v3")
+    stray = _relabel({**ck_tensors, "extra/x": torch.zeros(1)}, ck_meta, tmp_path / "ck.safetensors",
+                     "mrtanav-checkpoint-v3")
+    with pytest.raises(TensorFileError, match=r"tensor 'extra/x' is in none of a checkpoint's sections "
+                                              r"\(model/, optim/, env/, rng/\)"):
+        read_checkpoint(stray)
+    no_model = {k: v for k, v in ck_tensors.items() if not k.startswith("model/")}
+    _relabel(no_model, ck_meta, stray, "mrtanav-checkpoint-v3")
+    with pytest.raises(TensorFileError, match="a checkpoint without network weights"):
+        read_checkpoint(stray)
