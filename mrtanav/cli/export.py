@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import argparse
 
-from mrtanav.cli.common import add_common, add_seed, int_at_least, nonempty, scenario_arg
+from mrtanav.cli.common import add_common, add_seed, int_in_range, nonempty, scenario_arg
+
+MAX_CHECK = 100_000  # = mrtanav.deploy.export.MAX_CHECK (not imported here: the parser stays free of torch)
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -15,8 +17,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     x.add_argument("--scenario", type=scenario_arg, default="paper-test",
                    help="sets the observation sizes (N, G, q, beams) and records the parity observations")
     x.add_argument("--out", required=True, help="FILE.onnx (its inputs, outputs and parity go to FILE.onnx.json)")
-    x.add_argument("--check", type=int_at_least("--check", 0), default=1000,
-                   help="recorded observations for the ONNX Runtime vs PyTorch parity check (0 = none)")
+    x.add_argument("--check", type=int_in_range("--check", 0, MAX_CHECK), default=1000,
+                   help=f"recorded observations for the ONNX Runtime vs PyTorch parity check (0 = none; at most "
+                   f"{MAX_CHECK:,}: each is run one at a time)")
     add_seed(x, "seed of the episodes the observations come from")
     add_common(x)
     x.set_defaults(func=run)

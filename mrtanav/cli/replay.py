@@ -13,9 +13,10 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     r = subparsers.add_parser("replay", help="run the deployment core on a ROS 2 bag (scan, odom, goals); write its "
                               "commands")
     r.add_argument("bag", help="a ROS 2 bag folder (sensor_msgs/LaserScan on /tb3_<i>/scan, nav_msgs/Odometry on "
-                   "/tb3_<i>/odom, geometry_msgs/PoseArray on /goals)")
+                   "/tb3_<i>/odom, geometry_msgs/PoseArray on /goals; database files at most 1 GiB)")
     r.add_argument("--policy", required=True, type=nonempty("--policy"),
-                   help="the exported graph, FILE.onnx (mrtanav export)")
+                   help="the exported graph, FILE.onnx (mrtanav export; at most 256 MiB), of the scenario's "
+                   "sizes (N, G, q, beams)")
     r.add_argument("--scenario", type=scenario_arg, default="paper-test", help="team size, goals and sensor model")
     r.add_argument("--out", required=True, help="CSV of every robot's command at every scan")
     r.add_argument("--timeout", type=seconds_for("--timeout"), default=0.5,
@@ -28,17 +29,20 @@ def run(args: argparse.Namespace) -> int:
     """Replay the bag through the exported graph and write every command."""
     import csv
 
+    from mrtanav.deploy.bagfile import check_bag_folder
     from mrtanav.deploy.bags import replay_bag
     from mrtanav.deploy.controller import onnx_actor
+    from mrtanav.env.config import load_scenario
     from mrtanav.utils.files import atomic_write, check_out_file, check_out_folder
 
     check_out_file(args.out, "--out")  # before any work: a folder, a long name, no write access
     if not str(args.policy).endswith(".onnx") or not Path(args.policy).is_file():
         raise ValueError(f"--policy must be an exported graph FILE.onnx (mrtanav export), got {args.policy!r}")
-    if not Path(args.bag).exists():
-        raise ValueError(f"no such bag {args.bag!r}")
+    check_bag_folder(args.bag)  # a file, an empty folder, a bad metadata.yaml, missing or oversized databases
+    scen = load_scenario(args.scenario)
+    actor = onnx_actor(args.policy, scen)  # a garbage, truncated or oversized graph, or one of another model
     check_out_folder(Path(args.out).absolute().parent, "--out")  # a missing folder is created
-    rows = replay_bag(args.bag, args.scenario, onnx_actor(args.policy), timeout_s=args.timeout)
+    rows = replay_bag(args.bag, scen, actor, timeout_s=args.timeout)
 
     def write(fh) -> None:  # noqa: ANN001
         w = csv.writer(fh)

@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 import torch
 
+from mrtanav.deploy.bagfile import read_bag, robot_of
 from mrtanav.deploy.controller import Actor, RobotController
 from mrtanav.deploy.observation import Scan, twist, yaw_of_quaternion
 from mrtanav.env.config import ScenarioConfig, load_scenario
@@ -132,46 +133,54 @@ def record_bag(policy_spec: str, scenario: str | ScenarioConfig, out: str | Path
 
 def replay_bag(bag: str | Path, scenario: str | ScenarioConfig, actor: Actor, timeout_s: float = 0.5) -> list[dict]:
     """Every robot's command at every stamp with a scan: ``stamp_ns``, ``robot``, ``v``, ``w``,
-    ``claimed``, ``stale`` and, where the bag holds ``cmd_vel`` at that stamp, ``recorded`` (v, w)."""
-    from rosbags.rosbag2 import Reader
-
+    ``claimed``, ``stale`` and, where the bag holds ``cmd_vel`` at that stamp, ``recorded`` (v, w).
+    A bad bag (:mod:`mrtanav.deploy.bagfile`), a message the controller refuses (e.g. a goal list of
+    another size) and a bag with no scan of the team are refused in one line naming the bag."""
     ts = _typestore()
     scen = scenario if isinstance(scenario, ScenarioConfig) else load_scenario(scenario)
-    n = scen.n_robots
-    ctrl = [RobotController(scen, i, actor, timeout_s) for i in range(n)]
-    by_stamp: dict[int, list[tuple[str, object]]] = {}
-    with Reader(Path(bag)) as r:
-        for conn, stamp, raw in r.messages():
-            by_stamp.setdefault(stamp, []).append((conn.topic, ts.deserialize_cdr(raw, conn.msgtype)))
+    ctrl = [RobotController(scen, i, actor, timeout_s) for i in range(scen.n_robots)]
+    by_stamp = read_bag(bag, scen, ts)
     out = []
     for stamp in sorted(by_stamp):
-        now = stamp / 1e9
         scanned, recorded = set(), {}
         for topic, msg in by_stamp[stamp]:
-            if topic == "/goals":
-                g = np.array([[p.position.x, p.position.y] for p in msg.poses], np.float32)
-                for c in ctrl:
-                    c.on_goals(g, now)
-                continue
-            name, kind = topic.strip("/").split("/")[0], topic.rsplit("/", 1)[-1]
-            if not name.startswith("tb3_"):
-                continue
-            i = int(name[4:])
-            if kind == "odom":
-                p = msg.pose.pose
-                for c in ctrl:
-                    c.on_pose(i, (p.position.x, p.position.y, yaw_of_quaternion(p.orientation)), now)
-            elif kind == "scan":
-                ctrl[i].on_scan(Scan(msg.ranges, msg.angle_min, msg.angle_increment, msg.range_min, msg.range_max),
-                                now)
-                scanned.add(i)
-            elif kind == "cmd_vel":
-                recorded[i] = (msg.linear.x, msg.angular.z)
+            try:
+                _feed(ctrl, topic, msg, stamp, bag, scen, scanned, recorded)
+            except ValueError as err:
+                raise ValueError(f"bag {str(bag)!r}: {topic} at stamp {stamp} ns (scenario {scen.name!r}): "
+                                 f"{err}") from None
         for i in sorted(scanned):
-            cmd = ctrl[i].tick(now)
+            cmd = ctrl[i].tick(stamp / 1e9)
             row = {"stamp_ns": stamp, "robot": i, "v": cmd.v, "w": cmd.w, "claimed": cmd.claimed,
                    "stale": ";".join(cmd.stale)}
             if i in recorded:
                 row["recorded"] = recorded[i]
             out.append(row)
+    if not out:
+        raise ValueError(f"bag {str(bag)!r} holds no sensor_msgs/LaserScan on /tb3_<i>/scan for robots "
+                         f"0..{scen.n_robots - 1}: nothing to replay")
     return out
+
+
+def _feed(ctrl: list[RobotController], topic: str, msg: Any, stamp: int, bag: str | Path, scen: ScenarioConfig,
+          scanned: set, recorded: dict) -> None:
+    """Hand one message to the controllers (a scan marks its robot to tick; a cmd_vel is recorded)."""
+    now = stamp / 1e9
+    if topic == "/goals":
+        g = np.array([[p.position.x, p.position.y] for p in msg.poses], np.float32).reshape(-1, 2)
+        for c in ctrl:
+            c.on_goals(g, now)
+        return
+    rk = robot_of(topic, Path(bag), scen)
+    if rk is None:
+        return
+    i, kind = rk
+    if kind == "odom":
+        p = msg.pose.pose
+        for c in ctrl:
+            c.on_pose(i, (p.position.x, p.position.y, yaw_of_quaternion(p.orientation)), now)
+    elif kind == "scan":
+        ctrl[i].on_scan(Scan(msg.ranges, msg.angle_min, msg.angle_increment, msg.range_min, msg.range_max), now)
+        scanned.add(i)
+    elif kind == "cmd_vel":
+        recorded[i] = (msg.linear.x, msg.angular.z)

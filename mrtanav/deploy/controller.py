@@ -22,6 +22,7 @@ import numpy as np
 import torch
 
 from mrtanav.deploy.observation import ObservationBuilder, Scan, scan_to_beams, twist
+from mrtanav.deploy.onnx_graph import check_graph, open_session
 from mrtanav.env.config import ScenarioConfig
 
 Actor = Callable[[dict[str, torch.Tensor]], np.ndarray]  # observation (1, 1, ...) -> classes (2,)
@@ -49,18 +50,22 @@ def sensor_mismatch(scan: Scan, beams: int) -> str | None:
     return None
 
 
-def onnx_actor(path: str) -> Actor:
-    """The exported graph (``mrtanav export``) run by ONNX Runtime on one thread."""
-    import onnxruntime as ort
-
-    opts = ort.SessionOptions()
-    opts.intra_op_num_threads = 1
-    sess = ort.InferenceSession(path, opts, providers=["CPUExecutionProvider"])
+def onnx_actor(path: str, scenario: ScenarioConfig | None = None) -> Actor:
+    """The exported graph (``mrtanav export``) run by ONNX Runtime on one thread. A bad file (not a
+    regular file, over the size bound, garbage, truncated) is refused in one line naming it, and with
+    ``scenario`` so is a graph whose inputs and outputs do not fit that scenario's policy
+    (:mod:`mrtanav.deploy.onnx_graph`)."""
+    sess = open_session(path)
+    if scenario is not None:
+        check_graph(sess, path, scenario)
     names = [i.name for i in sess.get_inputs()]
 
     def act(obs: dict[str, torch.Tensor]) -> np.ndarray:
         feed = {k: obs[k].reshape((1,) + tuple(obs[k].shape[2:])).numpy() for k in names}
-        return sess.run(["actions"], feed)[0][0]
+        try:
+            return sess.run(["actions"], feed)[0][0]
+        except Exception as err:  # noqa: BLE001 - ONNX Runtime's own error types
+            raise ValueError(f"ONNX graph {path}: running it failed: {' '.join(str(err).split())[:200]}") from None
     return act
 
 

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 import time
 from typing import TYPE_CHECKING, Any
 
@@ -60,7 +61,7 @@ def run_nodes(policy: str, scenario: str, robots: list[int], domain: int, second
     scen = load_scenario(scenario)
     dp = DomainParticipant(domain)
     q = qos()
-    act = onnx_actor(policy)
+    act = onnx_actor(policy, scen)  # a bad graph, or one of another model, is refused in one line
     ctrl = {i: RobotController(scen, i, act) for i in robots}
     odom = {j: DataReader(dp, Topic(dp, m.topic(f"tb3_{j}/odom"), m.Odometry), qos=q) for j in range(scen.n_robots)}
     scans = {i: DataReader(dp, Topic(dp, m.topic(f"tb3_{i}/scan"), m.LaserScan), qos=q) for i in robots}
@@ -68,6 +69,7 @@ def run_nodes(policy: str, scenario: str, robots: list[int], domain: int, second
     cmd = {i: DataWriter(dp, Topic(dp, m.topic(f"tb3_{i}/cmd_vel"), m.Twist), qos=q) for i in robots}
     pending: dict[int, list] = {i: [] for i in robots}  # scans waiting for their stamp's odometry
     seen: dict[int, float] = {j: -1.0 for j in range(scen.n_robots)}  # newest odometry stamp per robot
+    faults: dict[int, str | None] = {i: None for i in robots}  # the sensor fault last logged per robot
     sent, end = 0, time.monotonic() + seconds
     while time.monotonic() < end:
         for g in goals.take(N=100):
@@ -91,10 +93,19 @@ def run_nodes(policy: str, scenario: str, robots: list[int], domain: int, second
                 ctrl[i].on_scan(Scan(list(sc.ranges), sc.angle_min, sc.angle_increment, sc.range_min,
                                      sc.range_max), s)
                 c = ctrl[i].tick(s)
+                faults[i] = _log_fault(i, ctrl[i].sensor_fault, faults[i])
                 cmd[i].write(m.Twist(linear=m.Vector3(x=c.v), angular=m.Vector3(z=c.w)))
                 sent += 1
         time.sleep(0.001)
     return sent
+
+
+def _log_fault(robot: int, fault: str | None, logged: str | None) -> str | None:
+    """Log (stderr) a sensor fault once when it starts, and once when it clears; returns the fault now."""
+    if fault != logged:
+        print(f"mrtanav.deploy.dds: robot {robot}: " + (fault or "scan matches the policy's sensor model again"),
+              file=sys.stderr, flush=True)
+    return fault
 
 
 def _wait_matched(entities: list, timeout_s: float) -> None:
@@ -116,12 +127,15 @@ def _header(scen: ScenarioConfig, step: int, frame: str):  # noqa: ANN202 - a dd
 
 
 def _publish_world(env: BatchedEnv, scen: ScenarioConfig, step: int, odom_w: list, scan_w: list,
-                   goals_w: Any | None) -> None:
-    """Publish every robot's odometry and scan at ``step``, and the goals first when ``goals_w`` is given."""
+                   goals_w: Any | None, scan_beams: int | None = None) -> None:
+    """Publish every robot's odometry and scan at ``step``, and the goals first when ``goals_w`` is given
+    (``scan_beams``: publish that many evenly spaced rays of the simulator's scan, a coarser lidar)."""
     from mrtanav.deploy import dds_types as m
 
     lid = scen.lidar
-    inc = 2 * math.pi / lid.beams
+    rays = scan_beams or lid.beams
+    inc = 2 * math.pi / rays
+    pick = np.rint(np.arange(rays) * lid.beams / rays).astype(np.int64) % lid.beams
     poses, goals = env.poses[0].tolist(), env.goals[0].tolist()
     if goals_w is not None:
         goals_w.write(m.PoseArray(header=_header(scen, step, "map"), poses=[m.Pose(position=m.Point(x=x, y=y))
@@ -131,7 +145,7 @@ def _publish_world(env: BatchedEnv, scen: ScenarioConfig, step: int, odom_w: lis
         pose = m.Pose(position=m.Point(x=x, y=y), orientation=rot)
         odom_w[j].write(m.Odometry(header=_header(scen, step, "map"), child_frame_id=f"tb3_{j}/base_footprint",
                                    pose=m.PoseWithCovariance(pose=pose)))
-    readings = (env.stacks["lidar"][0, :, -1] * scen.observation.lidar_norm).tolist()
+    readings = (env.stacks["lidar"][0, :, -1] * scen.observation.lidar_norm).numpy()[:, pick].tolist()
     for i in range(scen.n_robots):
         scan_w[i].write(m.LaserScan(header=_header(scen, step, f"tb3_{i}/base_scan"), angle_min=0.0,
                                     angle_max=2 * math.pi - inc, angle_increment=inc, scan_time=scen.task.dt,
@@ -166,10 +180,14 @@ def _actions_of(cmds: dict, scen: ScenarioConfig) -> torch.Tensor:
     return torch.round(((c + 1) * k - 1) / 2).clamp(0, k - 1).long().unsqueeze(0)  # Eq. 3-4 inverted
 
 
-def serve_sim(scenario: str, domain: int, episodes: int, seed: int = 0, timeout_s: float = 30.0) -> list[tuple]:
+def serve_sim(scenario: str, domain: int, episodes: int, seed: int = 0, timeout_s: float = 30.0,
+              scan_beams: int | None = None, max_steps: int | None = None,
+              commands: list | None = None) -> list[tuple]:
     """The simulator side of a software-in-the-loop run: publish every robot's scan and odometry (and
     the goals at each episode start) on DDS, apply the ``cmd_vel`` that comes back, for ``episodes``
-    episodes; returns their (outcome, length in steps)."""
+    episodes or ``max_steps`` steps, whichever ends first; returns the finished episodes' (outcome,
+    length in steps). ``scan_beams``: publish a coarser scan (that many rays over the turn), as a
+    misconfigured lidar would; ``commands``: a list that receives each step's [(v, w) per robot]."""
     from cyclonedds.domain import DomainParticipant
     from cyclonedds.pub import DataWriter
     from cyclonedds.sub import DataReader
@@ -192,10 +210,12 @@ def serve_sim(scenario: str, domain: int, episodes: int, seed: int = 0, timeout_
     env = BatchedEnv(scen, 1, seed=seed)
     env.reset(seed=seed)
     step, new_episode, out = 0, True, []
-    while len(out) < episodes:
-        _publish_world(env, scen, step, odom_w, scan_w, goals_w if new_episode else None)
+    while len(out) < episodes and (max_steps is None or step < max_steps):
+        _publish_world(env, scen, step, odom_w, scan_w, goals_w if new_episode else None, scan_beams)
         new_episode = False
         cmds = _collect_commands(cmd_r, step, timeout_s)
+        if commands is not None:
+            commands.append([(cmds[i].linear.x, cmds[i].angular.z) for i in range(n)])
         _, _, _, _, info = env.step(_actions_of(cmds, scen))
         step += 1
         if "done_envs" in info:
@@ -212,7 +232,12 @@ def main() -> None:
     p.add_argument("--domain", type=int, default=0)
     p.add_argument("--seconds", type=float, default=60.0, help="wall time to serve")
     a = p.parse_args()
-    print(run_nodes(a.policy, a.scenario, a.robots, a.domain, a.seconds), flush=True)
+    try:
+        sent = run_nodes(a.policy, a.scenario, a.robots, a.domain, a.seconds)
+    except ValueError as err:  # a bad graph, scenario or message: one line, never a traceback
+        print(f"mrtanav.deploy.dds: error: {err}", file=sys.stderr, flush=True)
+        raise SystemExit(2) from None
+    print(sent, flush=True)
 
 
 if __name__ == "__main__":

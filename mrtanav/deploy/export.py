@@ -37,6 +37,8 @@ from mrtanav.utils.files import atomic_path, write_json
 OPSET = 17
 # float32 epsilons times the magnitude of the outputs: the bound the parity figures are held to (docs/testing.md)
 PARITY_ULPS = 64
+# the most observations a parity check records (each is run one at a time: 100,000 take minutes; more would hang)
+MAX_CHECK = 100_000
 
 
 class _MRTAActor(nn.Module):
@@ -173,6 +175,8 @@ def export(policy_spec: str, scenario: str | ScenarioConfig, out: str | Path, ch
     """Export ``policy_spec`` (sized for ``scenario``) to ``out`` and check parity on ``check``
     recorded observations (0: no check); returns the record written next to it."""
     out = Path(out)
+    if isinstance(check, bool) or not isinstance(check, int) or not 0 <= check <= MAX_CHECK:
+        raise ValueError(f"--check must be an integer in [0, {MAX_CHECK}], got {check!r}")
     if out.suffix != ".onnx":
         raise ValueError(f"--out must end in .onnx, got {out.name!r}")
     if not out.parent.is_dir():

@@ -35,7 +35,7 @@ class PolicyNode(Node):
         self.scen = load_scenario(self.declare_parameter("scenario", "paper-test").value)
         self.robot = int(self.declare_parameter("robot", 0).value)
         timeout = float(self.declare_parameter("timeout", 0.5).value)
-        self.ctrl = RobotController(self.scen, self.robot, onnx_actor(policy), timeout)
+        self.ctrl = RobotController(self.scen, self.robot, onnx_actor(policy, self.scen), timeout)
         self._scan_type = Scan
         self.create_subscription(LaserScan, "scan", self._on_scan, 10)
         for j in range(self.scen.n_robots):
