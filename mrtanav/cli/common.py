@@ -29,13 +29,26 @@ def hours_for(name: str) -> Callable[[str], float]:
     return parse
 
 
+def _shown(text: str) -> str:
+    """``text`` as an error message quotes it: at most about 40 characters."""
+    return repr(text) if len(text) <= 40 else repr(text[:20]) + f"...({len(text)} characters)"
+
+
+def _integer(name: str, text: str) -> int:
+    """``int(text)``, refused naming ``name``; over 100 characters is refused before converting
+    (Python would otherwise print its own digit-limit message for thousands of digits)."""
+    if len(text) > 100:
+        raise argparse.ArgumentTypeError(f"{name} must be an integer of at most 100 characters, got {_shown(text)}")
+    try:
+        return int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{name} must be an integer, got {_shown(text)}") from None
+
+
 def int_at_least(name: str, lo: int) -> Callable[[str], int]:
     """An argparse type: an integer >= ``lo``, refused with a message naming the option."""
     def parse(text: str) -> int:
-        try:
-            value = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} must be an integer, got {text!r}") from None
+        value = _integer(name, text)
         if value < lo:
             raise argparse.ArgumentTypeError(f"{name} must be >= {lo}, got {value}")
         return value
@@ -46,10 +59,7 @@ def int_in_range(name: str, lo: int, hi: int, hi_text: str | None = None) -> Cal
     """An argparse type: an integer in [``lo``, ``hi``], refused with a message naming the option and
     the range (``hi_text``: how to write ``hi`` in it, e.g. "2**63 - 1")."""
     def parse(text: str) -> int:
-        try:
-            value = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} must be an integer, got {text[:40]!r}") from None
+        value = _integer(name, text)
         if not lo <= value <= hi:
             shown = text if len(text) <= 40 else text[:20] + "..." + text[-10:]
             raise argparse.ArgumentTypeError(f"{name} must be an integer in [{lo}, {hi_text or hi}], got {shown}")
@@ -113,7 +123,7 @@ def scenario_arg(text: str) -> str:
 
 def add_common(p: argparse.ArgumentParser) -> None:
     """``--threads`` and ``--quiet``, on every command that computes."""
-    p.add_argument("--threads", type=int_at_least("--threads", 1), default=None, metavar="N",
+    p.add_argument("--threads", type=int_in_range("--threads", 1, 1024), default=None, metavar="N",
                    help="torch CPU threads (default 1, or $MRTANAV_THREADS; for train also the config's run.threads: "
                         "one thread is fastest on small shared machines, docs/threads.md)")
     p.add_argument("--quiet", action="store_true", help="no progress bars or status lines")

@@ -10,7 +10,7 @@ from mrtanav.cli.common import (
     add_common,
     add_device,
     add_seed,
-    int_at_least,
+    int_in_range,
     nonempty,
     scenario_arg,
 )
@@ -23,12 +23,14 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     v.add_argument("--policy", required=True, type=nonempty("--policy"), help="as for eval: " + POLICY_HELP)
     v.add_argument("--scenario", type=scenario_arg, default="paper-test", help="scenario (default paper-test)")
     v.add_argument("--out", required=True, help="the video file: NAME.gif (Pillow) or NAME.mp4 (imageio-ffmpeg)")
-    v.add_argument("--episodes", type=int_at_least("--episodes", 1), default=3, help="episodes to play (default 3)")
+    v.add_argument("--episodes", type=int_in_range("--episodes", 1, 100), default=3,
+                   help="episodes to play, 1..100 (default 3)")
     add_seed(v, "seed of the goals, starts and noise (default 0)")
-    v.add_argument("--fps", type=int_at_least("--fps", 1), default=10, help="frames per second (default 10: "
+    v.add_argument("--fps", type=int_in_range("--fps", 1, 60), default=10, help="frames per second (default 10: "
                    "the control rate of 5 Hz played twice as fast)")
     v.add_argument("--lidar", action="store_true", help="draw every robot's lidar returns")
-    v.add_argument("--size", type=int_at_least("--size", 64), default=480, help="frame size in pixels (default 480)")
+    v.add_argument("--size", type=int_in_range("--size", 64, 4096), default=480,
+                   help="frame size in pixels, 64..4096 (default 480)")
     add_device(v, "where the policy runs")
     add_baseline_config(v, "fan / orca settings")
     add_common(v)

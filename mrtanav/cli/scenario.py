@@ -12,7 +12,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from mrtanav.cli.common import add_seed, add_set, int_at_least
+from mrtanav.cli.common import add_seed, add_set, int_in_range
 
 SET_HELP = ("override one scenario value, e.g. --set T_max=60 --set lidar_noise_std=0 (repeatable; as eval --set: a "
             "top-level key, <section>_<key>, or a key of one section only)")
@@ -37,7 +37,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                            "default 0: the plan (fixed starts and goals, the regions random ones come from, and one "
                            "draw of them)")
     add_seed(draw, "seed of the sampled layouts (default 0)")
-    draw.add_argument("--size", type=int_at_least("--size", 64), default=480, metavar="PX",
+    draw.add_argument("--size", type=int_in_range("--size", 64, 4096), default=480, metavar="PX",
                       help="pixels per panel side (default 480; K layouts: a grid of ceil(sqrt(K)) columns)")
     add_set(draw, SET_HELP)
     sc.set_defaults(func=run)

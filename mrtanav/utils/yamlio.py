@@ -21,6 +21,7 @@ from mrtanav.utils.config import ConfigError
 
 MAX_BYTES = 1 << 20  # a config or scenario file is a few KB; anything above 1 MiB is refused unread
 MAX_DEPTH = 32  # mappings and lists nested deeper than this are refused (configs nest 3 levels)
+MAX_NUMBER_CHARS = 100  # a number written with more characters is refused (Python's own limit is 4300 digits)
 
 
 class StrictLoader(yaml.SafeLoader):
@@ -40,6 +41,16 @@ class StrictLoader(yaml.SafeLoader):
                 raise ConstructorError(None, None, f"key {key!r} is given twice", key_node.start_mark)
             seen.add(key)
         return super().construct_mapping(node, deep=deep)
+
+    def construct_yaml_int(self, node: yaml.ScalarNode) -> int:
+        """An integer, refused when written with more than :data:`MAX_NUMBER_CHARS` characters."""
+        if len(node.value) > MAX_NUMBER_CHARS:
+            raise ConstructorError(None, None, f"a number of {len(node.value)} characters; numbers in config files "
+                                   f"are limited to {MAX_NUMBER_CHARS}", node.start_mark)
+        return super().construct_yaml_int(node)
+
+
+StrictLoader.add_constructor("tag:yaml.org,2002:int", StrictLoader.construct_yaml_int)
 
 
 def _rough_nesting(text: str) -> int:

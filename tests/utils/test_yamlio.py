@@ -34,3 +34,10 @@ def test_physical_bounds_of_the_world_are_checked():
         load_scenario("paper", robot_substeps=1000)
     with pytest.raises(ConfigError, match=r"geometry.arena.xmin: -1e\+30 is out of range; allowed \[-1000.0, 1000.0\]"):
         load_scenario({"name": "huge", "n_robots": 2, "geometry": {"arena": {"xmin": -1e30, "xmax": 1e30}}})
+
+
+def test_a_number_of_thousands_of_digits_is_refused_in_one_line():
+    with pytest.raises(ConfigError, match=r"scenario x: not valid YAML \(line 2\): a number of 5000 characters; "
+                                          r"numbers in config files are limited to 100"):
+        parse_yaml("name: big\nn_robots: " + "9" * 5000, "scenario x")
+    assert parse_yaml("n: 12\nm: 0x1f\nf: 1.5", "ok") == {"n": 12, "m": 31, "f": 1.5}
