@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import csv
 import json
+import zipfile
+import zlib
 from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import IO, Any
@@ -133,24 +135,79 @@ class EpisodeLog:
                                 np.zeros((0, self.n_robots, len(self.reward_terms))), **extra)
 
 
+MAX_ARCHIVE_BYTES = 8 * 2**30  # uncompressed bytes an .npz of episodes may declare (a zip bomb is refused)
+CSV_REQUIRED = ("episode", *EPISODE_FIELDS, "robot", "start_x", "start_y", "start_yaw", "goal_x", "goal_y",
+                *ROBOT_FIELDS, "final_x", "final_y")
+
+
+def _csv_rows(path: Path) -> tuple[list[str], list[dict[str, str]], int]:
+    """The header, rows and robot count of ``episodes.csv``, checked whole: every required column,
+    no short or long row (a truncated file), robots 0..N-1 on the rows of each episode in turn."""
+    if not path.is_file():
+        raise ValueError(f"{path}: missing" if not path.exists() else f"{path}: not a regular file")
+    try:
+        with open(path, newline="", encoding="utf-8") as fh:
+            reader = csv.DictReader(fh)
+            header = list(reader.fieldnames or [])
+            rows = list(reader)
+    except (OSError, ValueError, csv.Error) as err:  # UnicodeDecodeError is a ValueError
+        raise ValueError(f"{path}: not a readable episode log ({err})") from None
+    missing = [c for c in CSV_REQUIRED if c not in header]
+    if missing:
+        raise ValueError(f"{path}: not an episode log: no column {', '.join(missing[:4])}"
+                         f"{', ...' if len(missing) > 4 else ''}")
+    for k, r in enumerate(rows):
+        if None in r or any(v is None for v in r.values()):
+            raise ValueError(f"{path}: row {k + 2} has {'more' if None in r else 'fewer'} fields than the header "
+                             "(a truncated or edited file)")
+    try:
+        robots = [int(r["robot"]) for r in rows]
+        episodes = [int(r["episode"]) for r in rows]
+    except ValueError as err:
+        raise ValueError(f"{path}: a robot or episode number is not an integer ({err})") from None
+    n = 1 + max(robots, default=0)
+    if len(rows) % n or robots != [k % n for k in range(len(rows))] or episodes != [k // n for k in
+                                                                                    range(len(rows))]:
+        raise ValueError(f"{path}: its rows are not robots 0..{n - 1} of episodes 0, 1, ... in turn "
+                         f"({len(rows)} rows; a truncated or edited file)")
+    return header, rows, n
+
+
+def _world_beside(path: Path) -> dict[str, Any]:
+    """``world.json`` beside ``path`` (the default world when there is none), checked to be an object."""
+    world_file = path.with_name("world.json")
+    if not world_file.exists():
+        return dict(DEFAULT_WORLD)
+    try:
+        world = json.loads(world_file.read_text(encoding="utf-8"))
+    except (OSError, ValueError) as err:
+        raise ValueError(f"{world_file}: not readable JSON ({err})") from None
+    if not isinstance(world, dict):
+        raise ValueError(f"{world_file}: expected a JSON object, got {type(world).__name__}")
+    return world
+
+
 def read_episode_csv(path: str | Path) -> EpisodeLog:
     """An :class:`EpisodeLog` (without paths) from ``episodes.csv``, e.g. for ``mrtanav compare``;
-    the world and the reward-term names come from ``world.json`` beside it when present."""
-    from mrtanav.env.episode import OUTCOME_NAMES as ON
-
+    the world and the reward-term names come from ``world.json`` beside it when present. A missing,
+    truncated or edited file is refused with one line naming it (ValueError)."""
     path = Path(path)
-    with open(path, newline="") as fh:
-        reader = csv.DictReader(fh)
-        header = list(reader.fieldnames or [])
-        rows = list(reader)
-    world_file = path.with_name("world.json")
-    world = json.loads(world_file.read_text()) if world_file.is_file() else dict(DEFAULT_WORLD)
+    header, rows, n = _csv_rows(path)
+    world = _world_beside(path)
+    try:
+        return _parse_rows(header, rows, n, world)
+    except (ValueError, TypeError, KeyError, IndexError) as err:
+        raise ValueError(f"{path}: not a whole episode log ({type(err).__name__}: {err})") from None
+
+
+def _parse_rows(header: list[str], rows: list[dict[str, str]], n: int, world: dict[str, Any]) -> EpisodeLog:
+    """The :class:`EpisodeLog` of the rows :func:`_csv_rows` checked (KeyError: an unknown name)."""
     terms = tuple(h[len("return_"):] for h in header if h.startswith("return_"))
     extra_goals = sorted({int(h[4:].split("_")[0]) for h in header if h.startswith("goal") and h[4:5].isdigit()})
-    n = 1 + max((int(r["robot"]) for r in rows), default=0)
     E = len(rows) // n
-    out_code = {v: k for k, v in ON.items()}
+    out_code = {v: k for k, v in OUTCOME_NAMES.items()}
     cat_code = {v: k for k, v in CATEGORY_NAMES.items()}
+    outcome, category = out_code.__getitem__, cat_code.__getitem__  # an unknown name: KeyError
 
     def per_ep(key, conv):
         return np.array([conv(rows[e * n][key]) for e in range(E)])
@@ -169,11 +226,11 @@ def read_episode_csv(path: str | Path) -> EpisodeLog:
     yaw = per_robot(("final_yaw",), float)[..., None] if "final_yaw" in header else np.zeros((E, n, 1))
     return EpisodeLog(
         n_robots=n, dt=round(dt, 6), env=per_ep("env", int), start_step=per_ep("start_step", int),
-        length=per_ep("length", int), time_s=per_ep("time_s", float), outcome=per_ep("outcome", out_code.get),
-        category=per_ep("category", cat_code.get), combo=per_ep("combo", int),
+        length=lengths, time_s=per_ep("time_s", float), outcome=per_ep("outcome", outcome),
+        category=per_ep("category", category), combo=per_ep("combo", int),
         start=per_robot(("start_x", "start_y", "start_yaw"), float), goals=goals,
         goal=per_robot(("goal",), int), arrival_time_s=per_robot(("arrival_time_s",), num),
-        distance_m=per_robot(("distance_m",), float), robot_category=per_robot(("robot_category",), cat_code.get),
+        distance_m=per_robot(("distance_m",), float), robot_category=per_robot(("robot_category",), category),
         final=np.concatenate([per_robot(("final_x", "final_y"), float), yaw], -1),
         returns=per_robot(tuple(f"return_{k}" for k in terms), float).reshape(E, n, len(terms)),
         reward_terms=terms, world={k: v for k, v in world.items() if k != "reward_terms"},
@@ -215,15 +272,98 @@ def save_log(log: EpisodeLog, path: str | Path) -> None:
             all_terms=np.concatenate(log.terms) if log.terms else np.zeros((0, log.n_robots, len(log.reward_terms))))
 
 
+def read_npz(path: str | Path, required: tuple[str, ...], what: str = "an episode archive") -> dict[str, np.ndarray]:
+    """Every array of the ``.npz`` at ``path``, read whole (each member's checksum verified) without
+    unpickling; one line (ValueError) naming the file when it is missing, not a zip archive (e.g.
+    truncated), declares more than :data:`MAX_ARCHIVE_BYTES` uncompressed, holds a damaged or
+    pickled member, or lacks one of ``required``."""
+    path = Path(path)
+    if not path.is_file():
+        raise ValueError(f"{path}: missing" if not path.exists() else f"{path}: not a regular file")
+    try:
+        with zipfile.ZipFile(path) as zf:
+            declared = sum(i.file_size for i in zf.infolist())
+    except (OSError, zipfile.BadZipFile, ValueError) as err:
+        raise ValueError(f"{path}: not {what} (not a whole .npz archive: {err}; truncated or another kind of "
+                         "file)") from None
+    if declared > MAX_ARCHIVE_BYTES:
+        raise ValueError(f"{path}: declares {declared:,} uncompressed bytes, more than the {MAX_ARCHIVE_BYTES:,} "
+                         f"{what} may hold")
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            arrays = {k: z[k] for k in z.files}
+    except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile, zlib.error) as err:
+        raise ValueError(f"{path}: a damaged member ({type(err).__name__}: {err})") from None
+    missing = [k for k in required if k not in arrays]
+    if missing:
+        raise ValueError(f"{path}: not {what}: no array {', '.join(missing)}")
+    return arrays
+
+
+def split_offsets(lengths: np.ndarray, paths: np.ndarray, terms: np.ndarray, n_robots: int, n_terms: int | None,
+                  where: str | Path) -> tuple[list[np.ndarray], list[np.ndarray]]:
+    """Per-episode paths ((L + 1, N, 3) each) and reward terms ((L, N, T) each) from their
+    concatenations and the lengths L, checked to fit together (ValueError naming ``where``)."""
+    if lengths.ndim != 1 or lengths.dtype.kind not in "iu" or (lengths < 0).any():
+        raise ValueError(f"{where}: the episode lengths are not non-negative integers")
+    if paths.ndim != 3 or paths.shape[1:] != (n_robots, 3) or terms.ndim != 3 or terms.shape[1] != n_robots \
+            or (n_terms is not None and terms.shape[2] != n_terms):
+        raise ValueError(f"{where}: paths {paths.shape} and reward terms {terms.shape} do not fit {n_robots} robots"
+                         + (f" and {n_terms} reward terms" if n_terms is not None else ""))
+    if int(lengths.sum()) != len(terms) or int((lengths + 1).sum()) != len(paths):
+        raise ValueError(f"{where}: {len(lengths)} episodes of {int(lengths.sum())} steps in all, but {len(terms)} "
+                         f"steps of reward terms and {len(paths)} poses of paths (a damaged or edited file)")
+    if not len(lengths):
+        return [], []
+    return list(np.split(paths, np.cumsum(lengths + 1)[:-1])), list(np.split(terms, np.cumsum(lengths)[:-1]))
+
+
+def read_trajectories(path: str | Path, n_episodes: int, n_robots: int) -> tuple[list[np.ndarray], list[np.ndarray]]:
+    """The per-episode paths and reward terms of ``trajectories.npz`` (:meth:`EpisodeLog.write_trajectories`),
+    checked against the log it belongs to (``n_episodes``, ``n_robots``): ValueError naming the file."""
+    z = read_npz(path, ("lengths", "paths", "terms"), "an evaluation's trajectories")
+    if len(z["lengths"]) != n_episodes:
+        raise ValueError(f"{path}: {len(z['lengths'])} episodes, but its episode log has {n_episodes}")
+    return split_offsets(z["lengths"], z["paths"], z["terms"], n_robots, None, path)
+
+
+LOG_ARRAYS = tuple(f.name for f in fields(EpisodeLog) if f.name not in ("n_robots", "dt", "paths", "terms",
+                                                                         "reward_terms", "world", "obstacles",
+                                                                         "obstacle_boxes"))
+PER_ROBOT = ("start", "goals", "goal", "arrival_time_s", "distance_m", "robot_category", "final", "returns")
+
+
+def _meta(z: dict[str, np.ndarray], path: Path) -> dict[str, Any]:
+    """The metadata :func:`save_log` stored, checked (ValueError naming ``path``)."""
+    try:
+        meta = json.loads(z["meta"].tobytes().decode("utf-8"))
+    except ValueError as err:
+        raise ValueError(f"{path}: its metadata is not JSON ({err})") from None
+    ok = isinstance(meta, dict) and isinstance(meta.get("n_robots"), int) and meta["n_robots"] > 0 \
+        and isinstance(meta.get("dt"), (int, float)) and isinstance(meta.get("world"), dict) \
+        and isinstance(meta.get("reward_terms"), list) and all(isinstance(t, str) for t in meta["reward_terms"])
+    if not ok:
+        raise ValueError(f"{path}: its metadata lacks n_robots, dt, reward_terms or world")
+    return meta
+
+
 def load_log(path: str | Path) -> EpisodeLog:
-    """The :class:`EpisodeLog` :func:`save_log` wrote (``allow_pickle`` stays off)."""
-    with np.load(path, allow_pickle=False) as z:
-        meta = json.loads(bytes(z["meta"]).decode())
-        lengths = z["term_lengths"]
-        cut = np.cumsum(lengths)[:-1]
-        path_cut = np.cumsum(lengths + 1)[:-1]
-        terms = list(np.split(z["all_terms"], cut)) if len(lengths) else []
-        paths = list(np.split(z["all_paths"], path_cut)) if len(lengths) else []
-        arrays = {f.name: z[f.name] for f in fields(EpisodeLog) if f.name in z.files}
-    return EpisodeLog(n_robots=int(meta["n_robots"]), dt=float(meta["dt"]), **arrays, paths=paths, terms=terms,
+    """The :class:`EpisodeLog` :func:`save_log` wrote (``allow_pickle`` stays off), checked whole:
+    every array present, one entry per episode (and robot) each, paths and terms fitting their
+    lengths; ValueError naming the file otherwise."""
+    path = Path(path)
+    z = read_npz(path, ("meta", "term_lengths", "all_paths", "all_terms", *LOG_ARRAYS))
+    meta = _meta(z, path)
+    n, E = meta["n_robots"], len(z["outcome"])
+    for name in LOG_ARRAYS:
+        a, robots = z[name], name in PER_ROBOT
+        fits = a.ndim >= 2 and (a.shape[1] == n or (name == "goals" and a.shape[1] > n))  # G >= N goals
+        if a.ndim == 0 or len(a) != E or (robots and not fits):
+            raise ValueError(f"{path}: array {name} has shape {z[name].shape}; {E} episodes of {n} robots expected")
+    if len(z["term_lengths"]) not in (0, E):
+        raise ValueError(f"{path}: paths of {len(z['term_lengths'])} episodes, but {E} episodes")
+    paths, terms = split_offsets(z["term_lengths"], z["all_paths"], z["all_terms"], n, len(meta["reward_terms"]),
+                                 path)
+    arrays = {k: z[k] for k in (*LOG_ARRAYS, "obstacles", "obstacle_boxes") if k in z}
+    return EpisodeLog(n_robots=n, dt=float(meta["dt"]), **arrays, paths=paths, terms=terms,
                       reward_terms=tuple(meta["reward_terms"]), world=meta["world"])

@@ -11,80 +11,38 @@
   still running, the finished scenarios' ``summary.json`` files (``partial``).
 
 ``load(path)`` / ``from_json(data, where)`` refuse an unknown key, a missing key or a value of the
-wrong type with one line naming the key and the file (:class:`RecordError`). Records keep the
+wrong type with one line naming the key and the file (:class:`RecordError`). The checks and the
+schema of ``results.json`` live with its reader, :mod:`mrtanav.eval.evaluated` (re-exported here). Records keep the
 validated mapping and read like it (``record["success_rate"]``), so tables format the stored values.
 """
 
 from __future__ import annotations
 
-import json
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from mrtanav.eval.evaluated import (
+    BOOL,
+    DICT,
+    EVAL_OPTIONAL,
+    EVAL_REQUIRED,
+    INT,
+    LIST,
+    NUM,
+    STR,
+    Kind,
+    RecordError,
+    check,
+    kinds,
+    metric_keys,
+    read_json,
+)
 from mrtanav.eval.metrics import METRICS
 
-NUM, INT, STR, BOOL, LIST, DICT = "number", "integer", "string", "boolean", "list", "object"
-_CHECK = {NUM: lambda v: isinstance(v, (int, float)) and not isinstance(v, bool),
-          INT: lambda v: isinstance(v, int) and not isinstance(v, bool), STR: lambda v: isinstance(v, str),
-          BOOL: lambda v: isinstance(v, bool), LIST: lambda v: isinstance(v, list), DICT: lambda v: isinstance(v, dict)}
-
-
-class RecordError(ValueError):
-    """A results file that does not hold what its record expects."""
-
-
-@dataclass(frozen=True)
-class Kind:
-    """A key's type; ``null``: it may also be JSON null."""
-
-    type: str
-    null: bool = False
-
-
-def _kinds(**kinds: str) -> dict[str, Kind]:
-    return {k: Kind(v.rstrip("?"), v.endswith("?")) for k, v in kinds.items()}
-
-
-def _metric_keys(per_seed: bool = False) -> dict[str, Kind]:
-    out = {}
-    for m in METRICS:
-        out[m] = Kind(NUM, True)
-        out[f"{m}_per_seed" if per_seed else f"{m}_ci95"] = Kind(LIST, not per_seed)
-    return out
-
-
-def check(data: Any, required: Mapping[str, Kind], optional: Mapping[str, Kind], where: str | Path,
-          prefixes: Mapping[str, Kind] | None = None) -> dict[str, Any]:
-    """``data`` if it is an object with every ``required`` key, only known keys (``optional`` ones, or
-    names starting with a ``prefixes`` key) and values of their kinds; else :class:`RecordError`."""
-    if not isinstance(data, dict):
-        raise RecordError(f"{where}: expected a JSON object, got {type(data).__name__}")
-    prefixes = prefixes or {}
-    for k in data:
-        if k not in required and k not in optional and not any(k.startswith(p) for p in prefixes):
-            raise RecordError(f"{where}: unknown key {k!r}")
-    for k in required:
-        if k not in data:
-            raise RecordError(f"{where}: missing key {k!r}")
-    for k, v in data.items():
-        kind = required.get(k) or optional.get(k) or next(p for n, p in prefixes.items() if k.startswith(n))
-        if not ((v is None and kind.null) or (v is not None and _CHECK[kind.type](v))):
-            raise RecordError(f"{where}: key {k!r} should be {kind.type}{' or null' if kind.null else ''}, "
-                              f"got {type(v).__name__}")
-    return data
-
-
-def read_json(path: str | Path) -> Any:
-    """The JSON in ``path``; :class:`RecordError` naming it if missing or unreadable."""
-    path = Path(path)
-    try:
-        return json.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise RecordError(f"{path}: missing") from None
-    except (OSError, ValueError) as err:
-        raise RecordError(f"{path}: not readable JSON ({err})") from None
+__all__ = ["BOOL", "DICT", "INT", "LIST", "NUM", "STR", "ComparisonSummary", "EvalResult", "FamilyTable", "Kind",
+           "PooledRow", "Record", "RecordError", "ShippedSummary", "check", "read_json"]
 
 
 @dataclass(frozen=True)
@@ -116,17 +74,11 @@ class Record(Mapping[str, Any]):
         raise NotImplementedError
 
 
-_EVAL_REQUIRED = {**_kinds(method="string", scenario="string", split="object", episodes="integer",
-                           sim_seconds="number", n_goals_input="integer", n_goals="integer", n_robots="integer",
-                           num_envs="integer", seed="integer", wall_s="number", steps_per_env="integer",
-                           v_max="number", interrupted="boolean"), **_metric_keys()}
-_EVAL_OPTIONAL = _kinds(sim_hours_budget="number", budget="string", episodes_budget="integer", warnings="list",
-                        simulated_s="number", provenance="object",
-                        scenario_config="object", description="string", solved_rate_na="string")
-_POOLED_REQUIRED = {**_kinds(method="string", description="string", scenario="string", seeds="list",
+_EVAL_REQUIRED, _EVAL_OPTIONAL = EVAL_REQUIRED, EVAL_OPTIONAL  # results.json (mrtanav.eval.evaluated)
+_POOLED_REQUIRED = {**kinds(method="string", description="string", scenario="string", seeds="list",
                              sim_hours_per_seed="number", episodes="integer", n_goals_input="integer",
-                             split="object"), **_metric_keys()}
-_POOLED_OPTIONAL = {**{f"{m}_seed_std": Kind(NUM, True) for m in METRICS}, **_kinds(solved_rate_na="string",
+                             split="object"), **metric_keys()}
+_POOLED_OPTIONAL = {**{f"{m}_seed_std": Kind(NUM, True) for m in METRICS}, **kinds(solved_rate_na="string",
                                                                                    N="integer")}
 
 
@@ -155,7 +107,7 @@ class ComparisonSummary(Record):
 
     @classmethod
     def validate(cls, data: Any, where: str) -> dict[str, Any]:
-        check(data, _kinds(scenario="string", sim_hours_per_seed="number", seeds="list", num_envs="integer",
+        check(data, kinds(scenario="string", sim_hours_per_seed="number", seeds="list", num_envs="integer",
                            methods="list", per_seed="object", metrics="list"), {}, where)
         return {**data, "methods": _rows(PooledRow, data["methods"], f"{where} methods"),
                 "per_seed": {m: _rows(EvalResult, rs, f"{where} per_seed {m}") for m, rs in data["per_seed"].items()}}
@@ -165,8 +117,8 @@ class ComparisonSummary(Record):
 
 
 SHIPPED_SETTINGS = ("paper_test", "random_goals", "scale_2", "stage2")
-_SETTING = {**_kinds(scenario="string", split="object", split_label="string", seeds="list", episodes="integer",
-                     sim_seconds="number"), **_metric_keys(per_seed=True)}
+_SETTING = {**kinds(scenario="string", split="object", split_label="string", seeds="list", episodes="integer",
+                     sim_seconds="number"), **metric_keys(per_seed=True)}
 _AGGREGATED = ("extra_time_paper_s", "extra_distance_paper_m")  # not among tools/eval_shipped.py's KEYS
 _SETTING = {k: v for k, v in _SETTING.items() if k.removesuffix("_per_seed") not in _AGGREGATED}
 
@@ -176,15 +128,15 @@ class ShippedSummary(Record):
 
     @classmethod
     def validate(cls, data: Any, where: str) -> dict[str, Any]:
-        required = _kinds(run="string", commit="string", machine="string", training="object",
+        required = kinds(run="string", commit="string", machine="string", training="object",
                           time_to_paper_level="object?", time_to_targets="object?", targets="object",
                           **{k: "object" for k in SHIPPED_SETTINGS})
-        check(data, required, _kinds(evaluation_commit="string"), where)
-        check(data["training"], _kinds(iterations="integer", robot_steps="integer", wall_time_s="number",
+        check(data, required, kinds(evaluation_commit="string"), where)
+        check(data["training"], kinds(iterations="integer", robot_steps="integer", wall_time_s="number",
                                        stage1="object?"), {}, f"{where} training")
         for k in ("time_to_paper_level", "time_to_targets"):
             if data[k] is not None:
-                check(data[k], _kinds(iteration="integer", robot_steps="integer", wall_time_s="number"), {},
+                check(data[k], kinds(iteration="integer", robot_steps="integer", wall_time_s="number"), {},
                       f"{where} {k}")
         for k in SHIPPED_SETTINGS:
             check(data[k], _SETTING, {}, f"{where} {k}")
@@ -196,7 +148,7 @@ class FamilyTable(Record):
 
     @classmethod
     def validate(cls, data: Any, where: str) -> dict[str, Any]:
-        check(data, _kinds(family="string", scenarios="list", sim_hours_per_seed="number", seeds="list",
+        check(data, kinds(family="string", scenarios="list", sim_hours_per_seed="number", seeds="list",
                            num_envs="integer", reference="string", skipped="object", rows="list"), {}, where)
         return {**data, "rows": _rows(PooledRow, data["rows"], f"{where} rows"), "partial": False,
                 "done": list(data["scenarios"])}
