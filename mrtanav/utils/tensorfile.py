@@ -9,7 +9,7 @@ message instead of loading garbage. Files of the formats in ``legacy`` (written 
 
 Structure and size are checked at the boundary, before the payload is read: a file larger than
 ``max_bytes`` (default :data:`MAX_TENSOR_FILE_BYTES`, 4 GiB: far above any policy or checkpoint
-the project writes) is refused from ``os.stat`` alone, so a sparse 10 GB file costs nothing; the
+the project ships or writes) is refused from ``os.stat`` alone, so a sparse 10 GB file costs nothing; the
 header (at most :data:`MAX_HEADER_BYTES`) must be a JSON object with no key repeated (JSON's
 "last one wins" would let a duplicated tensor entry load unnoticed, checksums included), and the
 tensor data it declares must be exactly what the file holds.
@@ -27,7 +27,7 @@ import torch
 from safetensors.torch import load as st_load
 from safetensors.torch import save as st_save
 
-MAX_TENSOR_FILE_BYTES = 4 * 2**30  # a policy is ~1 MB, a checkpoint of the shipped configs a few MB
+MAX_TENSOR_FILE_BYTES = 4 * 2**30  # the shipped policies are 3-7 MB; a checkpoint adds optimizer and env state
 MAX_HEADER_BYTES = 100 * 2**20  # safetensors' own bound on the JSON header
 
 
