@@ -83,7 +83,8 @@ def check_graph(sess: Any, path: str | Path, scenario: ScenarioConfig) -> None:
         raise ValueError(f"ONNX graph {path}: {'; '.join(x for x in parts if x)}; {about}")
     for k, shape in want.items():
         got = list(ins[k].shape)
-        fits = len(got) == len(shape) + 1 and all(not isinstance(g, int) or g == s for g, s in zip(got[1:], shape))
+        fits = len(got) == len(shape) + 1 and all(not isinstance(g, int) or g == s  # dynamic axes fit anything
+                                                  for g, s in zip(got, (1, *shape)))  # the node feeds batch 1
         if not fits or ins[k].type != "tensor(float)":
             raise ValueError(f"ONNX graph {path}: input {k} is {ins[k].type} {_shape_text(got)}, but scenario "
                              f"{scenario.name!r} (N={scenario.n_robots}, G={scenario.G}, q={scenario.observation.q}, "
