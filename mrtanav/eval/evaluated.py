@@ -118,22 +118,16 @@ def load_results(run_dir: str | Path) -> dict:
 def read_folder(run_dir: str | Path) -> tuple[dict, EpisodeLog]:
     """An evaluation folder's results (:func:`load_results`) and its episode log (``episodes.csv``
     with the paths of ``trajectories.npz`` when present), checked to belong together; one line
-    (:class:`RecordError`) naming the folder and the file otherwise."""
+    (ValueError) naming the folder and the file otherwise."""
     results = load_results(run_dir)
     folder = Path(run_dir)
-    try:
-        log = read_episode_csv(folder / "episodes.csv")
-    except ValueError as err:
-        raise RecordError(f"{run_dir}: {err}") from None
+    log = read_episode_csv(folder / "episodes.csv")  # ValueError naming the file (so the folder)
     if log.n_episodes != results["episodes"] or (log.n_episodes and log.n_robots != results["n_robots"]):
         raise RecordError(f"{run_dir}: episodes.csv holds {log.n_episodes} episodes of {log.n_robots} robots, "
                           f"results.json says {results['episodes']} of {results['n_robots']} (a truncated or "
                           "mismatched file)")
     if (folder / "trajectories.npz").exists():
-        try:
-            log.paths, log.terms = read_trajectories(folder / "trajectories.npz", log.n_episodes, log.n_robots)
-        except ValueError as err:
-            raise RecordError(f"{run_dir}: {err}") from None
+        log.paths, log.terms = read_trajectories(folder / "trajectories.npz", log.n_episodes, log.n_robots)
     return results, log
 
 

@@ -196,7 +196,10 @@ def read_episode_csv(path: str | Path) -> EpisodeLog:
     world = _world_beside(path)
     try:
         return _parse_rows(header, rows, n, world)
-    except (ValueError, TypeError, KeyError, IndexError) as err:
+    except KeyError as err:
+        raise ValueError(f"{path}: not a whole episode log (an unknown outcome or category {err}; known: "
+                         f"{', '.join([*OUTCOME_NAMES.values(), *CATEGORY_NAMES.values()])})") from None
+    except (ValueError, TypeError, IndexError) as err:
         raise ValueError(f"{path}: not a whole episode log ({type(err).__name__}: {err})") from None
 
 
