@@ -39,8 +39,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     add_device(c, "with --methods")
     c.add_argument("--out", default=None, help="folder for table.md and the figures")
     c.add_argument("--no-paper", action="store_true", help="leave out the paper's published numbers")
-    c.add_argument("--overwrite", action="store_true", help="with --methods: write into a non-empty --out "
-                   "(refreshing earlier results there)")
+    c.add_argument("--overwrite", action="store_true", help="with --methods: write into a non-empty --out, "
+                   "removing the earlier comparison's files there first (tables, summaries, figures, runs/, a "
+                   "family's scenario folders; other files are kept); with --resume, nothing is removed")
     c.add_argument("--resume", action="store_true", help="with --methods: keep what a stopped run in --out finished "
                    "(same methods, seeds, hours, envs: a family's scenarios, each (method, seed) evaluation) and run "
                    "the rest")
@@ -102,7 +103,7 @@ def _compare_methods(args: argparse.Namespace) -> int:
     """``compare --methods``: run every method on a scenario, a list or a family (one pipeline)."""
     from mrtanav.env.config import load_scenario
     from mrtanav.eval.families import is_family
-    from mrtanav.eval.pipeline import compare, executor_for
+    from mrtanav.eval.pipeline import check_methods, clear_comparison, compare, executor_for
     from mrtanav.eval.settings import EvalSettings
     from mrtanav.policies.registry import load_baseline_config
     from mrtanav.utils.device import resolve_device
@@ -113,6 +114,9 @@ def _compare_methods(args: argparse.Namespace) -> int:
     settings = EvalSettings(sim_hours=args.sim_hours, seeds=tuple(args.seeds), num_envs=args.envs,
                             device=resolve_device(args.device), baselines=load_baseline_config(args.baseline_config),
                             out=Path(args.out) if args.out else None, resume=args.resume, with_paper=with_paper)
+    if settings.out is not None and args.overwrite and not args.resume:  # nothing of the earlier one outlives it
+        check_methods(args.methods, args.scenario, settings)  # a bad method or scenario removes nothing
+        clear_comparison(settings.out)
     result = compare(args.methods, args.scenario, settings, executor_for(args.jobs))
     print(result.text if family else _terminal(result.rows, settings))
     _warn_small(result.rows, len(args.seeds))

@@ -21,6 +21,7 @@ default, or :class:`~mrtanav.eval.parallel.ProcessExecutor`); each one is cached
 
 from __future__ import annotations
 
+import shutil
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -117,3 +118,55 @@ def _family_member(methods: list[str], scenario: str, settings: EvalSettings, ex
     log(f"== {scenario}: {', '.join(methods)}")
     mine = replace(settings, out=sub, with_paper=settings.with_paper and scenario == "paper-test")
     return compare_scenario(methods, scenario, mine, executor, log)[1].rows
+
+
+# what a comparison writes into its --out (a scenario's files, a family's files, the runs/ records);
+# ``fig6_collisions_<method>.png`` per method, and a family's scenario folders, besides
+COMPARISON_OUTPUTS = ("table.md", "summary.json", "report.html", "fig5_metrics.png", "timeouts.png",
+                      "fig7_collision_map.png", "family.md", "family.json", "family_metrics.png", "family_timeouts.png",
+                      "runs")
+
+
+def check_methods(methods: Sequence[str], target: str | Sequence[str], settings: EvalSettings) -> None:
+    """Refuse, before anything is removed or run, a scenario or a method (``--policy`` name or file)
+    that :func:`compare` would refuse; a method that only cannot run some scenarios of a family passes."""
+    if not methods:
+        raise ValueError("give at least one method")
+    if isinstance(target, str) and not is_family(target):
+        scen = settings.load(target)
+        for spec in methods:
+            make_policy(str(spec), scen, seed=0, device=settings.device, baselines=settings.baselines)
+        return
+    names = family_scenarios(target) if isinstance(target, str) else scenario_list(list(target))
+    for s in names:
+        cfg = settings.load(s)
+        for spec in methods:
+            method_fits(str(spec), cfg, settings)
+
+
+def is_comparison_folder(folder: Path) -> bool:
+    """Whether ``folder`` holds a comparison's files (its ``summary.json`` or ``runs/``)."""
+    return (folder / "summary.json").is_file() or (folder / "runs").is_dir()
+
+
+def clear_comparison(out: Path) -> list[str]:
+    """Remove what an earlier comparison wrote into ``out`` (``compare --overwrite``): the files of
+    :data:`COMPARISON_OUTPUTS`, every ``fig6_collisions_*.png`` and, in each subfolder that holds a
+    scenario's comparison (a family's), the same, and the subfolder once empty. Other files (a
+    user's own) are kept. Returns the names removed, sorted."""
+    removed: list[str] = []
+    if not out.is_dir():
+        return removed
+    for p in sorted(out.iterdir()):
+        if p.is_dir() and not p.is_symlink() and p.name != "runs" and is_comparison_folder(p):
+            removed.extend(f"{p.name}/{n}" for n in clear_comparison(p))
+            if not any(p.iterdir()):
+                p.rmdir()
+                removed.append(p.name)
+        elif p.name in COMPARISON_OUTPUTS or (p.name.startswith("fig6_collisions_") and p.suffix == ".png"):
+            if p.is_dir() and not p.is_symlink():
+                shutil.rmtree(p)
+            else:
+                p.unlink()
+            removed.append(p.name)
+    return sorted(removed)

@@ -1,5 +1,7 @@
 """``compare --methods ... --out DIR`` never writes into earlier results unless asked."""
 
+import json
+
 import pytest
 
 from mrtanav.cli import main
@@ -85,3 +87,38 @@ def test_a_row_of_too_few_episodes_is_warned_once_with_the_fix(capsys):
     for method in ("random", "nearest-goal"):
         line = [x for x in err.splitlines() if x.startswith(f"mrtanav: warning: {method} on paper-test: only ")]
         assert len(line) == 1 and "fewer than 30" in line[0] and "raise --sim-hours" in line[0]
+
+
+def test_overwrite_removes_the_earlier_comparison_and_keeps_other_files(tmp_path, capsys):
+    """An earlier compare of random and nearest-goal, then of random alone with --overwrite: no record,
+    figure or row of nearest-goal outlives it (a later report would pick it up); a user's file stays."""
+    out = tmp_path / "cmp"
+    base = ["--sim-hours", "0.005", "--seeds", "0", "--envs", "2", "--out", str(out), "--quiet", "--no-paper"]
+    assert main(["compare", "--methods", "random", "nearest-goal", *base]) == 0
+    assert (out / "runs" / "nearest-goal-seed0.json").is_file()
+    (out / "notes.txt").write_text("mine\n")
+    (out / "fig6_collisions_nearest-goal.png").write_bytes(b"earlier")  # as a crashed method's figure would be
+    stale = out / "dense-3"  # a family's scenario folder, from an earlier family comparison
+    (stale / "runs").mkdir(parents=True)
+    (stale / "summary.json").write_text("{}")
+    assert main(["compare", "--methods", "random", "nosuchpolicy", *base, "--overwrite"]) == 2
+    assert (out / "runs" / "nearest-goal-seed0.json").is_file()  # a bad method removed nothing
+    assert main(["compare", "--methods", "random", *base, "--overwrite"]) == 0
+    assert sorted(p.name for p in (out / "runs").iterdir()) == ["random-seed0.json", "random-seed0.log.npz"]
+    assert not (out / "fig6_collisions_nearest-goal.png").exists() and not stale.exists()
+    assert [r["method"] for r in json.loads((out / "summary.json").read_text())["methods"]] == ["random"]
+    assert "nearest-goal" not in (out / "table.md").read_text() and (out / "notes.txt").read_text() == "mine\n"
+
+
+def test_overwrite_with_resume_keeps_the_finished_runs(tmp_path, monkeypatch):
+    import mrtanav.eval.single as single
+
+    out = tmp_path / "cmp"
+    args = ["compare", "--methods", "random", "--sim-hours", "0.005", "--seeds", "0", "--envs", "2", "--out",
+            str(out), "--quiet", "--no-paper"]
+    assert main(args) == 0
+    ran = []
+    real = single.evaluate_one
+    monkeypatch.setattr(single, "evaluate_one", lambda spec, *a, **k: ran.append(spec) or real(spec, *a, **k))
+    assert main([*args, "--overwrite", "--resume"]) == 0
+    assert ran == [] and (out / "runs" / "random-seed0.json").is_file()  # read back, not removed
