@@ -7,7 +7,8 @@ Written into ``--out``:
   ``max_concurrent`` and ``threads`` may change): it runs exactly the same trials.
 * ``trials/<id>/``: the trial's recipe run (``mrtanav train --recipe`` layout: one folder per
   stage, checkpoints, ``progress.csv``, ``quick_eval.csv``, ``tb/``, ``policy.safetensors``),
-  ``final/<scenario>-seed<k>/`` (its final evaluations: ``results.json`` and the usual files) and,
+  ``final/<scenario>-seed<k>/`` (its final evaluations: ``results.json`` and the usual files; a
+  scenario given as a YAML path by its stem, :func:`final_folders`, never outside ``--out``) and,
   once all of that is done, ``trial.json``. ``status.json`` is written by the driver when a trial
   ends any other way (stopped early by ASHA, or failed, with the error).
 * ``ray/``: Ray Tune's own experiment folder (its logs; mrtanav does not resume from it).
@@ -102,14 +103,56 @@ def trial_state(out: Path, trial_id: str) -> str:
         return "pending"
 
 
+FOLDER_NAME_MAX = 64  # characters of a final scenario's folder name (before -seed<k>)
+
+
+def final_folders(scenarios: list[str]) -> dict[str, str]:
+    """The folder name, inside a trial's ``final/``, of each final scenario: a bundled name as it is,
+    a YAML path (absolute, or with ``..``) by its file's stem, reduced to letters, digits, ``.``, ``_``
+    and ``-`` and cut to :data:`FOLDER_NAME_MAX` characters, so that every evaluation stays inside
+    the trial's folder; a name already taken gets ``-2``, ``-3``, ... (in the spec's order)."""
+    names: dict[str, str] = {}
+    for scen in scenarios:
+        bundled = re.fullmatch(r"[A-Za-z0-9][A-Za-z0-9._-]*", scen) and not scen.endswith((".yaml", ".yml"))
+        base = scen if bundled else re.sub(r"[^A-Za-z0-9._-]+", "_", Path(scen).stem).strip("._-")
+        base = base[:FOLDER_NAME_MAX] or "scenario"
+        name, k = base, 2
+        while name in names.values():
+            name, k = f"{base}-{k}", k + 1
+        names[scen] = name
+    return names
+
+
+def run_finals(sw: SweepConfig, folder: Path, device: str) -> dict[str, dict[str, dict]]:
+    """A trained trial's final evaluations, each in ``folder/final/<name>-seed<k>/``
+    (:func:`final_folders`; one already written whole is read back): ``{scenario: {seed: metrics}}``."""
+    from mrtanav.eval.evaluated import load_results
+    from mrtanav.eval.metrics import METRICS
+    from mrtanav.eval.run import evaluate
+
+    def read_back(where: Path) -> dict | None:  # one a stopped trial finished, whole; else None (run again)
+        try:
+            return load_results(where) if (where / "results.json").is_file() else None
+        except ValueError:
+            return None
+
+    final: dict[str, dict[str, dict]] = {}
+    names = final_folders(list(sw.final.scenarios))
+    for scen in sw.final.scenarios:
+        for seed in sw.final.seeds:
+            where = folder / "final" / f"{names[scen]}-seed{seed}"
+            res = read_back(where) or evaluate(str(folder / "policy.safetensors"), scen, sw.final.sim_hours, where,
+                                               num_envs=sw.final.num_envs, seed=seed, device=device, overwrite=True)
+            final.setdefault(scen, {})[str(seed)] = {k: res[k] for k in ("episodes", *METRICS) if k in res}
+    return final
+
+
 def run_trial(config: dict, out: str, record: dict) -> None:
     """One trial, in a Ray worker: train its recipe (resuming), evaluate it, write trial.json.
     Reports the score to Ray Tune after each quick evaluation, and once more at the end."""
     from ray import tune
 
-    from mrtanav.eval.metrics import METRICS
     from mrtanav.eval.periodic import QuickEval
-    from mrtanav.eval.run import evaluate
     from mrtanav.train.recipe import train_recipe
 
     sw = from_dict(SweepConfig, record["spec"])
@@ -140,15 +183,7 @@ def run_trial(config: dict, out: str, record: dict) -> None:
     summary = train_recipe(rec, folder, seed=t["seed"], resume=(folder / "recipe.yaml").is_file(),
                            changes=t["changes"], quiet=True, threads=sw.threads, device=device,
                            make_hook=make_hook, log=lambda m: None)
-    final: dict[str, dict[str, dict]] = {}
-    for scen in sw.final.scenarios:
-        for seed in sw.final.seeds:
-            where = folder / "final" / f"{scen}-seed{seed}"
-            done = where / "results.json"
-            res = json.loads(done.read_text(encoding="utf-8")) if done.is_file() else evaluate(
-                str(folder / "policy.safetensors"), scen, sw.final.sim_hours, where, num_envs=sw.final.num_envs,
-                seed=seed, device=device, overwrite=True)
-            final.setdefault(scen, {})[str(seed)] = {k: res[k] for k in ("episodes", *METRICS) if k in res}
+    final = run_finals(sw, folder, device)
     write_json(folder / "trial.json", {**t, "label": record["settings"][t["setting"]]["label"], "training": summary,
                                        "final": final, "final_sim_hours": sw.final.sim_hours})
     tune.report({**{k: v for k, v in last.items() if isinstance(v, (int, float, str))},

@@ -232,6 +232,9 @@ def load_sweep(spec_: str | Path | dict) -> SweepConfig:
                 rec.stage_config(k, seed=sw.seeds[0], changes=changes)
             except ConfigError as err:
                 raise ConfigError(f"setting {setting_label(setting)} in stage {rec.stages[k].name}: {err}") from None
+    twice = sorted({s for s in sw.final.scenarios if sw.final.scenarios.count(s) > 1})
+    if twice:
+        raise ConfigError(f"final.scenarios names {', '.join(twice)} more than once (each would be evaluated twice)")
     for s in sw.final.scenarios:
         load_scenario(s)
     return sw
