@@ -58,6 +58,11 @@ def main(argv: list[str] | None = None) -> int:
         _stdout_to_devnull()
         return 0
     except OSError as err:  # a full disk (or quota) is the user's to fix, not a traceback
+        if err.errno == errno.ENAMETOOLONG:  # a name given on the command line, wherever it was first used
+            name = str(err.filename or "")
+            shown = name if len(name) <= 60 else f"{name[:40]}...({len(name)} characters)"
+            print(f"mrtanav: error: a file name is too long for this file system: {shown}", file=sys.stderr)
+            return 2
         if err.errno not in (errno.ENOSPC, errno.EDQUOT, errno.EIO):
             raise
         where = err.filename if err.filename else "standard output"

@@ -11,6 +11,7 @@ from mrtanav.cli.common import (
     add_set,
     hours_for,
     int_at_least,
+    nonempty,
     positive,
     scenario_arg,
 )
@@ -39,7 +40,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     add_seed(t, "seed (default: the config's run.seed)", default=None)
     add_device(t, "where to train (default: the config's run.device; auto = cuda if available)", default=None)
     t.add_argument("--resume", action="store_true", help="continue the run in --out from its checkpoint")
-    t.add_argument("--init-from", default=None,
+    t.add_argument("--init-from", default=None, type=nonempty("--init-from"),
                    help="start from these weights (policy or checkpoint file; fresh optimizer), e.g. to fine-tune")
     add_common(t)
     add_set(t, "change one config value, e.g. --set ppo.lr=3e-4 --set env.num_envs=16 (repeatable; validated like "

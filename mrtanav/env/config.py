@@ -19,6 +19,7 @@ from typing import Any
 
 from mrtanav.sim.config import GeometryConfig, LidarConfig, RobotConfig
 from mrtanav.utils.config import ConfigError, from_dict, spec, to_dict
+from mrtanav.utils.files import check_in_path
 from mrtanav.utils.yamlio import parse_yaml, read_yaml_file
 
 
@@ -279,7 +280,10 @@ def _read_yaml(name_or_path: str | Path) -> tuple[dict[str, Any], dict[str, Any]
     if not isinstance(name_or_path, (str, Path)):
         raise ConfigError(f"scenario: expected a bundled name, a YAML path, a dict or a ScenarioConfig, got "
                           f"{type(name_or_path).__name__} {name_or_path!r}")
-    path = Path(name_or_path)
+    try:
+        path = check_in_path(name_or_path, "scenario")
+    except ValueError as err:
+        raise ConfigError(str(err)) from None
     if path.suffix in (".yaml", ".yml") or path.exists():
         return read_yaml_file(path, "scenario"), extra
     name = str(name_or_path)

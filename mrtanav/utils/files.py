@@ -131,6 +131,20 @@ PATH_MAX = 4096  # bytes in a whole path (Linux)
 NAME_SPARE = 40  # room a name needs beside it: the temporary file of atomic_path, a companion such as ".json"
 
 
+def check_in_path(path: str | Path, what: str) -> Path:
+    """A path to read, refused (``ValueError`` naming ``what``) when no file system could hold it: a
+    whole path over PATH_MAX bytes or one name over NAME_MAX; the file itself is not looked at."""
+    text = os.fspath(path)
+    size = len(os.fsencode(text))
+    if size > PATH_MAX:
+        raise ValueError(f"{what}: the path is {size} bytes long; at most {PATH_MAX} are allowed")
+    for part in Path(text).parts:
+        if len(os.fsencode(part)) > NAME_MAX:
+            raise ValueError(f"{what}: the name {part[:20]!r}... is {len(os.fsencode(part))} bytes long; "
+                             f"file systems allow {NAME_MAX}")
+    return Path(text)
+
+
 def check_out_path(path: str | Path, what: str = "--out", kind: str = "file",
                    suffixes: tuple[str, ...] | None = None) -> Path:
     """Refuse, before any work starts, an output path that cannot be written, in one line naming
