@@ -12,6 +12,7 @@ episodes. Anything else is refused in one line naming the folder and the file
 from __future__ import annotations
 
 import json
+import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -95,6 +96,27 @@ EVAL_REQUIRED = {**kinds(method="string", scenario="string", split="object", epi
 EVAL_OPTIONAL = kinds(sim_hours_budget="number", budget="string", episodes_budget="integer", warnings="list",
                       simulated_s="number", provenance="object",
                       scenario_config="object", description="string", solved_rate_na="string")
+
+
+FOLDER_NAME_MAX = 64  # characters of a scenario's folder name inside a results folder
+
+
+def scenario_folders(scenarios: Sequence[str]) -> dict[str, str]:
+    """The folder name, inside a results folder (a family comparison's ``--out``, a sweep trial's
+    ``final/``), of each scenario: a bundled name as it is, a YAML path (absolute, with ``..``) by its
+    file's stem reduced to letters, digits, ``.``, ``_`` and ``-`` and cut to :data:`FOLDER_NAME_MAX`
+    characters, so that nothing is written outside that folder; a name already taken gets ``-2``,
+    ``-3``, ... (in the order given: the same list, the same folders)."""
+    names: dict[str, str] = {}
+    for scen in scenarios:
+        bundled = re.fullmatch(r"[A-Za-z0-9][A-Za-z0-9._-]*", scen) and not scen.endswith((".yaml", ".yml"))
+        base = scen if bundled else re.sub(r"[^A-Za-z0-9._-]+", "_", Path(scen).stem).strip("._-")
+        base = base[:FOLDER_NAME_MAX] or "scenario"
+        name, k = base, 2
+        while name in names.values():
+            name, k = f"{base}-{k}", k + 1
+        names[scen] = name
+    return names
 
 
 def load_results(run_dir: str | Path) -> dict:

@@ -12,6 +12,7 @@ from pathlib import Path
 from mrtanav.env.episode import COLLISION
 from mrtanav.eval import plots
 from mrtanav.eval.aggregate import ScenarioTable
+from mrtanav.eval.evaluated import scenario_folders
 from mrtanav.eval.families import COLUMNS
 from mrtanav.eval.metrics import METRICS
 from mrtanav.eval.report import write_comparison_report
@@ -103,5 +104,5 @@ def write_family(out: Path, family: str, scenarios: list[str], rows: list[dict],
                                      "skipped": skipped, "rows": rows})
     write_text(out / "family.md", text)
     links = {"family.md": "family.md", "family.json": "family.json",
-             **{f"{s}/report.html": f"{s}/report.html" for s in scenarios}}
+             **{f"{s}/report.html": f"{s}/report.html" for s in scenario_folders(scenarios).values()}}
     write_comparison_report(out / "report.html", f"family {family}", text, figures, links)

@@ -27,7 +27,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from mrtanav.eval.aggregate import ScenarioTable, add_family_columns, pool_scenario
-from mrtanav.eval.evaluated import compare_folders
+from mrtanav.eval.evaluated import compare_folders, scenario_folders
 from mrtanav.eval.executor import Executor, SerialExecutor
 from mrtanav.eval.families import family_scenarios, is_family, method_fits, render_family_table, scenario_list
 from mrtanav.eval.outputs import finished_scenario, write_family, write_scenario
@@ -97,9 +97,10 @@ def compare_family(methods: list[str], family: str | Sequence[str], settings: Ev
     plan = {s: [m for m in methods if fits[s][m] is None] for s in names}
     skipped = {s: {m: why for m, why in fits[s].items() if why is not None} for s in names}
     rows: list[dict] = []
+    folders = scenario_folders(names)  # a YAML path's folder by its stem: never outside out
     for s in names:
         if plan[s]:
-            rows.extend(_family_member(plan[s], s, settings, executor, log))
+            rows.extend(_family_member(plan[s], s, folders[s], settings, executor, log))
     add_family_columns(rows, settings.reference, {cfg.name: cfg.n_robots for cfg in cfgs.values()})
     text = render_family_table(rows, names, settings.sim_hours, settings.seeds, settings.reference, skipped)
     if settings.out is not None:
@@ -107,10 +108,10 @@ def compare_family(methods: list[str], family: str | Sequence[str], settings: Ev
     return Comparison(text, rows)
 
 
-def _family_member(methods: list[str], scenario: str, settings: EvalSettings, executor: Executor,
+def _family_member(methods: list[str], scenario: str, folder: str, settings: EvalSettings, executor: Executor,
                    log: Callable[[str], None]) -> list[dict]:
-    """The pooled rows of one scenario of a family: read back from ``out/<scenario>`` or run there."""
-    sub = settings.out / scenario if settings.out is not None else None
+    """The pooled rows of one scenario of a family: read back from ``out/<folder>`` or run there."""
+    sub = settings.out / folder if settings.out is not None else None
     done = finished_scenario(sub, methods, settings) if settings.resume and sub is not None else None
     if done is not None:
         log(f"== {scenario}: reusing the finished comparison in {sub}")

@@ -38,6 +38,7 @@ from mrtanav.eval.evaluated import (
     kinds,
     metric_keys,
     read_json,
+    scenario_folders,
 )
 from mrtanav.eval.metrics import METRICS
 
@@ -164,8 +165,10 @@ class FamilyTable(Record):
         if path.is_file():
             return cls.load(path)
         rows, first, done = [], None, []
+        scenarios = list(scenarios)
+        folders = scenario_folders(scenarios)  # where the comparison wrote each (a YAML path by its stem)
         for scen in scenarios:
-            sub = path.parent / scen / "summary.json"
+            sub = path.parent / folders[scen] / "summary.json"
             if not sub.is_file():
                 continue
             s = ComparisonSummary.load(sub)

@@ -33,6 +33,7 @@ from typing import Any
 
 import yaml
 
+from mrtanav.eval.evaluated import scenario_folders
 from mrtanav.sweep.spec import SweepConfig, load_sweep, setting_label
 from mrtanav.train.diff import differences
 from mrtanav.train.recipe import RecipeEvalConfig
@@ -103,24 +104,11 @@ def trial_state(out: Path, trial_id: str) -> str:
         return "pending"
 
 
-FOLDER_NAME_MAX = 64  # characters of a final scenario's folder name (before -seed<k>)
-
-
 def final_folders(scenarios: list[str]) -> dict[str, str]:
-    """The folder name, inside a trial's ``final/``, of each final scenario: a bundled name as it is,
-    a YAML path (absolute, or with ``..``) by its file's stem, reduced to letters, digits, ``.``, ``_``
-    and ``-`` and cut to :data:`FOLDER_NAME_MAX` characters, so that every evaluation stays inside
-    the trial's folder; a name already taken gets ``-2``, ``-3``, ... (in the spec's order)."""
-    names: dict[str, str] = {}
-    for scen in scenarios:
-        bundled = re.fullmatch(r"[A-Za-z0-9][A-Za-z0-9._-]*", scen) and not scen.endswith((".yaml", ".yml"))
-        base = scen if bundled else re.sub(r"[^A-Za-z0-9._-]+", "_", Path(scen).stem).strip("._-")
-        base = base[:FOLDER_NAME_MAX] or "scenario"
-        name, k = base, 2
-        while name in names.values():
-            name, k = f"{base}-{k}", k + 1
-        names[scen] = name
-    return names
+    """The folder name, inside a trial's ``final/``, of each final scenario (:func:`scenario_folders`:
+    a bundled name as it is, a YAML path by its sanitized stem, de-duplicated), so that every
+    evaluation stays inside the trial's folder."""
+    return scenario_folders(scenarios)
 
 
 def run_finals(sw: SweepConfig, folder: Path, device: str) -> dict[str, dict[str, dict]]:

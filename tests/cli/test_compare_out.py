@@ -122,3 +122,25 @@ def test_overwrite_with_resume_keeps_the_finished_runs(tmp_path, monkeypatch):
     monkeypatch.setattr(single, "evaluate_one", lambda spec, *a, **k: ran.append(spec) or real(spec, *a, **k))
     assert main([*args, "--overwrite", "--resume"]) == 0
     assert ran == [] and (out / "runs" / "random-seed0.json").is_file()  # read back, not removed
+
+
+def test_a_list_of_yaml_paths_writes_each_scenario_inside_out(tmp_path):
+    """``--scenario /abs/a.yaml,dense-3``: the YAML's comparison is in ``out/a/``, not ``/abs/a.yaml/``
+    (a traceback before: its runs/ was made under the scenario file)."""
+    import yaml
+
+    from mrtanav.env.config import load_scenario
+    from mrtanav.results.records import FamilyTable
+    from mrtanav.utils.config import to_dict
+
+    scen = tmp_path / "worlds" / "a.yaml"
+    scen.parent.mkdir()
+    scen.write_text(yaml.safe_dump({**to_dict(load_scenario("dense-3")), "name": "a"}))
+    out = tmp_path / "cmp"
+    assert main(["compare", "--methods", "nearest-goal", "--scenario", f"{scen},dense-3", "--sim-hours", "0.003",
+                 "--seeds", "0", "--envs", "2", "--out", str(out), "--quiet"]) == 0
+    assert [p.name for p in scen.parent.iterdir()] == ["a.yaml"]  # nothing beside (or under) the scenario file
+    assert (out / "a" / "summary.json").is_file() and (out / "dense-3" / "summary.json").is_file()
+    assert "a/report.html" in (out / "report.html").read_text()
+    (out / "family.json").unlink()  # read back as a family still running: the finished scenarios' folders
+    assert FamilyTable.load_partial(out / "family.json", [str(scen), "dense-3"])["done"] == [str(scen), "dense-3"]

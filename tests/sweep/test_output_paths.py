@@ -11,9 +11,9 @@ import yaml
 
 import mrtanav.eval.run as eval_run
 from mrtanav.env.config import load_scenario
-from mrtanav.eval.evaluated import EVAL_REQUIRED
+from mrtanav.eval.evaluated import EVAL_REQUIRED, FOLDER_NAME_MAX
 from mrtanav.eval.metrics import METRICS
-from mrtanav.sweep.runner import FOLDER_NAME_MAX, final_folders, run_finals
+from mrtanav.sweep.runner import final_folders, run_finals
 from mrtanav.sweep.spec import load_sweep
 from mrtanav.utils.config import ConfigError, to_dict
 
