@@ -45,6 +45,15 @@ def _note_schedule_change(ckpt, cfg: TrainConfig, out: Path) -> None:  # noqa: A
           file=sys.stderr)
 
 
+def _note_thread_change(before: int | None, now: int | None, out: Path) -> None:
+    """A resume on another thread count trains on (its float32 sums are split differently, so the
+    weights drift from an uninterrupted run's in the last bits and then apart): say so."""
+    if before is not None and now is not None and before != now:
+        print(f"mrtanav: {out} was trained with {before} thread(s), resumed with {now}: the result is valid but "
+              "not bitwise that of an uninterrupted run (docs/threads.md); pass --threads "
+              f"{before} to reproduce it", file=sys.stderr)
+
+
 def _check_recorded_config(out: Path, expected: dict) -> None:
     """The run folder's ``config.yaml`` must still say what its checkpoint trains with (the
     resumable run settings aside): an edited file would be silently ignored, so it is refused,
@@ -106,6 +115,7 @@ def prepare(config: str | Path | dict | TrainConfig, out: str | Path, steps: int
         raise TrainError(f"--resume: the run in {out} is already at {done:,} robot-steps, past --steps {steps:,}; "
                          "pass a larger --steps to train on")
     _note_schedule_change(ckpt, cfg, out)
+    _note_thread_change(ckpt.cfg.run.threads, cfg.run.threads, out)
     if cfg.run.total_steps <= done:  # e.g. killed after its last checkpoint: only the final files are written
         print(f"mrtanav: the run in {out} is already at {done:,} robot-steps (of {cfg.run.total_steps:,}); nothing "
               "to train, writing its final files", file=sys.stderr)

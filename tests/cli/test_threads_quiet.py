@@ -38,6 +38,8 @@ def test_eval_threads_set_and_quiet_is_silent(tmp_path, capsys):
     for phase in ("eval", "figures", "report.html"):  # every phase after the protocol shows itself too
         assert phase in err, phase
     assert torch.get_num_threads() == 1  # the default
+    # the documented claim (docs/threads.md): an evaluation does not depend on the thread count
+    assert (out / "episodes.csv").read_bytes() == (tmp_path / "ev2" / "episodes.csv").read_bytes()
 
 
 def test_train_threads_are_recorded_resolved(tmp_path, capsys):
@@ -55,7 +57,7 @@ def test_train_threads_are_recorded_resolved(tmp_path, capsys):
 def test_bad_threads_refused(capsys):
     with pytest.raises(SystemExit):
         main(["eval", "--policy", "random", "--out", "x", "--threads", "0"])
-    assert "--threads must be >= 1" in capsys.readouterr().err
+    assert "--threads must be an integer in [1, 1024], got 0" in capsys.readouterr().err
 
 
 def test_training_progress_moves_every_rollout_step():
@@ -66,3 +68,20 @@ def test_training_progress_moves_every_rollout_step():
     calls: list[int] = []
     trainer.train_iteration(on_step=calls.append)
     assert calls == [2 * 2] * 8  # 8 rollout steps of 2 envs x 2 robots
+
+
+def test_resuming_with_another_thread_count_says_it_is_not_bitwise(tmp_path, capsys):
+    """Training's float sums split differently over threads: a resume on another count is allowed,
+    and said (docs/threads.md); the same count says nothing."""
+    cfg = tmp_path / "tiny.yaml"
+    cfg.write_text(yaml.safe_dump(TINY))
+    out = tmp_path / "a"
+    steps = TINY["run"]["total_steps"]
+    assert main(["train", str(cfg), "--out", str(out), "--threads", "1", "--quiet", "--steps", str(steps // 2)]) == 0
+    assert main(["train", str(cfg), "--out", str(out), "--threads", "1", "--quiet", "--resume"]) == 0
+    assert "thread" not in capsys.readouterr().err
+    out2 = tmp_path / "b"
+    assert main(["train", str(cfg), "--out", str(out2), "--threads", "1", "--quiet", "--steps", str(steps // 2)]) == 0
+    assert main(["train", str(cfg), "--out", str(out2), "--threads", "2", "--quiet", "--resume"]) == 0
+    err = capsys.readouterr().err
+    assert "trained with 1 thread(s), resumed with 2" in err and "not bitwise" in err
