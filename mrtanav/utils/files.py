@@ -17,12 +17,16 @@ from typing import IO, Any
 
 import numpy as np
 
+from mrtanav.utils.lock import remove_dead_writers_temp_files
+
 
 @contextlib.contextmanager
 def atomic_path(path: str | Path, suffix: str = "") -> Iterator[Path]:
     """A temporary path to write to; on success it replaces ``path`` (``suffix`` keeps a file
-    extension that a writer such as ``savefig`` or ``np.savez`` looks at)."""
+    extension that a writer such as ``savefig`` or ``np.savez`` looks at). Temporary files of
+    ``path`` that a writer killed earlier (kill -9) left are removed first."""
     path = Path(path)
+    remove_dead_writers_temp_files(path)
     tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}{suffix}")
     try:
         yield tmp

@@ -14,6 +14,7 @@ import json
 import os
 import sys
 import time
+from glob import escape as glob_escape
 from pathlib import Path
 from types import TracebackType
 
@@ -116,6 +117,21 @@ def remove_leftover_temp_files(folder: str | Path) -> list[Path]:
         return gone
     for p in folder.glob(".*.tmp-*"):
         if p.is_file():
+            p.unlink(missing_ok=True)
+            gone.append(p)
+    return gone
+
+
+def remove_dead_writers_temp_files(target: str | Path) -> list[Path]:
+    """Delete ``.<name>.tmp-<pid>...`` files beside ``target`` (one output file, no folder lock:
+    ``play``, ``export``, ``replay``) whose writing process no longer runs, e.g. one killed with -9."""
+    target = Path(target)
+    gone = []
+    if not target.parent.is_dir():
+        return gone
+    for p in target.parent.glob(f".{glob_escape(target.name)}.tmp-*"):
+        digits = p.name[len(target.name) + 6:].split(".", 1)[0]  # ".<name>.tmp-" is name + 6 characters
+        if p.is_file() and digits.isdigit() and int(digits) != os.getpid() and not _alive(int(digits)):
             p.unlink(missing_ok=True)
             gone.append(p)
     return gone
