@@ -119,6 +119,18 @@ def scenario_folders(scenarios: Sequence[str]) -> dict[str, str]:
     return names
 
 
+RUN_RECORD_OPTIONAL = {**EVAL_OPTIONAL, **metric_keys(), **kinds(budget_sim_hours="number?",
+                                                                   budget_episodes="integer?")}
+
+
+def check_run_record(data: Any, where: str | Path) -> dict[str, Any]:
+    """``data`` if it is a comparison's ``runs/<method>-seed<k>.json`` record (the results of
+    :data:`EVAL_REQUIRED` and the budget it ran with; a metric added since may be absent), else
+    :class:`RecordError` naming ``where``."""
+    return check(data, {k: v for k, v in EVAL_REQUIRED.items() if k not in metric_keys()}, RUN_RECORD_OPTIONAL,
+                 where)
+
+
 def load_results(run_dir: str | Path) -> dict:
     """``run_dir/results.json``, validated (:data:`EVAL_REQUIRED`); an undefined metric, written as
     null, read as NaN, and a metric added after the evaluation ran (absent) too."""

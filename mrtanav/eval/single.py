@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from mrtanav.env.config import ScenarioConfig
+from mrtanav.eval.evaluated import check_run_record
 from mrtanav.eval.log import EpisodeLog, load_log, save_log
 from mrtanav.eval.metrics import METRICS, compute_metrics
 from mrtanav.eval.protocol import ProtocolResult, run_protocol
@@ -121,7 +122,7 @@ def finished_run(spec: str, scenario_name: str, seed: int, settings: EvalSetting
         return None
     base = run_record(settings.out, spec, seed)
     try:
-        r = json.loads(Path(f"{base}.json").read_text(encoding="utf-8"))
+        r = check_run_record(json.loads(Path(f"{base}.json").read_text(encoding="utf-8")), f"{base}.json")
         if (r.get("seed"), r.get("num_envs"), r.get("budget_sim_hours"), r.get("budget_episodes"), r.get("scenario")) \
                 != (seed, settings.num_envs, settings.budget_hours, settings.episodes, scenario_name):
             return None

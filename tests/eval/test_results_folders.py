@@ -171,3 +171,28 @@ def test_every_np_load_in_the_package_refuses_pickles():
     calls = [(p, line) for p in root.rglob("*.py") for line in p.read_text().splitlines()
              if re.search(r"\bnp\.load\(|numpy\.load\(", line)]
     assert calls and all("allow_pickle=False" in line for _, line in calls), calls
+
+
+@pytest.mark.parametrize("damage", ["record-a-list", "record-no-method", "log-truncated"])
+def test_a_damaged_comparison_record_is_run_again_on_resume(tmp_path, monkeypatch, capsys, damage):
+    """``compare --resume`` over a ``runs/`` record that is not whole evaluates it again, never reads it."""
+    import mrtanav.eval.single as single
+
+    out = tmp_path / "cmp"
+    args = ["compare", "--methods", "random", "--sim-hours", "0.003", "--seeds", "0", "--envs", "2", "--out",
+            str(out), "--quiet", "--no-paper"]
+    assert main(args) == 0
+    record, log = out / "runs" / "random-seed0.json", out / "runs" / "random-seed0.log.npz"
+    if damage == "record-a-list":
+        record.write_text("[1, 2]")
+    elif damage == "record-no-method":
+        record.write_text(json.dumps({k: v for k, v in json.loads(record.read_text()).items() if k != "method"}))
+    else:
+        _truncate(log)
+    ran = []
+    real = single.evaluate_one
+    monkeypatch.setattr(single, "evaluate_one", lambda spec, *a, **k: ran.append(spec) or real(spec, *a, **k))
+    capsys.readouterr()
+    assert main([*args, "--resume"]) == 0 and ran == ["random"]
+    assert "Traceback" not in capsys.readouterr().err
+    assert load_log(log).n_episodes == json.loads(record.read_text())["episodes"]
