@@ -99,9 +99,10 @@ def trial_state(out: Path, trial_id: str) -> str:
     if (folder / "trial.json").is_file():
         return "finished"
     try:
-        return json.loads((folder / "status.json").read_text(encoding="utf-8"))["status"]
-    except (OSError, ValueError, KeyError):
+        status = json.loads((folder / "status.json").read_text(encoding="utf-8"))["status"]
+    except (OSError, ValueError, KeyError, TypeError):  # none, or not a whole record: the trial runs again
         return "pending"
+    return status if status in ("stopped", "failed") else "pending"
 
 
 def final_folders(scenarios: list[str]) -> dict[str, str]:

@@ -85,3 +85,14 @@ def test_final_evaluations_of_yaml_paths_stay_inside_out(tmp_path, stand_in):
 def test_a_final_scenario_named_twice_is_refused():
     with pytest.raises(ConfigError, match="final.scenarios names paper-test more than once"):
         load_sweep({**BASE, "final": {"scenarios": ["paper-test", "paper-test"]}})
+
+
+@pytest.mark.parametrize("text", ["[1]", '"stopped"', '{"status": "bogus"}', '{"status": ', ""])
+def test_a_damaged_trial_status_counts_as_pending(tmp_path, text):
+    from mrtanav.sweep.runner import trial_state
+
+    (tmp_path / "trials" / "t").mkdir(parents=True)
+    (tmp_path / "trials" / "t" / "status.json").write_text(text)
+    assert trial_state(tmp_path, "t") == "pending"
+    (tmp_path / "trials" / "t" / "status.json").write_text('{"status": "stopped"}')
+    assert trial_state(tmp_path, "t") == "stopped"
