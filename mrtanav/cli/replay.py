@@ -21,6 +21,10 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     r.add_argument("--out", required=True, help="CSV of every robot's command at every scan")
     r.add_argument("--timeout", type=seconds_for("--timeout"), default=0.5,
                    help="inputs older than this (s) stop the robot")
+    r.add_argument("--shield", action="store_true",
+                   help="apply the action shield (docs/shield.md) as the simulator's <policy>+shield does, from "
+                   "each robot's own observation and the graph's logits (MRTA graphs only); the CSV's shielded "
+                   "column says where it replaced the policy's choice")
     add_common(r)
     r.set_defaults(func=run)
 
@@ -42,17 +46,20 @@ def run(args: argparse.Namespace) -> int:
     scen = load_scenario(args.scenario)
     actor = onnx_actor(args.policy, scen)  # a garbage, truncated or oversized graph, or one of another model
     check_out_folder(Path(args.out).absolute().parent, "--out")  # a missing folder is created
-    rows = replay_bag(args.bag, scen, actor, timeout_s=args.timeout)
+    rows = replay_bag(args.bag, scen, actor, timeout_s=args.timeout, shield=args.shield)
 
     def write(fh) -> None:  # noqa: ANN001
         w = csv.writer(fh)
-        w.writerow(["stamp_ns", "robot", "v", "w", "claimed_goal", "stale", "recorded_v", "recorded_w"])
+        w.writerow(["stamp_ns", "robot", "v", "w", "claimed_goal", "stale", "recorded_v", "recorded_w", "shielded"])
         for r in rows:
             rec = r.get("recorded", ("", ""))
-            w.writerow([r["stamp_ns"], r["robot"], r["v"], r["w"], r["claimed"], r["stale"], *rec])
+            shielded = int(r["shielded"]) if args.shield else ""  # empty: no shield ran
+            w.writerow([r["stamp_ns"], r["robot"], r["v"], r["w"], r["claimed"], r["stale"], *rec, shielded])
     atomic_write(Path(args.out), write, newline="")
     rec = [r for r in rows if "recorded" in r]
     same = sum(abs(r["v"] - r["recorded"][0]) < 1e-9 and abs(r["w"] - r["recorded"][1]) < 1e-9 for r in rec)
     note = f"; equal to the bag's cmd_vel: {same} of {len(rec)}" if rec else ""
+    if args.shield:
+        note += f"; the shield replaced the policy's choice in {sum(r['shielded'] for r in rows)}"
     print(f"{len(rows)} commands{note}; written to {args.out}")
     return 0

@@ -27,6 +27,7 @@ from mrtanav.deploy.observation import Scan, twist, yaw_of_quaternion
 from mrtanav.env.config import ScenarioConfig, load_scenario
 from mrtanav.env.vec_env import make_env
 from mrtanav.policies.registry import make_policy
+from mrtanav.policies.shield_tables import ShieldConfig
 
 DT_NS = 200_000_000  # 5 Hz
 
@@ -99,8 +100,11 @@ class _BagOut:
 
 
 def record_bag(policy_spec: str, scenario: str | ScenarioConfig, out: str | Path, episodes: int = 5,
-               seed: int = 0) -> dict:
-    """Run ``policy_spec`` for ``episodes`` episodes of one world and write them as a ROS 2 bag."""
+               seed: int = 0, max_steps: int | None = None) -> dict:
+    """Run ``policy_spec`` for ``episodes`` episodes of one world (or ``max_steps`` control periods,
+    whichever ends first) and write them as a ROS 2 bag. The record's ``vetoed`` counts the commands
+    of robots not parked whose policy's own first choice the shield masked (a ``+shield`` spec; 0
+    otherwise)."""
     from rosbags.rosbag2 import Writer
 
     ts = _typestore()
@@ -109,11 +113,11 @@ def record_bag(policy_spec: str, scenario: str | ScenarioConfig, out: str | Path
     env = make_env(policy.task, scen, 1, seed=seed)
     obs, _ = env.reset(seed=seed)
     n = scen.n_robots
-    stamp, done, steps = 10**9, 0, 0
+    stamp, done, steps, vetoed = 10**9, 0, 0, 0
     with Writer(Path(out), version=8) as w:
         bag = _BagOut(w, ts, n)
         new_episode = True
-        while done < episodes:
+        while done < episodes and (max_steps is None or steps < max_steps):
             if new_episode:
                 bag.goals(stamp, env.goals[0].numpy())
                 new_episode = False
@@ -121,6 +125,8 @@ def record_bag(policy_spec: str, scenario: str | ScenarioConfig, out: str | Path
                         (env.stacks["lidar"][0, :, -1] * scen.observation.lidar_norm).numpy(), scen)
             actions = policy.act(obs, deterministic=True).to_env()
             bag.commands(stamp, actions, env.parked[0], scen)
+            mask = getattr(policy, "last_vetoed", None)
+            vetoed += 0 if mask is None else int((mask[0] & ~env.parked[0]).sum())
             with torch.no_grad():
                 obs, _, _, _, info = env.step(actions)
             steps += 1
@@ -128,17 +134,20 @@ def record_bag(policy_spec: str, scenario: str | ScenarioConfig, out: str | Path
             if "done_envs" in info:
                 done += 1
                 new_episode = True
-    return {"out": str(out), "episodes": episodes, "steps": steps, "robots": n, "scenario": scen.name}
+    return {"out": str(out), "episodes": done, "steps": steps, "robots": n, "scenario": scen.name, "vetoed": vetoed}
 
 
-def replay_bag(bag: str | Path, scenario: str | ScenarioConfig, actor: Actor, timeout_s: float = 0.5) -> list[dict]:
+def replay_bag(bag: str | Path, scenario: str | ScenarioConfig, actor: Actor, timeout_s: float = 0.5,
+               shield: ShieldConfig | bool | None = None) -> list[dict]:
     """Every robot's command at every stamp with a scan: ``stamp_ns``, ``robot``, ``v``, ``w``,
-    ``claimed``, ``stale`` and, where the bag holds ``cmd_vel`` at that stamp, ``recorded`` (v, w).
+    ``claimed``, ``stale``, ``shielded`` (the shield replaced the graph's own choice; always False
+    without ``shield``, see :class:`~mrtanav.deploy.controller.RobotController`) and, where the bag
+    holds ``cmd_vel`` at that stamp, ``recorded`` (v, w).
     A bad bag (:mod:`mrtanav.deploy.bagfile`), a message the controller refuses (e.g. a goal list of
     another size) and a bag with no scan of the team are refused in one line naming the bag."""
     ts = _typestore()
     scen = scenario if isinstance(scenario, ScenarioConfig) else load_scenario(scenario)
-    ctrl = [RobotController(scen, i, actor, timeout_s) for i in range(scen.n_robots)]
+    ctrl = [RobotController(scen, i, actor, timeout_s, shield) for i in range(scen.n_robots)]
     by_stamp = read_bag(bag, scen, ts)
     out = []
     for stamp in sorted(by_stamp):
@@ -152,7 +161,7 @@ def replay_bag(bag: str | Path, scenario: str | ScenarioConfig, actor: Actor, ti
         for i in sorted(scanned):
             cmd = ctrl[i].tick(stamp / 1e9)
             row = {"stamp_ns": stamp, "robot": i, "v": cmd.v, "w": cmd.w, "claimed": cmd.claimed,
-                   "stale": ";".join(cmd.stale)}
+                   "stale": ";".join(cmd.stale), "shielded": cmd.shielded}
             if i in recorded:
                 row["recorded"] = recorded[i]
             out.append(row)

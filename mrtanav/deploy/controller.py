@@ -9,7 +9,8 @@ runs the policy and returns the velocity command. Every goal-list message starts
 other robot stands on parks (Eq. 7): it stands still until the next goal list, as in the
 simulator. It also reports the goal it has claimed: the goal it stands on, else the nearest goal
 no other robot stands on (the policy does not output a claim; this is the estimate the node
-publishes).
+publishes). With ``shield`` the command is the one of the simulator's ``<policy>+shield``, from
+the graph's logits and the robot's own observation (:mod:`mrtanav.deploy.shielding`).
 """
 
 from __future__ import annotations
@@ -17,13 +18,16 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import torch
 
 from mrtanav.deploy.observation import ObservationBuilder, Scan, scan_to_beams, twist
 from mrtanav.deploy.onnx_graph import check_graph, open_session
+from mrtanav.deploy.shielding import LOGITS, RobotShield, require_logits, shield_config
 from mrtanav.env.config import ScenarioConfig
+from mrtanav.policies.shield_tables import ShieldConfig
 
 Actor = Callable[[dict[str, torch.Tensor]], np.ndarray]  # observation (1, 1, ...) -> classes (2,)
 
@@ -36,6 +40,7 @@ class Command:
     w: float
     claimed: int | None
     stale: list[str] = field(default_factory=list)
+    shielded: bool = False  # the shield replaced the policy's own choice (the graph's ``actions``)
 
 
 def sensor_mismatch(scan: Scan, beams: int) -> str | None:
@@ -50,7 +55,34 @@ def sensor_mismatch(scan: Scan, beams: int) -> str | None:
     return None
 
 
-def onnx_actor(path: str, scenario: ScenarioConfig | None = None) -> Actor:
+class OnnxActor:
+    """The exported graph (``mrtanav export``) run by ONNX Runtime on one thread: called with robot i's
+    observation (leading dims (1, 1)) it returns the action classes (2,); :meth:`outputs` also gives
+    the ``logits`` (2, K) of an MRTA graph (what the shield needs, :mod:`mrtanav.deploy.shielding`)."""
+
+    def __init__(self, sess: Any, path: str):
+        self.sess, self.path = sess, path
+        self.names = [i.name for i in sess.get_inputs()]
+        self.output_shapes = {o.name: list(o.shape) for o in sess.get_outputs()}
+
+    def _run(self, obs: dict[str, torch.Tensor], outs: list[str]) -> list[np.ndarray]:
+        feed = {k: obs[k].reshape((1,) + tuple(obs[k].shape[2:])).numpy() for k in self.names}
+        try:
+            return self.sess.run(outs, feed)
+        except Exception as err:  # noqa: BLE001 - ONNX Runtime's own error types
+            raise ValueError(f"ONNX graph {self.path}: running it failed: {' '.join(str(err).split())[:200]}"
+                             ) from None
+
+    def __call__(self, obs: dict[str, torch.Tensor]) -> np.ndarray:
+        return self._run(obs, ["actions"])[0][0]
+
+    def outputs(self, obs: dict[str, torch.Tensor]) -> tuple[np.ndarray, np.ndarray]:
+        """The graph's action classes (2,) and logits (2, K) for one observation."""
+        actions, logits = self._run(obs, ["actions", LOGITS])
+        return actions[0], logits[0]
+
+
+def onnx_actor(path: str, scenario: ScenarioConfig | None = None) -> OnnxActor:
     """The exported graph (``mrtanav export``) run by ONNX Runtime on one thread. A bad file (not a
     regular file, over the size bound, garbage, truncated) is refused in one line naming it, and with
     ``scenario`` so is a graph whose inputs and outputs do not fit that scenario's policy
@@ -58,22 +90,24 @@ def onnx_actor(path: str, scenario: ScenarioConfig | None = None) -> Actor:
     sess = open_session(path)
     if scenario is not None:
         check_graph(sess, path, scenario)
-    names = [i.name for i in sess.get_inputs()]
-
-    def act(obs: dict[str, torch.Tensor]) -> np.ndarray:
-        feed = {k: obs[k].reshape((1,) + tuple(obs[k].shape[2:])).numpy() for k in names}
-        try:
-            return sess.run(["actions"], feed)[0][0]
-        except Exception as err:  # noqa: BLE001 - ONNX Runtime's own error types
-            raise ValueError(f"ONNX graph {path}: running it failed: {' '.join(str(err).split())[:200]}") from None
-    return act
+    return OnnxActor(sess, str(path))
 
 
 class RobotController:
-    def __init__(self, scenario: ScenarioConfig, robot: int, actor: Actor, timeout_s: float = 0.5):
+    """Robot ``robot``'s controller (module doc). ``shield`` (off by default): True for the shield's
+    defaults, or a :class:`ShieldConfig`; the actor must then be an MRTA graph's :class:`OnnxActor`
+    (it needs the ``logits``), and every command is the one the simulator's ``<policy>+shield`` takes
+    (:mod:`mrtanav.deploy.shielding`)."""
+
+    def __init__(self, scenario: ScenarioConfig, robot: int, actor: Actor, timeout_s: float = 0.5,
+                 shield: ShieldConfig | bool | None = None):
         if not timeout_s > 0:
             raise ValueError(f"timeout_s must be > 0, got {timeout_s}")
         self.cfg, self.robot, self.actor, self.timeout_s = scenario, robot, actor, float(timeout_s)
+        cfg = shield_config(shield)
+        if cfg is not None:
+            require_logits(actor, scenario)
+        self.shield = RobotShield(scenario, cfg) if cfg is not None else None
         self.builder = ObservationBuilder(scenario, robot)
         self.scan: tuple[np.ndarray, float] | None = None
         self.sensor_fault: str | None = None  # why the last scan could not be used (it stops the robot)
@@ -136,9 +170,16 @@ class RobotController:
         self.parked = self.parked or on_free_goal
         if self.parked:
             return Command(0.0, 0.0, claimed)
-        classes = np.asarray(self.actor(self.builder.observation(self.step, self.prev)))
+        obs = self.builder.observation(self.step, self.prev)
+        shielded = False
+        if self.shield is None:
+            classes = np.asarray(self.actor(obs))
+        else:
+            own, logits = self.actor.outputs(obs)
+            classes, _ = self.shield.choose(obs, logits)
+            shielded = bool((np.asarray(own) != classes).any())
         v, w, self.prev = twist(classes.tolist(), self.cfg)
-        return Command(v, w, claimed)
+        return Command(v, w, claimed, shielded=shielded)
 
     def _claimed(self, poses: np.ndarray, goals: np.ndarray) -> tuple[int, bool]:
         """The claimed goal, and whether this robot stands on a goal no other robot stands on."""

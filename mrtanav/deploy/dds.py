@@ -46,8 +46,10 @@ def stamp_of(header) -> float:  # noqa: ANN001
     return header.stamp.sec + header.stamp.nanosec * 1e-9
 
 
-def run_nodes(policy: str, scenario: str, robots: list[int], domain: int, seconds: float) -> int:
-    """Serve ``robots`` for ``seconds`` of wall time; returns the number of commands sent."""
+def run_nodes(policy: str, scenario: str, robots: list[int], domain: int, seconds: float, shield: bool = False
+              ) -> int:
+    """Serve ``robots`` for ``seconds`` of wall time (``shield``: behind the action shield, as
+    ``RobotController``'s option); returns the number of commands sent."""
     from cyclonedds.domain import DomainParticipant
     from cyclonedds.pub import DataWriter
     from cyclonedds.sub import DataReader
@@ -62,7 +64,7 @@ def run_nodes(policy: str, scenario: str, robots: list[int], domain: int, second
     dp = DomainParticipant(domain)
     q = qos()
     act = onnx_actor(policy, scen)  # a bad graph, or one of another model, is refused in one line
-    ctrl = {i: RobotController(scen, i, act) for i in robots}
+    ctrl = {i: RobotController(scen, i, act, shield=shield) for i in robots}
     odom = {j: DataReader(dp, Topic(dp, m.topic(f"tb3_{j}/odom"), m.Odometry), qos=q) for j in range(scen.n_robots)}
     scans = {i: DataReader(dp, Topic(dp, m.topic(f"tb3_{i}/scan"), m.LaserScan), qos=q) for i in robots}
     goals = DataReader(dp, Topic(dp, m.topic("goals"), m.PoseArray), qos=q)
@@ -231,9 +233,10 @@ def main() -> None:
     p.add_argument("--robots", type=int, nargs="+", default=[0, 1])
     p.add_argument("--domain", type=int, default=0)
     p.add_argument("--seconds", type=float, default=60.0, help="wall time to serve")
+    p.add_argument("--shield", action="store_true", help="behind the action shield (docs/deploy.md; MRTA graphs)")
     a = p.parse_args()
     try:
-        sent = run_nodes(a.policy, a.scenario, a.robots, a.domain, a.seconds)
+        sent = run_nodes(a.policy, a.scenario, a.robots, a.domain, a.seconds, a.shield)
     except ValueError as err:  # a bad graph, scenario or message: one line, never a traceback
         print(f"mrtanav.deploy.dds: error: {err}", file=sys.stderr, flush=True)
         raise SystemExit(2) from None

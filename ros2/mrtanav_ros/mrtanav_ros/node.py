@@ -1,7 +1,8 @@
 """One robot's policy node: thin rclpy wiring around ``mrtanav.deploy.controller.RobotController``.
 
 Parameters: ``policy`` (FILE.onnx from ``mrtanav export``), ``scenario`` (team size, goals, sensor
-model), ``robot`` (index i; the node runs in namespace ``tb3_<i>``), ``timeout`` (s). Subscribes
+model), ``robot`` (index i; the node runs in namespace ``tb3_<i>``), ``timeout`` (s), ``shield``
+(bool, default false: the action shield of docs/deploy.md, MRTA graphs only). Subscribes
 ``scan`` (sensor_msgs/LaserScan) and ``odom`` (nav_msgs/Odometry) in its namespace, every other
 robot's ``/tb3_<j>/odom``, and ``/goals`` (geometry_msgs/PoseArray); publishes ``cmd_vel``
 (geometry_msgs/Twist) at 1 / dt (5 Hz) and ``claimed_goal`` (std_msgs/Int32). Stale or missing
@@ -35,7 +36,8 @@ class PolicyNode(Node):
         self.scen = load_scenario(self.declare_parameter("scenario", "paper-test").value)
         self.robot = int(self.declare_parameter("robot", 0).value)
         timeout = float(self.declare_parameter("timeout", 0.5).value)
-        self.ctrl = RobotController(self.scen, self.robot, onnx_actor(policy, self.scen), timeout)
+        shield = bool(self.declare_parameter("shield", False).value)
+        self.ctrl = RobotController(self.scen, self.robot, onnx_actor(policy, self.scen), timeout, shield)
         self._scan_type = Scan
         self.create_subscription(LaserScan, "scan", self._on_scan, 10)
         for j in range(self.scen.n_robots):
