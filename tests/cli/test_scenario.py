@@ -56,11 +56,15 @@ def test_bad_names_and_outputs_are_refused_in_one_line(tmp_path, capsys):
              (["draw", "paper", "--out", str(tmp_path / "w.jpg")], "give a .png file"),
              (["draw", "paper", "--out", str(tmp_path)], "is a folder"),
              (["draw", "paper", "--out", str(tmp_path / "afile" / "w.png")], "exists and is not a folder"),
-             (["draw", "paper", "--out", str(tmp_path / "w.png"), "--size", "5000"], "--size must be at most 4096")]
+             ]
     for argv, message in cases:
         assert main(["scenario", *argv]) == 2, argv
         err = capsys.readouterr().err
         assert err.count("\n") == 1 and err.startswith("mrtanav: error: ") and message in err, (argv, err)
+    with pytest.raises(SystemExit) as stop:  # a range of argparse: its usage line, then one error line
+        main(["scenario", "draw", "paper", "--out", str(tmp_path / "w.png"), "--size", "5000"])
+    assert stop.value.code == 2
+    assert "--size must be an integer in [64, 4096], got 5000" in capsys.readouterr().err.strip().splitlines()[-1]
     assert not (tmp_path / "w.png").exists()
 
 
