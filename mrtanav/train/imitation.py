@@ -87,6 +87,7 @@ class Collector:
     obs: dict[str, torch.Tensor] | None = None
     memory: ExpertMemory | None = None
     on_step: Callable[[PrivilegedState, torch.Tensor, torch.Tensor], None] | None = None  # tests, logging
+    prepare: Callable[[dict[str, torch.Tensor]], dict[str, torch.Tensor]] | None = None  # what the buffer keeps
 
     def collect(self, student: LearnedPolicy, steps: int, beta: float, greedy: bool = True
                 ) -> tuple[dict[str, torch.Tensor], torch.Tensor]:
@@ -103,6 +104,8 @@ class Collector:
             executed = torch.where(take.unsqueeze(-1), labels, mine)
             acting = self.env.acting.reshape(-1)
             flat = flatten_obs(self.obs)
+            if self.prepare is not None:  # e.g. the fast network's prepared observation: ~25x fewer numbers
+                flat = self.prepare(flat)
             parts.append(({k: v[acting] for k, v in flat.items()}, labels.reshape(-1, 2)[acting]))
             if self.on_step is not None:
                 self.on_step(state, labels, executed)

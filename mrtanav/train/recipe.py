@@ -34,6 +34,7 @@ import yaml
 
 from mrtanav.train.checkpoint import CHECKPOINT_NAME, read_checkpoint
 from mrtanav.train.config import CONFIG_DIR, TrainConfig, load_train_config, read_train_config_data, set_keys
+from mrtanav.train.dagger_run import DAGGER_NAME, check_stage, imitation_config, train_dagger
 from mrtanav.utils.config import ConfigError, from_dict, spec, to_dict
 from mrtanav.utils.files import atomic_path, check_out_folder, write_json, write_text
 from mrtanav.utils.lock import FolderLock
@@ -53,6 +54,12 @@ class StageConfig:
     init: str = spec("previous", choices=("previous", "none"),
                      doc="previous: start from the previous stage's final weights (not for the first stage); "
                          "none: fresh weights")
+    kind: str = spec("ppo", choices=("ppo", "dagger"),
+                     doc="ppo: PPO on the config; dagger: distil the privileged expert into the config's student "
+                         "(behaviour cloning, then DAgger rounds; mrtanav/train/dagger_run.py)")
+    imitation: dict[str, Any] = spec(default_factory=dict,
+                                     doc="a dagger stage's ImitationConfig keys (beta0, beta_decay, steps_per_round, "
+                                         "epochs, minibatch_size, lr, buffer_size, student_greedy)")
 
     def __post_init__(self) -> None:
         if not self.name.replace("-", "").replace("_", "").isalnum():
@@ -118,9 +125,14 @@ def load_recipe(recipe: str | Path | dict) -> RecipeConfig:
         data, base = read_yaml_file(path, "recipe"), str(path.resolve().parent)
         data.setdefault("name", path.stem)
     rec = from_dict(RecipeConfig, {**data, "base_dir": data.get("base_dir") or base})
-    for k in range(len(rec.stages)):
+    for k, st in enumerate(rec.stages):
         try:
-            rec.stage_config(k)
+            cfg = rec.stage_config(k)
+            if st.kind == "dagger":
+                imitation_config(st.imitation)
+                check_stage(cfg)
+            elif st.imitation:
+                raise ConfigError("imitation: only a dagger stage takes imitation keys")
         except ConfigError as err:
             raise ConfigError(f"stages[{k}] ({rec.stages[k].name}): {err}") from None
     return rec
@@ -166,9 +178,14 @@ def train_recipe(recipe: str | Path | dict | RecipeConfig, out: str | Path, seed
                 log(f"stage {k + 1}/{len(rec.stages)} {st.name}: {st.steps:,} robot-steps"
                     + (f", from {init}" if init else ""))
                 go_on = (folder / CHECKPOINT_NAME).is_file()
-                hook = make_hook(folder, rec.eval) if make_hook is not None and rec.eval.every else None
-                train(cfg.with_run(init_from=init), folder, resume=go_on, quiet=quiet, on_iteration=hook,
-                      threads=threads, device=device)
+                if st.kind == "dagger":
+                    dcfg = cfg.with_run(init_from=init, threads=threads, device=device)
+                    train_dagger(dcfg, imitation_config(st.imitation), folder,
+                                 resume=(folder / DAGGER_NAME).is_file(), quiet=quiet)
+                else:
+                    hook = make_hook(folder, rec.eval) if make_hook is not None and rec.eval.every else None
+                    train(cfg.with_run(init_from=init), folder, resume=go_on, quiet=quiet, on_iteration=hook,
+                          threads=threads, device=device)
             c = read_checkpoint(folder / CHECKPOINT_NAME).counters
             rows.append({"stage": st.name, "folder": folder.name, "iterations": c.iteration,
                          "robot_steps": c.robot_steps, "wall_time_s": round(c.wall_time_s, 2)})

@@ -1,0 +1,81 @@
+"""A recipe's dagger stage: it distils the expert into the student round by round, resumes bit for
+bit after an interruption, hands its weights to the next (PPO) stage, and refuses what it cannot run."""
+
+import csv
+
+import pytest
+import torch
+from safetensors.torch import load_file
+
+from mrtanav.train import dagger_run
+from mrtanav.train.recipe import load_recipe, train_recipe
+from mrtanav.utils.config import ConfigError
+
+# a tiny student (the fast any-N network) on paper-train: 4 worlds x 2 robots x 8 steps = 64 robot-steps a round
+SMALL = {"env.num_envs": 4, "ppo.rollout_steps": 8, "ppo.minibatch_size": 32, "ppo.microbatch_size": 32,
+         "ppo.epochs": 1, "run.checkpoint_every": 1}
+IMITATION = {"steps_per_round": 8, "epochs": 2, "minibatch_size": 64, "lr": 3e-3, "beta0": 1.0, "beta_decay": 0.5}
+
+
+def _recipe(dagger_steps=192, then_ppo=False):
+    stages = [{"name": "distil", "kind": "dagger", "config": "fast-any-n", "steps": dagger_steps, "set": SMALL,
+               "init": "none", "imitation": IMITATION}]
+    if then_ppo:
+        stages.append({"name": "finetune", "config": "fast-any-n", "steps": 64, "set": SMALL})
+    return {"name": "tiny-dagger", "stages": stages, "eval": {"every": 0}}
+
+
+def _rows(path):
+    with open(path, newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def test_a_dagger_stage_then_ppo_runs_and_chains_its_weights(tmp_path):
+    out = tmp_path / "run"
+    summary = train_recipe(_recipe(then_ppo=True), out, seed=0, quiet=True, log=lambda s: None)
+    rows = _rows(out / "1-distil" / "progress.csv")
+    assert [int(r["round"]) for r in rows] == [0, 1, 2]  # ceil(192 / 64) rounds
+    assert [float(r["beta"]) for r in rows] == [1.0, 0.5, 0.25]
+    assert all(int(r["samples"]) > 0 for r in rows) and int(rows[-1]["robot_steps"]) == 192
+    assert summary["stages"][0] == {**summary["stages"][0], "stage": "distil", "iterations": 3, "robot_steps": 192}
+    # the fine-tuning stage started from the distilled weights (its config records where they came from)
+    assert (out / "2-finetune" / "policy.safetensors").is_file() and (out / "policy.safetensors").is_file()
+    assert "1-distil/policy.safetensors" in (out / "2-finetune" / "config.yaml").read_text()
+
+
+def test_an_interrupted_dagger_stage_resumes_bitwise(tmp_path, monkeypatch):
+    whole = tmp_path / "whole"
+    train_recipe(_recipe(), whole, seed=0, quiet=True, log=lambda s: None)
+    real = dagger_run._Stage.round
+
+    def stop_at_two(self, r, per_round):
+        if r == 2:
+            raise KeyboardInterrupt
+        return real(self, r, per_round)
+
+    monkeypatch.setattr(dagger_run._Stage, "round", stop_at_two)
+    cut = tmp_path / "cut"
+    with pytest.raises(KeyboardInterrupt):
+        train_recipe(_recipe(), cut, seed=0, quiet=True, log=lambda s: None)
+    assert len(_rows(cut / "1-distil" / "progress.csv")) == 2 and not (cut / "1-distil" / "policy.safetensors").exists()
+    monkeypatch.setattr(dagger_run._Stage, "round", real)
+    train_recipe(_recipe(), cut, seed=0, resume=True, quiet=True, log=lambda s: None)
+    a, b = load_file(whole / "policy.safetensors"), load_file(cut / "policy.safetensors")
+    assert a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a)
+    assert _rows(whole / "1-distil" / "progress.csv")[-1]["train_loss"] == \
+        _rows(cut / "1-distil" / "progress.csv")[-1]["train_loss"]
+
+
+@pytest.mark.parametrize("change, words", [
+    ({"imitation": {**IMITATION, "rounds": 3}}, "imitation.rounds: set by the stage's steps"),
+    ({"imitation": {**IMITATION, "bogus": 1}}, "bogus"),
+    ({"imitation": {**IMITATION, "beta0": 2.0}}, "beta0"),
+    ({"set": {**SMALL, "env.mix": [{"scenario": "scale-4", "num_envs": 2}]}}, "env.mix: a dagger stage"),
+    ({"kind": "ppo"}, "imitation: only a dagger stage takes imitation keys"),
+    ({"kind": "bc"}, "kind"),
+])
+def test_what_a_dagger_stage_cannot_run_is_refused(change, words):
+    rec = _recipe()
+    rec["stages"][0].update(change)
+    with pytest.raises(ConfigError, match=words):
+        load_recipe(rec)
