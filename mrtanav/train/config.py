@@ -82,6 +82,10 @@ class PPOConfig:
                                        "ValueNorm); networks with value_mean / value_var buffers only")
     value_norm_decay: float = spec(0.9, range=(0.0, 1.0), doc="with value_norm: weight of the old statistics "
                                                                 "per iteration")
+    ref_kl: float = spec(0.0, range=(0.0, 1e3), doc="weight of KL(pi || pi_ref) in the loss, pi_ref = the frozen "
+                                                     "run.init_from policy (e.g. a distilled one); needs init_from")
+    ref_kl_final: float = spec(0.0, range=(0.0, 1e3), doc="the weight at the run's end (linear from ref_kl, as the "
+                                                           "learning rate decays)")
 
 
 @dataclass(frozen=True)

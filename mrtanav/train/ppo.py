@@ -107,10 +107,29 @@ def update_value_norm(net: torch.nn.Module, returns: torch.Tensor, decay: float)
         net.value_var.copy_((square - mean ** 2).clamp_min(1e-4))
 
 
+def reference_kl(log_prob: torch.Tensor, ref_log_prob: torch.Tensor) -> torch.Tensor:
+    """KL(pi || pi_ref) estimated on the stored actions, mean of (r - 1) - log r with r = pi_ref(a) /
+    pi(a) (Schulman's k3: non-negative, unbiased for a ~ pi; its gradient pulls log pi toward log pi_ref)."""
+    log_r = ref_log_prob - log_prob
+    return (log_r.exp() - 1 - log_r).mean()
+
+
+def reference_log_probs(reference: ActorCriticPolicy, buf: RolloutBuffer, valid: torch.Tensor, actions: torch.Tensor,
+                        chunk: int) -> torch.Tensor:
+    """log pi_ref(a|O) of every stored sample (zeros where inactive), in ``chunk``-sized pieces."""
+    out = torch.zeros(actions.shape[0], device=actions.device)
+    with torch.no_grad():
+        for lo in range(0, valid.numel(), chunk):
+            idx = valid[lo:lo + chunk]
+            out[idx] = reference.evaluate(buf.flat_obs(idx), actions[idx])[0]
+    return out
+
+
 def ppo_update(policy: ActorCriticPolicy, optimizer: torch.optim.Optimizer,
                buffers: RolloutBuffer | Sequence[RolloutBuffer], advantage: torch.Tensor | Sequence[torch.Tensor],
                returns: torch.Tensor | Sequence[torch.Tensor], cfg: PPOConfig,
-               generator: torch.Generator) -> dict[str, float]:
+               generator: torch.Generator, reference: ActorCriticPolicy | None = None,
+               ref_coef: float = 0.0) -> dict[str, float]:
     """E epochs over shuffled minibatches of the active samples (Alg. 1 lines 17-29).
 
     theta_old is the acting policy: its log-probabilities were stored during collection. Each
@@ -120,6 +139,10 @@ def ppo_update(policy: ActorCriticPolicy, optimizer: torch.optim.Optimizer,
     Several buffers (groups of environments with different team sizes, ``env.mix``) are updated
     together: every epoch shuffles each group's samples into minibatches of its own (one team
     size per minibatch, so no padding), and the minibatches of all groups in a random order.
+
+    With a ``reference`` and ``ref_coef`` > 0 the loss gains ref_coef x KL(pi || pi_ref)
+    (:func:`reference_kl`; pi_ref's log-probabilities of the stored actions are computed once per
+    update), which keeps a fine-tuned policy near the one it started from (e.g. a distilled one).
     """
     if isinstance(buffers, RolloutBuffer):
         buffers, advantage, returns = [buffers], [advantage], [returns]
@@ -127,9 +150,14 @@ def ppo_update(policy: ActorCriticPolicy, optimizer: torch.optim.Optimizer,
     for buf, adv_g, ret_g in zip(buffers, advantage, returns):
         valid = buf.active.flatten().nonzero().squeeze(-1)
         flat = {k: v.flatten() for k, v in (("adv", adv_g), ("ret", ret_g), ("logp", buf.log_prob))}
+        if reference is not None and ref_coef > 0:
+            flat["ref_logp"] = reference_log_probs(reference, buf, valid, buf.actions.view(-1, 2),
+                                                   cfg.microbatch_size)
         groups.append((buf, valid, flat, buf.actions.view(-1, 2)))
     stats: dict[str, float | torch.Tensor] = {
         k: 0.0 for k in ("policy_loss", "value_loss", "entropy", "approx_kl", "clip_fraction")}
+    if reference is not None and ref_coef > 0:
+        stats["ref_kl"] = 0.0
     if sum(v.numel() for _, v, _, _ in groups) == 0:
         return {**stats, "explained_variance": float("nan"), "minibatches": 0}
     mbs = 0
@@ -149,7 +177,7 @@ def ppo_update(policy: ActorCriticPolicy, optimizer: torch.optim.Optimizer,
             order = torch.randperm(len(batches), generator=generator, device=generator.device).tolist()
             batches = [batches[i] for i in order]
         for g, mb in batches:
-            _minibatch_step(policy, optimizer, params, groups[g], mb, cfg, stats)
+            _minibatch_step(policy, optimizer, params, groups[g], mb, cfg, stats, ref_coef)
             mbs += 1
     out: dict[str, float] = {k: float(v) / mbs for k, v in stats.items()}
     v_all = torch.cat([buf.value.flatten()[valid] for buf, valid, _, _ in groups])
@@ -160,7 +188,7 @@ def ppo_update(policy: ActorCriticPolicy, optimizer: torch.optim.Optimizer,
 
 
 def _minibatch_step(policy: ActorCriticPolicy, optimizer: torch.optim.Optimizer, params: list[torch.Tensor],
-                    group: tuple, mb: torch.Tensor, cfg: PPOConfig, stats: dict) -> None:
+                    group: tuple, mb: torch.Tensor, cfg: PPOConfig, stats: dict, ref_coef: float = 0.0) -> None:
     """One optimizer step on minibatch ``mb`` of ``group`` (buffer, valid, flat tensors, actions),
     in ``microbatch_size`` chunks; the loss terms are added to ``stats`` (weighted by chunk size)."""
     buf, _, flat, actions = group
@@ -177,9 +205,15 @@ def _minibatch_step(policy: ActorCriticPolicy, optimizer: torch.optim.Optimizer,
         parts = ppo_loss(log_prob, flat["logp"][idx], adv[lo:lo + cfg.microbatch_size], value,
                          ret, entropy, cfg.clip_eps, cfg.c1, cfg.c2)
         weight = idx.numel() / mb.numel()
-        (parts.loss * weight).backward()
+        loss = parts.loss
+        if "ref_logp" in flat:
+            kl = reference_kl(log_prob, flat["ref_logp"][idx])
+            loss = loss + ref_coef * kl
+            stats["ref_kl"] = stats["ref_kl"] + kl.detach() * weight
+        (loss * weight).backward()
         for k in stats:
-            stats[k] = stats[k] + getattr(parts, k).detach() * weight  # no device sync
+            if k != "ref_kl":
+                stats[k] = stats[k] + getattr(parts, k).detach() * weight  # no device sync
     if cfg.max_grad_norm is not None:
         torch.nn.utils.clip_grad_norm_(params, cfg.max_grad_norm)
     optimizer.step()

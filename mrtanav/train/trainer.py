@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -84,6 +85,7 @@ class Trainer:
         self.shuffle.manual_seed(seed + 2)
         if cfg.run.init_from:
             self._init_from(cfg.run.init_from, cfg.run.init_exclude, cfg.run.init_only)
+        self.reference = self._reference(cfg)
         self.optimizer = make_optimizer(self.policy.net.parameters(), cfg.ppo.lr, cfg.ppo.adam_eps)
         dtype = torch.float32 if self.method.continuous else torch.long
         compact = getattr(self.policy, "compact_obs", None)  # the buffer holds what the network reads
@@ -104,6 +106,18 @@ class Trainer:
     @property
     def obs(self) -> dict[str, torch.Tensor]:
         return self.obs_groups[0]
+
+    def _reference(self, cfg: TrainConfig) -> LearnedPolicy | None:
+        """pi_ref of ``ppo.ref_kl``: a frozen copy of the policy as ``run.init_from`` left it."""
+        if cfg.ppo.ref_kl == 0 and cfg.ppo.ref_kl_final == 0:
+            return None
+        if not cfg.run.init_from:
+            raise ValueError("ppo.ref_kl: the KL term needs a reference policy: give run.init_from (--init-from, or "
+                             "init: previous in a recipe stage)")
+        reference = copy.deepcopy(self.policy)
+        for p in reference.net.parameters():
+            p.requires_grad_(False)
+        return reference
 
     def _init_from(self, path: str, exclude: list[str], only: list[str] | None = None) -> None:
         """Weights from a policy/checkpoint file, except names starting with an ``exclude`` prefix;
@@ -152,8 +166,9 @@ class Trainer:
         t1 = time.perf_counter()
         gae = [compute_gae(buf.reward, buf.value, buf.active, buf.done, buf.boot_value, buf.last_value,
                            cfg.gamma, cfg.lam) for buf in self.buffers]
+        ref_coef = cfg.ref_kl + (cfg.ref_kl_final - cfg.ref_kl) * min(1.0, it / max(1, self.n_iterations - 1))
         stats = ppo_update(self.policy, self.optimizer, self.buffers, [a for a, _ in gae], [r for _, r in gae],
-                           cfg, self.shuffle)
+                           cfg, self.shuffle, self.reference, ref_coef)
         t2 = time.perf_counter()
         samples = sum(int(buf.active.sum()) for buf in self.buffers)
         c = self.counters
