@@ -103,3 +103,17 @@ def test_pettingzoo_refuses_float_and_bool_actions(act):
     with pytest.raises(ValueError, match="action of robot_0 must be 2 integers"):
         env.step({"robot_0": act, "robot_1": [8, 8]})
     assert _same(before, env.env.state_dict())
+
+
+def test_pettingzoo_reset_options_are_accepted_and_change_nothing():
+    """The documented exception: PettingZoo's own parallel_api_test resets with options={"options": 1},
+    so MRTAParallelEnv accepts any options and ignores them (the reset is that of no options)."""
+    a, b = MRTAParallelEnv("paper", seed=0), MRTAParallelEnv("paper", seed=0)
+    obs_a, _ = a.reset(seed=5, options={"bogus": 1})
+    obs_b, _ = b.reset(seed=5)
+    def equal(x, y):  # noqa: ANN001, ANN202 - nested dicts of arrays
+        if isinstance(x, dict):
+            return x.keys() == y.keys() and all(equal(x[k], y[k]) for k in x)
+        return np.array_equal(x, y)
+
+    assert equal(obs_a, obs_b) and _same(a.env.state_dict(), b.env.state_dict())
