@@ -1,9 +1,10 @@
 # Issue 36, leg 3 of docs/results/distil/legs.md, run from the repository root after leg 2:
 #   mrtanav train --recipe docs/results/distil/leg3-recipe.yaml --out runs/distil-3
-# Leg 2's scale-8 stage again, with every other robot of an 8-robot team in view (k_robots 7 instead of 4). Hypothesis: leg 2's Category B collisions
-# come from robots parked out of view: "who holds goal k" is computed over the robots in view, so a
-# goal held by a robot beyond the 4 nearest looks free. Starts from leg 2's scale-4 stage (a set
-# network: its weights serve any number of robots in view); 2 epochs per round, 200,000 samples kept.
+# Leg 2's scale-8 stage again, with every other robot of an 8-robot team in view (k_robots 7
+# instead of 4). Hypothesis: leg 2's Category B collisions come from robots parked out of view:
+# "who holds goal k" is computed over the robots in view, so a goal held by a robot beyond the 4
+# nearest looks free. Starts from leg 2's scale-4 stage (a set network: its weights serve any
+# number of robots in view); 2 epochs per round, 200,000 samples kept.
 description: "Leg 3: DAgger on scale-8 with 8 goals / 7 robots in view, from leg 2's scale-4 student"
 eval: {every: 0}
 stages:
