@@ -54,15 +54,18 @@ def optimizer_tensors(sd: dict[str, Any]) -> tuple[dict[str, torch.Tensor], str]
     return tensors, json.dumps(sd["param_groups"])
 
 
-def load_optimizer(opt: torch.optim.Optimizer, tensors: dict[str, torch.Tensor], groups_json: str) -> None:
-    """Restore from ``<i>/<key>`` tensors (the checkpoint's ``optim`` section) and JSON groups."""
+def load_optimizer(opt: torch.optim.Optimizer, tensors: dict[str, torch.Tensor], groups_json: str,
+                   partial: bool = False) -> None:
+    """Restore from ``<i>/<key>`` tensors (the checkpoint's ``optim`` section) and JSON groups;
+    ``partial``: some parameters may have no state (they never had a gradient, e.g. the critic's
+    under an imitation loss)."""
     state: dict[int, dict[str, torch.Tensor]] = {}
     for key, value in tensors.items():
         i, k = key.split("/", 1)
         state.setdefault(int(i), {})[k] = value
     params = [p for g in opt.param_groups for p in g["params"]]
     n_params = len(params)
-    if state and len(state) != n_params:
+    if state and len(state) != n_params and not partial:
         raise ValueError(f"optimizer state covers {len(state)} parameters, the network has {n_params}")
     need = ("step", "exp_avg", "exp_avg_sq") if isinstance(opt, torch.optim.Adam) else ()
     for i, st in sorted(state.items()):

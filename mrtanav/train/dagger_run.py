@@ -31,7 +31,7 @@ from pathlib import Path
 import torch
 
 from mrtanav.policies.expert import Expert
-from mrtanav.train.checkpoint import optimizer_tensors
+from mrtanav.train.checkpoint import load_optimizer, optimizer_tensors
 from mrtanav.train.config import TrainConfig
 from mrtanav.train.imitation import Collector, ImitationConfig, LabelBuffer, fit, imitation_loss
 from mrtanav.train.trainer import Trainer
@@ -111,8 +111,8 @@ class _Stage:
                 raise TensorFileError(f"{path}: --resume: the stage's imitation settings changed since this "
                                       "checkpoint; restore them or start a new run")
             self.student.net.load_state_dict({k[6:]: v for k, v in tensors.items() if k.startswith("model/")})
-            self._load_optimizer({k[6:]: v for k, v in tensors.items() if k.startswith("optim/")},
-                                 meta["param_groups"])
+            load_optimizer(self.optimizer, {k[6:]: v for k, v in tensors.items() if k.startswith("optim/")},
+                           meta["param_groups"], partial=True)  # the critic never gets a gradient here
             obs = {k[len("buffer/obs/"):]: v for k, v in tensors.items() if k.startswith("buffer/obs/")}
             self.buffer.obs, self.buffer.labels = obs, tensors["buffer/labels"]
             self.buffer.added = int(meta["added"])
@@ -124,21 +124,6 @@ class _Stage:
             if isinstance(err, TensorFileError):
                 raise
             raise TensorFileError(f"{path}: not a DAgger checkpoint of this stage ({err})") from None
-
-    def _load_optimizer(self, tensors: dict[str, torch.Tensor], groups_json: str) -> None:
-        """Adam's state: only the parameters the imitation loss reaches have one (the critic has none)."""
-        state: dict[int, dict[str, torch.Tensor]] = {}
-        for key, value in tensors.items():
-            i, k = key.split("/", 1)
-            state.setdefault(int(i), {})[k] = value
-        params = list(self.student.net.parameters())
-        for i, st in state.items():
-            if not 0 <= i < len(params) or tuple(st["exp_avg"].shape) != tuple(params[i].shape):
-                raise ValueError(f"optim/{i} does not fit the network")
-        groups = json.loads(groups_json)
-        for g in groups:
-            g["betas"] = tuple(g.get("betas", (0.9, 0.999)))
-        self.optimizer.load_state_dict({"state": state, "param_groups": groups})
 
     def round(self, r: int, per_round: int) -> dict:
         """Round ``r``: fresh worlds (seeded by the round), collect, label, fit; its record."""
