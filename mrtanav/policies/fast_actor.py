@@ -1,14 +1,23 @@
 """Actor-only forward of the fast any-N network for acting (argmax): pi_theta without V_phi.
 
 The same arithmetic as :meth:`FastActorCritic.actor_logits` (up to float rounding: the same sums
-in other kernels), laid out for one decision at a time, where a CPU's time goes into the number
-of tensor operations rather than into FLOPs (``benchmarks/fast_latency.py``):
+in other kernels and orders), laid out for one decision at a time, where a CPU's time goes into
+the number of tensor operations rather than into FLOPs (``benchmarks/fast_latency.py``: about 35
+operations per decision here against about 60 in the training forward):
 
-* theta's weights (index 0 of every stacked weight) cached as plain 2-D matrices and rebuilt when
-  a parameter changes in place (an optimizer step bumps its version counter), as
-  :class:`~mrtanav.policies.inference.PaperActor` does for the paper's network;
-* 2-D ``addmm`` products instead of batched ones, in-place rectifiers, one ``cat`` for the goal
-  features, the attention pooling as one batched product;
+* **column layout**: a goal token is a column, every Linear is a left product W^T X over
+  (..., features, G), so the goal features are built in the order the observation stores them
+  (d^1, h^1, ..., d^f, h^f, then cos(pi h), sin(pi h), log(d + 0.05)) with no transpose; the
+  weights' rows are permuted once to that order;
+* **biases folded** into the products (a constant-one row under the goal features, a bias column in
+  the weights); pair_own and the goal-feature part of token_fc in one product over the own robot's
+  goals;
+* **the "mine - nearest" feature folded** into the weight of d^f (the own distance is a column of
+  the own goal features), so who-holds-goal-k adds two rows (nearest, 1[nearest < r_occ]);
+* the DeepSets layer as one product over [t_k, max_l t_l], the attention pooling as one product;
+* theta's weights built once and rebuilt when a parameter changes in place (an optimizer step bumps
+  its version counter) or is replaced, as :class:`~mrtanav.policies.inference.PaperActor` does for
+  the paper's network;
 * no local-view selection when k covers every goal and robot (the view is then the observation).
 """
 
@@ -22,57 +31,107 @@ from mrtanav.policies.fast_network import OCCUPIED, FastActorCritic, local_view
 
 
 class FastActor:
-    """pi_theta's logits (M, 2, K) from flat raw observations, reading ``net``'s current weights."""
+    """pi_theta's logits (M, 2, K) from flat raw or prepared observations, reading ``net``'s current
+    weights. ``logits`` is the undecorated call (the caller holds inference mode); ``__call__``
+    enters ``torch.inference_mode`` itself."""
 
     def __init__(self, net: FastActorCritic):
         self.net = net
         self._params = list(net.parameters())
-        self._key: tuple | None = None
+        self._key: list[int] | None = None
         self._w: dict[str, torch.Tensor] = {}
 
     def _weights(self) -> dict[str, torch.Tensor]:
-        key = tuple([p._version for p in self._params] + [p.data_ptr() for p in self._params])
+        key = [p._version for p in self._params] + [p.data_ptr() for p in self._params]
         if key != self._key:
-            n = self.net
-            w = {name: getattr(n, f"{name}_weight")[0].detach().contiguous() for name in n.shapes}
-            w.update({f"{name}_b": getattr(n, f"{name}_bias")[0, 0].detach().contiguous()
-                      for name in n.shapes if hasattr(n, f"{name}_bias")})
-            w["head"], w["head_b"] = n.policy_head_weight.detach(), n.policy_head_bias.detach()
-            w["score"] = w["score"].view(1, -1, 1)
-            self._w, self._key = w, key
+            with torch.no_grad():
+                self._w = self._build()
+            self._key = key
         return self._w
+
+    def _build(self) -> dict[str, torch.Tensor]:
+        n = self.net
+        f, d = n.frames, n.cfg.width
+
+        def wb(name: str) -> tuple[torch.Tensor, torch.Tensor | None]:
+            b = getattr(n, f"{name}_bias", None)
+            return getattr(n, f"{name}_weight")[0].detach(), None if b is None else b[0, 0].detach()
+
+        # goal-feature rows in the observation's order: d^1, h^1, ..., d^f, h^f, cos, sin, log
+        perm = [kind * f + i for i in range(f) for kind in (0, 1)] + [2 * f, 2 * f + 1, 2 * f + 2]
+        nf = len(perm)
+
+        def cols(w: torch.Tensor, b: torch.Tensor | None) -> torch.Tensor:
+            """(in = F, out) weight of goal features -> (F + 1, out), rows permuted, the bias last."""
+            bias = w.new_zeros(w.shape[1]) if b is None else b
+            return torch.cat((w[perm], bias[None]), 0)
+
+        po_w, po_b = wb("pair_own")
+        tk_w, tk_b = wb("token_fc")  # rows: x (F), nearest, 1[held], mine - nearest, pooled (d)
+        own_plain = torch.cat((cols(po_w, po_b), cols(tk_w[:nf], tk_b)), 1)  # (F + 1, 2d)
+        folded = tk_w[:nf].clone()
+        folded[f - 1] += tk_w[nf + 2]  # mine = d^f of the own goal features (original row f - 1)
+        own_folded = torch.cat((cols(po_w, po_b), cols(folded, tk_b)), 1)
+        held = torch.cat((tk_w[nf + 3:], (tk_w[nf] - tk_w[nf + 2])[None], tk_w[nf + 1][None]), 0)  # (d + 2, d)
+        sa_w, sa_b = wb("set_a")
+        sb_w, _ = wb("set_b")
+        lf_w, lf_b = wb("laser_fc")
+        tr_w, tr_b = wb("trunk_fc")
+        w = {"own_plain": own_plain, "own_folded": own_folded, "other": cols(*wb("pair_other")),
+             "held": held, "set": torch.cat((sa_w, sb_w), 0), "set_b": sa_b,
+             "score": wb("score")[0], "laser": lf_w.contiguous(), "laser_b": lf_b,
+             "trunk": tr_w.contiguous(), "trunk_b": tr_b,
+             "head": n.policy_head_weight.detach(), "head_b": n.policy_head_bias.detach(),
+             "one": po_w.new_ones(1, 1, 1, 1), "pi": po_w.new_tensor(math.pi),
+             "occupied": po_w.new_tensor(OCCUPIED), "shift": po_w.new_tensor(0.05)}
+        assert d == held.shape[1]
+        return {k: v.contiguous() for k, v in w.items()}
 
     @torch.inference_mode()
     def __call__(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
         """Logits (M, 2, K); ``obs`` raw or prepared (flat, (M, ...))."""
-        w, n = self._weights(), self.net
-        f = n.frames
-        if "o_s" in obs:
-            o_s, o_e, o_o = obs["o_s"].flatten(1), obs["o_e"], obs["o_o"]
-        else:
-            o_l = obs["o_l"][:, -f:]
-            o_s = o_l.reshape(o_l.shape[0], -1, o_l.shape[-1] // n.cfg.sectors).amin(-1)
-            o_e, o_o = local_view(obs["o_e"][:, -f:], obs["o_o"][:, :, -f:], n.cfg.k_goals, n.cfg.k_robots)
-        m, n1, g = o_e.shape[0], o_o.shape[1], o_e.shape[-1]
-        stack = torch.cat((o_e.unsqueeze(1), o_o), 1) if n1 else o_e.unsqueeze(1)  # (M, N, f, 2, G)
-        d, h = stack[:, :, :, 0], stack[:, :, :, 1]  # (M, N, f, G)
-        ph = h[:, :, -1:] * math.pi
-        feats = torch.cat((d, h, ph.cos(), ph.sin(), (d[:, :, -1:] + 0.05).log()), 2).transpose(-1, -2)
-        x = feats[:, 0].reshape(m * g, -1)  # (M G, F)
-        if n1:
-            own = torch.addmm(w["pair_own_b"], x, w["pair_own"]).view(m, 1, g, -1)
-            u = torch.matmul(feats[:, 1:], w["pair_other"]).add_(own).relu_()  # (M, N-1, G, d)
-            pooled = u.amax(1).view(m * g, -1)
-            nearest = o_o[:, :, -1, 0, :].amin(1).view(m * g, 1)
-            mine = o_e[:, -1, 0, :].reshape(m * g, 1)
-            parts = (x, nearest, (nearest < OCCUPIED).to(x.dtype), mine - nearest, pooled)
-        else:
-            parts = (x, x.new_zeros(m * g, 3 + n.cfg.width))
-        t = torch.addmm(w["token_fc_b"], torch.cat(parts, 1), w["token_fc"]).relu_().view(m, g, -1)
-        ctx = torch.matmul(t.amax(1, keepdim=True), w["set_b"])  # (M, 1, d)
-        t = torch.matmul(t, w["set_a"]).add_(w["set_a_b"]).add_(ctx).relu_()
-        att = torch.softmax(torch.matmul(t, w["score"][0]), 1)  # (M, G, 1)
-        c = torch.matmul(att.transpose(1, 2), t).squeeze(1)
-        laser = torch.addmm(w["laser_fc_b"], o_s, w["laser_fc"]).relu_()
-        hid = torch.addmm(w["trunk_fc_b"], torch.cat((laser, c, t.amax(1), obs["o_aux"]), 1), w["trunk_fc"]).relu_()
-        return torch.addmm(w["head_b"], hid, w["head"]).view(-1, 2, n.K)
+        return self.logits(obs)
+
+    def logits(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
+        """:meth:`__call__` without entering inference mode."""
+        n = self.net
+        return lean_logits(self._weights(), obs, n.frames, n.cfg.sectors, n.cfg.k_goals, n.cfg.k_robots, n.K)
+
+
+def lean_logits(w: dict[str, torch.Tensor], obs: dict[str, torch.Tensor], f: int, sectors: int, k_goals: int,
+                k_robots: int, K: int) -> torch.Tensor:
+    """pi_theta's logits (M, 2, K) from :meth:`FastActor._build`'s weights ``w`` (a pure function of
+    tensors: ``torch.compile`` takes it whole, :class:`CompiledFastActor`)."""
+    if "o_s" in obs:
+        o_s, o_e, o_o = obs["o_s"].flatten(1), obs["o_e"], obs["o_o"]
+    else:
+        o_l = obs["o_l"][:, -f:]
+        m0 = o_l.shape[0]
+        o_s = o_l.reshape(m0, -1, o_l.shape[-1] // sectors).amin(-1)
+        o_e, o_o = local_view(obs["o_e"][:, -f:], obs["o_o"][:, :, -f:], k_goals, k_robots)
+    m, n1, g = o_e.shape[0], o_o.shape[1], o_e.shape[-1]
+    stack = torch.cat((o_e.unsqueeze(1), o_o), 1) if n1 else o_e.unsqueeze(1)  # (M, N, f, 2, G)
+    last = stack[:, :, -1]  # (M, N, 2, G): d^f, h^f
+    ph = last[:, :, 1:] * w["pi"]
+    feats = torch.cat((stack.reshape(m, n1 + 1, 2 * f, g), ph.cos(), ph.sin(), (last[:, :, :1] + w["shift"]).log_(),
+                       w["one"].expand(m, n1 + 1, 1, g)), 2)  # (M, N, F + 1, G)
+    x = feats.transpose(2, 3)  # (M, N, G, F + 1)
+    if n1:
+        own = torch.mm(x[:, 0].reshape(m * g, -1), w["own_folded"])  # (M G, 2d): pair_own, token_fc's x part
+        d = own.shape[1] // 2
+        u = torch.mm(x[:, 1:].reshape(m * n1 * g, -1), w["other"]).view(m, n1, g, d)
+        pooled = u.add_(own[:, :d].view(m, 1, g, d)).relu_().amax(1).view(m * g, d)
+        nearest = o_o[:, :, -1, 0].amin(1).view(m * g, 1)
+        held = torch.cat((pooled, nearest, torch.lt(nearest, w["occupied"]).to(nearest.dtype)), 1)
+        t = torch.addmm(own[:, d:], held, w["held"]).relu_().view(m, g, d)
+    else:
+        own = torch.mm(x[:, 0].reshape(m * g, -1), w["own_plain"])
+        d = own.shape[1] // 2
+        t = own[:, d:].relu().view(m, g, d)
+    both = torch.cat((t, t.amax(1, keepdim=True).expand_as(t)), 2).view(m * g, 2 * d)  # [t_k, max_l t_l]
+    t = torch.addmm(w["set_b"], both, w["set"]).relu_().view(m, g, d)
+    att = torch.softmax(torch.mm(t.view(m * g, d), w["score"]).view(m, g, 1), 1)
+    c = (att * t).sum(1)
+    laser = torch.addmm(w["laser_b"], o_s, w["laser"]).relu_()
+    hid = torch.addmm(w["trunk_b"], torch.cat((laser, c, t.amax(1), obs["o_aux"]), 1), w["trunk"]).relu_()
+    return torch.addmm(w["head_b"], hid, w["head"]).view(m, 2, K)

@@ -28,10 +28,22 @@ from mrtanav.utils.threads import apply_threads
 
 
 def make_optimizer(params: Any, lr: float, eps: float) -> torch.optim.Adam:
+    """Adam (fused where the build has it). Every step bumps the parameters' version counters:
+    fused Adam writes them in place without doing so, and the acting paths' cached weights
+    (:class:`~mrtanav.policies.fast_actor.FastActor`, ``inference.PaperActor``) are keyed on
+    those counters; without the bump a quick evaluation during training acted with stale weights."""
     try:
-        return torch.optim.Adam(params, lr=lr, eps=eps, fused=True)
+        opt = torch.optim.Adam(params, lr=lr, eps=eps, fused=True)
     except (RuntimeError, TypeError):  # fused Adam is missing on some builds/devices
-        return torch.optim.Adam(params, lr=lr, eps=eps, foreach=True)
+        opt = torch.optim.Adam(params, lr=lr, eps=eps, foreach=True)
+    opt.register_step_post_hook(_bump_versions)
+    return opt
+
+
+def _bump_versions(opt: torch.optim.Optimizer, args: Any, kwargs: Any) -> None:
+    for group in opt.param_groups:
+        for p in group["params"]:
+            torch.autograd.graph.increment_version(p)
 
 
 @dataclass

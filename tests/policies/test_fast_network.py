@@ -160,6 +160,8 @@ def test_actor_only_path_matches_the_training_forward(cfg):
         want = net.actor_logits(f).detach()
         assert_paths_close(want, FastPolicy(net).actor(f), what="actor logits")
         assert_paths_close(want, FastPolicy(net).actor(net.prepare(f)), what="actor logits, prepared")
+    alone = {**f, "o_o": f["o_o"][:, :0]}  # no other robot (N = 1): the unfolded branch
+    assert_paths_close(net.actor_logits(alone).detach(), FastPolicy(net).actor(alone), what="actor logits, N = 1")
     with torch.no_grad():  # the cached weights follow in-place changes (an optimizer step)
         net.policy_head_bias.add_(1.0)
     policy = FastPolicy(net)
