@@ -42,7 +42,8 @@ def run(args: argparse.Namespace) -> int:
     check_out_file(args.out, "--out", (f".{args.format}",))  # before any work: a folder, a long name, no write access
     check_out_file(args.out + ".json", "--out")  # its companion record
     if args.format == "pt2":
-        from mrtanav.deploy.compiled import compile_package, main_record as package_record
+        from mrtanav.deploy.compiled import compile_package
+        from mrtanav.deploy.compiled import main_record as package_record
 
         print(package_record(compile_package(args.policy, args.scenario, args.out, batch=args.batch,
                                              check=args.check, seed=args.seed)))
