@@ -4,7 +4,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 PIP := $(VENV)/bin/pip
 
-.PHONY: venv demo test test-fast lint bench bench-fast comparison results scale reproduce-scale worlds seeds clean
+.PHONY: venv demo test test-fast lint bench bench-fast comparison results scale reproduce-scale worlds seeds seeds-fast clean
 
 $(VENV)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -55,13 +55,15 @@ bench: venv
 	$(BENCH)/tables.py --write
 
 # issue 35's fast any-N learner: old and new recipes interleaved in one run, batch-1 latency, the design table
-# (from the runs in runs/fast/, docs/results/fast/legs.md), then the tables in benchmarks/README.md
+# (from the runs in runs/fast2/, docs/results/fast/legs.md), then the tables in benchmarks/README.md
+FAST_RUNS_DIR ?= runs/fast2
+FAST_DESIGNS := n2-s0 n2-s1 n2-s2 n2-s3 n2-s4 wide-s0 tiny-s0 novnorm-s0 ep4-s0
 bench-fast: venv
 	$(PIP) install -q -e ".[dev,deploy]"
 	$(BENCH)/train_throughput.py --interleave --configs fast any-n fast-any-n fast-any-n-mix --no-reference \
 		--out benchmarks/results-train_fast.json > /dev/null
 	$(BENCH)/fast_latency.py --out benchmarks/results-fast_latency.json > /dev/null
-	$(BENCH)/fast_designs.py runs/fast/* --out benchmarks/results-fast_designs.json > /dev/null
+	$(BENCH)/fast_designs.py $(addprefix $(FAST_RUNS_DIR)/,$(FAST_DESIGNS)) --out benchmarks/results-fast_designs.json > /dev/null
 	$(BENCH)/tables.py --write
 
 # every method on paper-test, 2 simulated h x 3 seeds (about 15 min on 2 cores)
@@ -127,6 +129,14 @@ seeds: venv $(VENV)/.test-extras
 	$(if $(REPORT_ONLY),,$(VENV)/bin/mrtanav sweep sweeps/pretrained-seeds.yaml --out $(SEEDS_OUT) \
 		$(if $(SEEDS),--seeds $(SEEDS),) $(if $(RESUME),--resume,))
 	$(VENV)/bin/mrtanav sweep-report $(SEEDS_OUT) --out docs/results/seeds $(if $(CARRY),--carry $(CARRY),)
+
+# the fast any-N network's N = 2 recipe (issue 35) with 5 training seeds, 600k robot-steps each (about 15 min on
+# 2 cores, one trial at a time on one thread), then its across-seed report into docs/results/seeds-fast;
+# RESUME=1 and REPORT_ONLY=1 as for `seeds`
+FAST_SEEDS_OUT ?= runs/seeds-fast
+seeds-fast: venv $(VENV)/.test-extras
+	$(if $(REPORT_ONLY),,$(VENV)/bin/mrtanav sweep sweeps/fast-seeds.yaml --out $(FAST_SEEDS_OUT) $(if $(RESUME),--resume,))
+	$(VENV)/bin/mrtanav sweep-report $(FAST_SEEDS_OUT) --out docs/results/seeds-fast
 
 clean:
 	rm -rf $(VENV) *.egg-info .pytest_cache

@@ -193,13 +193,20 @@ def fast_train_table(d: dict) -> list[str]:
 
 
 def fast_latency_line(d: dict) -> list[str]:
-    m, t = d["median_us"], d["targets_us"]
+    m, t, ok = d["median_us"], d["targets_us"], d["meets_targets"]
+    rows = [["PyTorch, eager (`FastPolicy.act`)", f"{m['fast_pytorch']:.1f}", f"<= {t['pytorch']}", _yes(ok["pytorch"])],
+            ["PyTorch, compiled ahead of time (`export --format pt2`, AOTInductor)",
+             f"{m['fast_pytorch_compiled']:.1f}", f"<= {t['pytorch']}", _yes(ok["pytorch_compiled"])],
+            ["ONNX Runtime, `session.run` on numpy inputs", f"{m['fast_onnxruntime']:.1f}", f"<= {t['onnxruntime']}",
+             _yes(ok["onnxruntime"])],
+            ["ONNX Runtime, inputs and outputs bound once (`run_with_iobinding`)",
+             f"{m['fast_onnxruntime_iobinding']:.1f}", f"<= {t['onnxruntime']}", _yes(ok["onnxruntime_iobinding"])],
+            ["the paper network's actor-only `pretrained` decision (eager PyTorch)", f"{m['pretrained_pytorch']:.1f}",
+             "-", "-"]]
     return [f"One decision of the fast any-N network (`benchmarks/fast_latency.py`; batch 1, one thread, raw "
-            f"observation to argmax classes; {d['cpu']}; median of {d['rounds']} interleaved rounds): PyTorch "
-            f"{m['fast_pytorch']:.1f} us (target <= {t['pytorch']} us: {_yes(d['meets_targets']['pytorch'])}), ONNX "
-            f"Runtime {m['fast_onnxruntime']:.1f} us (target <= {t['onnxruntime']} us: "
-            f"{_yes(d['meets_targets']['onnxruntime'])}); the paper network's actor-only `pretrained` decision in the "
-            f"same rounds: {m['pretrained_pytorch']:.1f} us."]
+            f"observation to argmax classes; {d['cpu']}, torch {d['torch']}; median of {d['rounds']} interleaved "
+            f"rounds; compiling the package took {d['compile_s']:.0f} s):", "",
+            *_table(["path", "us per decision", "target", "met"], "lrrl", rows)]
 
 
 def fast_designs_table(d: dict) -> list[str]:
