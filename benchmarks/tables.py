@@ -194,7 +194,8 @@ def fast_train_table(d: dict) -> list[str]:
 
 def fast_latency_line(d: dict) -> list[str]:
     m, t, ok = d["median_us"], d["targets_us"], d["meets_targets"]
-    rows = [["PyTorch, eager (`FastPolicy.act`)", f"{m['fast_pytorch']:.1f}", f"<= {t['pytorch']}", _yes(ok["pytorch"])],
+    rows = [["PyTorch, eager (`FastPolicy.act`)", f"{m['fast_pytorch']:.1f}", f"<= {t['pytorch']}",
+             _yes(ok["pytorch"])],
             ["PyTorch, compiled ahead of time (`export --format pt2`, AOTInductor)",
              f"{m['fast_pytorch_compiled']:.1f}", f"<= {t['pytorch']}", _yes(ok["pytorch_compiled"])],
             ["ONNX Runtime, `session.run` on numpy inputs", f"{m['fast_onnxruntime']:.1f}", f"<= {t['onnxruntime']}",

@@ -16,7 +16,9 @@ Deviation from a continuous DAgger run (once here and in ``docs/fidelity.md``): 
 its worlds afresh, reset with a seed of (run seed, round), and the expert's memory afresh, so that
 a round depends only on what the checkpoint holds and a resumed stage is bitwise the uninterrupted
 one. One environment group only: a stage with ``env.mix`` is refused (the samples of different N
-have different shapes); a curriculum over N is a sequence of stages.
+have different shapes); a curriculum over N is a sequence of stages. ``imitation.carry`` starts a
+stage's buffer with the previous DAgger stage's samples (same N, G and view: e.g. scale-8 then
+dense-8), so that a later stage keeps learning from the earlier states instead of forgetting them.
 """
 
 from __future__ import annotations
@@ -125,6 +127,23 @@ class _Stage:
                 raise
             raise TensorFileError(f"{path}: not a DAgger checkpoint of this stage ({err})") from None
 
+    def carry(self) -> None:
+        """``imitation.carry``: the buffer starts with the samples of the DAgger stage whose policy
+        ``run.init_from`` names (the newest ``buffer_size`` of them)."""
+        if not self.cfg.run.init_from:
+            raise ConfigError("imitation.carry: needs run.init_from (the previous DAgger stage's policy)")
+        path = Path(self.cfg.run.init_from).parent / DAGGER_NAME
+        if not path.is_file():
+            raise ConfigError(f"imitation.carry: no DAgger checkpoint next to run.init_from ({path}): carry needs "
+                              "the previous stage to be a DAgger stage")
+        tensors, _ = read_tensors(path, DAGGER_FORMAT)
+        obs = {k[len("buffer/obs/"):]: v for k, v in tensors.items() if k.startswith("buffer/obs/")}
+        if "buffer/labels" not in tensors or not obs:
+            raise TensorFileError(f"{path}: holds no labelled samples to carry")
+        self.buffer.add(obs, tensors["buffer/labels"])
+        self.buffer.added = 0  # counts this stage's own samples (the carried ones are the previous stage's)
+        print(f"imitation.carry: {len(self.buffer):,} samples from {path}", file=sys.stderr)
+
     def round(self, r: int, per_round: int) -> dict:
         """Round ``r``: fresh worlds (seeded by the round), collect, label, fit; its record."""
         t0 = time.perf_counter()
@@ -160,6 +179,8 @@ def train_dagger(cfg: TrainConfig, icfg: ImitationConfig, out: str | Path, resum
         stage.restore(ckpt)
     elif ckpt.is_file():
         raise ValueError(f"{out} already holds a DAgger stage ({ckpt}); pass --resume to continue it")
+    elif icfg.carry:
+        stage.carry()
     with interrupt_guard("mrtanav: writing the DAgger checkpoint; further interrupts are ignored until written") as g:
         for r in range(len(stage.records), rounds):
             rec = stage.round(r, per_round)

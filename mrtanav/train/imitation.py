@@ -47,6 +47,8 @@ class ImitationConfig:
     minibatch_size: int = spec(1024, range=(1, 1_000_000), doc="labelled robot observations per update")
     lr: float = spec(1e-3, range=(1e-7, 1.0), doc="Adam learning rate")
     buffer_size: int = spec(200_000, range=(1, 100_000_000), doc="aggregated samples kept (the oldest dropped)")
+    carry: bool = spec(False, doc="start the buffer with the samples of the DAgger stage whose policy run.init_from "
+                       "names (its dagger.safetensors; same N, G and view), so that a stage does not forget the last")
 
     def beta(self, round_: int) -> float:
         return self.beta0 * self.beta_decay ** round_
@@ -68,6 +70,12 @@ class LabelBuffer:
         if not self.obs:
             self.obs = {k: v.new_empty((0,) + tuple(v.shape[1:])) for k, v in obs.items()}
             self.labels = labels.new_empty((0, 2))
+        for k, v in self.obs.items():
+            if k not in obs or tuple(obs[k].shape[1:]) != tuple(v.shape[1:]):
+                got = "missing" if k not in obs else f"{tuple(obs[k].shape[1:])}"
+                raise ValueError(f"the labelled samples' {k} per sample is {got}, the buffer's {tuple(v.shape[1:])}: "
+                                 "one buffer holds one team size, goal count and view (imitation.carry needs the "
+                                 "same N, G, k_goals and k_robots as the stage it carries from)")
         self.obs = {k: torch.cat((self.obs[k], obs[k]))[-self.capacity:] for k in self.obs}
         self.labels = torch.cat((self.labels, labels))[-self.capacity:]
         self.added += m

@@ -79,3 +79,38 @@ def test_what_a_dagger_stage_cannot_run_is_refused(change, words):
     rec["stages"][0].update(change)
     with pytest.raises(ConfigError, match=words):
         load_recipe(rec)
+
+
+def _two_dagger_stages(carry=True, second_scenario=None, first_kind="dagger"):
+    first = {"name": "distil", "kind": first_kind, "config": "fast-any-n", "steps": 128, "set": SMALL,
+             "init": "none"}
+    if first_kind == "dagger":
+        first["imitation"] = IMITATION
+    second_set = {**SMALL, **({"env.scenario": second_scenario} if second_scenario else {})}
+    second = {"name": "more", "kind": "dagger", "config": "fast-any-n", "steps": 64, "set": second_set,
+              "imitation": {**IMITATION, "carry": carry}}
+    return {"name": "carry", "stages": [first, second], "eval": {"every": 0}}
+
+
+def test_carry_starts_a_stage_with_the_previous_stages_samples(tmp_path):
+    out = tmp_path / "run"
+    train_recipe(_two_dagger_stages(), out, seed=0, quiet=True, log=lambda s: None)
+    first = _rows(out / "1-distil" / "progress.csv")
+    second = _rows(out / "2-more" / "progress.csv")
+    assert len(second) == 1
+    # round 0 of the second stage fit on the first stage's buffer and its own new samples
+    assert int(second[0]["buffer"]) == int(first[-1]["buffer"]) + int(second[0]["samples"])
+    carried = load_file(out / "1-distil" / "dagger.safetensors")["buffer/labels"]
+    kept = load_file(out / "2-more" / "dagger.safetensors")["buffer/labels"]
+    assert torch.equal(kept[:len(carried)], carried)
+    plain = tmp_path / "plain"
+    train_recipe(_two_dagger_stages(carry=False), plain, seed=0, quiet=True, log=lambda s: None)
+    assert int(_rows(plain / "2-more" / "progress.csv")[0]["buffer"]) == int(second[0]["samples"])
+
+
+def test_carry_refusals(tmp_path):
+    with pytest.raises(ConfigError, match="no DAgger checkpoint next to run.init_from"):
+        train_recipe(_two_dagger_stages(first_kind="ppo"), tmp_path / "a", seed=0, quiet=True, log=lambda s: None)
+    with pytest.raises(ValueError, match="one buffer holds one team size, goal count and view"):
+        train_recipe(_two_dagger_stages(second_scenario="scale-4"), tmp_path / "b", seed=0, quiet=True,
+                     log=lambda s: None)
