@@ -19,6 +19,8 @@ one. One environment group only: a stage with ``env.mix`` is refused (the sample
 have different shapes); a curriculum over N is a sequence of stages. ``imitation.carry`` starts a
 stage's buffer with the previous DAgger stage's samples (same N, G and view: e.g. scale-8 then
 dense-8), so that a later stage keeps learning from the earlier states instead of forgetting them.
+``imitation.shield`` lets the student drive behind the action shield while collecting (the policy
+deployed with ``+shield``), so the expert labels the states where the shield stops the student.
 """
 
 from __future__ import annotations
@@ -33,6 +35,7 @@ from pathlib import Path
 import torch
 
 from mrtanav.policies.expert import Expert
+from mrtanav.policies.shield_policy import ShieldedPolicy
 from mrtanav.train.checkpoint import load_optimizer, optimizer_tensors
 from mrtanav.train.config import TrainConfig
 from mrtanav.train.imitation import Collector, ImitationConfig, LabelBuffer, fit, imitation_loss
@@ -88,6 +91,8 @@ class _Stage:
         self.collector = Collector(self.trainer.env, Expert(scen), torch.Generator().manual_seed(cfg.run.seed + 13),
                                    prepare=prepare)
         self.buffer = LabelBuffer(icfg.buffer_size)
+        # imitation.shield: the student drives behind the action shield (what is deployed with +shield)
+        self.driver = ShieldedPolicy(self.student, scen) if icfg.shield else self.student
         self.records: list[dict] = []
         self.wall = 0.0
 
@@ -150,7 +155,7 @@ class _Stage:
         col, icfg = self.collector, self.icfg
         col.obs, col.memory = self.trainer.env.reset(seed=self.cfg.run.seed + ROUND_SEED_STRIDE * (r + 1))[0], None
         beta = icfg.beta(r)
-        obs, labels = col.collect(self.student, icfg.steps_per_round, beta, icfg.student_greedy)
+        obs, labels = col.collect(self.driver, icfg.steps_per_round, beta, icfg.student_greedy)
         with torch.no_grad():  # the student on the states it just visited, before it learns from them
             n = len(labels)
             before = float(imitation_loss(self.student, obs, labels)) if n else float("nan")

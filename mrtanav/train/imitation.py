@@ -47,6 +47,8 @@ class ImitationConfig:
     minibatch_size: int = spec(1024, range=(1, 1_000_000), doc="labelled robot observations per update")
     lr: float = spec(1e-3, range=(1e-7, 1.0), doc="Adam learning rate")
     buffer_size: int = spec(200_000, range=(1, 100_000_000), doc="aggregated samples kept (the oldest dropped)")
+    shield: bool = spec(False, doc="the student drives behind the action shield while collecting, so the expert labels "
+                        "the states the shielded student visits (where the shield stops it, too)")
     carry: bool = spec(False, doc="start the buffer with the samples of the DAgger stage whose policy run.init_from "
                        "names (its dagger.safetensors; same N, G and view), so that a stage does not forget the last")
 

@@ -114,3 +114,24 @@ def test_carry_refusals(tmp_path):
     with pytest.raises(ValueError, match="one buffer holds one team size, goal count and view"):
         train_recipe(_two_dagger_stages(second_scenario="scale-4"), tmp_path / "b", seed=0, quiet=True,
                      log=lambda s: None)
+
+
+@pytest.mark.parametrize("shield", [True, False])
+def test_imitation_shield_drives_the_student_behind_the_shield(tmp_path, monkeypatch, shield):
+    from mrtanav.policies.shield_policy import ShieldedPolicy
+
+    calls = []
+    real = ShieldedPolicy.act
+
+    def spy(self, obs, deterministic=True):
+        out = real(self, obs, deterministic)
+        calls.append(out.actions.shape)
+        return out
+
+    monkeypatch.setattr(ShieldedPolicy, "act", spy)
+    recipe = _recipe(dagger_steps=64)
+    recipe["stages"][0]["imitation"] = {**IMITATION, "beta0": 0.0, "shield": shield}
+    train_recipe(recipe, tmp_path / "run", seed=0, quiet=True, log=lambda s: None)
+    # one shielded decision of every world's robots per collected step, or none
+    assert len(calls) == (IMITATION["steps_per_round"] if shield else 0)
+    assert all(c == (4, 2, 2) for c in calls)
