@@ -5,19 +5,19 @@ in other kernels and orders), laid out for one decision at a time, where a CPU's
 the number of tensor operations rather than into FLOPs (``benchmarks/fast_latency.py``: about 35
 operations per decision here against about 60 in the training forward):
 
-* **column layout**: a goal token is a column, every Linear is a left product W^T X over
-  (..., features, G), so the goal features are built in the order the observation stores them
-  (d^1, h^1, ..., d^f, h^f, then cos(pi h), sin(pi h), log(d + 0.05)) with no transpose; the
-  weights' rows are permuted once to that order;
-* **biases folded** into the products (a constant-one row under the goal features, a bias column in
+* **goal features in the observation's order** (d^1, h^1, ..., d^f, h^f, then cos(pi h), sin(pi h),
+  log(d + 0.05)), built with one ``cat`` over every robot's frames and one transpose; the weights'
+  rows are permuted once to that order; every Linear is a 2-D ``mm`` / ``addmm`` (cheaper per call
+  than a batched product at this size);
+* **biases folded** into the products (a constant-one feature under the goal features, a bias row in
   the weights); pair_own and the goal-feature part of token_fc in one product over the own robot's
   goals;
-* **the "mine - nearest" feature folded** into the weight of d^f (the own distance is a column of
-  the own goal features), so who-holds-goal-k adds two rows (nearest, 1[nearest < r_occ]);
-* the DeepSets layer as one product over [t_k, max_l t_l], the attention pooling as one product;
+* **the "mine - nearest" feature folded** into the weight of d^f (the own distance is a feature of
+  the own goal features), so who-holds-goal-k adds two columns (nearest, 1[nearest < r_occ]);
+* the DeepSets layer as one product over [t_k, max_l t_l];
 * theta's weights built once and rebuilt when a parameter changes in place (an optimizer step bumps
-  its version counter) or is replaced, as :class:`~mrtanav.policies.inference.PaperActor` does for
-  the paper's network;
+  its version counter: ``train.trainer.make_optimizer`` makes fused Adam do so) or is replaced,
+  as :class:`~mrtanav.policies.inference.PaperActor` does for the paper's network;
 * no local-view selection when k covers every goal and robot (the view is then the observation).
 """
 
@@ -101,7 +101,7 @@ class FastActor:
 def lean_logits(w: dict[str, torch.Tensor], obs: dict[str, torch.Tensor], f: int, sectors: int, k_goals: int,
                 k_robots: int, K: int) -> torch.Tensor:
     """pi_theta's logits (M, 2, K) from :meth:`FastActor._build`'s weights ``w`` (a pure function of
-    tensors: ``torch.compile`` takes it whole, :class:`CompiledFastActor`)."""
+    tensors: ``torch.export`` traces it whole, :mod:`mrtanav.deploy.compiled`)."""
     if "o_s" in obs:
         o_s, o_e, o_o = obs["o_s"].flatten(1), obs["o_e"], obs["o_o"]
     else:
