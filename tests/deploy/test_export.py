@@ -57,3 +57,14 @@ def test_cli_and_refusals(tmp_path, capsys):
     assert "no network to export" in capsys.readouterr().err
     assert main(["export", "--policy", "pretrained", "--out", str(tmp_path / "p.pt")]) == 2
     assert "must end in .onnx" in capsys.readouterr().err
+
+
+def test_fast_network_graph_matches_its_actor(tmp_path):
+    """The fast any-N network is exported from its actor-only path (mrtanav/policies/fast_actor.py)."""
+    from tests.deploy.test_compiled import _fast_file
+
+    rec = export(_fast_file(tmp_path), "scale-4", tmp_path / "f.onnx", check=256)
+    p = rec["parity"]
+    assert p["actions_identical_beyond_ties"] and p["magnitude"] > 0.5
+    limit = bound(np.array([p["magnitude"]]))
+    assert all(0.0 <= e <= limit for e in p["error_vs_float64"].values()), (p["error_vs_float64"], limit)
