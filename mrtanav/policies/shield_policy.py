@@ -56,6 +56,16 @@ def nearest_allowed(values: torch.Tensor, allowed: torch.Tensor, K: int, tie: to
     return cost.masked_fill(~allowed, float("inf")).argmin(-1)
 
 
+def project_classes(classes: torch.Tensor, allowed: torch.Tensor, K: int) -> torch.Tensor:
+    """Discrete commands ``classes`` (M, 2) onto the admissible joint classes ``allowed`` (M, K K):
+    each kept where admissible, else the admissible class nearest to it (normalised (v, w))."""
+    values = (2.0 * classes.float() + 1.0) / K - 1.0
+    k = nearest_allowed(values, allowed, K)
+    own = classes[:, 0] * K + classes[:, 1]
+    k = torch.where(allowed.gather(-1, own.unsqueeze(-1)).squeeze(-1), own, k)
+    return torch.stack((k // K, k % K), -1).to(classes.dtype)
+
+
 def nearest_moving(first: torch.Tensor, log_p: torch.Tensor, allowed: torch.Tensor, K: int) -> torch.Tensor:
     """Deterministic choice (M,): the policy's first choice ``first`` (M,) where admissible, else the
     admissible class nearest to it in normalised (v, w), ties to the more probable, stop only where
@@ -169,17 +179,13 @@ class ShieldedPolicy:
         continuous = cmd.dtype.is_floating_point
         flat = cmd.reshape(-1, 2)
         values = flat.float() if continuous else (2.0 * flat.float() + 1.0) / self.K - 1.0
-        k = nearest_allowed(values, allowed, self.K)
-        if not continuous:  # keep the policy's own class where it is admissible (ties in the distance)
-            own = flat[:, 0] * self.K + flat[:, 1]
-            ok = allowed.gather(-1, own.unsqueeze(-1)).squeeze(-1)
-            k = torch.where(ok, own, k)
         self.last_vetoed = (~allowed.gather(-1, self._nearest_any(values).unsqueeze(-1))).view(b, n)
+        if not continuous:  # the policy's own class where it is admissible, else the nearest admissible
+            return PolicyOutput(actions=project_classes(flat, allowed, self.K).view(b, n, 2))
+        k = nearest_allowed(values, allowed, self.K)
         idx = torch.stack((k // self.K, k % self.K), -1)
-        if continuous:
-            vals = (2.0 * idx.to(cmd.dtype) + 1.0) / self.K - 1.0
-            return PolicyOutput(actions=vals.view(b, n, 2))
-        return PolicyOutput(actions=idx.view(b, n, 2).to(cmd.dtype))
+        vals = (2.0 * idx.to(cmd.dtype) + 1.0) / self.K - 1.0
+        return PolicyOutput(actions=vals.view(b, n, 2))
 
     def _nearest_any(self, values: torch.Tensor) -> torch.Tensor:
         every = torch.ones(values.shape[0], self.K * self.K, dtype=torch.bool, device=values.device)

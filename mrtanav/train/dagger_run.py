@@ -20,7 +20,10 @@ have different shapes); a curriculum over N is a sequence of stages. ``imitation
 stage's buffer with the previous DAgger stage's samples (same N, G and view: e.g. scale-8 then
 dense-8), so that a later stage keeps learning from the earlier states instead of forgetting them.
 ``imitation.shield`` lets the student drive behind the action shield while collecting (the policy
-deployed with ``+shield``), so the expert labels the states where the shield stops the student.
+deployed with ``+shield``), so the expert labels the states where the shield stops the student;
+``imitation.shield_labels`` projects each label onto the shield's admissible classes (the expert's
+class where admissible, else the admissible class nearest to it), so that no label is an action the
+shield would veto (measured before: 48-73% of the labels where the shield stopped the student).
 """
 
 from __future__ import annotations
@@ -35,7 +38,7 @@ from pathlib import Path
 import torch
 
 from mrtanav.policies.expert import Expert
-from mrtanav.policies.shield_policy import ShieldedPolicy
+from mrtanav.policies.shield_policy import ShieldedPolicy, project_classes
 from mrtanav.train.checkpoint import load_optimizer, optimizer_tensors
 from mrtanav.train.config import TrainConfig
 from mrtanav.train.imitation import Collector, ImitationConfig, LabelBuffer, fit, imitation_loss
@@ -93,6 +96,13 @@ class _Stage:
         self.buffer = LabelBuffer(icfg.buffer_size)
         # imitation.shield: the student drives behind the action shield (what is deployed with +shield)
         self.driver = ShieldedPolicy(self.student, scen) if icfg.shield else self.student
+        if icfg.shield_labels:
+            if not icfg.shield:
+                raise ConfigError("imitation.shield_labels: needs imitation.shield true (the labels are projected "
+                                  "onto the shield's admissible classes)")
+            driver = self.driver
+            self.collector.relabel = lambda obs, labels: project_classes(
+                labels.reshape(-1, 2), driver.allowed(obs), driver.K).view(labels.shape)
         self.records: list[dict] = []
         self.wall = 0.0
 

@@ -49,6 +49,8 @@ class ImitationConfig:
     buffer_size: int = spec(200_000, range=(1, 100_000_000), doc="aggregated samples kept (the oldest dropped)")
     shield: bool = spec(False, doc="the student drives behind the action shield while collecting, so the expert labels "
                         "the states the shielded student visits (where the shield stops it, too)")
+    shield_labels: bool = spec(False, doc="with shield: the expert's label projected onto the shield's admissible "
+                               "classes (kept where admissible, else the nearest admissible class)")
     carry: bool = spec(False, doc="start the buffer with the samples of the DAgger stage whose policy run.init_from "
                        "names (its dagger.safetensors; same N, G and view), so that a stage does not forget the last")
 
@@ -98,6 +100,7 @@ class Collector:
     memory: ExpertMemory | None = None
     on_step: Callable[[PrivilegedState, torch.Tensor, torch.Tensor], None] | None = None  # tests, logging
     prepare: Callable[[dict[str, torch.Tensor]], dict[str, torch.Tensor]] | None = None  # what the buffer keeps
+    relabel: Callable[[dict[str, torch.Tensor], torch.Tensor], torch.Tensor] | None = None  # e.g. onto the shield
 
     def collect(self, student: LearnedPolicy, steps: int, beta: float, greedy: bool = True
                 ) -> tuple[dict[str, torch.Tensor], torch.Tensor]:
@@ -108,6 +111,8 @@ class Collector:
         for _ in range(steps):
             state = privileged_state(self.env)
             labels, self.memory = self.expert.label(state, self.memory)
+            if self.relabel is not None:
+                labels = self.relabel(self.obs, labels)
             with torch.no_grad():
                 mine = student.act(self.obs, deterministic=greedy).actions
             take = torch.rand(labels.shape[:2], generator=self.generator, device=labels.device) < beta

@@ -241,3 +241,20 @@ def test_masked_first_choice_drives_rather_than_stops() -> None:
     assert choose(first, log_p, allowed, K, "moving").tolist() == [FULL_AHEAD, 12 * K + 2, 8 * K + 3]
     assert choose(first, log_p, allowed, K, "probable").tolist() == [FULL_AHEAD, STOP, STOP]
     assert int(choose(first, log_p, allowed, K, "nearest")[1]) in (15 * K + 8, 16 * K + 7, 16 * K + 9)
+
+
+def test_project_classes_by_hand():
+    """K = 3: a class is kept where admissible, else the admissible class nearest in normalised
+    (v, w) (grid -2/3, 0, 2/3)."""
+    from mrtanav.policies.shield_policy import project_classes
+
+    K = 3
+    allowed = torch.zeros(3, K * K, dtype=torch.bool)
+    allowed[0, 2 * K + 2] = True  # only (2, 2)
+    allowed[1, [0 * K + 1, 2 * K + 2]] = True  # (0, 1) and (2, 2)
+    allowed[2, :] = True
+    classes = torch.tensor([[0, 0], [1, 1], [1, 0]])
+    got = project_classes(classes, allowed, K)
+    # row 0: the only admissible; row 1: (1, 1) -> (0, 1) at distance 2/3 beats (2, 2) at 2/3 sqrt(2);
+    # row 2: admissible, kept
+    assert got.tolist() == [[2, 2], [0, 1], [1, 0]] and got.dtype == classes.dtype

@@ -135,3 +135,37 @@ def test_imitation_shield_drives_the_student_behind_the_shield(tmp_path, monkeyp
     # one shielded decision of every world's robots per collected step, or none
     assert len(calls) == (IMITATION["steps_per_round"] if shield else 0)
     assert all(c == (4, 2, 2) for c in calls)
+
+
+def test_shield_labels_projects_every_label_and_needs_the_shield(tmp_path, monkeypatch):
+    from mrtanav.policies.shield_policy import ShieldedPolicy
+
+    seen = []
+    real_allowed = ShieldedPolicy.allowed
+
+    def spy(self, obs):
+        allowed = real_allowed(self, obs)
+        seen.append(allowed)
+        return allowed
+
+    monkeypatch.setattr(ShieldedPolicy, "allowed", spy)
+    labelled = []
+    real_collect = dagger_run.Collector.collect
+
+    def keep(self, *args, **kwargs):
+        def hook(state, labels, executed):
+            labelled.append(labels.reshape(-1, 2).clone())
+        self.on_step = hook
+        return real_collect(self, *args, **kwargs)
+
+    monkeypatch.setattr(dagger_run.Collector, "collect", keep)
+    recipe = _recipe(dagger_steps=64)
+    recipe["stages"][0]["imitation"] = {**IMITATION, "shield": True, "shield_labels": True}
+    train_recipe(recipe, tmp_path / "run", seed=0, quiet=True, log=lambda s: None)
+    assert len(labelled) == len(seen) == IMITATION["steps_per_round"]  # one projection per step
+    for allowed, labels in zip(seen, labelled):
+        k = labels[:, 0] * 17 + labels[:, 1]
+        assert bool(allowed.gather(-1, k.unsqueeze(-1)).all())  # every label is an admissible class
+    recipe["stages"][0]["imitation"] = {**IMITATION, "shield_labels": True}
+    with pytest.raises(ConfigError, match="imitation.shield_labels: needs imitation.shield true"):
+        train_recipe(recipe, tmp_path / "bad", seed=0, quiet=True, log=lambda s: None)
