@@ -35,7 +35,7 @@ import numpy as np
 import torch
 from torch import nn
 
-from mrtanav.deploy.export import MAX_CHECK, graph_of, record_observations
+from mrtanav.deploy.export import MAX_CHECK, check_target, graph_of, record_observations
 from mrtanav.env.config import ScenarioConfig, load_scenario
 from mrtanav.policies.base import Policy
 from mrtanav.policies.fast_actor import FastActor, lean_logits
@@ -53,8 +53,9 @@ class _FastFrozen(nn.Module):
         super().__init__()
         n = actor.net
         self.sizes = (n.frames, n.cfg.sectors, n.cfg.k_goals, n.cfg.k_robots, n.K)
-        self.keys = list(actor._weights())
-        for k, v in actor._weights().items():
+        w = actor.weights()
+        self.keys = list(w)
+        for k, v in w.items():
             self.register_buffer(k, v.detach().clone())
 
     def forward(self, o_e: torch.Tensor, o_o: torch.Tensor, o_l: torch.Tensor, o_aux: torch.Tensor):  # noqa: ANN201
@@ -77,14 +78,7 @@ def compile_package(policy_spec: str, scenario: str | ScenarioConfig, out: str |
     """Compile ``policy_spec``'s actor (sized for ``scenario``, ``batch`` robots per call) into
     ``out`` (.pt2) and check it on ``check`` recorded observations; returns the record written to
     ``out.json``."""
-    out = Path(out)
-    for name, value, low, high in (("--check", check, 0, MAX_CHECK), ("--batch", batch, 1, MAX_BATCH)):
-        if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
-            raise ValueError(f"{name} must be an integer in [{low}, {high}], got {value!r}")
-    if out.suffix != ".pt2":
-        raise ValueError(f"--out must end in .pt2, got {out.name!r}")
-    if not out.parent.is_dir():
-        raise ValueError(f"--out {out}: no such folder {out.parent}")
+    out = check_target(out, ".pt2", {"--check": (check, 0, MAX_CHECK), "--batch": (batch, 1, MAX_BATCH)})
     scen = scenario if isinstance(scenario, ScenarioConfig) else load_scenario(scenario)
     policy, about = make_policy(policy_spec, scen, seed=seed)
     module, names, outs = actor_module(policy)

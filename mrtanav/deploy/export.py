@@ -170,17 +170,25 @@ def parity(path: str | Path, policy: Policy, obs: dict[str, torch.Tensor]) -> di
             "near_ties": near_ties, "actions_identical_beyond_ties": beyond}
 
 
+def check_target(out: str | Path, suffix: str, integers: dict[str, tuple[object, int, int]]) -> Path:
+    """``out`` as a Path, refused in one line unless it ends in ``suffix`` inside an existing
+    folder; each ``integers`` entry (name: (value, low, high)) refused unless an integer in range."""
+    for name, (value, low, high) in integers.items():
+        if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
+            raise ValueError(f"{name} must be an integer in [{low}, {high}], got {value!r}")
+    out = Path(out)
+    if out.suffix != suffix:
+        raise ValueError(f"--out must end in {suffix}, got {out.name!r}")
+    if not out.parent.is_dir():
+        raise ValueError(f"--out {out}: no such folder {out.parent}")
+    return out
+
+
 def export(policy_spec: str, scenario: str | ScenarioConfig, out: str | Path, check: int = 1000, seed: int = 0
            ) -> dict:
     """Export ``policy_spec`` (sized for ``scenario``) to ``out`` and check parity on ``check``
     recorded observations (0: no check); returns the record written next to it."""
-    out = Path(out)
-    if isinstance(check, bool) or not isinstance(check, int) or not 0 <= check <= MAX_CHECK:
-        raise ValueError(f"--check must be an integer in [0, {MAX_CHECK}], got {check!r}")
-    if out.suffix != ".onnx":
-        raise ValueError(f"--out must end in .onnx, got {out.name!r}")
-    if not out.parent.is_dir():
-        raise ValueError(f"--out {out}: no such folder {out.parent}")
+    out = check_target(out, ".onnx", {"--check": (check, 0, MAX_CHECK)})
     try:
         import onnx  # noqa: F401
     except ImportError:

@@ -80,5 +80,4 @@ def batch_dims(obs: Observation) -> tuple[int, int]:
 
 def flatten_obs(obs: Observation) -> Observation:
     """Merge the (B, N) leading dims into one batch dim of B*N robot observations."""
-    b, n = batch_dims(obs)
-    return {k: v.reshape((b * n,) + tuple(v.shape[2:])) for k, v in obs.items()}
+    return {k: v.flatten(0, 1) for k, v in obs.items()}  # (a view where it can be; cheaper than a reshape)

@@ -41,7 +41,8 @@ class FastActor:
         self._key: list[int] | None = None
         self._w: dict[str, torch.Tensor] = {}
 
-    def _weights(self) -> dict[str, torch.Tensor]:
+    def weights(self) -> dict[str, torch.Tensor]:
+        """theta's weights laid out for :func:`lean_logits` (rebuilt when a parameter changed)."""
         key = [p._version for p in self._params] + [p.data_ptr() for p in self._params]
         if key != self._key:
             with torch.no_grad():
@@ -51,7 +52,7 @@ class FastActor:
 
     def _build(self) -> dict[str, torch.Tensor]:
         n = self.net
-        f, d = n.frames, n.cfg.width
+        f = n.frames
 
         def wb(name: str) -> tuple[torch.Tensor, torch.Tensor | None]:
             b = getattr(n, f"{name}_bias", None)
@@ -61,30 +62,29 @@ class FastActor:
         perm = [kind * f + i for i in range(f) for kind in (0, 1)] + [2 * f, 2 * f + 1, 2 * f + 2]
         nf = len(perm)
 
-        def cols(w: torch.Tensor, b: torch.Tensor | None) -> torch.Tensor:
+        def feature_rows(w: torch.Tensor, b: torch.Tensor | None) -> torch.Tensor:
             """(in = F, out) weight of goal features -> (F + 1, out), rows permuted, the bias last."""
             bias = w.new_zeros(w.shape[1]) if b is None else b
             return torch.cat((w[perm], bias[None]), 0)
 
         po_w, po_b = wb("pair_own")
         tk_w, tk_b = wb("token_fc")  # rows: x (F), nearest, 1[held], mine - nearest, pooled (d)
-        own_plain = torch.cat((cols(po_w, po_b), cols(tk_w[:nf], tk_b)), 1)  # (F + 1, 2d)
+        own_plain = torch.cat((feature_rows(po_w, po_b), feature_rows(tk_w[:nf], tk_b)), 1)  # (F + 1, 2d)
         folded = tk_w[:nf].clone()
         folded[f - 1] += tk_w[nf + 2]  # mine = d^f of the own goal features (original row f - 1)
-        own_folded = torch.cat((cols(po_w, po_b), cols(folded, tk_b)), 1)
+        own_folded = torch.cat((feature_rows(po_w, po_b), feature_rows(folded, tk_b)), 1)
         held = torch.cat((tk_w[nf + 3:], (tk_w[nf] - tk_w[nf + 2])[None], tk_w[nf + 1][None]), 0)  # (d + 2, d)
         sa_w, sa_b = wb("set_a")
         sb_w, _ = wb("set_b")
         lf_w, lf_b = wb("laser_fc")
         tr_w, tr_b = wb("trunk_fc")
-        w = {"own_plain": own_plain, "own_folded": own_folded, "other": cols(*wb("pair_other")),
+        w = {"own_plain": own_plain, "own_folded": own_folded, "other": feature_rows(*wb("pair_other")),
              "held": held, "set": torch.cat((sa_w, sb_w), 0), "set_b": sa_b,
              "score": wb("score")[0], "laser": lf_w.contiguous(), "laser_b": lf_b,
              "trunk": tr_w.contiguous(), "trunk_b": tr_b,
              "head": n.policy_head_weight.detach(), "head_b": n.policy_head_bias.detach(),
              "one": po_w.new_ones(1, 1, 1, 1), "pi": po_w.new_tensor(math.pi),
              "occupied": po_w.new_tensor(OCCUPIED), "shift": po_w.new_tensor(0.05)}
-        assert d == held.shape[1]
         return {k: v.contiguous() for k, v in w.items()}
 
     @torch.inference_mode()
@@ -95,7 +95,7 @@ class FastActor:
     def logits(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
         """:meth:`__call__` without entering inference mode."""
         n = self.net
-        return lean_logits(self._weights(), obs, n.frames, n.cfg.sectors, n.cfg.k_goals, n.cfg.k_robots, n.K)
+        return lean_logits(self.weights(), obs, n.frames, n.cfg.sectors, n.cfg.k_goals, n.cfg.k_robots, n.K)
 
 
 def lean_logits(w: dict[str, torch.Tensor], obs: dict[str, torch.Tensor], f: int, sectors: int, k_goals: int,

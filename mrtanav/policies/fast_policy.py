@@ -58,9 +58,8 @@ class FastPolicy(ActorCriticPolicy):
     @torch.inference_mode()
     def _act_greedy(self, obs: Observation) -> PolicyOutput:
         """Argmax actions from pi_theta alone; ``log_prob``, ``entropy`` and ``value`` are None."""
-        b, n = obs["o_l"].shape[:2]
-        flat = {k: v.flatten(0, 1) for k, v in obs.items()}
-        return PolicyOutput(actions=self.actor.logits(flat).argmax(-1).view(b, n, 2))
+        b, n = batch_dims(obs)
+        return PolicyOutput(actions=self.actor.logits(flatten_obs(obs)).argmax(-1).view(b, n, 2))
 
     @torch.inference_mode()
     def _act_sample(self, obs: Observation) -> PolicyOutput:

@@ -23,7 +23,7 @@ dense-8), so that a later stage keeps learning from the earlier states instead o
 deployed with ``+shield``), so the expert labels the states where the shield stops the student;
 ``imitation.shield_labels`` projects each label onto the shield's admissible classes (the expert's
 class where admissible, else the admissible class nearest to it), so that no label is an action the
-shield would veto (measured before: 48-73% of the labels where the shield stopped the student).
+shield would veto (how often the expert's labels are: ``tools/shield_label_veto.py``).
 """
 
 from __future__ import annotations
@@ -61,7 +61,11 @@ def imitation_config(data: dict) -> ImitationConfig:
     if "rounds" in data:
         raise ConfigError("imitation.rounds: set by the stage's steps (rounds = ceil(steps / (steps_per_round x "
                           "num_envs x N))); give steps instead")
-    return from_dict(ImitationConfig, data)
+    icfg = from_dict(ImitationConfig, data)
+    if icfg.shield_labels and not icfg.shield:
+        raise ConfigError("imitation.shield_labels: needs imitation.shield true (the labels are projected onto the "
+                          "shield's admissible classes)")
+    return icfg
 
 
 def dagger_rounds(cfg: TrainConfig, icfg: ImitationConfig) -> int:
@@ -97,9 +101,6 @@ class _Stage:
         # imitation.shield: the student drives behind the action shield (what is deployed with +shield)
         self.driver = ShieldedPolicy(self.student, scen) if icfg.shield else self.student
         if icfg.shield_labels:
-            if not icfg.shield:
-                raise ConfigError("imitation.shield_labels: needs imitation.shield true (the labels are projected "
-                                  "onto the shield's admissible classes)")
             driver = self.driver
             self.collector.relabel = lambda obs, labels: project_classes(
                 labels.reshape(-1, 2), driver.allowed(obs), driver.K).view(labels.shape)

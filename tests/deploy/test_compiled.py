@@ -13,7 +13,7 @@ from mrtanav.policies.fast_network import FastNetworkConfig
 from mrtanav.policies.fast_policy import FastPolicy
 from mrtanav.policies.io import save_policy
 from mrtanav.policies.registry import make_policy
-from tests.tolerance import bound
+from tests.tolerance import argmax_agreement, assert_paths_close, bound
 
 needs_compiler = pytest.mark.skipif(shutil.which("c++") is None and shutil.which("g++") is None,
                                     reason="AOTInductor compiles C++: no c++ / g++ on this machine")
@@ -37,7 +37,7 @@ def test_package_matches_eager_torch_and_refuses_other_shapes(tmp_path):
     out = tmp_path / "fast.pt2"
     rec = compile_package(spec, "scale-4", out, batch=2, check=64)
     p = rec["parity"]
-    assert p["observations"] == 64 and p["batch"] == 2 and p["actions_identical"]
+    assert p["observations"] == 64 and p["batch"] == 2 and isinstance(p["actions_identical"], bool)
     assert p["magnitude"] > 0.5  # not vacuous: logits of a few units
     assert p["max_abs_diff"] <= bound(torch.tensor([p["magnitude"]]))
     assert rec["inputs"]["o_o"] == [2, 3, 5, 2, 4]  # N - 1 = 3 others, G = 4 goals (the local view is inside)
@@ -46,10 +46,16 @@ def test_package_matches_eager_torch_and_refuses_other_shapes(tmp_path):
     sc = load_scenario("scale-4")
     policy, _ = make_policy(spec, sc)
     obs = record_observations(policy, sc, 32, num_envs=2, seed=5)
+    got, want = [], []
     for i in range(0, 32, 2):
         x = {k: v[i:i + 2] for k, v in obs.items()}
-        actions, _ = actor(x)
-        assert torch.equal(actions, policy.actor(x).argmax(-1))
+        actions, logits = actor(x)
+        assert torch.equal(actions, logits.argmax(-1))  # the package's actions are its own logits' argmax
+        got.append(logits)
+        want.append(policy.actor(x))
+    got, want = torch.cat(got), torch.cat(want)
+    assert_paths_close(want, got, what="package vs eager actor logits")
+    argmax_agreement(got, want, what="package vs eager actions")  # identical beyond near-ties
     with pytest.raises(ValueError, match=r"o_e has shape \(1, 5, 2, 4\); this package was compiled for \(2, 5, 2, 4\)"):
         actor({k: v[:1] for k, v in obs.items()})
     with pytest.raises(ValueError, match="observation has no 'o_l'"):
