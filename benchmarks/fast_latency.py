@@ -9,10 +9,13 @@ classes, interleaved round by round, medians:
   ``mrtanav/policies/fast_actor.py``, lidar min-pooled into sectors inside the decision);
 * ``fast_pytorch_compiled``: the same actor compiled ahead of time (``mrtanav export --format pt2``,
   AOTInductor; ``mrtanav/deploy/compiled.py``), called from Python;
-* ``fast_onnxruntime``: the graph ``mrtanav export`` writes, run by ONNX Runtime (one intra-op
-  thread) with ``session.run`` on numpy inputs, and ``fast_onnxruntime_iobinding`` with the inputs
-  and the output bound once (``run_with_iobinding``: what a control loop that reuses its buffers
-  does);
+* ``fast_onnxruntime``: the graph ``mrtanav export`` writes (dynamic batch axis; the layout of
+  ``mrtanav/deploy/fast_graph.py``), run by ONNX Runtime (one intra-op thread) with ``session.run``
+  on numpy inputs, and ``fast_onnxruntime_iobinding`` with the inputs and the outputs bound once
+  (``run_with_iobinding``: what a control loop that reuses its buffers does);
+* ``fast_onnxruntime_lean_layout_iobinding``: the same, for a graph traced from the PyTorch actor's
+  layout (``lean_logits``): what the layout gains; ``graph_nodes`` counts each graph's nodes after
+  ONNX Runtime's optimisations;
 * ``pretrained_pytorch``: the paper network's actor-only ``pretrained`` decision.
 """
 
@@ -32,7 +35,7 @@ import torch
 
 from mrtanav import make_vec_env
 from mrtanav.deploy.compiled import CompiledActor, compile_package
-from mrtanav.deploy.export import graph_of
+from mrtanav.deploy.export import OPSET, graph_of
 from mrtanav.policies.fast_policy import FastPolicy
 from mrtanav.policies.io import load_policy, save_policy
 from mrtanav.utils.files import write_json
@@ -51,16 +54,38 @@ def per_call_us(fn, n: int = 2000) -> float:  # noqa: ANN001
     return (time.perf_counter() - t0) / n * 1e6
 
 
-def onnx_runners(policy: FastPolicy, flat: dict[str, torch.Tensor]):  # noqa: ANN201
-    """(session.run, run_with_iobinding) closures of the exported graph, checked against PyTorch."""
+class _LeanLayout(torch.nn.Module):
+    """The PyTorch actor's layout (``lean_logits``) as a graph module: the reference layout."""
+
+    def __init__(self, policy: FastPolicy):
+        super().__init__()
+        self.policy = policy
+
+    def forward(self, o_e, o_o, o_l, o_aux):  # noqa: ANN001, ANN201
+        logits = self.policy.actor.logits({"o_e": o_e, "o_o": o_o, "o_l": o_l, "o_aux": o_aux})
+        return logits.argmax(-1), logits
+
+
+def onnx_runners(policy: FastPolicy, flat: dict[str, torch.Tensor], module: torch.nn.Module | None = None):  # noqa: ANN201
+    """(session.run, run_with_iobinding) closures of the exported graph (or of ``module`` exported
+    the same way), checked against PyTorch, and the graph's node count after ONNX Runtime's
+    optimisations."""
+    import onnx
     import onnxruntime as ort
 
-    module, names, outs, _ = graph_of(policy)
+    exported, names, outs, axes = graph_of(policy)
+    module = exported if module is None else module
     buf = io.BytesIO()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # the legacy exporter's deprecation and tracer notes
         torch.onnx.export(module, tuple(flat[k] for k in names), buf, input_names=names, output_names=outs,
-                          dynamo=False)
+                          dynamic_axes=axes, opset_version=OPSET, dynamo=False)
+    opts = ort.SessionOptions()
+    opts.intra_op_num_threads = opts.inter_op_num_threads = 1
+    with tempfile.TemporaryDirectory() as tmp:
+        opts.optimized_model_filepath = str(Path(tmp) / "optimized.onnx")
+        ort.InferenceSession(buf.getvalue(), opts, providers=["CPUExecutionProvider"])
+        nodes = len(onnx.load(opts.optimized_model_filepath).graph.node)
     opts = ort.SessionOptions()
     opts.intra_op_num_threads = opts.inter_op_num_threads = 1
     sess = ort.InferenceSession(buf.getvalue(), opts, providers=["CPUExecutionProvider"])
@@ -76,7 +101,7 @@ def onnx_runners(policy: FastPolicy, flat: dict[str, torch.Tensor]):  # noqa: AN
         bind.bind_ortvalue_output(name, ort.OrtValue.ortvalue_from_shape_and_type(list(shape), dtype))
     sess.run_with_iobinding(bind)
     assert (bind.get_outputs()[0].numpy() == want).all(), "ONNX Runtime (bound) disagrees with PyTorch"
-    return (lambda: sess.run(["actions"], feed)), (lambda: sess.run_with_iobinding(bind)), values
+    return (lambda: sess.run(["actions"], feed)), (lambda: sess.run_with_iobinding(bind)), values, nodes
 
 
 def main() -> None:
@@ -91,7 +116,8 @@ def main() -> None:
     flat = {k: v[0] for k, v in one.items()}
     fast = FastPolicy.build_fast(5, 360, 17, seed=0)
     paper = load_policy(ROOT / "mrtanav" / "pretrained" / "policy.safetensors")
-    run, bound, _keep = onnx_runners(fast, flat)
+    run, bound, _keep, nodes = onnx_runners(fast, flat)
+    _, lean_bound, _keep_lean, lean_nodes = onnx_runners(fast, flat, _LeanLayout(fast).eval())
     with tempfile.TemporaryDirectory() as tmp:
         save_policy(Path(tmp) / "fast.safetensors", fast.net)
         t0 = time.perf_counter()
@@ -102,6 +128,7 @@ def main() -> None:
         assert torch.equal(compiled(flat)[0], fast.act(one).actions[0]), "the package disagrees with PyTorch"
     calls = {"fast_pytorch": lambda: fast.act(one), "fast_pytorch_compiled": lambda: compiled(flat),
              "fast_onnxruntime": run, "fast_onnxruntime_iobinding": bound,
+             "fast_onnxruntime_lean_layout_iobinding": lean_bound,
              "pretrained_pytorch": lambda: paper.act(one)}
     rows: dict[str, list[float]] = {k: [] for k in calls}
     for _ in range(args.rounds):
@@ -116,6 +143,7 @@ def main() -> None:
               "rounds": args.rounds, "median_us": med,
               "rounds_us": {k: [round(x, 1) for x in v] for k, v in rows.items()},
               "compile_s": round(compile_s, 1),
+              "graph_nodes": {"fast_onnxruntime": nodes, "fast_onnxruntime_lean_layout": lean_nodes},
               "flops_actor_forward": fast.net.flops_per_sample(backward=False) // 2,
               "targets_us": TARGETS,
               "meets_targets": {"pytorch": med["fast_pytorch"] <= TARGETS["pytorch"],

@@ -201,9 +201,15 @@ def fast_latency_line(d: dict) -> list[str]:
             ["ONNX Runtime, `session.run` on numpy inputs", f"{m['fast_onnxruntime']:.1f}", f"<= {t['onnxruntime']}",
              _yes(ok["onnxruntime"])],
             ["ONNX Runtime, inputs and outputs bound once (`run_with_iobinding`)",
-             f"{m['fast_onnxruntime_iobinding']:.1f}", f"<= {t['onnxruntime']}", _yes(ok["onnxruntime_iobinding"])],
-            ["the paper network's actor-only `pretrained` decision (eager PyTorch)", f"{m['pretrained_pytorch']:.1f}",
-             "-", "-"]]
+             f"{m['fast_onnxruntime_iobinding']:.1f}", f"<= {t['onnxruntime']}", _yes(ok["onnxruntime_iobinding"])]]
+    nodes = d.get("graph_nodes")
+    if nodes:
+        rows[-2][0] += f" ({nodes['fast_onnxruntime']} graph nodes)"
+        rows.append([f"ONNX Runtime, bound once, the graph traced from the PyTorch actor's layout "
+                     f"({nodes['fast_onnxruntime_lean_layout']} graph nodes)",
+                     f"{m['fast_onnxruntime_lean_layout_iobinding']:.1f}", "-", "-"])
+    rows.append(["the paper network's actor-only `pretrained` decision (eager PyTorch)",
+                 f"{m['pretrained_pytorch']:.1f}", "-", "-"])
     return [f"One decision of the fast any-N network (`benchmarks/fast_latency.py`; batch 1, one thread, raw "
             f"observation to argmax classes; {d['cpu']}, torch {d['torch']}; median of {d['rounds']} interleaved "
             f"rounds; compiling the package took {d['compile_s']:.0f} s):", "",

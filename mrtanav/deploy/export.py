@@ -26,9 +26,11 @@ import numpy as np
 import torch
 from torch import nn
 
+from mrtanav.deploy.fast_graph import FastGraphActor
 from mrtanav.env.config import ScenarioConfig, load_scenario
 from mrtanav.env.vec_env import make_env
 from mrtanav.policies.base import Policy, flatten_obs
+from mrtanav.policies.fast_policy import FastPolicy
 from mrtanav.policies.long import LOW, LongPolicy
 from mrtanav.policies.registry import make_policy
 from mrtanav.policies.set_network import SetActorCritic
@@ -72,6 +74,10 @@ def graph_of(policy: Policy) -> tuple[nn.Module, list[str], list[str], dict[str,
     if isinstance(policy, LongPolicy):
         names, outs = ["o_z", "o_g", "o_v"], ["actions", "means"]
         module: nn.Module = _LongActor(policy)
+        axes = {k: {0: "batch"} for k in names + outs}
+    elif isinstance(policy, FastPolicy):  # its actor laid out for few graph nodes
+        names, outs = ["o_e", "o_o", "o_l", "o_aux"], ["actions", "logits"]
+        module = FastGraphActor(policy.actor)
         axes = {k: {0: "batch"} for k in names + outs}
     else:
         names, outs = ["o_e", "o_o", "o_l", "o_aux"], ["actions", "logits"]
