@@ -95,10 +95,10 @@ class FastGraphActor(nn.Module):
             t = (torch.matmul(held, self.held) + tk).relu()  # (M, 1, G, d + 1)
         else:
             t = torch.matmul(feats, self.plain).relu()
-        t = t.reshape(-1, g, d + 1)
-        t = (torch.matmul(t, self.set_a) + torch.matmul(t.amax(1, keepdim=True), self.set_b)).relu()  # (M, G, d)
-        att = torch.softmax(torch.matmul(t, self.score), 1)  # (M, G, 1)
-        c = (att * t).sum(1)
-        hid = torch.addmm(self.trunk_b, torch.cat((laser, c, t.amax(1), o_aux), 1), self.trunk).relu()
+        # (M, 1, G, d + 1) from here: the goal axis is 2, and a reduction over axes (1, 2) drops both
+        t = (torch.matmul(t, self.set_a) + torch.matmul(t.amax(2, keepdim=True), self.set_b)).relu()  # (M, 1, G, d)
+        att = torch.softmax(torch.matmul(t, self.score), 2)  # (M, 1, G, 1)
+        c = (att * t).sum((1, 2))
+        hid = torch.addmm(self.trunk_b, torch.cat((laser, c, t.amax((1, 2)), o_aux), 1), self.trunk).relu()
         logits = torch.addmm(self.head_b, hid, self.head).view(-1, 2, self.K)
         return logits.argmax(-1), logits
