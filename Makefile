@@ -4,7 +4,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 PIP := $(VENV)/bin/pip
 
-.PHONY: venv demo test test-fast lint bench bench-fast comparison results scale reproduce-scale worlds seeds seeds-fast clean
+.PHONY: venv demo test test-fast lint bench bench-fast bench-planning comparison results scale reproduce-scale worlds seeds seeds-fast clean
 
 $(VENV)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -64,6 +64,12 @@ bench-fast: venv
 		--out benchmarks/results-train_fast.json > /dev/null
 	$(BENCH)/fast_latency.py --out benchmarks/results-fast_latency.json > /dev/null
 	$(BENCH)/fast_designs.py $(addprefix $(FAST_RUNS_DIR)/,$(FAST_DESIGNS)) --out benchmarks/results-fast_designs.json > /dev/null
+	$(BENCH)/tables.py --write
+
+# issues 33 and 34: the expert's real-time factor and planning time, the shield's check per robot, then the tables
+bench-planning: venv
+	$(BENCH)/expert_speed.py --out benchmarks/results-expert_speed.json > /dev/null
+	$(BENCH)/shield_speed.py --out benchmarks/results-shield_speed.json > /dev/null
 	$(BENCH)/tables.py --write
 
 # every method on paper-test, 2 simulated h x 3 seeds (about 15 min on 2 cores)

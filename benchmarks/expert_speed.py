@@ -48,7 +48,7 @@ def time_row(name: str, envs: int, steps: int, warmup: int, repeats: int) -> dic
             cpu_rtf.append(envs * steps * scen.task.dt / cpu)
             plan_ms.append(1e3 * e.plan_seconds / max(1, e.plan_calls))
     ms = statistics.median(plan_ms)
-    return {"scenario": name, "envs": envs, "robots": scen.n_robots, "steps": steps,
+    return {"scenario": name, "envs": envs, "robots": scen.n_robots, "steps": steps, "repeats": repeats,
             "real_time_factor": round(statistics.median(rtf), 1), "real_time_factor_rounds": [round(x, 1) for x in rtf],
             "cpu_real_time_factor": round(statistics.median(cpu_rtf), 1),
             "plan_ms_per_step": round(ms, 2), "plan_us_per_robot": round(1e3 * ms / (envs * scen.n_robots), 2),

@@ -246,12 +246,38 @@ def fast_designs_table(d: dict) -> list[str]:
                 f"<= 2 min: {fast_p} of {len(base)})."]
 
 
+def expert_table(d: dict) -> list[str]:
+    """Issue 33: the expert's real-time factor and planning time per step."""
+    rows = [[r["scenario"], r["envs"], r["robots"], f"{r['real_time_factor']:.0f}x",
+             f"{r['cpu_real_time_factor']:.0f}x", f"{r['plan_ms_per_step']:.1f}", f"{r['plan_us_per_robot']:.0f}",
+             _yes(r["real_time_factor"] >= d["target_real_time_factor"])] for r in d["rows"]]
+    return [f"The privileged planner `expert` (`benchmarks/expert_speed.py`; {d['threads']} thread, torch "
+            f"{d['torch']}; medians of {d['rows'][0].get('repeats', 3)} rounds of {d['rows'][0]['steps']} control "
+            "periods; real time: simulated seconds of all worlds per second, the environment step included):", "",
+            *_table(["scenario", "worlds", "robots", "real time (wall)", "real time (CPU)", "planning ms / step",
+                     "planning us / robot", f">= {d['target_real_time_factor']:.0f}x"], "lrrrrrrl", rows)]
+
+
+def shield_table(d: dict) -> list[str]:
+    """Issue 34: the action shield's check per robot decision."""
+    rows = [[r["scenario"], r["robots"], f"{r['us_per_robot']:.1f}", f"{r['cpu_us_per_robot']:.1f}",
+             r["table_states"], f"{r['table_mib']:.2f}", f"{r['admissible_fraction']:.2f}"] for r in d["rows"]]
+    load_avg = ", ".join(f"{x:.1f}" for x in d.get("load_average", []))
+    return [f"The action shield's check (`benchmarks/shield_speed.py`; {d['threads']} thread, torch {d['torch']}; "
+            f"the robots of several worlds batched; load average {load_avg}):", "",
+            *_table(["scenario", "robots", "us / robot (wall)", "us / robot (CPU)", "table states", "table MiB",
+                     "admissible share"], "lrrrrrr", rows),
+            "", f"Target <= {d['target_us_per_robot']:.0f} us per robot: wall clock {_yes(d['met_wall'])}, "
+                f"CPU time {_yes(d['met_cpu'])}."]
+
+
 def render() -> str:
     parts = [eval_table(load("eval_speed")), decision_table(load("decision_latency")),
              sim_table(load("sim_throughput")), scale_table(load("scale_throughput")), vmas_table(load("vmas_compare")),
              train_table(load("train_throughput")), ppo_table(load("ppo_profile")), threads_table(load("threads")),
              fast_train_table(load("train_fast")), fast_latency_line(load("fast_latency")),
-             fast_designs_table(load("fast_designs")), [NO_GPU]]
+             fast_designs_table(load("fast_designs")), expert_table(load("expert_speed")),
+             shield_table(load("shield_speed")), [NO_GPU]]
     return "\n\n".join("\n".join(p) for p in parts)
 
 
