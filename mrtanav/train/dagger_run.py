@@ -56,6 +56,16 @@ COLUMNS = ("round", "beta", "samples", "buffer", "loss_on_new_states", "agreemen
            "robot_steps", "wall_time_s")
 
 
+def labelled_samples(path: str | Path) -> tuple[dict[str, torch.Tensor], torch.Tensor]:
+    """The aggregated samples of a DAgger stage's ``dagger.safetensors``: the prepared observations
+    and the expert's classes (TensorFileError for another file or one without samples)."""
+    tensors, _ = read_tensors(path, DAGGER_FORMAT)
+    obs = {k[len("buffer/obs/"):]: v for k, v in tensors.items() if k.startswith("buffer/obs/")}
+    if "buffer/labels" not in tensors or not obs:
+        raise TensorFileError(f"{path}: holds no labelled samples")
+    return obs, tensors["buffer/labels"]
+
+
 def imitation_config(data: dict) -> ImitationConfig:
     """A stage's ``imitation`` keys, validated; ``rounds`` is the stage's budget, not a key here."""
     if "rounds" in data:
@@ -152,11 +162,7 @@ class _Stage:
         if not path.is_file():
             raise ConfigError(f"imitation.carry: no DAgger checkpoint next to run.init_from ({path}): carry needs "
                               "the previous stage to be a DAgger stage")
-        tensors, _ = read_tensors(path, DAGGER_FORMAT)
-        obs = {k[len("buffer/obs/"):]: v for k, v in tensors.items() if k.startswith("buffer/obs/")}
-        if "buffer/labels" not in tensors or not obs:
-            raise TensorFileError(f"{path}: holds no labelled samples to carry")
-        self.buffer.add(obs, tensors["buffer/labels"])
+        self.buffer.add(*labelled_samples(path))
         self.buffer.added = 0  # counts this stage's own samples (the carried ones are the previous stage's)
         print(f"imitation.carry: {len(self.buffer):,} samples from {path}", file=sys.stderr)
 
