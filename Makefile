@@ -4,7 +4,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 PIP := $(VENV)/bin/pip
 
-.PHONY: venv demo test test-fast lint bench bench-fast bench-planning comparison results scale reproduce-scale worlds seeds seeds-fast clean
+.PHONY: venv demo test test-fast lint bench bench-fast bench-planning expert-tables comparison results scale reproduce-scale worlds seeds seeds-fast clean
 
 $(VENV)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -126,6 +126,18 @@ worlds: venv
 	$(PY) tools/sensitivity.py --world clutter-4 --policies any-n-worlds any-n hungarian-orca --sim-hours 0.5 --seeds 0 --jobs $(JOBS) \
 		--out $(WORLDS_OUT)
 	$(if $(REFRESH),$(PY) tools/worlds_card.py --write,)
+
+# docs/results/expert: issue 33's protocol for the privileged planner, expert beside hungarian-orca (the makespan
+# reference) and fan-hungarian on the any-N rows and every complex world (2 simulated h x test seeds 0-2; hours on 2
+# cores: RESUME=1 keeps every finished evaluation), then the targets block of docs/results/expert/README.md
+EXPERT_METHODS := expert hungarian-orca fan-hungarian
+EXPERT_OUT ?= docs/results/expert
+expert-tables: venv
+	$(VENV)/bin/mrtanav compare --methods $(EXPERT_METHODS) --scenario $(SCALE_ROWS) --sim-hours 2 --seeds 0 1 2 \
+		--out $(EXPERT_OUT)/scale --jobs $(JOBS) $(if $(RESUME),--resume,--overwrite)
+	$(VENV)/bin/mrtanav compare --methods $(EXPERT_METHODS) --scenario $(WORLD_ROWS) --sim-hours 2 --seeds 0 1 2 \
+		--out $(EXPERT_OUT)/worlds --jobs $(JOBS) $(if $(RESUME),--resume,--overwrite)
+	$(PY) tools/expert_card.py --write
 
 # the pretrained recipe from scratch with 5 training seeds on a local Ray instance (hours on 2 cores; resumable with
 # RESUME=1), then its across-seed report into docs/results/seeds (docs/sweeps.md); REPORT_ONLY=1 re-renders the report;

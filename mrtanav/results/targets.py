@@ -140,3 +140,19 @@ ANY_N_TARGETS: dict[str, Targets] = {
 WORLD_TARGETS: dict[str, Targets] = {
     "clutter-4": _scenario_targets(0.95, 3.0, 0.97, None), "movers-4": _scenario_targets(0.95, 3.0, 0.97, None),
     "warehouse-4": _scenario_targets(0.90, None, None, Target("timeout_pct", "<=", 5.0))}
+
+
+def _expert(solved: float, makespan: float, movers: bool = False) -> Targets:
+    crash = Target("collision_pct", "<=", 1.0) if movers else Target("category_ab_pct", "<=", 0.0)
+    return (Target("solved_rate", ">=", solved), crash, Target("makespan_vs_hungarian-orca", "<=", makespan))
+
+
+# issue 33: the privileged planner ``expert`` (category_ab_pct: episodes whose collision is with static
+# geometry or a parked robot, categories A and B; rows with movers: every collision, <= 1% of episodes)
+_WORLD_ROWS = tuple(f"{w}-{n}" for w in ("clutter", "movers", "warehouse") for n in (2, 4, 8)) + ("stage2", "dynamic")
+EXPERT_TARGETS: dict[str, Targets] = {
+    **{s: _expert(0.99, 1.1) for s in ("paper-test", "scale-4", "scale-8", "dense-4")},
+    **{s: _expert(0.97, 1.2) for s in ("scale-16", "scale-32", "dense-8")},
+    **{f"{w}{r}": _expert(0.95, 1.2, movers=w.startswith(("movers", "dynamic"))) for w in _WORLD_ROWS
+       for r in ("", "-realistic")}}
+
