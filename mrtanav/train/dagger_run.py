@@ -75,6 +75,8 @@ def imitation_config(data: dict) -> ImitationConfig:
     if icfg.shield_labels and not icfg.shield:
         raise ConfigError("imitation.shield_labels: needs imitation.shield true (the labels are projected onto the "
                           "shield's admissible classes)")
+    if icfg.carry_from and not icfg.carry:
+        raise ConfigError("imitation.carry_from: needs imitation.carry true (it names the samples to carry)")
     return icfg
 
 
@@ -155,13 +157,19 @@ class _Stage:
 
     def carry(self) -> None:
         """``imitation.carry``: the buffer starts with the samples of the DAgger stage whose policy
-        ``run.init_from`` names (the newest ``buffer_size`` of them)."""
-        if not self.cfg.run.init_from:
-            raise ConfigError("imitation.carry: needs run.init_from (the previous DAgger stage's policy)")
-        path = Path(self.cfg.run.init_from).parent / DAGGER_NAME
-        if not path.is_file():
-            raise ConfigError(f"imitation.carry: no DAgger checkpoint next to run.init_from ({path}): carry needs "
-                              "the previous stage to be a DAgger stage")
+        ``run.init_from`` names (the newest ``buffer_size`` of them), or of ``imitation.carry_from``."""
+        if self.icfg.carry_from:
+            path = Path(self.icfg.carry_from)
+            if not path.is_file():
+                raise ConfigError(f"imitation.carry_from: no such file {path} (a DAgger stage's {DAGGER_NAME})")
+        else:
+            if not self.cfg.run.init_from:
+                raise ConfigError("imitation.carry: needs run.init_from (the previous DAgger stage's policy) or "
+                                  "imitation.carry_from")
+            path = Path(self.cfg.run.init_from).parent / DAGGER_NAME
+            if not path.is_file():
+                raise ConfigError(f"imitation.carry: no DAgger checkpoint next to run.init_from ({path}): carry "
+                                  "needs the previous stage to be a DAgger stage")
         self.buffer.add(*labelled_samples(path))
         self.buffer.added = 0  # counts this stage's own samples (the carried ones are the previous stage's)
         print(f"imitation.carry: {len(self.buffer):,} samples from {path}", file=sys.stderr)

@@ -53,6 +53,9 @@ class ImitationConfig:
                                "classes (kept where admissible, else the nearest admissible class)")
     carry: bool = spec(False, doc="start the buffer with the samples of the DAgger stage whose policy run.init_from "
                        "names (its dagger.safetensors; same N, G and view), so that a stage does not forget the last")
+    carry_from: str = spec("", doc="with carry: the dagger.safetensors whose samples start the buffer instead of the "
+                           "one next to run.init_from (a student of another size, which cannot start from those "
+                           "weights, still starts from those samples)")
 
     def beta(self, round_: int) -> float:
         return self.beta0 * self.beta_decay ** round_

@@ -116,6 +116,26 @@ def test_carry_refusals(tmp_path):
                      log=lambda s: None)
 
 
+def test_carry_from_starts_a_student_of_another_size_with_those_samples(tmp_path):
+    train_recipe(_two_dagger_stages(carry=False), tmp_path / "first", seed=0, quiet=True, log=lambda s: None)
+    samples = tmp_path / "first" / "1-distil" / "dagger.safetensors"
+    stage = {"name": "wide", "kind": "dagger", "config": "fast-any-n", "steps": 64, "init": "none",
+             "set": {**SMALL, "fast_network.width": 48},
+             "imitation": {**IMITATION, "carry": True, "carry_from": str(samples)}}
+    train_recipe({"name": "from", "stages": [stage], "eval": {"every": 0}}, tmp_path / "wide", seed=0, quiet=True,
+                 log=lambda s: None)
+    carried = load_file(samples)["buffer/labels"]
+    kept = load_file(tmp_path / "wide" / "1-wide" / "dagger.safetensors")
+    assert torch.equal(kept["buffer/labels"][:len(carried)], carried)
+    assert kept["model/set_a_weight"].shape[-1] == 48  # a student the first stage's weights could not start
+    with pytest.raises(ConfigError, match="carry_from: needs imitation.carry"):
+        load_recipe({**_recipe(), "stages": [{**stage, "imitation": {**IMITATION, "carry_from": str(samples)}}]})
+    missing = {**stage, "imitation": {**stage["imitation"], "carry_from": str(tmp_path / "none.safetensors")}}
+    with pytest.raises(ConfigError, match="carry_from: no such file"):
+        train_recipe({"name": "x", "stages": [missing], "eval": {"every": 0}}, tmp_path / "x", seed=0, quiet=True,
+                     log=lambda s: None)
+
+
 @pytest.mark.parametrize("shield", [True, False])
 def test_imitation_shield_drives_the_student_behind_the_shield(tmp_path, monkeypatch, shield):
     from mrtanav.policies.shield_policy import ShieldedPolicy
