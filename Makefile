@@ -62,7 +62,7 @@ bench-fast: venv
 	$(PIP) install -q -e ".[dev,deploy]"
 	$(BENCH)/train_throughput.py --interleave --configs fast any-n fast-any-n fast-any-n-mix --no-reference \
 		--out benchmarks/results-train_fast.json > /dev/null
-	$(BENCH)/fast_latency.py --out benchmarks/results-fast_latency.json > /dev/null
+	$(BENCH)/fast_latency.py --rounds 21 --out benchmarks/results-fast_latency.json > /dev/null
 	$(BENCH)/fast_designs.py $(addprefix $(FAST_RUNS_DIR)/,$(FAST_DESIGNS)) --out benchmarks/results-fast_designs.json > /dev/null
 	$(BENCH)/tables.py --write
 

@@ -1,6 +1,6 @@
 """One decision of the fast any-N network (issue 35) at batch 1 on one thread (prints JSON).
 
-    python benchmarks/fast_latency.py [--rounds 7] [--out FILE]
+    python benchmarks/fast_latency.py [--rounds 7] [--out FILE]      # make bench-fast: --rounds 21
 
 A robot's raw observation (N = 2, paper arena: o_l 5 x 360, o_e, o_o, o_aux) to its two argmax
 classes, interleaved round by round, medians:
