@@ -4,7 +4,8 @@ ONNX Runtime spends about half a microsecond per graph node at batch 1 whatever 
 so one decision's latency is set by the node count (``benchmarks/fast_latency.py``). This module
 computes the logits of :func:`~mrtanav.policies.fast_actor.lean_logits` (up to float rounding: the
 same sums in other orders; ``mrtanav export`` checks it against a float64 run of the training
-forward) in about 45 nodes instead of about 60, trading a few wasted multiply-adds for nodes:
+forward) in fewer graph nodes (both counts: ``graph_nodes`` of the benchmark's results), trading a few
+wasted multiply-adds for nodes:
 
 * **every stacked frame is read**, with zero weight rows for the frames the network does not read
   (no Slice of o_l, o_e or o_o; the sector minima are taken in all q frames);
@@ -47,7 +48,8 @@ def _frame_rows(w: torch.Tensor, q: int, f: int) -> torch.Tensor:
 
 class FastGraphActor(nn.Module):
     """``forward(o_e, o_o, o_l, o_aux) -> (actions, logits)`` of a fast policy's network with its
-    weights frozen at construction (module doc)."""
+    weights frozen at construction (module doc): the logits (M, 2, K) of the two K-way heads and
+    their argmax classes (Eq. 3-4)."""
 
     def __init__(self, actor: FastActor):
         super().__init__()
@@ -56,7 +58,7 @@ class FastGraphActor(nn.Module):
         self.q, self.sectors, self.beams, self.K = q, cfg.sectors, net.beams, net.K
         self.k_goals, self.k_robots = cfg.k_goals, cfg.k_robots
         d = self.d = w["set_b"].shape[0]
-        one = _frame_rows(w["own_plain"], q, f).new_zeros(8 * q, 1)
+        one = w["own_plain"].new_zeros(8 * q, 1)
         one[2 * q] = 1.0  # a token column that is ReLU(1) = 1: the DeepSets layer's bias row
         held = torch.cat((w["held"], w["held"].new_zeros(w["held"].shape[0], 1)), 1)
         laser = w["laser"].new_zeros(q * cfg.sectors, w["laser"].shape[1])

@@ -93,7 +93,7 @@ def targets_block(here: Path = HERE) -> str:
     head += f" (not run yet: {', '.join(todo)})." if todo else "."
     return "\n".join([head, "", *table(
         ["row", "solved [95% CI] (target)", f"`{REFERENCE}` solved", "collisions (target)",
-         f"makespan vs `{REFERENCE}` (target)", "row", "unsolved episodes ended in"], "lrrrrll", cells), "",
+         f"makespan vs `{REFERENCE}` (target)", "targets", "unsolved episodes ended in"], "lrrrrll", cells), "",
         "Collisions: categories A and B (static geometry, parked robots) in the empty arenas and static "
         "worlds; every collision in the rows with movers (`movers-*`, `dynamic`). Makespan: the mean latest "
         "arrival over each method's own successful episodes (docs/metrics.md), so where the reference solves "

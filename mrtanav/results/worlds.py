@@ -16,7 +16,7 @@ from mrtanav.results.markdown import solved_short, splice, table
 from mrtanav.results.paths import PRETRAINED, RESULTS
 from mrtanav.results.quick import quick_curve
 from mrtanav.results.records import FamilyTable, read_json
-from mrtanav.results.targets import WORLD_TARGETS, Target, verdict
+from mrtanav.results.targets import PLAIN_WORLDS, WORLD_TARGETS, Target, verdict
 
 TOOL = "tools/worlds_card.py"
 FAMILY = RESULTS / "worlds" / "family.json"
@@ -28,8 +28,7 @@ REFERENCE = "long-hungarian"  # the learned policy must at least match its succe
 PRIVILEGED = "hungarian-orca"
 REALISTIC_DROP = 0.02  # each -realistic row: success at most 2 points below its plain world
 # every row of the table, in the Makefile's order (its WORLDS, each plain and -realistic; a test compares them)
-PLAIN = ("clutter-2", "clutter-4", "clutter-8", "movers-2", "movers-4", "movers-8", "warehouse-2", "warehouse-4",
-         "warehouse-8", "stage2", "dynamic")
+PLAIN = PLAIN_WORLDS
 WORLDS = tuple(w for p in PLAIN for w in (p, f"{p}-realistic"))
 LABEL = {"success_rate": "success", "collision_pct": "collisions", "tai": "TAI", "timeout_pct": "timeouts",
          "realistic_drop": "success drop from the plain world"}

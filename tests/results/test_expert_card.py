@@ -47,3 +47,15 @@ def test_a_partial_comparison_is_read_row_by_row(tmp_path):
     block = expert.targets_block(tmp_path)
     assert "| `scale-4` | 100% [99, 100] (>= 99%) | 90% | 0% (<= 0%) | 1.05x (<= 1.1x) | met | - |" in block
     assert "not run yet: paper-test, scale-8" in block
+
+
+def test_rows_are_the_makefiles():
+    """make expert-tables runs the Makefile's SCALE_ROWS and WORLD_ROWS: the card judges the same rows."""
+    import re
+    from pathlib import Path
+
+    make = (Path(__file__).resolve().parents[2] / "Makefile").read_text(encoding="utf-8")
+    scale = tuple(re.search(r"^SCALE_ROWS := (.*)$", make, re.M).group(1).split(","))
+    worlds = tuple(re.search(r"^WORLDS := (.*)$", make, re.M).group(1).split())
+    assert scale == expert.SCALE_ROWS
+    assert tuple(f"{w}{r}" for w in worlds for r in ("", "-realistic")) == expert.WORLD_ROWS
