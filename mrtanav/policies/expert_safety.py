@@ -70,6 +70,18 @@ def _surface(pts: torch.Tensor, bounds: torch.Tensor, circles: torch.Tensor | No
     return d.view(pts.shape[:-1])
 
 
+_SLACK = 1e-3  # m: covers the float32 rounding of the distances in the cull of unsafe()
+
+
+def _reach(xy: torch.Tensor, pts: torch.Tensor, circles: torch.Tensor | None, horizon: float) -> torch.Tensor:
+    """(B, N) an upper bound on how much nearer a surface any rollout point of a robot can be than
+    its centre is now: the farthest rollout point plus the fastest mover's travel over ``horizon``."""
+    reach = (pts - xy.view(*xy.shape[:2], 1, 1, 2)).norm(dim=-1).flatten(2).amax(-1)
+    if circles is not None and circles.shape[1]:
+        reach = reach + horizon * circles[..., 3:5].norm(dim=-1).amax(-1, keepdim=True)
+    return reach
+
+
 def unsafe(pose: torch.Tensor, vel: torch.Tensor, pts: torch.Tensor, bounds: torch.Tensor,
            circles: torch.Tensor | None, boxes: torch.Tensor | None, wall_thr: float, robot_thr: float,
            dt: float, neighbours: int = 10) -> torch.Tensor:
@@ -77,13 +89,36 @@ def unsafe(pose: torch.Tensor, vel: torch.Tensor, pts: torch.Tensor, bounds: tor
     nearer than ``wall_thr`` to a surface, or than ``robot_thr`` to one of the ``neighbours``
     nearest robots (static ones where they stand, moving ones carried along their current
     heading), and nearer than the robot is now; graded by the depth, ten times for what does not
-    move (a moving robot's course is a guess). ``vel`` (B, N, 2) is zero for static robots."""
+    move (a moving robot's course is a guess). ``vel`` (B, N, 2) is zero for static robots.
+
+    With obstacles, the surfaces are measured only for the robots whose clearance now, less :func:`_reach`, is
+    within ``wall_thr`` (the others cannot come that near in one period): the same verdicts as
+    measuring every robot, for a fraction of the work away from the walls and obstacles."""
     b, n, c, s = pts.shape[:4]
     xy = pose[..., :2]
     times = torch.arange(1, s + 1, device=pts.device, dtype=pts.dtype) * (dt / s)
     now_s = _surface(xy.unsqueeze(2), bounds, circles, boxes, None).squeeze(2)  # (B, N)
-    new_s = _surface(pts, bounds, circles, boxes, times).amin(-1)  # (B, N, C)
-    bad = torch.where(new_s < now_s.unsqueeze(-1), 10 * (wall_thr - new_s).clamp_min(0.0), torch.zeros_like(new_s))
+    obstacles = (circles is not None and circles.shape[1] > 0) or (boxes is not None and boxes.shape[1] > 0)
+    if not obstacles:  # walls alone: cheaper to measure than to cull
+        new_s = _surface(pts, bounds, circles, boxes, times).amin(-1)  # (B, N, C)
+        bad = torch.where(new_s < now_s.unsqueeze(-1), 10 * (wall_thr - new_s).clamp_min(0.0), torch.zeros_like(new_s))
+        return _robots(bad, pose, vel, pts, robot_thr, dt, neighbours)
+    bad = torch.zeros(pts.shape[:3], device=pts.device, dtype=pts.dtype)
+    near = (now_s - _reach(xy, pts, circles, float(times[-1]))) <= wall_thr + _SLACK  # (B, N)
+    if bool(near.any()):  # only these can come within wall_thr (the distance is 1-Lipschitz)
+        bi, ni = near.nonzero(as_tuple=True)
+        new_s = _surface(pts[bi, ni], bounds[bi], None if circles is None else circles[bi],
+                         None if boxes is None else boxes[bi], times).amin(-1)  # (K, C)
+        bad[bi, ni] = torch.where(new_s < now_s[bi, ni].unsqueeze(-1), 10 * (wall_thr - new_s).clamp_min(0.0),
+                                  torch.zeros_like(new_s))
+    return _robots(bad, pose, vel, pts, robot_thr, dt, neighbours)
+
+
+def _robots(bad: torch.Tensor, pose: torch.Tensor, vel: torch.Tensor, pts: torch.Tensor, robot_thr: float,
+            dt: float, neighbours: int) -> torch.Tensor:
+    """:func:`unsafe`'s verdicts ``bad`` (B, N, C) against the surfaces with the other robots added."""
+    b, n = pts.shape[:2]
+    xy = pose[..., :2]
     if n < 2:
         return bad
     d_now = (xy.unsqueeze(2) - xy.unsqueeze(1)).norm(dim=-1)

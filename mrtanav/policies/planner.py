@@ -13,6 +13,7 @@ obstacles changed since the last call (a new episode).
 
 from __future__ import annotations
 
+import functools
 import math
 
 import torch
@@ -33,9 +34,9 @@ def _shift(t: torch.Tensor, dy: int, dx: int, fill: float) -> torch.Tensor:
     return out
 
 
-def distance_fields(free: torch.Tensor, goal_rc: torch.Tensor) -> torch.Tensor:
-    """(E, H, W) path lengths in cells to each field's goal cell ``goal_rc`` (E, 2) over ``free``
-    (E, H, W) cells (8-connected; inf where unreachable; the goal cell counts as free)."""
+def relax_reference(free: torch.Tensor, goal_rc: torch.Tensor) -> torch.Tensor:
+    """:func:`distance_fields` as first written: the 8 shifted copies of every field per sweep,
+    until no field changes (the oracle of ``tests/policies/test_planner_fields.py``)."""
     e = free.shape[0]
     inf = float("inf")
     dist = torch.full(free.shape, inf, device=free.device)
@@ -52,6 +53,45 @@ def distance_fields(free: torch.Tensor, goal_rc: torch.Tensor) -> torch.Tensor:
             break
         dist = best
     return dist
+
+
+def distance_fields(free: torch.Tensor, goal_rc: torch.Tensor) -> torch.Tensor:
+    """(E, H, W) path lengths in cells to each field's goal cell ``goal_rc`` (E, 2) over ``free``
+    (E, H, W) cells (8-connected; inf where unreachable; the goal cell counts as free).
+
+    The same sweeps as :func:`relax_reference`, bit for bit, with less work: each field is kept
+    negated and flattened with a border of blocked cells (row stride W + 2), so the 8 neighbours
+    of every cell are 8 offset slices of one array (no copies), and a sweep is
+    -d <- max(-d, max_orth(-d) - 1, max_diag(-d) - sqrt 2) on the passable cells (max of the
+    negation, the same rounding as the min of the sums). A field leaves the sweeps once a sweep
+    leaves it unchanged (then it is at its fixpoint, which is unique), so the cost is the sum of
+    the fields' own path lengths, not the longest one times the number of fields."""
+    e, h, w = free.shape
+    inf = float("inf")
+    stride = w + 2
+    rows = torch.arange(e, device=free.device)
+    goal = (goal_rc[:, 0] + 1) * stride + goal_rc[:, 1] + 1  # flat index of each goal cell
+    passable = torch.nn.functional.pad(free, (1, 1, 1, 1), value=False).reshape(e, -1)
+    passable[rows, goal] = True
+    neg = torch.full(passable.shape, -inf, device=free.device)
+    neg[rows, goal] = 0.0
+    lo, hi = stride + 1, passable.shape[1] - stride - 1  # the span that holds every inner cell
+    orth_off, diag_off = (-1, 1, -stride, stride), (-stride - 1, -stride + 1, stride - 1, stride + 1)
+    blocked = torch.full((1,), -inf, device=free.device)
+    live, cur, pas = rows, neg.clone(), passable[:, lo:hi]
+    for _ in range(h * w):
+        orth = functools.reduce(torch.maximum, (cur[:, lo + o:hi + o] for o in orth_off))
+        diag = functools.reduce(torch.maximum, (cur[:, lo + o:hi + o] for o in diag_off))
+        best = torch.where(pas, torch.maximum(cur[:, lo:hi], torch.maximum(orth - 1.0, diag - math.sqrt(2))), blocked)
+        same = (best == cur[:, lo:hi]).all(1)
+        cur[:, lo:hi] = best
+        if bool(same.any()):
+            neg[live[same]] = cur[same]
+            keep = ~same
+            live, cur, pas = live[keep], cur[keep], pas[keep]
+            if live.numel() == 0:
+                break
+    return -neg.view(e, h + 2, w + 2)[:, 1:-1, 1:-1]
 
 
 class WavefrontPlanner:
