@@ -52,7 +52,7 @@ class _FastFrozen(nn.Module):
     def __init__(self, actor: FastActor):
         super().__init__()
         n = actor.net
-        self.sizes = (n.frames, n.cfg.sectors, n.cfg.k_goals, n.cfg.k_robots, n.K)
+        self.sizes = (n.frames, n.cfg.sectors, n.cfg.k_goals, n.cfg.k_robots, n.K, n.cfg.goal_rank == "free_first")
         w = actor.weights()
         self.keys = list(w)
         for k, v in w.items():

@@ -56,7 +56,7 @@ class FastGraphActor(nn.Module):
         net, w = actor.net, actor.weights()
         q, f, cfg = net.q, net.frames, net.cfg
         self.q, self.sectors, self.beams, self.K = q, cfg.sectors, net.beams, net.K
-        self.k_goals, self.k_robots = cfg.k_goals, cfg.k_robots
+        self.k_goals, self.k_robots, self.free_first = cfg.k_goals, cfg.k_robots, cfg.goal_rank == "free_first"
         d = self.d = w["set_b"].shape[0]
         one = w["own_plain"].new_zeros(8 * q, 1)
         one[2 * q] = 1.0  # a token column that is ReLU(1) = 1: the DeepSets layer's bias row
@@ -79,7 +79,7 @@ class FastGraphActor(nn.Module):
             self.register_buffer(k, v.detach().clone().contiguous())
 
     def forward(self, o_e: torch.Tensor, o_o: torch.Tensor, o_l: torch.Tensor, o_aux: torch.Tensor):  # noqa: ANN201
-        o_e, o_o = local_view(o_e, o_o, self.k_goals, self.k_robots)
+        o_e, o_o = local_view(o_e, o_o, self.k_goals, self.k_robots, self.free_first)
         q, d = self.q, self.d
         n1, g = int(o_o.shape[1]), int(o_e.shape[-1])  # fixed in a traced graph (module doc)
         s = o_l.reshape(-1, q * self.sectors, self.beams // self.sectors).amin(-1)

@@ -95,11 +95,12 @@ class FastActor:
     def logits(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
         """:meth:`__call__` without entering inference mode."""
         n = self.net
-        return lean_logits(self.weights(), obs, n.frames, n.cfg.sectors, n.cfg.k_goals, n.cfg.k_robots, n.K)
+        return lean_logits(self.weights(), obs, n.frames, n.cfg.sectors, n.cfg.k_goals, n.cfg.k_robots, n.K,
+                           n.cfg.goal_rank == "free_first")
 
 
 def lean_logits(w: dict[str, torch.Tensor], obs: dict[str, torch.Tensor], f: int, sectors: int, k_goals: int,
-                k_robots: int, K: int) -> torch.Tensor:
+                k_robots: int, K: int, free_first: bool = False) -> torch.Tensor:
     """pi_theta's logits (M, 2, K) from :meth:`FastActor._build`'s weights ``w`` (a pure function of
     tensors: ``torch.export`` traces it whole, :mod:`mrtanav.deploy.compiled`)."""
     if "o_s" in obs:
@@ -108,7 +109,7 @@ def lean_logits(w: dict[str, torch.Tensor], obs: dict[str, torch.Tensor], f: int
         o_l = obs["o_l"][:, -f:]
         m0 = o_l.shape[0]
         o_s = o_l.reshape(m0, -1, o_l.shape[-1] // sectors).amin(-1)
-        o_e, o_o = local_view(obs["o_e"][:, -f:], obs["o_o"][:, :, -f:], k_goals, k_robots)
+        o_e, o_o = local_view(obs["o_e"][:, -f:], obs["o_o"][:, :, -f:], k_goals, k_robots, free_first)
     m, n1, g = o_e.shape[0], o_o.shape[1], o_e.shape[-1]
     stack = torch.cat((o_e.unsqueeze(1), o_o), 1) if n1 else o_e.unsqueeze(1)  # (M, N, f, 2, G)
     last = stack[:, :, -1]  # (M, N, 2, G): d^f, h^f

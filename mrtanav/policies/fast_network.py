@@ -59,6 +59,12 @@ class FastNetworkConfig:
     hidden: int = spec(64, range=(2, 4096), doc="trunk width")
     k_goals: int = spec(0, range=(0, 10_000), doc="goals read: the k nearest; 0 = every goal")
     k_robots: int = spec(0, range=(0, 10_000), doc="other robots read: the k nearest; 0 = every robot")
+    goal_rank: str = spec("nearest", choices=("nearest", "free_first"),
+                          doc="which k_goals goals are read: the nearest (first version), or the nearest "
+                              "no other robot holds first (local_view; docs/fidelity.md)")
+
+
+_HELD_RANK = 1e3  # normalised distance added to a held goal's rank: beyond every free one
 
 
 def _take(x: torch.Tensor, idx: torch.Tensor, dim: int) -> torch.Tensor:
@@ -69,20 +75,27 @@ def _take(x: torch.Tensor, idx: torch.Tensor, dim: int) -> torch.Tensor:
     return x.gather(dim, idx.view(view).expand(shape))
 
 
-def local_view(o_e: torch.Tensor, o_o: torch.Tensor, k_goals: int, k_robots: int
+def local_view(o_e: torch.Tensor, o_o: torch.Tensor, k_goals: int, k_robots: int, free_first: bool = False
                ) -> tuple[torch.Tensor, torch.Tensor]:
     """The local observation (module doc): o_e (..., f, 2, G) and o_o (..., N-1, f, 2, G) restricted
     to the ``k_goals`` nearest goals and the ``k_robots`` nearest other robots (0 or at least all:
     unchanged, the same tensors). Other robots are ranked by max_k |d_ik - d_jk| over every goal
-    (a lower bound of their distance), goals by robot i's current distance."""
+    (a lower bound of their distance), goals by robot i's current distance; with ``free_first`` the
+    goals another robot holds (min_j d_jk < r_occ over *every* other robot, as the ``held`` feature)
+    rank after every free one, so a robot whose free goals are all beyond the k nearest still sees
+    them (with the k nearest alone, the last robots of a large team saw only held goals)."""
     lead = o_e.dim() - 3
     n1, g = o_o.shape[-4], o_e.shape[-1]
+    key = o_e[..., -1, 0, :]  # (..., G) robot i's current distances
+    if free_first and 0 < k_goals < g and n1 > 0:
+        held = o_o[..., -1, 0, :].amin(-2) < OCCUPIED  # (..., G), before the robots are restricted
+        key = key + _HELD_RANK * held.to(key.dtype)
     if 0 < k_robots < n1:
         lb = (o_o[..., -1, 0, :] - o_e[..., -1, 0, :].unsqueeze(-2)).abs().amax(-1)  # (..., N-1)
         idx = lb.topk(k_robots, -1, largest=False).indices
         o_o = _take(o_o, idx, lead)
     if 0 < k_goals < g:
-        idx = o_e[..., -1, 0, :].topk(k_goals, -1, largest=False).indices  # (..., k)
+        idx = key.topk(k_goals, -1, largest=False).indices  # (..., k)
         o_e = o_e.gather(-1, idx[..., None, None, :].expand(*o_e.shape[:-1], k_goals))
         o_o = o_o.gather(-1, idx[..., None, None, None, :].expand(*o_o.shape[:-1], k_goals))
     return o_e, o_o
@@ -142,7 +155,7 @@ class FastActorCritic(nn.Module):
         lead = o_e.shape[:-3]
         o_o = obs.get("o_o")
         o_o = o_e.new_zeros(*lead, 0, *o_e.shape[-3:]) if o_o is None else o_o[..., -f:, :, :]
-        o_e, o_o = local_view(o_e, o_o, self.cfg.k_goals, self.cfg.k_robots)
+        o_e, o_o = local_view(o_e, o_o, self.cfg.k_goals, self.cfg.k_robots, self.cfg.goal_rank == "free_first")
         return {"o_s": o_s, "o_e": o_e, "o_o": o_o, "o_aux": obs["o_aux"]}
 
     # ------------------------------------------------------------------ layers

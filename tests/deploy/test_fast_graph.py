@@ -32,12 +32,21 @@ def _onnx(module, flat):
     return buf.getvalue()
 
 
-@pytest.mark.parametrize("cfg", [None, FastNetworkConfig(k_goals=3, k_robots=2), FastNetworkConfig(frames=5)])
+def _held(f):
+    """``f`` with goals 0 and 1 held by other robot 0 in every robot's view (free_first reorders)."""
+    f = {k: v.clone() for k, v in f.items()}
+    if f["o_o"].shape[1]:
+        f["o_o"][:, 0, :, 0, :2] = 0.01
+    return f
+
+
+@pytest.mark.parametrize("cfg", [None, FastNetworkConfig(k_goals=3, k_robots=2), FastNetworkConfig(frames=5),
+                                 FastNetworkConfig(k_goals=3, k_robots=2, goal_rank="free_first")])
 def test_graph_layout_gives_the_training_forwards_logits(cfg):
     net = _trained_like(cfg)
     policy = FastPolicy(net)
     for scenario in ("paper", "scale-8"):
-        f = flatten_obs(_obs(scenario))
+        f = _held(flatten_obs(_obs(scenario)))
         actions, logits = FastGraphActor(policy.actor)(*(f[k] for k in NAMES))
         want = net.actor_logits(f).detach()
         assert_paths_close(want, logits, what=f"graph layout vs training forward, {scenario}")
@@ -59,10 +68,11 @@ def test_unused_feature_columns_stay_finite():
     assert_paths_close(net.actor_logits(f).detach(), logits, what="headings at -1")
 
 
-def test_exported_graph_is_smaller_and_serves_any_batch():
-    net = _trained_like(FastNetworkConfig(k_goals=3, k_robots=2))
+@pytest.mark.parametrize("rank", ["nearest", "free_first"])
+def test_exported_graph_is_smaller_and_serves_any_batch(rank):
+    net = _trained_like(FastNetworkConfig(k_goals=3, k_robots=2, goal_rank=rank))
     policy = FastPolicy(net)
-    f = flatten_obs(_obs("scale-8"))
+    f = _held(flatten_obs(_obs("scale-8")))
     module, names, _, _ = graph_of(policy)
     assert isinstance(module, FastGraphActor) and names == NAMES
     graph = _onnx(module, f)
@@ -70,7 +80,7 @@ def test_exported_graph_is_smaller_and_serves_any_batch():
     for m in (1, 5, f["o_e"].shape[0]):
         got = sess.run(None, {k: f[k][:m].numpy() for k in NAMES})
         want = lean_logits(policy.actor.weights(), {k: f[k][:m] for k in NAMES}, net.frames, net.cfg.sectors,
-                           net.cfg.k_goals, net.cfg.k_robots, net.K)
+                           net.cfg.k_goals, net.cfg.k_robots, net.K, rank == "free_first")
         assert_paths_close(want, got[1], what=f"ONNX graph vs the lean actor, batch {m}")
         argmax_agreement(got[1], want, what=f"actions, batch {m}")
         assert np.array_equal(got[0], got[1].argmax(-1))
@@ -78,7 +88,7 @@ def test_exported_graph_is_smaller_and_serves_any_batch():
     class Lean(torch.nn.Module):  # the same logits laid out as the PyTorch actor computes them
         def forward(self, *xs):
             logits = lean_logits(policy.actor.weights(), dict(zip(NAMES, xs)), net.frames, net.cfg.sectors,
-                                 net.cfg.k_goals, net.cfg.k_robots, net.K)
+                                 net.cfg.k_goals, net.cfg.k_robots, net.K, rank == "free_first")
             return logits.argmax(-1), logits
 
     nodes = {k: sum(n.op_type != "Constant" for n in onnx.load_from_string(g).graph.node)

@@ -95,9 +95,33 @@ def test_local_view_keeps_the_nearest_goals_and_robots():
         assert torch.equal(o_o[m], want)
 
 
+def test_free_first_reads_the_nearest_goals_no_other_robot_holds():
+    """By hand: 6 goals at robot i's distances 0.1 .. 0.6, goals 0 and 1 held by other robot 2 (which
+    is the farthest by the lower bound, so k_robots = 1 drops it: occupancy is read before that)."""
+    g, n1, f = 6, 3, 2
+    o_e = torch.zeros(1, f, 2, g)
+    o_e[:, :, 0] = torch.tensor([0.1, 0.2, 0.3, 0.4, 0.5, 0.6])
+    o_o = torch.ones(1, n1, f, 2, g)  # other robots 1 (normalised) from every goal
+    o_o[:, 0, :, 0] = o_e[:, :, 0] + 0.05  # robot 0 is near robot i (lower bound 0.05)
+    o_o[:, 2, :, 0] = torch.tensor([0.01, 0.02, 3.0, 3.0, 3.0, 3.0])  # robot 2 is parked on goal 0, near 1
+    near_e, _ = local_view(o_e, o_o, 3, 1)
+    free_e, free_o = local_view(o_e, o_o, 3, 1, free_first=True)
+    assert near_e[0, -1, 0].tolist() == pytest.approx([0.1, 0.2, 0.3])
+    assert free_e[0, -1, 0].tolist() == pytest.approx([0.3, 0.4, 0.5])
+    assert free_o.shape == (1, 1, f, 2, 3) and free_o[0, 0, -1, 0].tolist() == pytest.approx([0.35, 0.45, 0.55])
+    # fewer free goals than k: the held ones fill the view, nearest first
+    o_o[:, 2, :, 0] = torch.tensor([0.01, 0.02, 0.0, 0.01, 3.0, 3.0])
+    free_e, _ = local_view(o_e, o_o, 3, 1, free_first=True)
+    assert free_e[0, -1, 0].tolist() == pytest.approx([0.5, 0.6, 0.1])
+    # k covering every goal: the full observation, whatever the rank
+    full_e, _ = local_view(o_e, o_o, g, 0, free_first=True)
+    assert full_e is o_e
+
+
 @pytest.mark.parametrize("scenario", ["dense-4", "scale-8"])
 def test_shuffling_goals_and_other_robots_changes_nothing(scenario):
-    for cfg in (None, FastNetworkConfig(k_goals=3, k_robots=2)):
+    for cfg in (None, FastNetworkConfig(k_goals=3, k_robots=2),
+                FastNetworkConfig(k_goals=3, k_robots=2, goal_rank="free_first")):
         net = _trained_like(cfg)
         f = flatten_obs(_obs(scenario))
         logits, value = net(f)
