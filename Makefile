@@ -4,7 +4,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 PIP := $(VENV)/bin/pip
 
-.PHONY: venv demo test test-fast lint bench bench-fast bench-planning expert-tables comparison results scale reproduce-scale worlds seeds seeds-fast clean
+.PHONY: venv demo test test-fast lint bench bench-fast bench-planning expert-tables shield-tables comparison results scale reproduce-scale worlds seeds seeds-fast clean
 
 $(VENV)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -138,6 +138,19 @@ expert-tables: venv
 	$(VENV)/bin/mrtanav compare --methods $(EXPERT_METHODS) --scenario $(WORLD_ROWS) --sim-hours 2 --seeds 0 1 2 \
 		--out $(EXPERT_OUT)/worlds --jobs $(JOBS) $(if $(RESUME),--resume,--overwrite)
 	$(PY) tools/expert_card.py --write
+
+# docs/results/shield: issue 34's protocol for the action shield, each policy of SHIELD_SCALE / SHIELD_WORLDS with and
+# without +shield on the any-N rows and every complex world (2 simulated h x test seeds 0-2; many hours on 2 cores:
+# RESUME=1 keeps every finished evaluation), then the targets block of docs/results/shield/README.md
+SHIELD_SCALE := any-n any-n+shield fan-hungarian fan-hungarian+shield
+SHIELD_WORLDS := any-n-worlds any-n-worlds+shield fan-hungarian fan-hungarian+shield
+SHIELD_OUT ?= docs/results/shield
+shield-tables: venv
+	$(VENV)/bin/mrtanav compare --methods $(SHIELD_SCALE) --scenario $(SCALE_ROWS) --sim-hours 2 --seeds 0 1 2 \
+		--out $(SHIELD_OUT)/scale --jobs $(JOBS) $(if $(RESUME),--resume,--overwrite)
+	$(VENV)/bin/mrtanav compare --methods $(SHIELD_WORLDS) --scenario $(WORLD_ROWS) --sim-hours 2 --seeds 0 1 2 \
+		--out $(SHIELD_OUT)/worlds --jobs $(JOBS) $(if $(RESUME),--resume,--overwrite)
+	$(PY) tools/shield_card.py --write
 
 # the pretrained recipe from scratch with 5 training seeds on a local Ray instance (hours on 2 cores; resumable with
 # RESUME=1), then its across-seed report into docs/results/seeds (docs/sweeps.md); REPORT_ONLY=1 re-renders the report;
