@@ -64,24 +64,21 @@ def checks(rows: Rows) -> list[dict]:
         for p in _pairs(scen):
             off, on = rows.get((scen, p)), rows.get((scen, f"{p}+shield"))
             run = off is not None and on is not None
-
-            def add(target: str, value: float | None, bound: str, ok: bool | None,
-                    scen: str = scen, p: str = p) -> None:
-                out.append({"row": scen, "policy": p, "target": target, "value": value, "bound": bound,
-                            "ok": ok if run else None})
-
+            found = []  # (target, value, bound, ok)
             if scen in STATIC_ROWS:
                 ab = None if on is None else float(on["category_a_pct"]) + float(on["category_b_pct"])
-                add("category_ab_pct", ab, "0%", run and ab == 0.0)
+                found.append(("category_ab_pct", ab, "0%", run and ab == 0.0))
             if p == C_POLICY and scen in C_ROWS:
                 c_on = None if on is None else float(on["category_c_pct"])
                 bound = None if off is None else (1 - C_CUT) * float(off["category_c_pct"])
-                add("category_c_pct", c_on, "-" if bound is None else f"<= {rate(bound)}",
-                    run and c_on <= bound + 1e-12)
+                found.append(("category_c_pct", c_on, "-" if bound is None else f"<= {rate(bound)}",
+                              run and c_on <= bound + 1e-12))
             for metric in ("success_rate", "solved_rate"):
                 v = None if on is None else float(on[metric])
                 ref = None if off is None else float(off[metric])
-                add(metric, v, "-" if ref is None else f">= {100 * ref:.1f}%", run and v >= ref - 1e-12)
+                found.append((metric, v, "-" if ref is None else f">= {100 * ref:.1f}%", run and v >= ref - 1e-12))
+            out += [{"row": scen, "policy": p, "target": t, "value": v, "bound": bd, "ok": ok if run else None}
+                    for t, v, bd, ok in found]
     return out
 
 
