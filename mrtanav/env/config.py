@@ -149,8 +149,8 @@ class ScenarioConfig:
 
     name: str = spec("custom")
     description: str = spec("")
-    n_robots: int = spec(2, range=(1, 64))
-    n_goals: int | None = spec(None, range=(1, 128), doc="G goals (G >= n_robots); null = n_robots, as the paper")
+    n_robots: int = spec(2, range=(1, 128))
+    n_goals: int | None = spec(None, range=(1, 256), doc="G goals (G >= n_robots); null = n_robots, as the paper")
     geometry: GeometryConfig = spec(default_factory=GeometryConfig)
     robot: RobotConfig = spec(default_factory=RobotConfig)
     lidar: LidarConfig = spec(default_factory=LidarConfig)

@@ -13,9 +13,11 @@ families:
     validation: [paper-random-goals]
     test_only: [paper-test]          # the paper's 43 goal pairs: reported numbers only
   scale:
-    train: [scale-2, scale-4, scale-8]
-    validation: [scale-2, scale-4, scale-8]
-    test_only: [scale-16, scale-32]  # team sizes never trained
+    # issue 36's curriculum trains team sizes up to 32 (the shipped any-n of issue 12 stopped at 8: its
+    # record below says so); 64 and 128 are never trained
+    train: [scale-2, scale-4, scale-8, scale-16, scale-32]
+    validation: [scale-2, scale-4, scale-8, scale-16, scale-32]
+    test_only: [scale-64, scale-128]  # team sizes never trained
   dense:
     train: [dense-3, dense-4, dense-6, dense-8]
     validation: [dense-3, dense-4, dense-6, dense-8]

@@ -73,7 +73,7 @@ def test_list_scenarios_names_random_n_with_its_range_and_the_realistic_variants
 
     assert main(["list", "scenarios"]) == 0
     lines = {ln.split()[0]: ln for ln in capsys.readouterr().out.splitlines() if ln.startswith("  ")}
-    assert "random" not in lines and "N = 1..64" in lines["random-N"] and "e.g. random-4" in lines["random-N"]
+    assert "random" not in lines and "N = 1..128" in lines["random-N"] and "e.g. random-4" in lines["random-N"]
     assert "NAME-realistic" in lines and "latency" in lines["NAME-realistic"]
     assert len(lines) == len(scenario_names()) + 1
     for name in lines:
@@ -81,5 +81,5 @@ def test_list_scenarios_names_random_n_with_its_range_and_the_realistic_variants
             assert load_scenario(name).name == name
             assert load_scenario(f"{name}-realistic").realism.latency_steps == 1
     assert load_scenario("random-1").n_robots == 1 and load_scenario("random-64").n_robots == 64
-    with pytest.raises(ValueError, match=r"n_robots: 65 is out of range; allowed \[1, 64\]"):
-        load_scenario("random-65")
+    with pytest.raises(ValueError, match=r"n_robots: 129 is out of range; allowed \[1, 128\]"):
+        load_scenario("random-129")

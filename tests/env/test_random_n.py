@@ -1,4 +1,4 @@
-"""random-N holds every N that `mrtanav list` promises (1..64): above 16 the arena grows so the
+"""random-N holds every N that `mrtanav list` promises (1..128): above 16 the arena grows so the
 robots are as dense as at 16; up to 16 it is the paper arena, unchanged."""
 
 import math
@@ -13,7 +13,7 @@ def test_up_to_16_robots_the_paper_arena_is_kept():
     assert load_scenario("random-16").geometry.arena == load_scenario("paper").geometry.arena
 
 
-@pytest.mark.parametrize("n", [24, 64])
+@pytest.mark.parametrize("n", [24, 64, 128])
 def test_more_robots_get_a_larger_arena_and_every_layout_places(n):
     arena = load_scenario(f"random-{n}").geometry.arena
     side16 = load_scenario("random-16").geometry.arena

@@ -54,7 +54,7 @@ def test_every_key_has_exactly_one_meaning_and_its_range_default_and_type():
         assert key.meaning, f"{path}: no meaning (add doc= to its spec(...) or a line to MEANINGS)"
     documented = [p for p in MEANINGS if p in keys and keys[p].meaning != MEANINGS[p]]
     assert documented == [], f"{documented}: documented in spec(doc=...) and in MEANINGS"
-    assert (keys["n_robots"].type, keys["n_robots"].allowed, keys["n_robots"].default) == ("integer", "[1, 64]", "2")
+    assert (keys["n_robots"].type, keys["n_robots"].allowed, keys["n_robots"].default) == ("integer", "[1, 128]", "2")
     assert keys["task.collision_ends"].allowed == '"episode", "robot"'
     assert keys["robot.lin_acc_max"].type == "number or null" and keys["robot.lin_acc_max"].allowed == "[1e-06, inf]"
     assert keys["geometry.boxes"].type == "list of [number, number, number, number]"

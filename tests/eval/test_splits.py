@@ -19,8 +19,10 @@ def test_split_labels():
     assert split_of("paper-test", 2) == {"family": "paper", "split": "test", "training_distribution": False,
                                          "policy_saw": None}
     assert split_of("paper-random-goals", 0)["training_distribution"]  # stage 1 of the shipped policy trained on it
-    assert split_of("scale-32", 1) == {"family": "scale", "split": "test", "training_distribution": False,
-                                       "policy_saw": None}
+    assert split_of("scale-128", 1) == {"family": "scale", "split": "test", "training_distribution": False,
+                                        "policy_saw": None}
+    assert split_of("scale-32", 12345)["split"] == "validation"  # issue 36's curriculum trains up to 32
+    assert split_of("scale-16", 0, "any-n")["policy_saw"] == "nothing"  # the shipped any-n stopped at N = 8
     assert split_of("dense-4", 100)["split"] == "validation" and split_of("random-3", 5)["split"] == "other"
 
 

@@ -15,8 +15,8 @@ def test_wrong_type_is_named():
 
 
 def test_out_of_range_is_named():
-    with pytest.raises(ConfigError, match=r"n_robots: 65 is out of range; allowed \[1, 64\]"):
-        load_scenario("random", n_robots=65)
+    with pytest.raises(ConfigError, match=r"n_robots: 129 is out of range; allowed \[1, 128\]"):
+        load_scenario("random", n_robots=129)
     with pytest.raises(ConfigError, match=r"lidar.noise_std: -1.0 is out of range"):
         load_scenario("paper", lidar_noise_std=-1.0)
 
