@@ -87,12 +87,17 @@ def local_view(o_e: torch.Tensor, o_o: torch.Tensor, k_goals: int, k_robots: int
     lead = o_e.dim() - 3
     n1, g = o_o.shape[-4], o_e.shape[-1]
     key = o_e[..., -1, 0, :]  # (..., G) robot i's current distances
+    d_o = o_o[..., -1, 0, :]  # (..., N-1, G) the others' current distances
     if free_first and 0 < k_goals < g and n1 > 0:
-        held = o_o[..., -1, 0, :].amin(-2) < OCCUPIED  # (..., G), before the robots are restricted
+        held = d_o.amin(-2) < OCCUPIED  # (..., G), before the robots are restricted
         key = key + _HELD_RANK * held.to(key.dtype)
     if 0 < k_robots < n1:
-        lb = (o_o[..., -1, 0, :] - o_e[..., -1, 0, :].unsqueeze(-2)).abs().amax(-1)  # (..., N-1)
-        idx = lb.topk(k_robots, -1, largest=False).indices
+        mine = o_e[..., -1, 0, :]
+        if torch.onnx.is_in_onnx_export():  # the exporter writes cdist's p = inf wrongly: the plain form
+            lb = (d_o - mine.unsqueeze(-2)).abs().amax(-1)
+        else:  # max_k |d_jk - d_ik| as an L-inf distance: no (..., N-1, G) temporary (the cost at large N)
+            lb = torch.cdist(d_o.flatten(0, -3), mine.flatten(0, -2).unsqueeze(-2), p=float("inf"))
+        idx = lb.view(*d_o.shape[:-1]).topk(k_robots, -1, largest=False).indices
         o_o = _take(o_o, idx, lead)
     if 0 < k_goals < g:
         idx = key.topk(k_goals, -1, largest=False).indices  # (..., k)
