@@ -38,6 +38,13 @@ def masked_log_probs(logits: torch.Tensor, allowed: torch.Tensor) -> torch.Tenso
     return torch.log_softmax(joint_logits(logits).masked_fill(~allowed, MASKED), -1)
 
 
+def admissible_log_mass(logits: torch.Tensor, allowed: torch.Tensor) -> torch.Tensor:
+    """log sum_{k allowed} pi(k) (M,) of the unmasked joint (M, 2, K) heads: <= 0, and 0 when the
+    policy puts no probability on a masked class (``ppo.shield_imitation`` minimises its negative)."""
+    joint = torch.log_softmax(joint_logits(logits), -1)
+    return torch.logsumexp(joint.masked_fill(~allowed, MASKED), -1)
+
+
 def masked_entropy(log_p: torch.Tensor) -> torch.Tensor:
     """Entropy (M,) of a masked joint from :func:`masked_log_probs` (masked terms are exactly 0)."""
     return -(log_p.exp() * log_p).sum(-1)
@@ -194,6 +201,12 @@ class ShieldedPolicy:
     def evaluate(self, flat_obs: Observation, actions: torch.Tensor
                  ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
         """With gradients: the masked joint's log pi(a|O) (M,), entropy (M,) and V(O) (M,)."""
+        return self.evaluate_admissible(flat_obs, actions)[:3]
+
+    def evaluate_admissible(self, flat_obs: Observation, actions: torch.Tensor
+                            ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor, torch.Tensor]:
+        """:meth:`evaluate` and, also with gradients, log of the *unmasked* joint's probability of
+        the admissible classes (M,) (:func:`admissible_log_mass`; 0 where the policy needs no veto)."""
         if not self.learned:
             raise TypeError(f"{self.name}: only the discrete learned policies can be trained with the shield")
         with torch.no_grad():
@@ -201,7 +214,8 @@ class ShieldedPolicy:
         logits, value = self.inner.net(flat_obs)
         log_p = masked_log_probs(logits, allowed)
         k = actions[:, 0] * self.K + actions[:, 1]
-        return log_p.gather(-1, k.unsqueeze(-1)).squeeze(-1), masked_entropy(log_p), value
+        return (log_p.gather(-1, k.unsqueeze(-1)).squeeze(-1), masked_entropy(log_p), value,
+                admissible_log_mass(logits, allowed))
 
 
 def shielded(inner: Policy, scenario: ScenarioConfig, cfg: ShieldConfig | None = None) -> ShieldedPolicy:

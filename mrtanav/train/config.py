@@ -78,6 +78,9 @@ class PPOConfig:
                                    "discrete methods only")
     shield_penalty: float = spec(0.0, range=(0.0, 1e6), doc="with shield: reward - this where the shield vetoed "
                                                             "the policy's own first choice")
+    shield_imitation: float = spec(0.0, range=(0.0, 1e3), doc="with shield: loss + this x -log(the unmasked "
+                                   "policy's probability of the admissible classes), so the policy learns "
+                                   "to need the shield less (docs/shield.md)")
     value_norm: bool = spec(False, doc="normalise the value targets by running return statistics (MAPPO's "
                                        "ValueNorm); networks with value_mean / value_var buffers only")
     value_norm_decay: float = spec(0.9, range=(0.0, 1.0), doc="with value_norm: weight of the old statistics "
@@ -134,6 +137,9 @@ class TrainConfig:
         None, doc="the same for every env.mix group (written when a run starts)")
 
     def __post_init__(self) -> None:
+        if self.ppo.shield_imitation > 0 and not self.ppo.shield:
+            raise ConfigError(f"ppo.shield_imitation: {self.ppo.shield_imitation} needs ppo.shield: true (it is the "
+                              "unmasked policy's mass on the classes the shield admits)")
         if self.method not in trainable_methods():
             raise ConfigError(f"method: {self.method!r} is not a registered method; choose one of "
                               f"{trainable_methods()}")

@@ -158,6 +158,8 @@ def ppo_update(policy: ActorCriticPolicy, optimizer: torch.optim.Optimizer,
         k: 0.0 for k in ("policy_loss", "value_loss", "entropy", "approx_kl", "clip_fraction")}
     if reference is not None and ref_coef > 0:
         stats["ref_kl"] = 0.0
+    if cfg.shield_imitation > 0:
+        stats["shield_nll"] = 0.0
     if sum(v.numel() for _, v, _, _ in groups) == 0:
         return {**stats, "explained_variance": float("nan"), "minibatches": 0}
     mbs = 0
@@ -197,7 +199,10 @@ def _minibatch_step(policy: ActorCriticPolicy, optimizer: torch.optim.Optimizer,
     optimizer.zero_grad(set_to_none=True)
     for lo in range(0, mb.numel(), cfg.microbatch_size):
         idx = mb[lo:lo + cfg.microbatch_size]
-        log_prob, entropy, value = policy.evaluate(buf.flat_obs(idx), actions[idx])
+        if cfg.shield_imitation > 0:  # the unmasked policy's mass on the admissible classes (docs/shield.md)
+            log_prob, entropy, value, log_mass = policy.evaluate_admissible(buf.flat_obs(idx), actions[idx])
+        else:
+            log_prob, entropy, value = policy.evaluate(buf.flat_obs(idx), actions[idx])
         ret = flat["ret"][idx]
         if cfg.value_norm:  # the loss on standardised values (the network de-normalises its output)
             std = policy.net.value_var.sqrt()
@@ -210,9 +215,13 @@ def _minibatch_step(policy: ActorCriticPolicy, optimizer: torch.optim.Optimizer,
             kl = reference_kl(log_prob, flat["ref_logp"][idx])
             loss = loss + ref_coef * kl
             stats["ref_kl"] = stats["ref_kl"] + kl.detach() * weight
+        if cfg.shield_imitation > 0:
+            veto = -log_mass.mean()
+            loss = loss + cfg.shield_imitation * veto
+            stats["shield_nll"] = stats["shield_nll"] + veto.detach() * weight
         (loss * weight).backward()
         for k in stats:
-            if k != "ref_kl":
+            if k not in ("ref_kl", "shield_nll"):
                 stats[k] = stats[k] + getattr(parts, k).detach() * weight  # no device sync
     if cfg.max_grad_norm is not None:
         torch.nn.utils.clip_grad_norm_(params, cfg.max_grad_norm)

@@ -89,3 +89,39 @@ def test_trainer_with_shield_key(tmp_path) -> None:
     obs = {k: v.view((-1,) + tuple(v.shape[3:])) for k, v in buf.obs.items()}
     allowed = trainer.policy.allowed(obs)
     assert torch.all(allowed.gather(-1, (acts[:, 0] * K + acts[:, 1]).unsqueeze(-1)))
+
+
+def test_admissible_log_mass_by_hand_and_its_gradient() -> None:
+    from mrtanav.policies.shield_policy import admissible_log_mass
+
+    g = torch.Generator().manual_seed(3)
+    logits = torch.randn(5, 2, K, generator=g) * 2
+    allowed = torch.rand(5, K * K, generator=g) < 0.4
+    allowed[:, 0] = True
+    p_v, p_w = torch.softmax(logits[:, 0], -1).double(), torch.softmax(logits[:, 1], -1).double()
+    mass = torch.stack([sum(p_v[m, k // K] * p_w[m, k % K] for k in range(K * K) if allowed[m, k])
+                        for m in range(5)])  # the factored joint summed over the admissible pairs, by loop
+    got = admissible_log_mass(logits, allowed)
+    assert torch.allclose(got.double(), mass.log(), atol=1e-5)
+    assert torch.allclose(admissible_log_mass(logits, torch.ones_like(allowed)), torch.zeros(5), atol=1e-5)
+    # a gradient step on -log mass moves probability onto the admissible classes
+    x = logits.clone().requires_grad_(True)
+    (-admissible_log_mass(x, allowed).sum()).backward()
+    with torch.no_grad():
+        after = admissible_log_mass(x - 0.5 * x.grad, allowed)
+    assert torch.all(after > got)
+
+
+def test_shield_imitation_needs_the_shield_and_trains(tmp_path) -> None:
+    import pytest
+
+    from mrtanav.utils.config import ConfigError
+
+    base = {"method": "mrta", "env": {"scenario": "paper", "num_envs": 2},
+            "ppo": {"rollout_steps": 8, "epochs": 1, "minibatch_size": 16, "shield_imitation": 1.0},
+            "run": {"total_steps": 32, "seed": 0}}
+    with pytest.raises(ConfigError, match="ppo.shield_imitation: 1.0 needs ppo.shield: true"):
+        load_train_config(base)
+    cfg = load_train_config({**base, "ppo": {**base["ppo"], "shield": True}})
+    row = Trainer(cfg).train_iteration()
+    assert math.isfinite(float(row["shield_nll"])) and float(row["shield_nll"]) >= 0.0
