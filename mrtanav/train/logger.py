@@ -24,6 +24,9 @@ def columns(reward_terms: tuple[str, ...] = ("r_d", "r_col", "r_o", "r_t")) -> t
 
 
 COLUMNS = columns()  # the paper task's columns
+# loss terms only some runs have (ppo.ref_kl, ppo.shield_imitation): TensorBoard only, so that every
+# progress.csv keeps one header and a resumed run appends to it
+OPTIONAL_LOSSES = ("ref_kl", "shield_nll")
 
 
 def _fmt(v: float | int | None) -> str:
@@ -87,10 +90,11 @@ class TrainLogger:
         it = int(row["iteration"])
         if self.tb is not None:
             groups = [c for c in row if c.startswith("group")]  # env.mix runs: each group's success rate
-            for c in [*self.columns[1:], *groups]:
+            extra = [c for c in OPTIONAL_LOSSES if c in row]  # loss terms of options that are on
+            for c in [*self.columns[1:], *extra, *groups]:
                 v = row.get(c)
                 if v is not None and not (isinstance(v, float) and math.isnan(v)):
-                    self.tb.add_scalar(f"train/{c}" if c in self.columns else f"groups/{c}", v, it)
+                    self.tb.add_scalar(f"groups/{c}" if c in groups else f"train/{c}", v, it)
             self.tb.flush()
         if self.bar is not None:
             self.bar.n = min(int(row["robot_steps"]), self.bar.total)

@@ -125,3 +125,20 @@ def test_shield_imitation_needs_the_shield_and_trains(tmp_path) -> None:
     cfg = load_train_config({**base, "ppo": {**base["ppo"], "shield": True}})
     row = Trainer(cfg).train_iteration()
     assert math.isfinite(float(row["shield_nll"])) and float(row["shield_nll"]) >= 0.0
+
+
+def test_the_optional_loss_terms_reach_tensorboard_not_the_csv(tmp_path) -> None:
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    from mrtanav.train.logger import COLUMNS, TrainLogger
+
+    log = TrainLogger(tmp_path, 100, 0, 0, quiet=True)
+    for it, nll in ((1, 0.7), (2, 0.4)):
+        log.log({"iteration": it, "robot_steps": 50 * it, "shield_nll": nll, "ref_kl": 0.01, "success_rate": 0.5})
+    log.close()
+    acc = EventAccumulator(str(tmp_path / "tb"))
+    acc.Reload()
+    assert [round(e.value, 6) for e in acc.Scalars("train/shield_nll")] == [0.7, 0.4]
+    assert len(acc.Scalars("train/ref_kl")) == 2
+    header = (tmp_path / "progress.csv").read_text().splitlines()[0].split(",")
+    assert tuple(header) == COLUMNS  # one header for every run, so a resumed run appends to it
