@@ -66,10 +66,12 @@ bench-fast: venv
 	$(BENCH)/fast_designs.py $(addprefix $(FAST_RUNS_DIR)/,$(FAST_DESIGNS)) --out benchmarks/results-fast_designs.json > /dev/null
 	$(BENCH)/tables.py --write
 
-# issues 33 and 34: the expert's real-time factor and planning time, the shield's check per robot, then the tables
+# issues 33, 34 and 36: the expert's real-time factor and planning time, the shield's check per robot, the student's
+# decision against team size, then the tables
 bench-planning: venv
 	$(BENCH)/expert_speed.py --out benchmarks/results-expert_speed.json > /dev/null
 	$(BENCH)/shield_speed.py --out benchmarks/results-shield_speed.json > /dev/null
+	$(BENCH)/decision_scale.py --out benchmarks/results-decision_scale.json > /dev/null
 	$(BENCH)/tables.py --write
 
 # every method on paper-test, 2 simulated h x 3 seeds (about 15 min on 2 cores)

@@ -271,13 +271,26 @@ def shield_table(d: dict) -> list[str]:
                 f"CPU time {_yes(d['met_cpu'])}."]
 
 
+def decision_scale_table(d: dict) -> list[str]:
+    """Issue 36: the fast student's decision cost per robot against team size."""
+    rows = [[r["n_robots"], r["robots_per_call"], f"{r['us_per_robot']:.1f}", f"{r['ratio_to_smallest']:.2f}x"]
+            for r in d["rows"]]
+    net = d["network"]
+    return [f"The fast student's decision against team size (`benchmarks/decision_scale.py`; {d['threads']} "
+            f"thread, torch {d['torch']}; goal tokens {net['width']}, trunk {net['hidden']}, the {net['k_goals']} "
+            f"nearest goals ({net['goal_rank']}) and {net['k_robots']} nearest robots; the same robots per call at "
+            "every N):", "",
+            *_table(["N", "robots per call", "us / robot", "vs the smallest N"], "rrrr", rows),
+            "", f"Target {d['target']}: {_yes(d['met'])}."]
+
+
 def render() -> str:
     parts = [eval_table(load("eval_speed")), decision_table(load("decision_latency")),
              sim_table(load("sim_throughput")), scale_table(load("scale_throughput")), vmas_table(load("vmas_compare")),
              train_table(load("train_throughput")), ppo_table(load("ppo_profile")), threads_table(load("threads")),
              fast_train_table(load("train_fast")), fast_latency_line(load("fast_latency")),
              fast_designs_table(load("fast_designs")), expert_table(load("expert_speed")),
-             shield_table(load("shield_speed")), [NO_GPU]]
+             shield_table(load("shield_speed")), decision_scale_table(load("decision_scale")), [NO_GPU]]
     return "\n\n".join("\n".join(p) for p in parts)
 
 

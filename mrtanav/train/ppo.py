@@ -154,12 +154,7 @@ def ppo_update(policy: ActorCriticPolicy, optimizer: torch.optim.Optimizer,
             flat["ref_logp"] = reference_log_probs(reference, buf, valid, buf.actions.view(-1, 2),
                                                    cfg.microbatch_size)
         groups.append((buf, valid, flat, buf.actions.view(-1, 2)))
-    stats: dict[str, float | torch.Tensor] = {
-        k: 0.0 for k in ("policy_loss", "value_loss", "entropy", "approx_kl", "clip_fraction")}
-    if reference is not None and ref_coef > 0:
-        stats["ref_kl"] = 0.0
-    if cfg.shield_imitation > 0:
-        stats["shield_nll"] = 0.0
+    stats = _zero_stats(cfg, reference is not None and ref_coef > 0)
     if sum(v.numel() for _, v, _, _ in groups) == 0:
         return {**stats, "explained_variance": float("nan"), "minibatches": 0}
     mbs = 0
@@ -187,6 +182,13 @@ def ppo_update(policy: ActorCriticPolicy, optimizer: torch.optim.Optimizer,
     out["explained_variance"] = explained_variance(v_all, r_all)
     out["minibatches"] = mbs
     return out
+
+
+def _zero_stats(cfg: PPOConfig, ref: bool) -> dict[str, float | torch.Tensor]:
+    """The loss terms an update sums: PPO's, and those of the options that are on."""
+    names = ("policy_loss", "value_loss", "entropy", "approx_kl", "clip_fraction")
+    names += ("ref_kl",) * ref + ("shield_nll",) * (cfg.shield_imitation > 0)
+    return dict.fromkeys(names, 0.0)
 
 
 def _minibatch_step(policy: ActorCriticPolicy, optimizer: torch.optim.Optimizer, params: list[torch.Tensor],
