@@ -9,7 +9,8 @@ from mrtanav.eval.family import family_scenarios, is_family, run_family
 
 
 def test_family_names_resolve_to_bundled_scenarios_sorted_by_n():
-    assert family_scenarios("scale") == ["scale-2", "scale-4", "scale-8", "scale-16", "scale-32"]
+    assert family_scenarios("scale") == ["scale-2", "scale-4", "scale-8", "scale-16", "scale-32", "scale-64",
+                                         "scale-128"]
     assert family_scenarios("dense") == ["dense-3", "dense-4", "dense-6", "dense-8"]
     assert family_scenarios("paper-test, dense-4") == ["paper-test", "dense-4"]
     assert is_family("scale") and is_family("paper-test,dense-4") and not is_family("paper-test")
