@@ -18,6 +18,7 @@ TINY = {
     "decision_latency": ["--policies", "pretrained", "--repeats", "1", "--calls", "3"],
     "sim_throughput": ["--envs", "1", "4", "--repeats", "1", "--no-compile", "--startup-envs", "4"],
     "scale_throughput": ["--robots", "64", "--repeats", "1", "--steps", "2", "--threads", "1"],
+    "decision_scale": ["--sizes", "4", "16", "--robots", "16", "--rounds", "1", "--calls", "2"],
     "threads": ["--repeats", "1", "--sim-hours", "0.005", "--envs", "2", "--iterations", "1", "--train-envs", "2",
                 "--loads", "idle"],
 }
@@ -40,7 +41,7 @@ def test_benchmark_runs_and_its_table_renders(name, tmp_path):
     tables = load_script("benchmarks/tables.py", "bench_tables")
     render = {"eval_speed": tables.eval_table, "decision_latency": tables.decision_table,
               "sim_throughput": tables.sim_table, "scale_throughput": tables.scale_table,
-              "threads": tables.threads_table}[name]
+              "threads": tables.threads_table, "decision_scale": tables.decision_scale_table}[name]
     text = "\n".join(render(data))
     assert text.count("\n|") >= 3  # a header, a rule and at least one row
     if name == "eval_speed":
@@ -60,6 +61,12 @@ def test_benchmark_runs_and_its_table_renders(name, tmp_path):
         assert row["eval_slowdown_many_vs_1"] == pytest.approx(e[m] / e["1"])  # the ratio of the medians
         assert row["train_speedup_many_vs_1"] == pytest.approx(t[m] / t["1"])
         assert data["one_thread_fastest"]["idle"]["eval"] == (row["eval_slowdown_many_vs_1"] >= 1)
+    if name == "decision_scale":
+        rows = data["rows"]
+        assert [(r["n_robots"], r["robots_per_call"]) for r in rows] == [(4, 16), (16, 16)]
+        assert rows[1]["ratio_to_smallest"] == pytest.approx(rows[1]["us_per_robot"] / rows[0]["us_per_robot"],
+                                                             rel=0.01)  # both rounded to the printed digits
+        assert data["met"] == (rows[1]["ratio_to_smallest"] <= 1.5)
     if name == "sim_throughput":
         assert {r["config"] for r in data["results"]} == {"default"}
         assert all(r["compile"] is False for r in data["results"])  # 1 and 4 envs are below the threshold

@@ -86,13 +86,13 @@ def local_view(o_e: torch.Tensor, o_o: torch.Tensor, k_goals: int, k_robots: int
     them (with the k nearest alone, the last robots of a large team saw only held goals)."""
     lead = o_e.dim() - 3
     n1, g = o_o.shape[-4], o_e.shape[-1]
-    key = o_e[..., -1, 0, :]  # (..., G) robot i's current distances
+    mine = o_e[..., -1, 0, :]  # (..., G) robot i's current distances: the goals' rank
     d_o = o_o[..., -1, 0, :]  # (..., N-1, G) the others' current distances
+    key = mine
     if free_first and 0 < k_goals < g and n1 > 0:
         held = d_o.amin(-2) < OCCUPIED  # (..., G), before the robots are restricted
-        key = key + _HELD_RANK * held.to(key.dtype)
+        key = mine + _HELD_RANK * held.to(mine.dtype)
     if 0 < k_robots < n1:
-        mine = o_e[..., -1, 0, :]
         if torch.onnx.is_in_onnx_export():  # the exporter writes cdist's p = inf wrongly: the plain form
             lb = (d_o - mine.unsqueeze(-2)).abs().amax(-1)
         else:  # max_k |d_jk - d_ik| as an L-inf distance: no (..., N-1, G) temporary (the cost at large N)

@@ -15,14 +15,12 @@ from pathlib import Path
 from mrtanav.results.markdown import pct, rate, splice, table
 from mrtanav.results.paths import RESULTS
 from mrtanav.results.records import FamilyTable
-from mrtanav.results.targets import EXPERT_TARGETS, verdict
+from mrtanav.results.targets import EXPERT_TARGETS, SCALE_ROWS, WORLD_ROWS, verdict
 
 TOOL = "tools/expert_card.py"
 HERE = RESULTS / "expert"
 README = HERE / "README.md"
 METHOD, REFERENCE = "expert", "hungarian-orca"
-SCALE_ROWS = ("paper-test", "scale-4", "scale-8", "dense-4", "dense-8", "scale-16", "scale-32")
-WORLD_ROWS = tuple(s for s in EXPERT_TARGETS if s not in SCALE_ROWS)
 Rows = dict[tuple[str, str], dict]
 
 

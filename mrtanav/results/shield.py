@@ -24,13 +24,11 @@ from pathlib import Path
 from mrtanav.results.markdown import rate, splice, table
 from mrtanav.results.paths import RESULTS
 from mrtanav.results.records import FamilyTable
-from mrtanav.results.targets import PLAIN_WORLDS, verdict
+from mrtanav.results.targets import SCALE_ROWS, WORLD_ROWS, verdict
 
 TOOL = "tools/shield_card.py"
 HERE = RESULTS / "shield"
 README = HERE / "README.md"
-SCALE_ROWS = ("paper-test", "scale-4", "scale-8", "dense-4", "dense-8", "scale-16", "scale-32")
-WORLD_ROWS = tuple(f"{w}{r}" for w in PLAIN_WORLDS for r in ("", "-realistic"))
 # the policies run with and without the shield: the learned ones of each table and the classical one that collides
 PAIRS = {"scale": ("any-n", "fan-hungarian"), "worlds": ("any-n-worlds", "fan-hungarian")}
 STATIC_ROWS = SCALE_ROWS + tuple(s for s in WORLD_ROWS if not s.startswith(("movers", "dynamic")))

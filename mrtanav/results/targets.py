@@ -132,6 +132,10 @@ def _any_n(success: float, collisions: float, tai: float, makespan: float) -> Ta
 
 # the complex worlds of the robustness table, in the Makefile's order (each also run as <world>-realistic)
 PLAIN_WORLDS = tuple(f"{w}-{n}" for w in ("clutter", "movers", "warehouse") for n in (2, 4, 8)) + ("stage2", "dynamic")
+# the protocol tables' rows (the Makefile's SCALE_ROWS and WORLD_ROWS): the any-N rows, then every world and its
+# -realistic variant
+SCALE_ROWS = ("paper-test", "scale-4", "scale-8", "dense-4", "dense-8", "scale-16", "scale-32")
+WORLD_ROWS = tuple(f"{w}{r}" for w in PLAIN_WORLDS for r in ("", "-realistic"))
 # issue 12: the any-n policy on the scale benchmark (makespan relative to hungarian-orca's)
 ANY_N_TARGETS: dict[str, Targets] = {
     "paper-test": _any_n(0.995, 0.5, 0.99, 1.2), "scale-4": _any_n(0.98, 1.5, 0.98, 1.2),
@@ -154,6 +158,5 @@ def _expert(solved: float, makespan: float, movers: bool = False) -> Targets:
 EXPERT_TARGETS: dict[str, Targets] = {
     **{s: _expert(0.99, 1.1) for s in ("paper-test", "scale-4", "scale-8", "dense-4")},
     **{s: _expert(0.97, 1.2) for s in ("scale-16", "scale-32", "dense-8")},
-    **{f"{w}{r}": _expert(0.95, 1.2, movers=w.startswith(("movers", "dynamic"))) for w in PLAIN_WORLDS
-       for r in ("", "-realistic")}}
+    **{s: _expert(0.95, 1.2, movers=s.startswith(("movers", "dynamic"))) for s in WORLD_ROWS}}
 

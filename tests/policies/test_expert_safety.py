@@ -6,6 +6,7 @@ import torch
 
 from mrtanav.policies import expert_safety
 from mrtanav.policies.expert_safety import rollout, unsafe
+from tests.tolerance import assert_paths_close
 
 
 def _world(seed: int, movers: bool):
@@ -47,6 +48,13 @@ def test_reach_bounds_every_rollout_point_and_the_movers():
     pose, vel, cmd, bounds, circles, boxes = _world(3, True)
     pts = rollout(pose, vel, cmd, 0.2, 2, 0.5, 3.0)
     reach = expert_safety._reach(pose[..., :2], pts, circles, 0.2)
-    step = (pts - pose[..., :2].view(6, 8, 1, 1, 2)).norm(dim=-1).flatten(2).amax(-1)
-    mover = 0.2 * circles[:, 0, 3:5].norm(dim=-1)
-    assert torch.allclose(reach, step + mover.unsqueeze(-1))
+    # by loop: the farthest of every candidate's every sub-step point, plus the one mover's speed x 0.2 s
+    want = torch.zeros(6, 8, dtype=torch.float64)
+    for b in range(6):
+        speed = float(torch.hypot(*circles[b, 0, 3:5].double()))
+        for i in range(8):
+            far = max(float(torch.hypot(*(pts[b, i, c, s].double() - pose[b, i, :2].double())))
+                      for c in range(pts.shape[2]) for s in range(pts.shape[3]))
+            want[b, i] = far + 0.2 * speed
+    assert (want > 0.2 * 0.26).any()  # a mover and a moving robot: not a vacuous bound
+    assert_paths_close(reach, want, what="reach")

@@ -14,6 +14,7 @@ from mrtanav.policies.shield_policy import ShieldedPolicy, joint_logits, masked_
 from mrtanav.train.config import load_train_config
 from mrtanav.train.ppo import ppo_loss
 from mrtanav.train.trainer import Trainer
+from tests.tolerance import assert_paths_close
 
 K = 17
 
@@ -102,8 +103,10 @@ def test_admissible_log_mass_by_hand_and_its_gradient() -> None:
     mass = torch.stack([sum(p_v[m, k // K] * p_w[m, k % K] for k in range(K * K) if allowed[m, k])
                         for m in range(5)])  # the factored joint summed over the admissible pairs, by loop
     got = admissible_log_mass(logits, allowed)
-    assert torch.allclose(got.double(), mass.log(), atol=1e-5)
-    assert torch.allclose(admissible_log_mass(logits, torch.ones_like(allowed)), torch.zeros(5), atol=1e-5)
+    assert_paths_close(got.exp(), mass, what="admissible mass")  # probabilities: magnitude <= 1
+    assert (mass < 0.9).all()  # the mask removes real probability (not a vacuous check)
+    assert_paths_close(admissible_log_mass(logits, torch.ones_like(allowed)).exp(), torch.ones(5),
+                       what="every class admissible: mass 1")
     # a gradient step on -log mass moves probability onto the admissible classes
     x = logits.clone().requires_grad_(True)
     (-admissible_log_mass(x, allowed).sum()).backward()
