@@ -38,7 +38,7 @@ from torch import nn
 from mrtanav.deploy.export import MAX_CHECK, check_target, graph_of, record_observations
 from mrtanav.env.config import ScenarioConfig, load_scenario
 from mrtanav.policies.base import Policy
-from mrtanav.policies.fast_actor import FastActor, lean_logits
+from mrtanav.policies.fast_actor import FastActor, lean_logits, view_sizes
 from mrtanav.policies.fast_policy import FastPolicy
 from mrtanav.policies.registry import make_policy
 from mrtanav.utils.files import atomic_path, write_json
@@ -52,7 +52,7 @@ class _FastFrozen(nn.Module):
     def __init__(self, actor: FastActor):
         super().__init__()
         n = actor.net
-        self.sizes = (n.frames, n.cfg.sectors, n.cfg.k_goals, n.cfg.k_robots, n.K, n.cfg.goal_rank == "free_first")
+        self.sizes = view_sizes(n)
         w = actor.weights()
         self.keys = list(w)
         for k, v in w.items():

@@ -31,7 +31,7 @@ import torch
 from torch import nn
 
 from mrtanav.policies.fast_actor import FastActor
-from mrtanav.policies.fast_network import local_view
+from mrtanav.policies.fast_network import assignment_share, local_view
 
 
 def _frame_rows(w: torch.Tensor, q: int, f: int) -> torch.Tensor:
@@ -57,6 +57,7 @@ class FastGraphActor(nn.Module):
         q, f, cfg = net.q, net.frames, net.cfg
         self.q, self.sectors, self.beams, self.K = q, cfg.sectors, net.beams, net.K
         self.k_goals, self.k_robots, self.free_first = cfg.k_goals, cfg.k_robots, cfg.goal_rank == "free_first"
+        self.assign_tau = cfg.assign_tau if net.assign else 0.0
         d = self.d = w["set_b"].shape[0]
         one = w["own_plain"].new_zeros(8 * q, 1)
         one[2 * q] = 1.0  # a token column that is ReLU(1) = 1: the DeepSets layer's bias row
@@ -79,7 +80,8 @@ class FastGraphActor(nn.Module):
             self.register_buffer(k, v.detach().clone().contiguous())
 
     def forward(self, o_e: torch.Tensor, o_o: torch.Tensor, o_l: torch.Tensor, o_aux: torch.Tensor):  # noqa: ANN201
-        o_e, o_o = local_view(o_e, o_o, self.k_goals, self.k_robots, self.free_first)
+        share = assignment_share(o_e, o_o, self.assign_tau) if self.assign_tau else None
+        o_e, o_o, share = local_view(o_e, o_o, self.k_goals, self.k_robots, self.free_first, share)
         q, d = self.q, self.d
         n1, g = int(o_o.shape[1]), int(o_e.shape[-1])  # fixed in a traced graph (module doc)
         s = o_l.reshape(-1, q * self.sectors, self.beams // self.sectors).amin(-1)
@@ -93,7 +95,8 @@ class FastGraphActor(nn.Module):
             po, tk = torch.matmul(f0, self.own).split([d, d + 1], -1)  # (M, 1, G, d), (M, 1, G, d + 1)
             pooled = (torch.matmul(fo, self.other) + po).relu().amax(1, keepdim=True)
             nearest = fo[..., 2 * q - 2:2 * q - 1].amin(1, keepdim=True)  # (M, 1, G, 1): min_j d^q_jk
-            held = torch.cat((pooled, nearest, torch.lt(nearest, self.occupied).to(x.dtype)), -1)
+            cols = (pooled, nearest, torch.lt(nearest, self.occupied).to(x.dtype))
+            held = torch.cat(cols if share is None else cols + (share.view(-1, 1, g, 1),), -1)
             t = (torch.matmul(held, self.held) + tk).relu()  # (M, 1, G, d + 1)
         else:
             t = torch.matmul(feats, self.plain).relu()

@@ -27,7 +27,7 @@ import math
 
 import torch
 
-from mrtanav.policies.fast_network import OCCUPIED, FastActorCritic, local_view
+from mrtanav.policies.fast_network import OCCUPIED, FastActorCritic, assignment_share, local_view
 
 
 class FastActor:
@@ -73,7 +73,9 @@ class FastActor:
         folded = tk_w[:nf].clone()
         folded[f - 1] += tk_w[nf + 2]  # mine = d^f of the own goal features (original row f - 1)
         own_folded = torch.cat((feature_rows(po_w, po_b), feature_rows(folded, tk_b)), 1)
-        held = torch.cat((tk_w[nf + 3:], (tk_w[nf] - tk_w[nf + 2])[None], tk_w[nf + 1][None]), 0)  # (d + 2, d)
+        nh = n.n_held  # (+ the share's row, last: assign)
+        held = torch.cat((tk_w[nf + nh:], (tk_w[nf] - tk_w[nf + 2])[None], tk_w[nf + 1:nf + 2], tk_w[nf + 3:nf + nh]),
+                         0)  # (d + nh - 1, d)
         sa_w, sa_b = wb("set_a")
         sb_w, _ = wb("set_b")
         lf_w, lf_b = wb("laser_fc")
@@ -95,21 +97,29 @@ class FastActor:
     def logits(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
         """:meth:`__call__` without entering inference mode."""
         n = self.net
-        return lean_logits(self.weights(), obs, n.frames, n.cfg.sectors, n.cfg.k_goals, n.cfg.k_robots, n.K,
-                           n.cfg.goal_rank == "free_first")
+        return lean_logits(self.weights(), obs, *view_sizes(n))
+
+
+def view_sizes(n: FastActorCritic) -> tuple[int, int, int, int, int, bool, float]:
+    """:func:`lean_logits`'s sizes of network ``n``: frames, sectors, k_goals, k_robots, K,
+    free_first and the assignment temperature (0: no share feature)."""
+    return (n.frames, n.cfg.sectors, n.cfg.k_goals, n.cfg.k_robots, n.K, n.cfg.goal_rank == "free_first",
+            n.cfg.assign_tau if n.assign else 0.0)
 
 
 def lean_logits(w: dict[str, torch.Tensor], obs: dict[str, torch.Tensor], f: int, sectors: int, k_goals: int,
-                k_robots: int, K: int, free_first: bool = False) -> torch.Tensor:
+                k_robots: int, K: int, free_first: bool = False, assign_tau: float = 0.0) -> torch.Tensor:
     """pi_theta's logits (M, 2, K) from :meth:`FastActor._build`'s weights ``w`` (a pure function of
     tensors: ``torch.export`` traces it whole, :mod:`mrtanav.deploy.compiled`)."""
     if "o_s" in obs:
-        o_s, o_e, o_o = obs["o_s"].flatten(1), obs["o_e"], obs["o_o"]
+        o_s, o_e, o_o, share = obs["o_s"].flatten(1), obs["o_e"], obs["o_o"], obs.get("o_a")
     else:
         o_l = obs["o_l"][:, -f:]
         m0 = o_l.shape[0]
         o_s = o_l.reshape(m0, -1, o_l.shape[-1] // sectors).amin(-1)
-        o_e, o_o = local_view(obs["o_e"][:, -f:], obs["o_o"][:, :, -f:], k_goals, k_robots, free_first)
+        o_e, o_o = obs["o_e"][:, -f:], obs["o_o"][:, :, -f:]
+        share = assignment_share(o_e, o_o, assign_tau) if assign_tau else None
+        o_e, o_o, share = local_view(o_e, o_o, k_goals, k_robots, free_first, share)
     m, n1, g = o_e.shape[0], o_o.shape[1], o_e.shape[-1]
     stack = torch.cat((o_e.unsqueeze(1), o_o), 1) if n1 else o_e.unsqueeze(1)  # (M, N, f, 2, G)
     last = stack[:, :, -1]  # (M, N, 2, G): d^f, h^f
@@ -123,7 +133,8 @@ def lean_logits(w: dict[str, torch.Tensor], obs: dict[str, torch.Tensor], f: int
         u = torch.mm(x[:, 1:].reshape(m * n1 * g, -1), w["other"]).view(m, n1, g, d)
         pooled = u.add_(own[:, :d].view(m, 1, g, d)).relu_().amax(1).view(m * g, d)
         nearest = o_o[:, :, -1, 0].amin(1).view(m * g, 1)
-        held = torch.cat((pooled, nearest, torch.lt(nearest, w["occupied"]).to(nearest.dtype)), 1)
+        cols = (pooled, nearest, torch.lt(nearest, w["occupied"]).to(nearest.dtype))
+        held = torch.cat(cols if share is None else cols + (share.reshape(m * g, 1),), 1)
         t = torch.addmm(own[:, d:], held, w["held"]).relu_().view(m, g, d)
     else:
         own = torch.mm(x[:, 0].reshape(m * g, -1), w["own_plain"])

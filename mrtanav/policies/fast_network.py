@@ -62,8 +62,14 @@ class FastNetworkConfig:
     goal_rank: str = spec("nearest", choices=("nearest", "free_first"),
                           doc="which k_goals goals are read: the nearest (first version), or the nearest "
                               "no other robot holds first (local_view; docs/fidelity.md)")
+    assign: str = spec("none", choices=("none", "sinkhorn"),
+                       doc="a goal feature: robot i's share of each goal in an entropic min-sum assignment of "
+                           "every robot it observes (assignment_share; docs/fidelity.md), or none")
+    assign_tau: float = spec(0.001, range=(1e-4, 10.0), doc="with assign: the Sinkhorn temperature on d^2")
 
 
+SINKHORN_ITERS = 40  # Sinkhorn sweeps of assignment_share (each: one column and one row normalisation)
+_ANNEAL = 0.8  # assignment_share's temperature at sweep t: max(tau, 0.8^t) on costs scaled to [0, 1]
 _HELD_RANK = 1e3  # normalised distance added to a held goal's rank: beyond every free one
 
 
@@ -75,15 +81,42 @@ def _take(x: torch.Tensor, idx: torch.Tensor, dim: int) -> torch.Tensor:
     return x.gather(dim, idx.view(view).expand(shape))
 
 
-def local_view(o_e: torch.Tensor, o_o: torch.Tensor, k_goals: int, k_robots: int, free_first: bool = False
-               ) -> tuple[torch.Tensor, torch.Tensor]:
+def assignment_share(o_e: torch.Tensor, o_o: torch.Tensor, tau: float) -> torch.Tensor:
+    """Robot i's row (..., G) of an entropic min-sum assignment of the N robots it observes (itself
+    first, then o_o's N-1) to the G goals, cost C_jk = (d_jk)^2 of the current frame: Sinkhorn's
+    log-domain sweeps (``SINKHORN_ITERS``) on P = exp(-C / tau), each robot's row of mass 1 and
+    each goal's column of mass 1, one slack row (G > N) or column (N > G) of cost 0 taking the
+    surplus. As tau -> 0 the row is the indicator of robot i's goal in the min-sum assignment
+    (the Hungarian allocation of ``fan-hungarian``), computed from robot i's own observation only:
+    every robot observes every d_jk, so the team agrees on it (decentralized; docs/fidelity.md)."""
+    c = torch.cat((o_e[..., -1:, 0, :], o_o[..., -1, 0, :]), -2).square()  # (..., N, G)
+    n, g = c.shape[-2], c.shape[-1]
+    rows, cols = [0.0] * n, [0.0] * g  # log masses
+    if g > n:
+        c, rows = torch.cat((c, torch.zeros_like(c[..., :1, :])), -2), rows + [math.log(g - n)]
+    elif n > g:
+        c, cols = torch.cat((c, torch.zeros_like(c[..., :1])), -1), cols + [math.log(n - g)]
+    log_a, log_b = c.new_tensor(rows).unsqueeze(-1), c.new_tensor(cols)
+    c = c / c.amax((-2, -1), keepdim=True).clamp_min(1e-6)  # the view's scale: tau is relative
+    f_dual = torch.zeros_like(c[..., :1])  # row potentials (..., N', 1); the column ones from them
+    for it in range(SINKHORN_ITERS):
+        eps = max(tau, _ANNEAL ** (it + 1))  # epsilon-scaling: from smooth to tau, then tau
+        g_dual = -eps * torch.logsumexp((f_dual - c) / eps, -2, keepdim=True) + eps * log_b
+        f_dual = -eps * torch.logsumexp((g_dual - c) / eps, -1, keepdim=True) + eps * log_a
+    return ((f_dual + g_dual - c) / tau)[..., 0, :g].exp()
+
+
+def local_view(o_e: torch.Tensor, o_o: torch.Tensor, k_goals: int, k_robots: int, free_first: bool = False,
+               share: torch.Tensor | None = None) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor | None]:
     """The local observation (module doc): o_e (..., f, 2, G) and o_o (..., N-1, f, 2, G) restricted
     to the ``k_goals`` nearest goals and the ``k_robots`` nearest other robots (0 or at least all:
     unchanged, the same tensors). Other robots are ranked by max_k |d_ik - d_jk| over every goal
     (a lower bound of their distance), goals by robot i's current distance; with ``free_first`` the
     goals another robot holds (min_j d_jk < r_occ over *every* other robot, as the ``held`` feature)
     rank after every free one, so a robot whose free goals are all beyond the k nearest still sees
-    them (with the k nearest alone, the last robots of a large team saw only held goals)."""
+    them (with the k nearest alone, the last robots of a large team saw only held goals). A goal
+    feature ``share`` (..., G) (:func:`assignment_share`) is restricted to the same goals (None
+    passes through)."""
     lead = o_e.dim() - 3
     n1, g = o_o.shape[-4], o_e.shape[-1]
     mine = o_e[..., -1, 0, :]  # (..., G) robot i's current distances: the goals' rank
@@ -103,7 +136,8 @@ def local_view(o_e: torch.Tensor, o_o: torch.Tensor, k_goals: int, k_robots: int
         idx = key.topk(k_goals, -1, largest=False).indices  # (..., k)
         o_e = o_e.gather(-1, idx[..., None, None, :].expand(*o_e.shape[:-1], k_goals))
         o_o = o_o.gather(-1, idx[..., None, None, None, :].expand(*o_o.shape[:-1], k_goals))
-    return o_e, o_o
+        share = None if share is None else share.gather(-1, idx)
+    return o_e, o_o, share
 
 
 class FastActorCritic(nn.Module):
@@ -125,12 +159,14 @@ class FastActorCritic(nn.Module):
             raise ValueError(f"fast_network.sectors {cfg.sectors} must divide the {beams} lidar beams")
         self.q, self.beams, self.K, self.cfg = q, beams, K, cfg
         self.frames = min(cfg.frames, q)
+        self.assign = cfg.assign != "none"
+        self.n_held = 3 + self.assign  # min_j d_jk, 1[held], d_k - min_j d_jk (+ robot i's share)
         f, d, lw, hd = 2 * self.frames + 3, cfg.width, cfg.laser_width, cfg.hidden
         relu, lin = math.sqrt(2), 1.0
         self.shapes = {  # name: (in, out, gain, bias); stored as (2, in, out) and (2, 1, out)
             "laser_fc": (self.frames * cfg.sectors, lw, relu, True),
             "pair_own": (f, d, relu, True), "pair_other": (f, d, relu, False),
-            "token_fc": (f + 3 + d, d, relu, True), "set_a": (d, d, relu, True), "set_b": (d, d, relu, False),
+            "token_fc": (f + self.n_held + d, d, relu, True), "set_a": (d, d, relu, True), "set_b": (d, d, relu, False),
             "score": (d, 1, lin, False), "trunk_fc": (lw + 2 * d + 3, hd, relu, True),
         }
         gen = torch.Generator().manual_seed(seed)
@@ -146,6 +182,15 @@ class FastActorCritic(nn.Module):
         self.register_buffer("value_mean", torch.zeros(()))
         self.register_buffer("value_var", torch.ones(()))
 
+    def upgrade_state(self, state: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+        """``state`` of a network without the ``assign`` feature, for this one with it: a zero weight
+        row for the share column (the same policy until training moves it); others unchanged."""
+        w = state.get("token_fc_weight")
+        f = 2 * self.frames + 3
+        if not self.assign or w is None or w.shape[1] != f + 3 + self.cfg.width:
+            return state
+        return {**state, "token_fc_weight": torch.cat((w[:, :f + 3], w.new_zeros(2, 1, w.shape[2]), w[:, f + 3:]), 1)}
+
     # ------------------------------------------------------------ observation
     def prepare(self, obs: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
         """What the network reads of a raw observation (any leading dims): ``o_s`` (..., f, sectors)
@@ -160,8 +205,11 @@ class FastActorCritic(nn.Module):
         lead = o_e.shape[:-3]
         o_o = obs.get("o_o")
         o_o = o_e.new_zeros(*lead, 0, *o_e.shape[-3:]) if o_o is None else o_o[..., -f:, :, :]
-        o_e, o_o = local_view(o_e, o_o, self.cfg.k_goals, self.cfg.k_robots, self.cfg.goal_rank == "free_first")
-        return {"o_s": o_s, "o_e": o_e, "o_o": o_o, "o_aux": obs["o_aux"]}
+        share = assignment_share(o_e, o_o, self.cfg.assign_tau) if self.assign else None
+        o_e, o_o, share = local_view(o_e, o_o, self.cfg.k_goals, self.cfg.k_robots,
+                                     self.cfg.goal_rank == "free_first", share)
+        out = {"o_s": o_s, "o_e": o_e, "o_o": o_o, "o_aux": obs["o_aux"]}
+        return out if share is None else {**out, "o_a": share}
 
     # ------------------------------------------------------------------ layers
     def _lin(self, name: str, x: torch.Tensor, nets: slice) -> torch.Tensor:
@@ -188,11 +236,12 @@ class FastActorCritic(nn.Module):
             pooled = F.relu(self._lin("pair_other", y, nets) + own).amax(2)  # (S, M, G, d)
             nearest = o_o[:, :, -1, 0, :].amin(1)
             mine = o_e[:, -1, 0, :]
-            held = torch.stack((nearest, (nearest < OCCUPIED).to(x.dtype), mine - nearest), -1)
-        else:
+            cols = (nearest, (nearest < OCCUPIED).to(x.dtype), mine - nearest) + ((p["o_a"],) if self.assign else ())
+            held = torch.stack(cols, -1)
+        else:  # no other robot: every held feature (the share too) is 0
             pooled = x.new_zeros(s, m, g, self.cfg.width)
-            held = x.new_zeros(m, g, 3)
-        hx = torch.cat((x, held), -1).unsqueeze(0).expand(s, m, g, x.shape[-1] + 3)
+            held = x.new_zeros(m, g, self.n_held)
+        hx = torch.cat((x, held), -1).unsqueeze(0).expand(s, m, g, x.shape[-1] + self.n_held)
         t = F.relu(self._lin("token_fc", torch.cat((hx, pooled), -1), nets))  # (S, M, G, d)
         t = F.relu(self._lin("set_a", t, nets) + self._lin("set_b", t.amax(2, keepdim=True), nets))
         att = torch.softmax(self._lin("score", t, nets), 2)  # (S, M, G, 1)

@@ -135,6 +135,8 @@ class Trainer:
         """Weights from a policy/checkpoint file, except names starting with an ``exclude`` prefix;
         with ``only``, just the parameters starting with those prefixes (same names and shapes)."""
         source = load_policy(path).net.state_dict()
+        upgrade = getattr(self.policy.net, "upgrade_state", None)
+        source = source if upgrade is None else upgrade(source)
         own = self.policy.net.state_dict()
         if only:
             picked = {k: v for k, v in source.items() if any(k.startswith(p) for p in only)}

@@ -13,7 +13,7 @@ import torch
 from mrtanav.deploy.export import OPSET, graph_of
 from mrtanav.deploy.fast_graph import FastGraphActor
 from mrtanav.policies.base import flatten_obs
-from mrtanav.policies.fast_actor import lean_logits
+from mrtanav.policies.fast_actor import lean_logits, view_sizes
 from mrtanav.policies.fast_network import FastNetworkConfig
 from mrtanav.policies.fast_policy import FastPolicy
 from tests.policies.test_fast_network import _obs, _trained_like
@@ -41,7 +41,8 @@ def _held(f):
 
 
 @pytest.mark.parametrize("cfg", [None, FastNetworkConfig(k_goals=3, k_robots=2), FastNetworkConfig(frames=5),
-                                 FastNetworkConfig(k_goals=3, k_robots=2, goal_rank="free_first")])
+                                 FastNetworkConfig(k_goals=3, k_robots=2, goal_rank="free_first"),
+                                 FastNetworkConfig(k_goals=3, k_robots=2, assign="sinkhorn")])
 def test_graph_layout_gives_the_training_forwards_logits(cfg):
     net = _trained_like(cfg)
     policy = FastPolicy(net)
@@ -71,6 +72,14 @@ def test_unused_feature_columns_stay_finite():
 @pytest.mark.parametrize("rank", ["nearest", "free_first"])
 def test_exported_graph_is_smaller_and_serves_any_batch(rank):
     net = _trained_like(FastNetworkConfig(k_goals=3, k_robots=2, goal_rank=rank))
+    _check_exported_graph(net, smaller=True)
+
+
+def test_exported_graph_with_the_assignment_share():
+    _check_exported_graph(_trained_like(FastNetworkConfig(k_goals=3, k_robots=2, assign="sinkhorn")), smaller=False)
+
+
+def _check_exported_graph(net, smaller):
     policy = FastPolicy(net)
     f = _held(flatten_obs(_obs("scale-8")))
     module, names, _, _ = graph_of(policy)
@@ -79,16 +88,16 @@ def test_exported_graph_is_smaller_and_serves_any_batch(rank):
     sess = ort.InferenceSession(graph, providers=["CPUExecutionProvider"])
     for m in (1, 5, f["o_e"].shape[0]):
         got = sess.run(None, {k: f[k][:m].numpy() for k in NAMES})
-        want = lean_logits(policy.actor.weights(), {k: f[k][:m] for k in NAMES}, net.frames, net.cfg.sectors,
-                           net.cfg.k_goals, net.cfg.k_robots, net.K, rank == "free_first")
+        want = lean_logits(policy.actor.weights(), {k: f[k][:m] for k in NAMES}, *view_sizes(net))
         assert_paths_close(want, got[1], what=f"ONNX graph vs the lean actor, batch {m}")
         argmax_agreement(got[1], want, what=f"actions, batch {m}")
         assert np.array_equal(got[0], got[1].argmax(-1))
+    if not smaller:
+        return
 
     class Lean(torch.nn.Module):  # the same logits laid out as the PyTorch actor computes them
         def forward(self, *xs):
-            logits = lean_logits(policy.actor.weights(), dict(zip(NAMES, xs)), net.frames, net.cfg.sectors,
-                                 net.cfg.k_goals, net.cfg.k_robots, net.K, rank == "free_first")
+            logits = lean_logits(policy.actor.weights(), dict(zip(NAMES, xs)), *view_sizes(net))
             return logits.argmax(-1), logits
 
     nodes = {k: sum(n.op_type != "Constant" for n in onnx.load_from_string(g).graph.node)

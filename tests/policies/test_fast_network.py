@@ -7,7 +7,7 @@ import torch
 from mrtanav.env.config import load_scenario
 from mrtanav.env.vec_env import BatchedEnv
 from mrtanav.policies.base import flatten_obs
-from mrtanav.policies.fast_network import FastActorCritic, FastNetworkConfig, local_view
+from mrtanav.policies.fast_network import FastActorCritic, FastNetworkConfig, assignment_share, local_view
 from mrtanav.policies.fast_policy import FastPolicy
 from mrtanav.policies.io import load_policy, save_policy
 from tests.tolerance import assert_paths_close
@@ -75,7 +75,7 @@ def test_local_view_covering_every_goal_and_robot_is_the_full_observation():
     f = flatten_obs(_obs("scale-8"))
     g, n1 = f["o_e"].shape[-1], f["o_o"].shape[1]
     for kg, kr in ((0, 0), (g, n1), (g + 3, n1 + 5)):
-        o_e, o_o = local_view(f["o_e"], f["o_o"], kg, kr)
+        o_e, o_o, _ = local_view(f["o_e"], f["o_o"], kg, kr)
         assert o_e is f["o_e"] and o_o is f["o_o"]
     full = _trained_like()
     cover = _trained_like(FastNetworkConfig(k_goals=g, k_robots=n1))
@@ -84,7 +84,7 @@ def test_local_view_covering_every_goal_and_robot_is_the_full_observation():
 
 def test_local_view_keeps_the_nearest_goals_and_robots():
     f = flatten_obs(_obs("scale-8"))
-    o_e, o_o = local_view(f["o_e"], f["o_o"], 3, 2)
+    o_e, o_o, _ = local_view(f["o_e"], f["o_o"], 3, 2)
     d = f["o_e"][:, -1, 0, :]
     assert torch.allclose(o_e[:, -1, 0, :], d.sort(-1).values[:, :3])
     lb = (f["o_o"][:, :, -1, 0, :] - d.unsqueeze(1)).abs().amax(-1)  # (M, N-1) lower bounds
@@ -104,24 +104,25 @@ def test_free_first_reads_the_nearest_goals_no_other_robot_holds():
     o_o = torch.ones(1, n1, f, 2, g)  # other robots 1 (normalised) from every goal
     o_o[:, 0, :, 0] = o_e[:, :, 0] + 0.05  # robot 0 is near robot i (lower bound 0.05)
     o_o[:, 2, :, 0] = torch.tensor([0.01, 0.02, 3.0, 3.0, 3.0, 3.0])  # robot 2 is parked on goal 0, near 1
-    near_e, _ = local_view(o_e, o_o, 3, 1)
-    free_e, free_o = local_view(o_e, o_o, 3, 1, free_first=True)
+    near_e, _, _ = local_view(o_e, o_o, 3, 1)
+    free_e, free_o, _ = local_view(o_e, o_o, 3, 1, free_first=True)
     assert near_e[0, -1, 0].tolist() == pytest.approx([0.1, 0.2, 0.3])
     assert free_e[0, -1, 0].tolist() == pytest.approx([0.3, 0.4, 0.5])
     assert free_o.shape == (1, 1, f, 2, 3) and free_o[0, 0, -1, 0].tolist() == pytest.approx([0.35, 0.45, 0.55])
     # fewer free goals than k: the held ones fill the view, nearest first
     o_o[:, 2, :, 0] = torch.tensor([0.01, 0.02, 0.0, 0.01, 3.0, 3.0])
-    free_e, _ = local_view(o_e, o_o, 3, 1, free_first=True)
+    free_e, _, _ = local_view(o_e, o_o, 3, 1, free_first=True)
     assert free_e[0, -1, 0].tolist() == pytest.approx([0.5, 0.6, 0.1])
     # k covering every goal: the full observation, whatever the rank
-    full_e, _ = local_view(o_e, o_o, g, 0, free_first=True)
+    full_e, _, _ = local_view(o_e, o_o, g, 0, free_first=True)
     assert full_e is o_e
 
 
 @pytest.mark.parametrize("scenario", ["dense-4", "scale-8"])
 def test_shuffling_goals_and_other_robots_changes_nothing(scenario):
     for cfg in (None, FastNetworkConfig(k_goals=3, k_robots=2),
-                FastNetworkConfig(k_goals=3, k_robots=2, goal_rank="free_first")):
+                FastNetworkConfig(k_goals=3, k_robots=2, goal_rank="free_first"),
+                FastNetworkConfig(k_goals=3, k_robots=2, goal_rank="free_first", assign="sinkhorn")):
         net = _trained_like(cfg)
         f = flatten_obs(_obs(scenario))
         logits, value = net(f)
@@ -176,7 +177,8 @@ def test_prepared_observation_gives_the_same_outputs_and_is_small():
     assert net.flops_per_sample() < 9.3e6 / 20
 
 
-@pytest.mark.parametrize("cfg", [None, FastNetworkConfig(k_goals=3, k_robots=2)])
+@pytest.mark.parametrize("cfg", [None, FastNetworkConfig(k_goals=3, k_robots=2),
+                                 FastNetworkConfig(k_goals=3, k_robots=2, assign="sinkhorn")])
 def test_actor_only_path_matches_the_training_forward(cfg):
     net = _trained_like(cfg)
     for scenario in ("paper", "scale-8"):
@@ -202,3 +204,68 @@ def test_a_policy_file_evaluates_through_the_registry(tmp_path):
     for scenario in ("paper", "dense-6"):
         policy, what = make_policy(str(tmp_path / "policy.safetensors"), load_scenario(scenario))
         assert isinstance(policy, FastPolicy) and "fast any-N" in what
+
+
+def _shares(d, tau=1e-3):
+    """assignment_share of every robot's view of the distance matrix d (N, G), robot i first."""
+    n, g = d.shape
+    views = []
+    for i in range(n):
+        others = [j for j in range(n) if j != i]
+        o_e = d[i].expand(1, 1, 2, g).clone()
+        o_o = d[others].view(1, n - 1, 1, 1, g).expand(1, n - 1, 1, 2, g).clone()
+        views.append(assignment_share(o_e, o_o, tau)[0])
+    return torch.stack(views)
+
+
+@pytest.mark.parametrize("n,g", [(5, 5), (4, 7), (6, 4)])
+def test_assignment_share_is_the_min_sum_assignment(n, g):
+    """Against scipy's Hungarian solver on d^2: every robot's largest share is its goal in the
+    optimal assignment (the oracle), rows and columns keep their masses, and every robot's view
+    gives the same matrix (decentralized agreement)."""
+    from scipy.optimize import linear_sum_assignment
+
+    gen = torch.Generator().manual_seed(n * 10 + g)
+    for trial in range(20):
+        d = torch.rand(n, g, generator=gen, dtype=torch.float64).float() * 2 + 0.1
+        cost = d.double().square().numpy()
+        rows, cols = linear_sum_assignment(cost)
+        best = cost[rows, cols].sum()
+        flipped = [cost[rows, cols].sum() - cost[r, c] + cost[r, c2] - cost[r2, c2] + cost[r2, c]
+                   for r, c in zip(rows, cols) for r2, c2 in zip(rows, cols) if r != r2]
+        if min(flipped) - best < 0.05:  # a near tie: no unique answer to check
+            continue
+        s = _shares(d)
+        assert s.argmax(1)[torch.as_tensor(rows)].tolist() == cols.tolist(), trial
+        # the exponents are of magnitude 1 / tau: float32 rounding scales with it
+        ulps = int(64 / 1e-3)
+        # the last sweep normalises the rows (with the slack column's share when N > G): exact; the
+        # goals' columns are held to the sweeps' convergence, 2%
+        robots = s.sum(1)  # the real goals' shares of each robot
+        if n <= g:
+            assert_paths_close(robots, torch.ones(n), ulps=ulps, what="each robot's mass")
+        else:
+            assert (robots <= 1 + ulps * torch.finfo(torch.float32).eps).all()
+            assert (s.sum(0) - 1).abs().max() < 0.02
+        assert (s.sum(0) <= 1.02).all()
+
+
+def test_assignment_share_follows_a_permutation_of_goals_and_robots():
+    f = flatten_obs(_obs("scale-8"))
+    share = assignment_share(f["o_e"], f["o_o"], 1e-3)
+    gen = torch.Generator().manual_seed(3)
+    g_perm = torch.randperm(f["o_e"].shape[-1], generator=gen)
+    j_perm = torch.randperm(f["o_o"].shape[1], generator=gen)
+    moved = assignment_share(f["o_e"][..., g_perm], f["o_o"][:, j_perm][..., g_perm], 1e-3)
+    assert (share.amax(-1) > 0.5).float().mean() > 0.9  # nearly hard at this temperature
+    assert_paths_close(share[:, g_perm], moved, what="shares")
+
+
+def test_a_network_without_the_share_loads_into_one_with_it_as_the_same_policy():
+    base = _trained_like(FastNetworkConfig(k_goals=3, k_robots=2))
+    wide = FastActorCritic(5, 360, 17, FastNetworkConfig(k_goals=3, k_robots=2, assign="sinkhorn"), seed=1)
+    wide.load_state_dict(wide.upgrade_state(base.state_dict()))
+    f = flatten_obs(_obs("scale-8"))
+    assert_paths_close(base(f)[0], wide(f)[0], what="logits")
+    assert wide.upgrade_state(wide.state_dict()) is not None  # already wide: unchanged
+    assert torch.equal(wide.upgrade_state(wide.state_dict())["token_fc_weight"], wide.token_fc_weight)
