@@ -9,7 +9,8 @@ poses and velocities, which goals are held, the map, the movers, the pending com
 control period, batched over every world:
 
 1. **latency**: with ``realism.latency_steps`` the pose is predicted to where the queued commands
-   leave the robot, so the chosen command fits the moment it runs;
+   leave the robot, and the movers along their velocity over the same periods, so the chosen
+   command fits the moment it runs;
 2. **geodesic costs** to every goal from per-goal wavefront fields on the planner's grid
    (:mod:`mrtanav.policies.expert_fields`; straight-line distances in an empty arena);
 3. **re-assignment** every ``reassign_every`` periods (and whenever a robot's target was taken):
@@ -141,6 +142,15 @@ class Expert:
             vel = q
         return pose, vel
 
+    def _movers_ahead(self, s: PrivilegedState) -> torch.Tensor | None:
+        """``s.circles`` with the movers carried along their velocity over the queued periods: where
+        they are when the next command starts to run, the moment :meth:`_predict` gives the robots."""
+        lag = 0 if s.queue is None else s.queue.shape[2]
+        if s.circles is None or lag == 0:
+            return s.circles
+        c = s.circles
+        return torch.cat((c[..., :2] + c[..., 3:5] * (lag * self.dt), c[..., 2:]), -1)
+
     def _sync(self, s: PrivilegedState, mem: ExpertMemory | None) -> ExpertMemory:
         """``mem`` with the worlds that started a new episode (or got other goals) made fresh."""
         fresh = ExpertMemory.fresh(s)
@@ -253,7 +263,8 @@ class Expert:
         has = moving & (mem.target >= 0)
         v_pref = torch.where(has.unsqueeze(-1), direction * self.v_max, torch.zeros_like(direction))
         priority = d_tgt.clamp(max=1e3) - 1e3 * (mem.taboo.amax(-1) > 0)  # longer path first, jammed last
-        idx = self.local(LocalInput(pose, vel, s.static, v_pref, priority, s.bounds, s.circles, s.boxes), self.dt)
+        circles = self._movers_ahead(s)
+        idx = self.local(LocalInput(pose, vel, s.static, v_pref, priority, s.bounds, circles, s.boxes), self.dt)
         actions = torch.stack((idx // self.K, idx % self.K), -1)
         mem.clock += 1
         mem.tick += 1

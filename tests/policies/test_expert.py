@@ -7,6 +7,8 @@
   and respect the acceleration limits, and it labels states it never drove into.
 """
 
+import dataclasses
+
 import torch
 
 from mrtanav.env.config import load_scenario
@@ -164,3 +166,23 @@ def test_runs_under_the_realistic_options_without_collisions():
         for _ in range(150):
             obs, _, _, _, info = env.step(policy.act(obs).actions)
             assert int(info["collision"].max()) == 0
+
+
+def test_movers_are_carried_over_the_queued_commands_like_the_robots():
+    """By hand: with one queued period (latency_steps 1) a mover at (1, 1) at (0.5, -0.2) m/s is
+    planned against at (1 + 0.5 dt, 1 - 0.2 dt), a cylinder stays; without a queue nothing moves."""
+    sc = load_scenario("movers-2-realistic")
+    policy = ExpertPolicy(sc)
+    env = BatchedEnv(sc, num_envs=1, seed=0, task=policy.task)
+    env.reset(seed=0)
+    s = privileged_state(env)
+    assert s.queue is not None and s.queue.shape[2] == 1
+    circles = torch.tensor([[[1.0, 1.0, 0.3, 0.5, -0.2], [0.0, -1.0, 0.2, 0.0, 0.0]]])
+    s = dataclasses.replace(s, circles=circles)
+    expert = Expert(sc)
+    dt = expert.dt
+    ahead = expert._movers_ahead(s)
+    assert torch.allclose(ahead[0, 0], torch.tensor([1.0 + 0.5 * dt, 1.0 - 0.2 * dt, 0.3, 0.5, -0.2]), rtol=0,
+                          atol=4 * torch.finfo(torch.float32).eps)
+    assert torch.equal(ahead[0, 1], circles[0, 1])
+    assert torch.equal(expert._movers_ahead(dataclasses.replace(s, queue=None)), circles)
