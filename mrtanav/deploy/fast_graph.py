@@ -31,7 +31,7 @@ import torch
 from torch import nn
 
 from mrtanav.policies.fast_actor import FastActor
-from mrtanav.policies.fast_network import assignment_share, local_view
+from mrtanav.policies.fast_network import assignment_share, local_view, share_prior
 
 
 def _frame_rows(w: torch.Tensor, q: int, f: int) -> torch.Tensor:
@@ -58,6 +58,7 @@ class FastGraphActor(nn.Module):
         self.q, self.sectors, self.beams, self.K = q, cfg.sectors, net.beams, net.K
         self.k_goals, self.k_robots, self.free_first = cfg.k_goals, cfg.k_robots, cfg.goal_rank == "free_first"
         self.assign_tau = cfg.assign_tau if net.assign else 0.0
+        self.attend = cfg.assign_attend if net.assign else 0.0
         d = self.d = w["set_b"].shape[0]
         one = w["own_plain"].new_zeros(8 * q, 1)
         one[2 * q] = 1.0  # a token column that is ReLU(1) = 1: the DeepSets layer's bias row
@@ -102,7 +103,10 @@ class FastGraphActor(nn.Module):
             t = torch.matmul(feats, self.plain).relu()
         # (M, 1, G, d + 1) from here: the goal axis is 2, and a reduction over axes (1, 2) drops both
         t = (torch.matmul(t, self.set_a) + torch.matmul(t.amax(2, keepdim=True), self.set_b)).relu()  # (M, 1, G, d)
-        att = torch.softmax(torch.matmul(t, self.score), 2)  # (M, 1, G, 1)
+        score = torch.matmul(t, self.score)  # (M, 1, G, 1)
+        if self.attend and n1 and share is not None:
+            score = score + share_prior(share, self.attend).view(-1, 1, g, 1)
+        att = torch.softmax(score, 2)
         c = (att * t).sum((1, 2))
         hid = torch.addmm(self.trunk_b, torch.cat((laser, c, t.amax((1, 2)), o_aux), 1), self.trunk).relu()
         logits = torch.addmm(self.head_b, hid, self.head).view(-1, 2, self.K)

@@ -27,7 +27,7 @@ import math
 
 import torch
 
-from mrtanav.policies.fast_network import OCCUPIED, FastActorCritic, assignment_share, local_view
+from mrtanav.policies.fast_network import OCCUPIED, FastActorCritic, assignment_share, local_view, share_prior
 
 
 class FastActor:
@@ -100,15 +100,16 @@ class FastActor:
         return lean_logits(self.weights(), obs, *view_sizes(n))
 
 
-def view_sizes(n: FastActorCritic) -> tuple[int, int, int, int, int, bool, float]:
+def view_sizes(n: FastActorCritic) -> tuple[int, int, int, int, int, bool, float, float]:
     """:func:`lean_logits`'s sizes of network ``n``: frames, sectors, k_goals, k_robots, K,
-    free_first and the assignment temperature (0: no share feature)."""
+    free_first, the assignment temperature (0: no share feature) and the pooling prior's beta."""
     return (n.frames, n.cfg.sectors, n.cfg.k_goals, n.cfg.k_robots, n.K, n.cfg.goal_rank == "free_first",
-            n.cfg.assign_tau if n.assign else 0.0)
+            n.cfg.assign_tau if n.assign else 0.0, n.cfg.assign_attend if n.assign else 0.0)
 
 
 def lean_logits(w: dict[str, torch.Tensor], obs: dict[str, torch.Tensor], f: int, sectors: int, k_goals: int,
-                k_robots: int, K: int, free_first: bool = False, assign_tau: float = 0.0) -> torch.Tensor:
+                k_robots: int, K: int, free_first: bool = False, assign_tau: float = 0.0,
+                attend: float = 0.0) -> torch.Tensor:
     """pi_theta's logits (M, 2, K) from :meth:`FastActor._build`'s weights ``w`` (a pure function of
     tensors: ``torch.export`` traces it whole, :mod:`mrtanav.deploy.compiled`)."""
     if "o_s" in obs:
@@ -142,7 +143,10 @@ def lean_logits(w: dict[str, torch.Tensor], obs: dict[str, torch.Tensor], f: int
         t = own[:, d:].relu().view(m, g, d)
     both = torch.cat((t, t.amax(1, keepdim=True).expand_as(t)), 2).view(m * g, 2 * d)  # [t_k, max_l t_l]
     t = torch.addmm(w["set_b"], both, w["set"]).relu_().view(m, g, d)
-    att = torch.softmax(torch.mm(t.view(m * g, d), w["score"]).view(m, g, 1), 1)
+    score = torch.mm(t.view(m * g, d), w["score"]).view(m, g, 1)
+    if attend and n1 and share is not None:
+        score = score + share_prior(share, attend).unsqueeze(-1)
+    att = torch.softmax(score, 1)
     c = (att * t).sum(1)
     laser = torch.addmm(w["laser_b"], o_s, w["laser"]).relu_()
     hid = torch.addmm(w["trunk_b"], torch.cat((laser, c, t.amax(1), obs["o_aux"]), 1), w["trunk"]).relu_()

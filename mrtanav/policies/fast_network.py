@@ -20,7 +20,8 @@ It reads the same observation O = [o_e, o_o, o_l, o_aux] (paper Sec. 4.1.1) as
   other robots j; who holds goal k (as the set network: min_j d_jk, 1[min_j d_jk < r_occ],
   d_k - min_j d_jk); t_k = ReLU(W_t [x_k, held_k, max_j u_jk] + b_t); one DeepSets layer
   t'_k = ReLU(W_a t_k + W_b max_l t_l + b) instead of self-attention;
-* **pooling**: a learned-score softmax over the goals, c = sum_k softmax_k(w . t'_k) t'_k, and
+* **pooling**: a learned-score softmax over the goals, c = sum_k softmax_k(w . t'_k) t'_k (with
+  ``assign_attend`` beta, the score gains beta log share_k: :func:`share_prior`), and
   m = max_k t'_k; trunk h = ReLU(W_h [z_l, c, m, o_aux] + b_h) (``hidden``), two K-way heads
   (Eq. 3-4) and a value.
 
@@ -65,10 +66,14 @@ class FastNetworkConfig:
     assign: str = spec("none", choices=("none", "sinkhorn"),
                        doc="a goal feature: robot i's share of each goal in an entropic min-sum assignment of "
                            "every robot it observes (assignment_share; docs/fidelity.md), or none")
+    assign_attend: float = spec(0.0, range=(0.0, 100.0),
+                                doc="with assign: beta of the goal pooling's prior, softmax_k(w . t'_k + beta log(share_k "
+                                    "+ 1e-4)); 0: none (docs/fidelity.md)")
     assign_tau: float = spec(0.001, range=(1e-4, 10.0), doc="with assign: the Sinkhorn temperature on d^2")
 
 
 SINKHORN_ITERS = 40  # Sinkhorn sweeps of assignment_share (each: one column and one row normalisation)
+SHARE_FLOOR = 1e-4  # share_prior's floor
 _ANNEAL = 0.8  # assignment_share's temperature at sweep t: max(tau, 0.8^t) on costs scaled to [0, 1]
 _HELD_RANK = 1e3  # normalised distance added to a held goal's rank: beyond every free one
 
@@ -104,6 +109,12 @@ def assignment_share(o_e: torch.Tensor, o_o: torch.Tensor, tau: float) -> torch.
         g_dual = -eps * torch.logsumexp((f_dual - c) / eps, -2, keepdim=True) + eps * log_b
         f_dual = -eps * torch.logsumexp((g_dual - c) / eps, -1, keepdim=True) + eps * log_a
     return ((f_dual + g_dual - c) / tau)[..., 0, :g].exp()
+
+
+def share_prior(share: torch.Tensor, beta: float) -> torch.Tensor:
+    """beta log(share + 1e-4): added to the goal pooling's scores (``assign_attend``), it weights
+    each goal by its share to the power beta (the floor keeps an unassigned goal finite)."""
+    return (share + SHARE_FLOOR).log() * beta
 
 
 def local_view(o_e: torch.Tensor, o_o: torch.Tensor, k_goals: int, k_robots: int, free_first: bool = False,
@@ -244,7 +255,10 @@ class FastActorCritic(nn.Module):
         hx = torch.cat((x, held), -1).unsqueeze(0).expand(s, m, g, x.shape[-1] + self.n_held)
         t = F.relu(self._lin("token_fc", torch.cat((hx, pooled), -1), nets))  # (S, M, G, d)
         t = F.relu(self._lin("set_a", t, nets) + self._lin("set_b", t.amax(2, keepdim=True), nets))
-        att = torch.softmax(self._lin("score", t, nets), 2)  # (S, M, G, 1)
+        score = self._lin("score", t, nets)  # (S, M, G, 1)
+        if self.assign and self.cfg.assign_attend and n1 > 0:
+            score = score + share_prior(p["o_a"], self.cfg.assign_attend).unsqueeze(-1)
+        att = torch.softmax(score, 2)
         c = (att * t).sum(2)
         o_s = p["o_s"].reshape(m, -1).unsqueeze(0).expand(s, m, -1)
         laser = F.relu(self._lin("laser_fc", o_s, nets))

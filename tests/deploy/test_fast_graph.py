@@ -42,7 +42,7 @@ def _held(f):
 
 @pytest.mark.parametrize("cfg", [None, FastNetworkConfig(k_goals=3, k_robots=2), FastNetworkConfig(frames=5),
                                  FastNetworkConfig(k_goals=3, k_robots=2, goal_rank="free_first"),
-                                 FastNetworkConfig(k_goals=3, k_robots=2, assign="sinkhorn")])
+                                 FastNetworkConfig(k_goals=3, k_robots=2, assign="sinkhorn", assign_attend=1.0)])
 def test_graph_layout_gives_the_training_forwards_logits(cfg):
     net = _trained_like(cfg)
     policy = FastPolicy(net)
@@ -76,7 +76,8 @@ def test_exported_graph_is_smaller_and_serves_any_batch(rank):
 
 
 def test_exported_graph_with_the_assignment_share():
-    _check_exported_graph(_trained_like(FastNetworkConfig(k_goals=3, k_robots=2, assign="sinkhorn")), smaller=False)
+    _check_exported_graph(_trained_like(FastNetworkConfig(k_goals=3, k_robots=2, assign="sinkhorn", assign_attend=1.0)),
+                          smaller=False)
 
 
 def _check_exported_graph(net, smaller):

@@ -7,7 +7,7 @@ import torch
 from mrtanav.env.config import load_scenario
 from mrtanav.env.vec_env import BatchedEnv
 from mrtanav.policies.base import flatten_obs
-from mrtanav.policies.fast_network import FastActorCritic, FastNetworkConfig, assignment_share, local_view
+from mrtanav.policies.fast_network import FastActorCritic, FastNetworkConfig, assignment_share, local_view, share_prior
 from mrtanav.policies.fast_policy import FastPolicy
 from mrtanav.policies.io import load_policy, save_policy
 from tests.tolerance import assert_paths_close
@@ -122,7 +122,7 @@ def test_free_first_reads_the_nearest_goals_no_other_robot_holds():
 def test_shuffling_goals_and_other_robots_changes_nothing(scenario):
     for cfg in (None, FastNetworkConfig(k_goals=3, k_robots=2),
                 FastNetworkConfig(k_goals=3, k_robots=2, goal_rank="free_first"),
-                FastNetworkConfig(k_goals=3, k_robots=2, goal_rank="free_first", assign="sinkhorn")):
+                FastNetworkConfig(k_goals=3, k_robots=2, goal_rank="free_first", assign="sinkhorn", assign_attend=1.0)):
         net = _trained_like(cfg)
         f = flatten_obs(_obs(scenario))
         logits, value = net(f)
@@ -178,7 +178,7 @@ def test_prepared_observation_gives_the_same_outputs_and_is_small():
 
 
 @pytest.mark.parametrize("cfg", [None, FastNetworkConfig(k_goals=3, k_robots=2),
-                                 FastNetworkConfig(k_goals=3, k_robots=2, assign="sinkhorn")])
+                                 FastNetworkConfig(k_goals=3, k_robots=2, assign="sinkhorn", assign_attend=1.0)])
 def test_actor_only_path_matches_the_training_forward(cfg):
     net = _trained_like(cfg)
     for scenario in ("paper", "scale-8"):
@@ -269,3 +269,12 @@ def test_a_network_without_the_share_loads_into_one_with_it_as_the_same_policy()
     assert_paths_close(base(f)[0], wide(f)[0], what="logits")
     assert wide.upgrade_state(wide.state_dict()) is not None  # already wide: unchanged
     assert torch.equal(wide.upgrade_state(wide.state_dict())["token_fc_weight"], wide.token_fc_weight)
+
+
+def test_share_prior_weights_the_pooling_by_the_share():
+    """By hand: beta log(share + 1e-4) added to equal scores gives softmax weights proportional to
+    (share + 1e-4)^beta."""
+    share = torch.tensor([[0.9, 0.1, 0.0]])
+    att = torch.softmax(share_prior(share, 2.0), -1)
+    want = (share.double() + 1e-4) ** 2
+    assert_paths_close(att, want / want.sum(), what="weights")
