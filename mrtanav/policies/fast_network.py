@@ -67,8 +67,8 @@ class FastNetworkConfig:
                        doc="a goal feature: robot i's share of each goal in an entropic min-sum assignment of "
                            "every robot it observes (assignment_share; docs/fidelity.md), or none")
     assign_attend: float = spec(0.0, range=(0.0, 100.0),
-                                doc="with assign: beta of the goal pooling's prior, softmax_k(w . t'_k + beta log(share_k "
-                                    "+ 1e-4)); 0: none (docs/fidelity.md)")
+                                doc="with assign: beta of the goal pooling's prior, softmax_k(w . t'_k + beta "
+                                    "log(share_k + 1e-4)); 0: none (docs/fidelity.md)")
     assign_tau: float = spec(0.001, range=(1e-4, 10.0), doc="with assign: the Sinkhorn temperature on d^2")
 
 
