@@ -92,7 +92,7 @@ def assignment_share(o_e: torch.Tensor, o_o: torch.Tensor, tau: float) -> torch.
     log-domain sweeps (``SINKHORN_ITERS``) on P = exp(-C / tau), each robot's row of mass 1 and
     each goal's column of mass 1, one slack row (G > N) or column (N > G) of cost 0 taking the
     surplus. As tau -> 0 the row is the indicator of robot i's goal in the min-sum assignment
-    (the Hungarian allocation of ``fan-hungarian``), computed from robot i's own observation only:
+    (the expert's squared-distance cost, in straight lines), computed from robot i's own observation only:
     every robot observes every d_jk, so the team agrees on it (decentralized; docs/fidelity.md)."""
     c = torch.cat((o_e[..., -1:, 0, :], o_o[..., -1, 0, :]), -2).square()  # (..., N, G)
     n, g = c.shape[-2], c.shape[-1]

@@ -267,8 +267,7 @@ def test_a_network_without_the_share_loads_into_one_with_it_as_the_same_policy()
     wide.load_state_dict(wide.upgrade_state(base.state_dict()))
     f = flatten_obs(_obs("scale-8"))
     assert_paths_close(base(f)[0], wide(f)[0], what="logits")
-    assert wide.upgrade_state(wide.state_dict()) is not None  # already wide: unchanged
-    assert torch.equal(wide.upgrade_state(wide.state_dict())["token_fc_weight"], wide.token_fc_weight)
+    assert torch.equal(wide.upgrade_state(wide.state_dict())["token_fc_weight"], wide.token_fc_weight)  # already wide
 
 
 def test_share_prior_weights_the_pooling_by_the_share():
