@@ -139,3 +139,23 @@ def test_any_n_worlds_recipe_is_the_shipped_run():
     assert stage == "2-small-teams"  # chosen on validation seeds: docs/results/any-n-worlds/legs.md
     k = [s["folder"] for s in recorded].index(stage)
     assert differences(_resolved(shipped), _resolved(recorded[k]["config"])) == []
+
+
+def test_distil_v3_recipe_chains_one_network_into_leg_13b_ppo():
+    """distil-any-n-v3 (docs/results/distil/legs.md, leg 14): each stage starts from the previous one's
+    weights, so every stage builds the same network; DAgger stages run behind the shield with projected
+    labels over N = 4, 8, 8, 16, and the last stage is leg 13b's PPO (runs/ft-11's command)."""
+    rec = load_recipe("distil-any-n-v3")
+    cfgs = [rec.stage_config(k) for k in range(len(rec.stages))]
+    nets = [to_dict(c.fast_network) for c in cfgs]
+    assert all(n == nets[0] for n in nets)
+    assert (nets[0]["assign"], nets[0]["assign_attend"], nets[0]["goal_rank"]) == ("sinkhorn", 3.0, "free_first")
+    assert [s.kind for s in rec.stages] == ["dagger"] * 4 + ["ppo"]
+    assert [c.env.scenario for c in cfgs[:4]] == ["scale-4", "scale-8", "dense-8", "scale-16"]
+    assert rec.stages[0].init == "none" and all(s.init == "previous" for s in rec.stages[1:])
+    assert all(s.imitation["shield"] and s.imitation["shield_labels"] for s in rec.stages[:4])
+    last = cfgs[-1]
+    assert (last.env.scenario, last.env.num_envs) == ("dense-8", 24)
+    assert [(g.scenario, g.num_envs) for g in last.env.mix] == [("scale-16", 16), ("scale-8", 16)]
+    assert (last.ppo.shield, last.ppo.shield_penalty, last.ppo.ref_kl, last.ppo.ref_kl_final) == (True, 0.5, 0.3, 0.0)
+    assert (last.ppo.lr, last.ppo.lr_final, last.run.total_steps) == (3e-4, 3e-5, 1_000_000)
