@@ -160,7 +160,7 @@ def build(sweep_dir: str | Path, metric: str = "success_rate", carry: str | Path
     record = yaml.safe_load((d / "sweep.yaml").read_text(encoding="utf-8"))
     sw = from_dict(SweepConfig, record["spec"])
     rules = sw.quality_rules()
-    scen_names = list(sw.final.scenarios)
+    scen_names = [c for c, _, _ in sw.final.columns()]
     rows = _trial_rows(d, record, sw, rules, scen_names)
     if carry is not None:
         try:

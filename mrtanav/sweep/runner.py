@@ -113,8 +113,10 @@ def final_folders(scenarios: list[str]) -> dict[str, str]:
 
 
 def run_finals(sw: SweepConfig, folder: Path, device: str) -> dict[str, dict[str, dict]]:
-    """A trained trial's final evaluations, each in ``folder/final/<name>-seed<k>/``
-    (:func:`final_folders`; one already written whole is read back): ``{scenario: {seed: metrics}}``."""
+    """A trained trial's final evaluations, each in ``folder/final/<name>-seed<k>/`` (behind the
+    shield: ``<name>+shield-seed<k>/``; :func:`final_folders`; one already written whole is read back):
+    ``{column: {seed: metrics}}``, a column being a scenario or ``<scenario>+shield``
+    (:meth:`FinalConfig.columns`)."""
     from mrtanav.eval.evaluated import load_results
     from mrtanav.eval.metrics import METRICS
     from mrtanav.eval.run import evaluate
@@ -127,12 +129,13 @@ def run_finals(sw: SweepConfig, folder: Path, device: str) -> dict[str, dict[str
 
     final: dict[str, dict[str, dict]] = {}
     names = final_folders(list(sw.final.scenarios))
-    for scen in sw.final.scenarios:
+    for column, scen, suffix in sw.final.columns():
         for seed in sw.final.seeds:
-            where = folder / "final" / f"{names[scen]}-seed{seed}"
-            res = read_back(where) or evaluate(str(folder / "policy.safetensors"), scen, sw.final.sim_hours, where,
-                                               num_envs=sw.final.num_envs, seed=seed, device=device, overwrite=True)
-            final.setdefault(scen, {})[str(seed)] = {k: res[k] for k in ("episodes", *METRICS) if k in res}
+            where = folder / "final" / f"{names[scen]}{suffix}-seed{seed}"
+            res = read_back(where) or evaluate(str(folder / "policy.safetensors") + suffix, scen, sw.final.sim_hours,
+                                               where, num_envs=sw.final.num_envs, seed=seed, device=device,
+                                               overwrite=True)
+            final.setdefault(column, {})[str(seed)] = {k: res[k] for k in ("episodes", *METRICS) if k in res}
     return final
 
 

@@ -84,12 +84,21 @@ class AshaConfig:
 
 @dataclass(frozen=True)
 class FinalConfig:
-    """Each trial's evaluation once trained: every scenario x seed, ``sim_hours`` each."""
+    """Each trial's evaluation once trained: every scenario x seed, ``sim_hours`` each; with
+    ``shield`` each scenario also behind the action shield (``<policy>+shield``, docs/shield.md),
+    reported as its own column ``<scenario>+shield`` (:meth:`columns`)."""
 
     scenarios: list[str] = spec(default_factory=lambda: ["paper-test", "paper-random-goals"])
     sim_hours: float = spec(2.0, range=(1e-3, 1e3))
     seeds: list[int] = spec(default_factory=lambda: [0, 1, 2])
     num_envs: int = spec(32, range=(1, 100_000))
+    shield: bool = spec(False, doc="also evaluate each scenario behind the action shield (a column <scenario>+shield)")
+
+    def columns(self) -> list[tuple[str, str, str]]:
+        """(column name, scenario, policy suffix) of every final evaluation, in report order: each
+        scenario plain, then (``shield``) each behind the shield."""
+        plain = [(s, s, "") for s in self.scenarios]
+        return plain + ([(f"{s}+shield", s, "+shield") for s in self.scenarios] if self.shield else [])
 
 
 @dataclass(frozen=True)

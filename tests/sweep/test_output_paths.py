@@ -51,11 +51,14 @@ def stand_in(monkeypatch):
     def evaluate(policy, scenario, sim_hours, out, num_envs, seed, device, overwrite):
         out = Path(out)
         calls.append(out)
+        specs.append(policy)
         out.mkdir(parents=True, exist_ok=True)
         (out / "results.json").write_text(json.dumps(_results(scenario, seed)))
         return _results(scenario, seed)
 
+    specs: list[str] = []
     monkeypatch.setattr(eval_run, "evaluate", evaluate)
+    monkeypatch.setattr(evaluate, "specs", specs, raising=False)
     return calls
 
 
@@ -80,6 +83,22 @@ def test_final_evaluations_of_yaml_paths_stay_inside_out(tmp_path, stand_in):
     (trial / "final" / "s-2-seed1" / "results.json").write_text('{"method": ')  # ... but not a damaged one
     assert run_finals(sw, trial, "cpu") == final
     assert stand_in == [trial / "final" / "s-2-seed1"]
+
+
+def test_final_shield_evaluates_each_scenario_behind_the_shield_too(tmp_path, stand_in):
+    """final.shield: every scenario x seed again as ``<policy>+shield``, in ``<name>+shield-seed<k>/``,
+    reported as the column ``<scenario>+shield``; the plain columns are unchanged."""
+    sw = load_sweep({**BASE, "final": {"scenarios": ["paper-test", "scale-4"], "seeds": [0], "shield": True}})
+    assert [c for c, _, _ in sw.final.columns()] == ["paper-test", "scale-4", "paper-test+shield", "scale-4+shield"]
+    trial = tmp_path / "out" / "trials" / "s0-seed0"
+    final = run_finals(sw, trial, "cpu")
+    assert [p.relative_to(trial).as_posix() for p in stand_in] == [
+        "final/paper-test-seed0", "final/scale-4-seed0", "final/paper-test+shield-seed0", "final/scale-4+shield-seed0"]
+    policy = str(trial / "policy.safetensors")
+    assert eval_run.evaluate.specs == [policy, policy, policy + "+shield", policy + "+shield"]
+    assert list(final) == ["paper-test", "scale-4", "paper-test+shield", "scale-4+shield"]
+    plain = load_sweep({**BASE, "final": {"scenarios": ["paper-test"], "seeds": [0]}})
+    assert plain.final.columns() == [("paper-test", "paper-test", "")]  # the default: no shield column
 
 
 def test_a_final_scenario_named_twice_is_refused():

@@ -135,3 +135,26 @@ def test_carry_keeps_an_earlier_reports_seeds(sweep_dir, tmp_path):
     (tmp_path / "junk.json").write_text("{")
     with pytest.raises(ValueError, match="not a readable report.json"):
         write_report(sweep_dir, tmp_path / "x", carry=tmp_path / "junk.json")
+
+
+def test_shield_columns_are_reported_beside_the_plain_ones(tmp_path):
+    """final.shield: the report has a table per column, ``<scenario>+shield`` after the plain ones, and
+    its across-seed IQM is that column's alone (hand values: 0.5 plain, 1.0 behind the shield)."""
+    final_spec = {**SPEC["final"], "scenarios": ["paper-test"], "shield": True}
+    spec = {**SPEC, "grid": {}, "seeds": [0, 1], "final": final_spec}
+    record = plan(load_sweep(spec))
+    (tmp_path / "sweep.yaml").write_text(yaml.safe_dump(record, sort_keys=False))
+    for t in record["trials"]:
+        d = tmp_path / "trials" / t["id"]
+        d.mkdir(parents=True)
+        final = {"paper-test": {"0": _metrics(0.5), "1": _metrics(0.5)},
+                 "paper-test+shield": {"0": _metrics(1.0), "1": _metrics(1.0)}}
+        (d / "trial.json").write_text(json.dumps({**t, "final": final, "training": {"wall_time_s": 1.0,
+                                                                                    "robot_steps": 10}}))
+    rep = write_report(tmp_path, tmp_path / "r")
+    assert rep["final_scenarios"] == ["paper-test", "paper-test+shield"]
+    across = rep["settings"][0]["across_seeds"]["success_rate"]
+    assert across["paper-test"]["iqm"] == pytest.approx(0.5)
+    assert across["paper-test+shield"]["iqm"] == pytest.approx(1.0)
+    text = (tmp_path / "r" / "report.md").read_text()
+    assert text.index("`paper-test`:") < text.index("`paper-test+shield`:")
