@@ -159,3 +159,22 @@ def test_distil_v3_recipe_chains_one_network_into_leg_13b_ppo():
     assert [(g.scenario, g.num_envs) for g in last.env.mix] == [("scale-16", 16), ("scale-8", 16)]
     assert (last.ppo.shield, last.ppo.shield_penalty, last.ppo.ref_kl, last.ppo.ref_kl_final) == (True, 0.5, 0.3, 0.0)
     assert (last.ppo.lr, last.ppo.lr_final, last.run.total_steps) == (3e-4, 3e-5, 1_000_000)
+
+
+def test_distil_v4_recipe_is_v3_with_ppo_before_the_scale_16_rounds():
+    """distil-any-n-v4 (legs.md, leg 17): v3's first three stages unchanged (a v3 run's folders of them
+    are kept by --resume), then v3's PPO for 2M steps, v3's scale-16 DAgger stage and v3's PPO again."""
+    v3, v4 = load_recipe("distil-any-n-v3"), load_recipe("distil-any-n-v4")
+    assert [s.name for s in v4.stages] == ["dagger-scale-4", "dagger-scale-8", "dagger-dense-8", "ppo-mix-1",
+                                           "dagger-scale-16", "ppo-mix-2"]
+
+    def cfg(rec, k):
+        d = to_dict(rec.stage_config(k))
+        d.pop("name")
+        d["run"].pop("total_steps")
+        return d
+
+    for k4, k3 in ((0, 0), (1, 1), (2, 2), (3, 4), (4, 3), (5, 4)):
+        assert cfg(v4, k4) == cfg(v3, k3), k4
+    assert v4.stages[:3] == v3.stages[:3] and v4.stages[4] == v3.stages[3]
+    assert [s.steps for s in v4.stages[3::2]] == [2_000_000, 1_000_000]
