@@ -1,5 +1,7 @@
 """Sweep specs: settings (grid x seeded search draws), trials, and refusals naming the key."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -56,3 +58,11 @@ def test_recipe_spec_and_default_quality():
 def test_bad_specs_are_refused_naming_the_key(bad, match):
     with pytest.raises((ConfigError, ValueError), match=match):
         load_sweep(bad)
+
+
+@pytest.mark.parametrize("path", sorted(str(p) for p in Path("sweeps").glob("*.yaml")))
+def test_every_bundled_sweep_spec_loads(path):
+    """The specs the Makefile and docs name (sweeps/*.yaml) are valid: every stage's config and every
+    final scenario is checked at load time, so a stale key fails here rather than hours into a sweep."""
+    sw = load_sweep(path)
+    assert sw.seeds and plan(sw)["trials"]

@@ -178,3 +178,13 @@ def test_distil_v4_recipe_is_v3_with_ppo_before_the_scale_16_rounds():
         assert cfg(v4, k4) == cfg(v3, k3), k4
     assert v4.stages[:3] == v3.stages[:3] and v4.stages[4] == v3.stages[3]
     assert [s.steps for s in v4.stages[3::2]] == [2_000_000, 1_000_000]
+
+
+def test_distil_v5_recipe_is_v3_with_a_longer_ppo_stage():
+    """distil-any-n-v5 (legs.md, leg 14b): v3's stages, the last one run for 2M robot-steps."""
+    v3, v5 = load_recipe("distil-any-n-v3"), load_recipe("distil-any-n-v5")
+    assert v5.stages[:4] == v3.stages[:4] and [s.steps for s in v5.stages[4:]] == [2_000_000]
+    a, b = to_dict(v3.stage_config(4)), to_dict(v5.stage_config(4))
+    for d in (a, b):
+        d.pop("name")
+    assert a["run"].pop("total_steps") == 1_000_000 and b["run"].pop("total_steps") == 2_000_000 and a == b
