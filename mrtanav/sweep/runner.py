@@ -90,7 +90,15 @@ PLACEMENT = ("resources", "max_concurrent", "threads")
 
 
 def _identity(record: dict) -> dict:
-    return {**record, "spec": {k: v for k, v in record.get("spec", {}).items() if k not in PLACEMENT}}
+    """What a resumed sweep must keep: the record without its placement keys. The recorded spec is
+    read through today's SweepConfig, so a key added since (e.g. ``final.shield``) takes its default,
+    which is the behaviour the sweep was started with; a record it cannot read is compared as it is."""
+    spec = record.get("spec", {})
+    try:
+        spec = to_dict(from_dict(SweepConfig, spec))
+    except (ValueError, TypeError):  # ConfigError is a ValueError: the comparison names the difference
+        pass
+    return {**record, "spec": {k: v for k, v in spec.items() if k not in PLACEMENT}}
 
 
 def trial_state(out: Path, trial_id: str) -> str:

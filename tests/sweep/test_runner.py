@@ -5,6 +5,7 @@ import json
 
 import pytest
 import ray
+import yaml
 from ray import tune
 from ray.tune import schedulers
 
@@ -83,6 +84,20 @@ def test_refusals(tmp_path, fake_tune):
         runner.run_sweep({**SPEC, "seeds": [0]}, tmp_path, resume=True, log=lambda m: None)
     runner.run_sweep({**SPEC, "max_concurrent": 1, "resources": {"cpu": 2}}, tmp_path, resume=True,
                      log=lambda m: None)  # placement may change
+
+
+def test_a_sweep_recorded_before_a_new_spec_key_resumes(tmp_path, fake_tune):
+    """A sweep.yaml written before final.shield existed (the key absent) resumes: the absent key is
+    its default, the behaviour the sweep started with; a real change is still refused."""
+    runner.run_sweep(SPEC, tmp_path, log=lambda m: None)
+    path = tmp_path / "sweep.yaml"
+    record = yaml.safe_load(path.read_text())
+    del record["spec"]["final"]["shield"]
+    path.write_text(yaml.safe_dump(record, sort_keys=False))
+    runner.run_sweep(SPEC, tmp_path, resume=True, log=lambda m: None)
+    with pytest.raises(ValueError, match=r"spec\.final\.shield: recorded False vs now True"):
+        runner.run_sweep({**SPEC, "final": {**SPEC.get("final", {}), "shield": True}}, tmp_path, resume=True,
+                         log=lambda m: None)
 
 
 def test_seeds_runs_a_subset_of_the_spec(tmp_path, fake_tune):
