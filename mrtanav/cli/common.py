@@ -150,5 +150,5 @@ def add_set(p: argparse.ArgumentParser, help_text: str) -> None:
 
 
 def add_baseline_config(p: argparse.ArgumentParser, help_text: str) -> None:
-    """``--baseline-config YAML``: settings of the fan / orca baselines."""
+    """``--baseline-config YAML``: settings of the fan / orca baselines and of ``+shield``."""
     p.add_argument("--baseline-config", default=None, metavar="YAML", help=help_text)

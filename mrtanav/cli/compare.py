@@ -45,7 +45,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     c.add_argument("--resume", action="store_true", help="with --methods: keep what a stopped run in --out finished "
                    "(same methods, seeds, hours, envs: a family's scenarios, each (method, seed) evaluation) and run "
                    "the rest")
-    add_baseline_config(c, "with --methods: fan / orca settings")
+    add_baseline_config(c, "with --methods: fan / orca / +shield settings")
     c.add_argument("--jobs", type=int_at_least("--jobs", 1), default=1, metavar="J",
                    help="with --methods and --out: run the evaluations in J processes (each at --threads; the "
                         "numbers are a sequential run's)")

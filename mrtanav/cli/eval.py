@@ -42,8 +42,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
             "then name the changed scenario)")
     e.add_argument("--overwrite", action="store_true",
                    help="replace an earlier evaluation in --out (its files are removed first)")
-    add_baseline_config(e, "settings of the fan / orca baselines (sections 'fan' and 'orca'; keys as FanConfig / "
-                        "ORCAConfig)")
+    add_baseline_config(e, "settings of the fan / orca baselines and of +shield (sections 'fan', 'orca' and "
+                        "'shield'; keys as FanConfig / ORCAConfig / ShieldConfig, docs/shield.md)")
     e.set_defaults(func=run)
 
 

@@ -32,7 +32,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     v.add_argument("--size", type=int_in_range("--size", 64, 4096), default=480,
                    help="frame size in pixels, 64..4096 (default 480)")
     add_device(v, "where the policy runs")
-    add_baseline_config(v, "fan / orca settings")
+    add_baseline_config(v, "fan / orca / +shield settings")
     add_common(v)
     v.set_defaults(func=run)
 

@@ -24,6 +24,7 @@ from mrtanav.policies.long import LongPolicy, navigation_task
 from mrtanav.policies.orca import AssignmentORCAPolicy, ORCAConfig, ORCAController
 from mrtanav.policies.scripted import NearestGoalPolicy, RandomPolicy
 from mrtanav.policies.set_network import SetActorCritic
+from mrtanav.policies.shield_tables import ShieldConfig
 from mrtanav.policies.spec import PolicySpec
 from mrtanav.pretrained import ANY_N_POLICY_FILE, ANY_N_WORLDS_POLICY_FILE, LONG_POLICY_FILE, POLICY_FILE
 from mrtanav.utils.config import from_dict
@@ -58,11 +59,13 @@ SHIPPED = {"pretrained": (POLICY_FILE, "fast"), "any-n": (ANY_N_POLICY_FILE, "an
 
 @dataclass(frozen=True)
 class BaselineConfig:
-    """Settings of the classical and hybrid baselines (``--baseline-config FILE.yaml``: sections
-    ``fan`` and ``orca``, every key validated)."""
+    """Settings of the classical and hybrid baselines and of the action shield that ``+shield``
+    puts any policy behind (``--baseline-config FILE.yaml``: sections ``fan``, ``orca`` and
+    ``shield``, every key validated)."""
 
     fan: FanConfig = field(default_factory=FanConfig)
     orca: ORCAConfig = field(default_factory=ORCAConfig)
+    shield: ShieldConfig = field(default_factory=ShieldConfig)
 
 
 def load_baseline_config(source: str | Path | dict | BaselineConfig | None) -> BaselineConfig:

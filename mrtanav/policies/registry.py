@@ -9,6 +9,7 @@ file; ``sb3:FILE.zip``; ``benchmarl:FILE``; any of them ``+shield``). Every poli
 from __future__ import annotations
 
 import importlib
+from dataclasses import asdict
 from pathlib import Path
 
 import torch
@@ -18,6 +19,7 @@ from mrtanav.policies.base import Policy
 from mrtanav.policies.builtins import BUILTIN, BaselineConfig, Request, load_baseline_config, load_learned
 from mrtanav.policies.methods import evaluable_methods, get_method
 from mrtanav.policies.shield_policy import ShieldedPolicy
+from mrtanav.policies.shield_tables import ShieldConfig
 from mrtanav.policies.spec import PolicySpec, parse_policy_spec
 
 __all__ = ["BUILTIN", "BaselineConfig", "load_baseline_config", "make_policy", "parse", "policy_names"]
@@ -79,5 +81,12 @@ def make_policy(spec: str, scenario: ScenarioConfig, seed: int = 0, device: str 
                              "nor an existing file")
         policy, about = load_learned(path, scenario, seed, device)
     if parsed.shield:  # any method behind the action shield (docs/shield.md)
-        return ShieldedPolicy(policy, scenario), f"{about}; behind the action shield (docs/shield.md)"
+        cfg = (baselines or BaselineConfig()).shield
+        return ShieldedPolicy(policy, scenario, cfg), f"{about}; behind the action shield ({shield_about(cfg)})"
     return policy, about
+
+
+def shield_about(cfg: ShieldConfig) -> str:
+    """``docs/shield.md``, and the settings that differ from the defaults (resolved values)."""
+    changed = [f"{k} {v}" for k, v in asdict(cfg).items() if v != getattr(ShieldConfig(), k)]
+    return "; ".join(["docs/shield.md", *changed])

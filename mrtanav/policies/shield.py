@@ -78,9 +78,17 @@ def escape_floors(scenario: ScenarioConfig, cfg: ShieldConfig) -> tuple[float | 
     """Per type, how close a robot inside the clearance may still be after an escaping class: walls
     the Category A distance plus the lidar noise (no margin: the band between is where noise alone
     would otherwise box a stopped robot in); robots 0 (they only never close in: the tables' 0.4 m
-    collision distance plus margins, and the other robot's own shield)."""
-    t = scenario.task
-    return (t.wall_factor * t.R + cfg.noise_k * scenario.lidar.noise_std, 0.0, 0.0, 0.0)
+    collision distance plus margins, and the other robot's own shield). With ``cfg.escape`` > 0 a
+    class may close in on a robot by up to ``escape`` per decision, so repeated decisions could creep
+    into it: the robot types' floor is then the collision distance ``robot_factor R`` (Eq. 9) plus the
+    pose-noise term (a housing return's plus its offset and radius from the centre), never crossed."""
+    t, lid = scenario.task, scenario.lidar
+    wall = t.wall_factor * t.R + cfg.noise_k * lid.noise_std
+    if cfg.escape == 0.0:
+        return (wall, 0.0, 0.0, 0.0)
+    robot = t.robot_factor * t.R + cfg.noise_k * pose_error(scenario)
+    housing = t.robot_factor * t.R + lid.robot_scan_offset + lid.robot_scan_radius + cfg.noise_k * lid.noise_std
+    return (wall, housing, robot, robot)
 
 
 @lru_cache(maxsize=8)

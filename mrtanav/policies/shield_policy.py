@@ -99,8 +99,22 @@ def most_probable_moving(log_p: torch.Tensor, allowed: torch.Tensor, K: int) -> 
     return score.masked_fill(~allowed, float("-inf")).argmax(-1)
 
 
-def choose(first: torch.Tensor, log_p: torch.Tensor, allowed: torch.Tensor, K: int, mode: str) -> torch.Tensor:
-    """The deterministic class (M,) of a learned policy behind the shield (``ShieldConfig.select``)."""
+def sample_when_vetoed(first: torch.Tensor, log_p: torch.Tensor, allowed: torch.Tensor,
+                       generator: torch.Generator | None = None) -> torch.Tensor:
+    """Choice (M,): the policy's first choice ``first`` where admissible, else a class sampled from
+    the masked joint ``exp(log_p)`` (the distribution PPO behind the shield was trained with). A
+    deterministic policy at a mask it keeps pushing against (a parked robot between it and its goal)
+    otherwise repeats the same fallback every step; the draw lets it wander out of that state."""
+    drawn = torch.multinomial(log_p.exp(), 1, generator=generator).squeeze(-1)
+    return torch.where(allowed.gather(-1, first.unsqueeze(-1)).squeeze(-1), first, drawn)
+
+
+def choose(first: torch.Tensor, log_p: torch.Tensor, allowed: torch.Tensor, K: int, mode: str,
+           generator: torch.Generator | None = None) -> torch.Tensor:
+    """The evaluation-time class (M,) of a learned policy behind the shield (``ShieldConfig.select``);
+    deterministic except ``sample``, which draws from ``generator``."""
+    if mode == "sample":
+        return sample_when_vetoed(first, log_p, allowed, generator)
     if mode == "nearest":
         return nearest_moving(first, log_p, allowed, K)
     if mode == "moving":
@@ -169,7 +183,7 @@ class ShieldedPolicy:
         first = joint_logits(logits).argmax(-1)
         log_p = masked_log_probs(logits, allowed)
         if deterministic:
-            k = choose(first, log_p, allowed, self.K, self.core.cfg.select)
+            k = choose(first, log_p, allowed, self.K, self.core.cfg.select, self.inner.generator)
         else:
             k = torch.multinomial(log_p.exp(), 1, generator=self.inner.generator).squeeze(-1)
         self.last_vetoed = (~allowed.gather(-1, first.unsqueeze(-1))).view(b, n)

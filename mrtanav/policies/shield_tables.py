@@ -52,12 +52,14 @@ class ShieldConfig:
     robot_extent: float = spec(0.17, range=(0.0, 2.0), doc="m: a segment whose bounding box diagonal is below "
                                                            "this is taken for another robot's LDS housing")
     escape: float = spec(0.0, range=(0.0, 0.1), doc="m: inside a robot clearance, a class is still admissible if its "
-                                                     "sweep never comes closer to the point than now minus this")
+                                                     "sweep never comes closer to the point than now minus this; "
+                                                     "when > 0 no class crosses the collision distance (Eq. 9)")
     located: bool = spec(True, doc="locate the other robots from their goal frames (o_e, o_o) where G >= 2")
-    select: str = spec("moving", choices=("nearest", "moving", "probable"),
+    select: str = spec("moving", choices=("nearest", "moving", "probable", "sample"),
                        doc="learned policies, a masked first choice goes to: the admissible class nearest to it in "
                            "(v, w), stop last (nearest); the most probable admissible class that drives (v != 0), "
-                           "then turning, then stop (moving); the most probable admissible class (probable)")
+                           "then turning, then stop (moving); the most probable admissible class (probable); a "
+                           "class drawn from the masked joint, seeded by the policy's generator (sample)")
 
 
 @dataclass(frozen=True)

@@ -114,15 +114,21 @@ def test_property_random_static_worlds_and_counter_example() -> None:
     assert int((unshielded & keep & has_masked).sum()) >= 10  # masked classes that do collide
 
 
-@pytest.mark.parametrize("scenario", ["clutter-4", pytest.param("clutter-4-realistic", marks=pytest.mark.slow)])
-def test_closed_loop_random_policy_no_static_collisions(scenario: str) -> None:
-    """Random classes behind the shield in the simulator itself for 24 worlds x 4 robots x 120 steps
-    (11,520 decisions), under noise, and with latency, acceleration limits and dropouts: no
-    Category A or B collision; unshielded, the same policy has many."""
+@pytest.mark.parametrize(("scenario", "escape"), [("clutter-4", 0.0), ("dense-8", 0.01),
+                                                  pytest.param("clutter-4-realistic", 0.0, marks=pytest.mark.slow)])
+def test_closed_loop_random_policy_no_static_collisions(scenario: str, escape: float) -> None:
+    """Random classes behind the shield in the simulator itself for 24 worlds x N robots x 120 steps
+    (11,520 decisions at N = 4), under noise, and with latency, acceleration limits and dropouts;
+    with ``escape`` > 0 (classes may close in on a robot by 1 cm per decision, down to the
+    collision distance) among 8 robots that park next to each other: no Category A or B
+    collision; unshielded, the same policy has many."""
+    from mrtanav.policies.builtins import load_baseline_config
+
     scen = load_scenario(scenario)
+    settings = load_baseline_config({"shield": {"escape": escape}})
     counts = {}
     for shield in (False, True):
-        policy, _ = make_policy("random+shield" if shield else "random", scen, seed=0)
+        policy, _ = make_policy("random+shield" if shield else "random", scen, seed=0, baselines=settings)
         env = mrtanav.make_vec_env(scenario, num_envs=24, seed=1)
         obs, _ = env.reset(seed=1)
         cats = torch.zeros(4, dtype=torch.long)
@@ -213,6 +219,50 @@ def test_locate_other_robots_exactly() -> None:
     assert not bool(parked.any())  # nobody stands on a goal at the start
 
 
+def test_escape_floors_by_hand() -> None:
+    """Walls: wall_factor R + noise_k sigma = 0.2 + 2 x 0.01; robots 0 without ``escape``, else the
+    collision distance 2 R = 0.4 m (+ the pose-noise term, 0 here; a housing return + 0.104 m)."""
+    from mrtanav.policies.shield import escape_floors
+    from mrtanav.policies.shield_tables import ShieldConfig
+
+    scen = load_scenario("dense-8")
+    lid = scen.lidar
+    assert scen.task.R == 0.2 and scen.realism.pose_noise_std == 0.0 and scen.realism.yaw_noise_std == 0.0
+    wall = 0.2 * scen.task.wall_factor + 2.0 * lid.noise_std
+    assert escape_floors(scen, ShieldConfig()) == pytest.approx((wall, 0.0, 0.0, 0.0))
+    housing = 0.4 + lid.robot_scan_offset + lid.robot_scan_radius + 2.0 * lid.noise_std
+    assert escape_floors(scen, ShieldConfig(escape=0.01)) == pytest.approx((wall, housing, 0.4, 0.4))
+
+
+def test_escape_closes_in_on_parked_robots_never_into_them() -> None:
+    """``nearest-goal`` sends several robots of dense-8 to the same goals, so they drive up to robots
+    parked there. The simulator's own distances: without ``escape`` a moving robot never comes
+    inside the parked clearance (0.42 m); with escape 1 cm it does (it may pass sideways), yet never
+    within the collision distance 0.4 m, and no Category B collision happens."""
+    from mrtanav.policies.builtins import load_baseline_config
+
+    scen = load_scenario("dense-8")
+    eye = torch.eye(8, dtype=torch.bool)
+    seen = {}
+    for escape in (0.0, 0.01):
+        policy, _ = make_policy("nearest-goal+shield", scen, seed=0,
+                                baselines=load_baseline_config({"shield": {"escape": escape}}))
+        env = mrtanav.make_vec_env("dense-8", num_envs=16, seed=1)
+        obs, _ = env.reset(seed=1)
+        cat_b, closest, inside = 0, math.inf, 0
+        for _ in range(200):
+            obs, _, _, _, info = env.step(policy.act(obs).to_env())
+            cat_b += int((info["collision"] == CAT_B).sum())
+            parked = env.parked_goal >= 0
+            pairs = (~parked).unsqueeze(-1) & parked.unsqueeze(1) & ~eye  # (B, moving i, parked j)
+            d = env.sim.robot_distances()[pairs]
+            if d.numel():
+                closest, inside = min(closest, float(d.min())), inside + int((d < 0.42).sum())
+        seen[escape] = (cat_b, closest, inside)
+    assert seen[0.0][0] == 0 and seen[0.0][2] == 0 and seen[0.0][1] >= 0.42
+    assert seen[0.01][0] == 0 and seen[0.01][2] > 100 and seen[0.01][1] > 0.4
+
+
 def test_parked_robot_next_to_a_goal_and_escape() -> None:
     """A robot parked 0.6 m ahead no longer blocks driving on (the housing rule kept 0.57 m from its
     returns); at 0.43 m closing in is masked, backing away and turning in place are not."""
@@ -241,6 +291,43 @@ def test_masked_first_choice_drives_rather_than_stops() -> None:
     assert choose(first, log_p, allowed, K, "moving").tolist() == [FULL_AHEAD, 12 * K + 2, 8 * K + 3]
     assert choose(first, log_p, allowed, K, "probable").tolist() == [FULL_AHEAD, STOP, STOP]
     assert int(choose(first, log_p, allowed, K, "nearest")[1]) in (15 * K + 8, 16 * K + 7, 16 * K + 9)
+
+
+def test_sample_select_keeps_admissible_first_choice_and_draws_only_admissible() -> None:
+    """``select: sample``: an admissible first choice is kept; a vetoed one is replaced by a draw from
+    the masked joint, never a masked class, with frequencies exp(log_p) (a binomial bound), and
+    the same generator seed gives the same draws."""
+    from mrtanav.policies.shield_policy import choose
+
+    m = 4000
+    log_p = torch.full((m, K * K), -1e9)
+    log_p[:, STOP], log_p[:, 12 * K + 2], log_p[:, 8 * K + 3] = math.log(0.5), math.log(0.3), math.log(0.2)
+    allowed = log_p > -1e8
+    first = torch.full((m,), FULL_AHEAD)  # vetoed everywhere but row 0
+    allowed[0, FULL_AHEAD] = True
+    k = choose(first, log_p, allowed, K, "sample", torch.Generator().manual_seed(3))
+    assert int(k[0]) == FULL_AHEAD
+    rest = k[1:]
+    assert bool(allowed[1:].gather(-1, rest.unsqueeze(-1)).all())
+    for cls, p in ((STOP, 0.5), (12 * K + 2, 0.3), (8 * K + 3, 0.2)):
+        freq = float((rest == cls).double().mean())
+        assert abs(freq - p) < 5 * math.sqrt(p * (1 - p) / (m - 1))
+    again = choose(first, log_p, allowed, K, "sample", torch.Generator().manual_seed(3))
+    assert torch.equal(k, again)
+
+
+def test_baseline_config_shield_section_reaches_the_shield() -> None:
+    """``--baseline-config``'s ``shield`` section sets the shield of every ``+shield`` policy, and the
+    description names the setting that differs from the default; an unknown key is refused."""
+    from mrtanav.policies.builtins import load_baseline_config
+    from mrtanav.utils.config import ConfigError
+
+    cfg = load_baseline_config({"shield": {"select": "sample", "margin": 0.03}})
+    policy, about = make_policy("nearest-goal+shield", load_scenario("paper-test"), baselines=cfg)
+    assert policy.core.cfg.select == "sample" and policy.core.cfg.margin == 0.03
+    assert "select sample" in about and "margin 0.03" in about
+    with pytest.raises(ConfigError, match="shield.selekt"):
+        load_baseline_config({"shield": {"selekt": "sample"}})
 
 
 def test_project_classes_by_hand():
