@@ -31,7 +31,7 @@ import torch
 from torch import nn
 
 from mrtanav.policies.fast_actor import FastActor
-from mrtanav.policies.fast_network import assignment_share, local_view, share_prior
+from mrtanav.policies.fast_network import share_prior, view_and_share
 
 
 def _frame_rows(w: torch.Tensor, q: int, f: int) -> torch.Tensor:
@@ -59,6 +59,7 @@ class FastGraphActor(nn.Module):
         self.k_goals, self.k_robots, self.free_first = cfg.k_goals, cfg.k_robots, cfg.goal_rank == "free_first"
         self.assign_tau = cfg.assign_tau if net.assign else 0.0
         self.attend = cfg.assign_attend if net.assign else 0.0
+        self.assign_local = cfg.assign_view == "local"
         d = self.d = w["set_b"].shape[0]
         one = w["own_plain"].new_zeros(8 * q, 1)
         one[2 * q] = 1.0  # a token column that is ReLU(1) = 1: the DeepSets layer's bias row
@@ -81,8 +82,8 @@ class FastGraphActor(nn.Module):
             self.register_buffer(k, v.detach().clone().contiguous())
 
     def forward(self, o_e: torch.Tensor, o_o: torch.Tensor, o_l: torch.Tensor, o_aux: torch.Tensor):  # noqa: ANN201
-        share = assignment_share(o_e, o_o, self.assign_tau) if self.assign_tau else None
-        o_e, o_o, share = local_view(o_e, o_o, self.k_goals, self.k_robots, self.free_first, share)
+        o_e, o_o, share = view_and_share(o_e, o_o, self.k_goals, self.k_robots, self.free_first, self.assign_tau,
+                                         self.assign_local)
         q, d = self.q, self.d
         n1, g = int(o_o.shape[1]), int(o_e.shape[-1])  # fixed in a traced graph (module doc)
         s = o_l.reshape(-1, q * self.sectors, self.beams // self.sectors).amin(-1)

@@ -27,7 +27,7 @@ import math
 
 import torch
 
-from mrtanav.policies.fast_network import OCCUPIED, FastActorCritic, assignment_share, local_view, share_prior
+from mrtanav.policies.fast_network import OCCUPIED, FastActorCritic, share_prior, view_and_share
 
 
 class FastActor:
@@ -100,16 +100,18 @@ class FastActor:
         return lean_logits(self.weights(), obs, *view_sizes(n))
 
 
-def view_sizes(n: FastActorCritic) -> tuple[int, int, int, int, int, bool, float, float]:
+def view_sizes(n: FastActorCritic) -> tuple[int, int, int, int, int, bool, float, float, bool]:
     """:func:`lean_logits`'s sizes of network ``n``: frames, sectors, k_goals, k_robots, K,
-    free_first, the assignment temperature (0: no share feature) and the pooling prior's beta."""
+    free_first, the assignment temperature (0: no share feature), the pooling prior's beta and
+    whether the share is the local view's."""
     return (n.frames, n.cfg.sectors, n.cfg.k_goals, n.cfg.k_robots, n.K, n.cfg.goal_rank == "free_first",
-            n.cfg.assign_tau if n.assign else 0.0, n.cfg.assign_attend if n.assign else 0.0)
+            n.cfg.assign_tau if n.assign else 0.0, n.cfg.assign_attend if n.assign else 0.0,
+            n.cfg.assign_view == "local")
 
 
 def lean_logits(w: dict[str, torch.Tensor], obs: dict[str, torch.Tensor], f: int, sectors: int, k_goals: int,
                 k_robots: int, K: int, free_first: bool = False, assign_tau: float = 0.0,
-                attend: float = 0.0) -> torch.Tensor:
+                attend: float = 0.0, assign_local: bool = False) -> torch.Tensor:
     """pi_theta's logits (M, 2, K) from :meth:`FastActor._build`'s weights ``w`` (a pure function of
     tensors: ``torch.export`` traces it whole, :mod:`mrtanav.deploy.compiled`)."""
     if "o_s" in obs:
@@ -119,8 +121,7 @@ def lean_logits(w: dict[str, torch.Tensor], obs: dict[str, torch.Tensor], f: int
         m0 = o_l.shape[0]
         o_s = o_l.reshape(m0, -1, o_l.shape[-1] // sectors).amin(-1)
         o_e, o_o = obs["o_e"][:, -f:], obs["o_o"][:, :, -f:]
-        share = assignment_share(o_e, o_o, assign_tau) if assign_tau else None
-        o_e, o_o, share = local_view(o_e, o_o, k_goals, k_robots, free_first, share)
+        o_e, o_o, share = view_and_share(o_e, o_o, k_goals, k_robots, free_first, assign_tau, assign_local)
     m, n1, g = o_e.shape[0], o_o.shape[1], o_e.shape[-1]
     stack = torch.cat((o_e.unsqueeze(1), o_o), 1) if n1 else o_e.unsqueeze(1)  # (M, N, f, 2, G)
     last = stack[:, :, -1]  # (M, N, 2, G): d^f, h^f

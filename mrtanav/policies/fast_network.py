@@ -70,6 +70,11 @@ class FastNetworkConfig:
                                 doc="with assign: beta of the goal pooling's prior, softmax_k(w . t'_k + beta "
                                     "log(share_k + 1e-4)); 0: none (docs/fidelity.md)")
     assign_tau: float = spec(0.001, range=(1e-4, 10.0), doc="with assign: the Sinkhorn temperature on d^2")
+    assign_view: str = spec("all", choices=("all", "local"),
+                            doc="with assign: the share's robots and goals: every one robot i observes, then "
+                                "restricted to the local view (all: O(N G) per robot), or the local view's "
+                                "k_robots + 1 robots and k_goals goals alone (local: the same cost at any N; "
+                                "equal to all while the view covers the team)")
 
 
 SINKHORN_ITERS = 40  # Sinkhorn sweeps of assignment_share (each: one column and one row normalisation)
@@ -151,6 +156,19 @@ def local_view(o_e: torch.Tensor, o_o: torch.Tensor, k_goals: int, k_robots: int
     return o_e, o_o, share
 
 
+def view_and_share(o_e: torch.Tensor, o_o: torch.Tensor, k_goals: int, k_robots: int, free_first: bool,
+                   assign_tau: float, assign_local: bool = False
+                   ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor | None]:
+    """:func:`local_view` and the share feature (None when ``assign_tau`` is 0): the share of every
+    robot and goal observed, restricted to the view's goals, or (``assign_local``) the share of the
+    view's robots over the view's goals (``FastNetworkConfig.assign_view``)."""
+    if not assign_tau or not assign_local:
+        share = assignment_share(o_e, o_o, assign_tau) if assign_tau else None
+        return local_view(o_e, o_o, k_goals, k_robots, free_first, share)
+    o_e, o_o, _ = local_view(o_e, o_o, k_goals, k_robots, free_first)
+    return o_e, o_o, assignment_share(o_e, o_o, assign_tau)
+
+
 class FastActorCritic(nn.Module):
     """pi_theta and V_phi of the module doc for ``q`` frames, ``beams`` beams and ``K`` classes per
     head; N and G are read from each observation.
@@ -216,9 +234,9 @@ class FastActorCritic(nn.Module):
         lead = o_e.shape[:-3]
         o_o = obs.get("o_o")
         o_o = o_e.new_zeros(*lead, 0, *o_e.shape[-3:]) if o_o is None else o_o[..., -f:, :, :]
-        share = assignment_share(o_e, o_o, self.cfg.assign_tau) if self.assign else None
-        o_e, o_o, share = local_view(o_e, o_o, self.cfg.k_goals, self.cfg.k_robots,
-                                     self.cfg.goal_rank == "free_first", share)
+        o_e, o_o, share = view_and_share(o_e, o_o, self.cfg.k_goals, self.cfg.k_robots,
+                                         self.cfg.goal_rank == "free_first",
+                                         self.cfg.assign_tau if self.assign else 0.0, self.cfg.assign_view == "local")
         out = {"o_s": o_s, "o_e": o_e, "o_o": o_o, "o_aux": obs["o_aux"]}
         return out if share is None else {**out, "o_a": share}
 

@@ -42,7 +42,9 @@ def _held(f):
 
 @pytest.mark.parametrize("cfg", [None, FastNetworkConfig(k_goals=3, k_robots=2), FastNetworkConfig(frames=5),
                                  FastNetworkConfig(k_goals=3, k_robots=2, goal_rank="free_first"),
-                                 FastNetworkConfig(k_goals=3, k_robots=2, assign="sinkhorn", assign_attend=1.0)])
+                                 FastNetworkConfig(k_goals=3, k_robots=2, assign="sinkhorn", assign_attend=1.0),
+                                 FastNetworkConfig(k_goals=3, k_robots=2, assign="sinkhorn", assign_attend=1.0,
+                                                   assign_view="local")])
 def test_graph_layout_gives_the_training_forwards_logits(cfg):
     net = _trained_like(cfg)
     policy = FastPolicy(net)

@@ -122,7 +122,8 @@ def test_free_first_reads_the_nearest_goals_no_other_robot_holds():
 def test_shuffling_goals_and_other_robots_changes_nothing(scenario):
     for cfg in (None, FastNetworkConfig(k_goals=3, k_robots=2),
                 FastNetworkConfig(k_goals=3, k_robots=2, goal_rank="free_first"),
-                FastNetworkConfig(k_goals=3, k_robots=2, goal_rank="free_first", assign="sinkhorn", assign_attend=1.0)):
+                FastNetworkConfig(k_goals=3, k_robots=2, goal_rank="free_first", assign="sinkhorn", assign_attend=1.0),
+                FastNetworkConfig(k_goals=3, k_robots=2, assign="sinkhorn", assign_attend=1.0, assign_view="local")):
         net = _trained_like(cfg)
         f = flatten_obs(_obs(scenario))
         logits, value = net(f)
@@ -178,7 +179,9 @@ def test_prepared_observation_gives_the_same_outputs_and_is_small():
 
 
 @pytest.mark.parametrize("cfg", [None, FastNetworkConfig(k_goals=3, k_robots=2),
-                                 FastNetworkConfig(k_goals=3, k_robots=2, assign="sinkhorn", assign_attend=1.0)])
+                                 FastNetworkConfig(k_goals=3, k_robots=2, assign="sinkhorn", assign_attend=1.0),
+                                 FastNetworkConfig(k_goals=3, k_robots=2, assign="sinkhorn", assign_attend=1.0,
+                                                   assign_view="local")])
 def test_actor_only_path_matches_the_training_forward(cfg):
     net = _trained_like(cfg)
     for scenario in ("paper", "scale-8"):
@@ -277,3 +280,22 @@ def test_share_prior_weights_the_pooling_by_the_share():
     att = torch.softmax(share_prior(share, 2.0), -1)
     want = (share.double() + 1e-4) ** 2
     assert_paths_close(att, want / want.sum(), what="weights")
+
+
+def test_local_share_is_the_views_own_assignment():
+    """``assign_view: local``: the share is the Sinkhorn assignment of the view's robots over the
+    view's goals (the oracle: :func:`assignment_share` on :func:`local_view`'s tensors), which equals
+    the share of every robot while the view covers the team, and differs once it does not."""
+    from mrtanav.policies.fast_network import view_and_share
+
+    f = flatten_obs(_obs("scale-8"))
+    o_e, o_o = f["o_e"][:, -2:], f["o_o"][:, :, -2:]
+    ve, vo, share = view_and_share(o_e, o_o, 3, 2, True, 0.001, assign_local=True)
+    le, lo, _ = local_view(o_e, o_o, 3, 2, free_first=True)
+    assert torch.equal(ve, le) and torch.equal(vo, lo)
+    assert torch.equal(share, assignment_share(le, lo, 0.001))
+    _, _, every = view_and_share(o_e, o_o, 3, 2, True, 0.001, assign_local=False)
+    assert not torch.allclose(share, every, atol=1e-3)
+    _, _, whole_local = view_and_share(o_e, o_o, 8, 7, True, 0.001, assign_local=True)
+    _, _, whole_all = view_and_share(o_e, o_o, 8, 7, True, 0.001, assign_local=False)
+    assert torch.equal(whole_local, whole_all)
