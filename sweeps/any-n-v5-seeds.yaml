@@ -1,6 +1,7 @@
 # Issue 36: the distil-any-n-v5 recipe (mrtanav/configs/recipes/distil-any-n-v5.yaml: DAgger from the
 # expert over N = 4..16 behind the shield with the assignment share in view, then 2M robot-steps of
-# PPO behind the shield; chosen on validation, docs/results/distil/legs.md legs 14-17) from scratch with three training seeds, each evaluated on the empty-arena rows the recipe
+# PPO behind the shield; chosen on validation, docs/results/distil/legs.md legs 14-17) from scratch
+# with three training seeds, each evaluated on the empty-arena rows the recipe
 # trains for, plain and behind the shield (2 simulated h x test seeds 0-2, argmax). Nothing here
 # chooses by the final evaluation: no ASHA, no selection; the quick evaluations (validation seed
 # 12345) only record the time to quality. Resumable across sittings:

@@ -7,7 +7,9 @@
 # the shield; the long chain of legs before it (2-12) is not needed once the share is in view.
 # DAgger over a curriculum of team sizes (one stage per shape: scale-4, scale-8, dense-8,
 # scale-16), then PPO on the dense-8 / scale-16 / scale-8 mix of legs 8-13b.
-description: "The expert distilled into the fast any-N network with the assignment share (DAgger over N = 4..16 behind the shield), then PPO behind the shield on a mix of N = 8 and 16"
+description: >-
+  The expert distilled into the fast any-N network with the assignment share (DAgger over N = 4..16
+  behind the shield), then PPO behind the shield on a mix of N = 8 and 16
 eval: {every: 0}
 stages:
   - name: dagger-scale-4

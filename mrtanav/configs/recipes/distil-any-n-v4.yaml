@@ -6,7 +6,9 @@
 # dense-8 (legs 7-12); v3 goes from DAgger straight to 1M steps of PPO. Here 2M steps of the same PPO
 # come between the DAgger rounds on N = 4..8 and those on scale-16, then the 1M steps of leg 13b.
 # Stages 1-3 are v3's (the same names and keys: a v3 run's first three stage folders can be kept).
-description: "distil-any-n-v3 with PPO behind the shield between the DAgger rounds on N = 4..8 and those on scale-16 (leg 13b's lineage)"
+description: >-
+  distil-any-n-v3 with PPO behind the shield between the DAgger rounds on N = 4..8 and those on
+  scale-16 (leg 13b's lineage)
 eval: {every: 0}
 stages:
   - name: dagger-scale-4
