@@ -98,8 +98,43 @@ def assignment_share(o_e: torch.Tensor, o_o: torch.Tensor, tau: float) -> torch.
     each goal's column of mass 1, one slack row (G > N) or column (N > G) of cost 0 taking the
     surplus. As tau -> 0 the row is the indicator of robot i's goal in the min-sum assignment
     (the expert's squared-distance cost, in straight lines), computed from robot i's own observation only:
-    every robot observes every d_jk, so the team agrees on it (decentralized; docs/fidelity.md)."""
-    c = torch.cat((o_e[..., -1:, 0, :], o_o[..., -1, 0, :]), -2).square()  # (..., N, G)
+    every robot observes every d_jk, so the team agrees on it (decentralized; docs/fidelity.md).
+
+    Observations (B, N, ...), or flat ones (M, ...) of whole worlds in order, whose robots all see
+    the same d_jk (no pose noise) are all rows of one matrix per world: it is then computed once per world and
+    each robot reads its row (:func:`world_distances`), N times less work, equal up to float
+    rounding (the sweeps sum the same terms in another order)."""
+    lead = o_e.shape[:-3]
+    if len(lead) == 2 and lead[1] == o_o.shape[-4] + 1:  # (B, N, ...): the same worlds, flattened
+        world = world_distances(o_e.flatten(0, 1), o_o.flatten(0, 1))
+    else:
+        world = world_distances(o_e, o_o) if len(lead) == 1 else None
+    if world is not None:
+        return sinkhorn_rows(world.square(), tau).reshape(*lead, -1)
+    return sinkhorn_rows(torch.cat((o_e[..., -1:, 0, :], o_o[..., -1, 0, :]), -2).square(), tau)[..., 0, :]
+
+
+def world_distances(o_e: torch.Tensor, o_o: torch.Tensor) -> torch.Tensor | None:
+    """d_jk (B, N, G) of the current frame when the flat observations o_e (M, f, 2, G) and o_o
+    (M, N-1, f, 2, G) are B whole worlds of N robots in order and robot i's o_o rows equal the other
+    robots' own o_e rows (the simulator's robot order); None otherwise (a batch of single robots,
+    a minibatch, pose noise) and while a graph is traced or exported."""
+    if o_e.dim() != 4 or torch.compiler.is_compiling() or torch.compiler.is_exporting() or \
+            torch.onnx.is_in_onnx_export() or torch.jit.is_tracing():
+        return None
+    n, m = o_o.shape[1] + 1, o_e.shape[0]
+    if n < 3 or m % n:
+        return None
+    own = o_e[:, -1, 0, :].reshape(m // n, n, -1)  # (B, N, G)
+    eye = torch.eye(n, dtype=torch.bool, device=own.device)
+    others = torch.arange(n, device=own.device).repeat(n, 1)[~eye].view(n, n - 1)  # robot j != i, in order
+    if not torch.equal(o_o[:, :, -1, 0, :].reshape(m // n, n, n - 1, -1), own[:, others]):
+        return None
+    return own
+
+
+def sinkhorn_rows(c: torch.Tensor, tau: float) -> torch.Tensor:
+    """Every row (..., N, G) of :func:`assignment_share`'s assignment for costs ``c`` (..., N, G)."""
     n, g = c.shape[-2], c.shape[-1]
     rows, cols = [0.0] * n, [0.0] * g  # log masses
     if g > n:
@@ -113,7 +148,7 @@ def assignment_share(o_e: torch.Tensor, o_o: torch.Tensor, tau: float) -> torch.
         eps = max(tau, _ANNEAL ** (it + 1))  # epsilon-scaling: from smooth to tau, then tau
         g_dual = -eps * torch.logsumexp((f_dual - c) / eps, -2, keepdim=True) + eps * log_b
         f_dual = -eps * torch.logsumexp((g_dual - c) / eps, -1, keepdim=True) + eps * log_a
-    return ((f_dual + g_dual - c) / tau)[..., 0, :g].exp()
+    return ((f_dual + g_dual - c) / tau)[..., :n, :g].exp()
 
 
 def share_prior(share: torch.Tensor, beta: float) -> torch.Tensor:

@@ -261,7 +261,33 @@ def test_assignment_share_follows_a_permutation_of_goals_and_robots():
     j_perm = torch.randperm(f["o_o"].shape[1], generator=gen)
     moved = assignment_share(f["o_e"][..., g_perm], f["o_o"][:, j_perm][..., g_perm], 1e-3)
     assert (share.amax(-1) > 0.5).float().mean() > 0.9  # nearly hard at this temperature
-    assert_paths_close(share[:, g_perm], moved, what="shares")
+    # whole worlds in order take the once-per-world path, the shuffled robots the per-robot one: the
+    # same sums in another order, rounding amplified by 1 / tau in the exponent
+    assert_paths_close(share[:, g_perm], moved, ulps=256, what="shares")
+
+
+def test_share_once_per_world_equals_every_robots_own():
+    """Whole worlds in order whose robots see the same d_jk: one matrix per world (flat and (B, N)
+    forms), each robot's row equal to the share computed from its own view alone (the oracle,
+    :func:`sinkhorn_rows` of robot i's matrix, row 0); a shuffled minibatch or a robot whose o_o
+    differs from the others' own rows falls back to that per-robot computation exactly."""
+    from mrtanav.policies.fast_network import sinkhorn_rows, world_distances
+
+    obs = _obs("scale-8")
+    f = flatten_obs(obs)
+    o_e, o_o = f["o_e"], f["o_o"]
+    own_view = sinkhorn_rows(torch.cat((o_e[..., -1:, 0, :], o_o[..., -1, 0, :]), -2).square(), 1e-3)[..., 0, :]
+    assert world_distances(o_e, o_o) is not None
+    flat = assignment_share(o_e, o_o, 1e-3)
+    assert_paths_close(flat, own_view, ulps=256, what="once per world")
+    assert torch.equal(assignment_share(obs["o_e"], obs["o_o"], 1e-3).flatten(0, 1), flat)
+    perm = torch.randperm(o_e.shape[0], generator=torch.Generator().manual_seed(0))
+    assert world_distances(o_e[perm], o_o[perm]) is None
+    assert torch.equal(assignment_share(o_e[perm], o_o[perm], 1e-3), own_view[perm])
+    noisy = o_o.clone()
+    noisy[0, 0, -1, 0, 0] += 1e-3
+    assert world_distances(o_e, noisy) is None
+    assert torch.equal(assignment_share(o_e, noisy, 1e-3)[1:], own_view[1:])
 
 
 def test_a_network_without_the_share_loads_into_one_with_it_as_the_same_policy():
