@@ -39,6 +39,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import torch
 import torch.nn.functional as F  # noqa: N812 (the usual PyTorch alias)
@@ -46,6 +47,7 @@ from torch import nn
 
 from mrtanav.policies.networks import orthogonal
 from mrtanav.policies.set_network import OCCUPIED, goal_features
+from mrtanav.sim.world import other_index
 from mrtanav.utils.config import spec
 
 
@@ -126,11 +128,14 @@ def world_distances(o_e: torch.Tensor, o_o: torch.Tensor) -> torch.Tensor | None
     if n < 3 or m % n:
         return None
     own = o_e[:, -1, 0, :].reshape(m // n, n, -1)  # (B, N, G)
-    eye = torch.eye(n, dtype=torch.bool, device=own.device)
-    others = torch.arange(n, device=own.device).repeat(n, 1)[~eye].view(n, n - 1)  # robot j != i, in order
-    if not torch.equal(o_o[:, :, -1, 0, :].reshape(m // n, n, n - 1, -1), own[:, others]):
+    if not torch.equal(o_o[:, :, -1, 0, :].reshape(m // n, n, n - 1, -1), own[:, _others(n, own.device)]):
         return None
     return own
+
+
+@lru_cache(maxsize=16)
+def _others(n: int, device: torch.device) -> torch.Tensor:
+    return other_index(n, device)
 
 
 def sinkhorn_rows(c: torch.Tensor, tau: float) -> torch.Tensor:

@@ -88,5 +88,6 @@ def make_policy(spec: str, scenario: ScenarioConfig, seed: int = 0, device: str 
 
 def shield_about(cfg: ShieldConfig) -> str:
     """``docs/shield.md``, and the settings that differ from the defaults (resolved values)."""
-    changed = [f"{k} {v}" for k, v in asdict(cfg).items() if v != getattr(ShieldConfig(), k)]
+    default = asdict(ShieldConfig())
+    changed = [f"{k} {v}" for k, v in asdict(cfg).items() if v != default[k]]
     return "; ".join(["docs/shield.md", *changed])

@@ -15,6 +15,13 @@ from mrtanav.sim.lidar import Lidar, readings
 from mrtanav.utils.state import check_tensors
 
 
+def other_index(n: int, device: torch.device | str = "cpu") -> torch.Tensor:
+    """(N, N-1): row i holds the indices of the robots other than i, in index order (the order of
+    every per-robot "others" tensor: o_o, the robot-robot distances)."""
+    eye = torch.eye(n, device=device, dtype=torch.bool)
+    return torch.arange(n, device=device).repeat(n, 1)[~eye].reshape(n, n - 1)
+
+
 class Simulator:
     """Differential-drive robots in a fenced arena with boxes, circles and moving circles.
 
@@ -61,8 +68,7 @@ class Simulator:
         self.velocity = torch.zeros(B, N, 2, device=dev, dtype=dtype)
         eye = torch.eye(N, device=dev, dtype=torch.bool)
         self._eye = eye
-        # other_idx[i] = indices of the robots other than i, in index order: (N, N-1)
-        self.other_idx = torch.arange(N, device=dev).repeat(N, 1)[~eye].reshape(N, N - 1)
+        self.other_idx = other_index(N, dev)
 
     # ----------------------------------------------------------------- movers
     def _init_movers(self) -> None:

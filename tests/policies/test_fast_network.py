@@ -12,6 +12,8 @@ from mrtanav.policies.fast_policy import FastPolicy
 from mrtanav.policies.io import load_policy, save_policy
 from tests.tolerance import assert_paths_close
 
+SHARE_ULPS = round(1 / 1e-3)  # shares at tau = 1e-3 from two orders of the same sums (see below)
+
 
 def _obs(scenario, envs=3, seed=0, steps=4):
     """Observations after a few random steps (so the frames differ)."""
@@ -262,8 +264,9 @@ def test_assignment_share_follows_a_permutation_of_goals_and_robots():
     moved = assignment_share(f["o_e"][..., g_perm], f["o_o"][:, j_perm][..., g_perm], 1e-3)
     assert (share.amax(-1) > 0.5).float().mean() > 0.9  # nearly hard at this temperature
     # whole worlds in order take the once-per-world path, the shuffled robots the per-robot one: the
-    # same sums in another order, rounding amplified by 1 / tau in the exponent
-    assert_paths_close(share[:, g_perm], moved, ulps=256, what="shares")
+    # same sums in another order; a share is exp((f + g - c) / tau) with costs scaled to [0, 1], so an
+    # eps-sized rounding of the potentials moves it by share x eps / tau: the bound is 1 / tau ulps
+    assert_paths_close(share[:, g_perm], moved, ulps=SHARE_ULPS, what="shares")
 
 
 def test_share_once_per_world_equals_every_robots_own():
@@ -279,7 +282,7 @@ def test_share_once_per_world_equals_every_robots_own():
     own_view = sinkhorn_rows(torch.cat((o_e[..., -1:, 0, :], o_o[..., -1, 0, :]), -2).square(), 1e-3)[..., 0, :]
     assert world_distances(o_e, o_o) is not None
     flat = assignment_share(o_e, o_o, 1e-3)
-    assert_paths_close(flat, own_view, ulps=256, what="once per world")
+    assert_paths_close(flat, own_view, ulps=SHARE_ULPS, what="once per world")
     assert torch.equal(assignment_share(obs["o_e"], obs["o_o"], 1e-3).flatten(0, 1), flat)
     perm = torch.randperm(o_e.shape[0], generator=torch.Generator().manual_seed(0))
     assert world_distances(o_e[perm], o_o[perm]) is None
