@@ -6,8 +6,9 @@ evaluations of the Evaluate section): ``mrtanav ...`` through the CLI's ``main``
 ``python examples/X.py`` and ``python -c`` likewise, ``make X`` as ``make -n X`` only. Budget
 options are rewritten (:func:`tiny`): ``--sim-hours`` -> 0.002 with ``--envs 2``, ``--episodes``
 -> 1 or 2, ``--steps N`` -> N / 1000 robot-steps of a 2-env, 32-step rollout, a recipe -> a
-two-stage recipe of 128 robot-steps each. Lines that cannot run here are listed in
-:data:`SKIPPED` with the reason; the fast tests check that every README line is classified.
+two-stage recipe of 128 robot-steps each, a scenario family (``--scenario scale``) -> its two smallest
+members (one episode of ``scale-128`` alone takes minutes, whatever the budget). Lines that cannot
+run here are listed in :data:`SKIPPED` with the reason; the fast tests check that every README line is classified.
 """
 
 from __future__ import annotations
@@ -23,6 +24,8 @@ import sys
 from pathlib import Path
 
 import pytest
+
+from mrtanav.eval.families import family_scenarios, is_family
 
 ROOT = Path(__file__).resolve().parent.parent
 README = ROOT / "README.md"
@@ -111,6 +114,8 @@ def tiny(argv: list[str], recipe: str = "tiny-recipe.yaml") -> list[str]:
         else:
             argv = _set_option(argv, "--sim-hours", TINY_HOURS)
         argv = _set_option(argv, "--envs", "2")
+        if "--scenario" in argv and is_family(target := argv[argv.index("--scenario") + 1]):
+            argv = _set_option(argv, "--scenario", ",".join(family_scenarios(target)[:2]))
     elif cmd == "play":
         argv = _set_option(_set_option(argv, "--episodes", "1"), "--size", "96")
     elif cmd == "train" and "--recipe" in argv:
@@ -206,6 +211,9 @@ def test_budgets_are_rewritten_small():
     assert tiny(["train", "--recipe", "pretrained", "--out", "p"], recipe="t.yaml") == [
         "train", "--recipe", "t.yaml", "--out", "p"]
     assert tiny(["compare", "a", "b", "--out", "c"]) == ["compare", "a", "b", "--out", "c"]
+    assert tiny(["compare", "--methods", "m", "--scenario", "scale", "--sim-hours", "0.5"]) == [
+        "compare", "--methods", "m", "--scenario", "scale-2,scale-4", "--sim-hours", TINY_HOURS, "--envs", "2"]
+    assert tiny(["compare", "--methods", "m", "--scenario", "dense-8"])[4] == "dense-8"
     assert "episodes=1" in tiny_code("record_bag('p', 's', 'b', episodes=5)")
     lines = shell_lines("mrtanav compare --methods a \\\n    --sim-hours 0.5 --out x   # note\n\n# only a comment")
     assert lines == ["mrtanav compare --methods a      --sim-hours 0.5 --out x   # note"]
