@@ -82,12 +82,21 @@ class ObservationConfig:
 @dataclass(frozen=True)
 class StartConfig:
     """Robot start poses: ``fixed`` (``poses`` = [x, y, yaw] per robot) or ``random`` (redrawn every
-    episode with ``min_separation`` between robots and ``wall_clearance`` to every surface)."""
+    episode with ``min_separation`` between robots and ``wall_clearance`` to every surface).
+
+    ``parked`` > 0 (mode ``random``; a training curriculum, docs/results/distil/legs.md leg 21) starts that many
+    robots already parked on goals, ``parked_offset`` from the goal's centre (where robots stop:
+    on entering the goal disc), so that the episode begins in its endgame."""
 
     mode: str = spec("fixed", choices=("fixed", "random"))
     poses: list[tuple[float, float, float]] = spec(default_factory=list)
     min_separation: float = spec(0.6, range=(0.0, 10.0))
     wall_clearance: float = spec(0.35, range=(0.0, 10.0))
+    parked: int = spec(0, range=(0, 1023), doc="mode `random`: robots that start parked on a goal, the episode "
+                                                "begun in its endgame (a training curriculum; 0 in every bundled "
+                                                "scenario)")
+    parked_offset: float = spec(0.17, range=(0.0, 5.0), doc="m: a start-parked robot's distance from its goal's "
+                                                             "centre (below task.goal_radius)")
 
 
 @dataclass(frozen=True)
@@ -173,6 +182,12 @@ class ScenarioConfig:
                               "its own goal (n_goals >= n_robots, or null for n_goals = n_robots)")
         if self.starts.mode == "fixed" and len(self.starts.poses) != self.n_robots:
             raise ConfigError(f"starts.poses: {len(self.starts.poses)} poses given, n_robots is {self.n_robots}")
+        if self.starts.parked and (self.starts.mode != "random" or self.starts.parked >= self.n_robots):
+            raise ConfigError(f"starts.parked: {self.starts.parked} robots parked at the start needs starts.mode "
+                              f"random and fewer than n_robots ({self.n_robots}); got mode {self.starts.mode!r}")
+        if self.starts.parked and self.starts.parked_offset >= self.task.goal_radius:
+            raise ConfigError(f"starts.parked_offset: {self.starts.parked_offset} m must be below task.goal_radius "
+                              f"({self.task.goal_radius} m): a start-parked robot stands on its goal")
         n = self.G
         g = self.goals
         if g.mode == "table":

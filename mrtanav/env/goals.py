@@ -16,6 +16,7 @@ from mrtanav.utils.state import load_tensors
 
 _TRIES = 256  # candidates per point and environment
 _ROUNDS = 100
+_PARK_TRIES = 32  # directions (and shrinking offsets) tried per start-parked robot
 
 
 def _free_box(cfg: ScenarioConfig, clearance: float) -> tuple[float, float, float, float]:
@@ -114,6 +115,8 @@ class GoalSchedule:
         s = cfg.starts
         self.fixed_starts = (torch.tensor(s.poses, dtype=torch.float32, device=device)
                              if s.mode == "fixed" else None)
+        # starts.parked: the goal each robot starts parked on (-1: it starts to drive), per the last draw
+        self.start_parked = torch.full((n_envs, cfg.n_robots), -1, dtype=torch.long, device=device)
         # where the moving obstacles start each episode (random starts keep clear of them)
         mv = cfg.geometry.movers
         self.mover_start = torch.tensor([[*(m.position if m.mode == "bounce" else m.waypoints[0]), m.radius]
@@ -164,20 +167,52 @@ class GoalSchedule:
         if self.fixed_starts is not None:
             out[idx] = self.fixed_starts
             return out
-        s, g = self.cfg.starts, self.cfg.goals
+        s, g, n, k = self.cfg.starts, self.cfg.goals, self.cfg.n_robots, self.cfg.starts.parked
         circles = self.obstacles[idx] if self.cfg.obstacles.count else None
         if self.mover_start.shape[1] > 0:
             movers = self.mover_start.expand(idx.numel(), -1, 3)
             circles = movers if circles is None else torch.cat((circles, movers), 1)
-        xy = sample_points(self.cfg, idx.numel(), self.cfg.n_robots, s.wall_clearance, s.min_separation,
-                           generator, self.device, avoid=self.goals[idx], avoid_dist=g.min_start_distance,
+        avoid, avoid_dist = self.goals[idx], g.min_start_distance
+        if k:
+            goal_of, parked_xy = self._parked_places(idx, generator)
+            avoid, avoid_dist = torch.cat((avoid, parked_xy), 1), max(avoid_dist, s.min_separation)
+        xy = sample_points(self.cfg, idx.numel(), n - k, s.wall_clearance, s.min_separation,
+                           generator, self.device, avoid=avoid, avoid_dist=avoid_dist,
                            avoid_circles=circles,
                            avoid_boxes=self.boxes[idx] if self.cfg.obstacles.boxes else None,
                            avoid_clearance=self.cfg.obstacles.clearance)
-        yaw = (torch.rand(idx.numel(), self.cfg.n_robots, 1, generator=generator, device=self.device)
-               * 2 - 1) * torch.pi
+        yaw = (torch.rand(idx.numel(), n, 1, generator=generator, device=self.device) * 2 - 1) * torch.pi
+        if k:  # robots are exchangeable: a random k of them take the parked places
+            order = torch.rand(idx.numel(), n, generator=generator, device=self.device).argsort(-1)
+            xy = torch.cat((parked_xy, xy), 1).gather(1, order.argsort(-1).unsqueeze(-1).expand(-1, -1, 2))
+            parked = torch.cat((goal_of, goal_of.new_full((idx.numel(), n - k), -1)), 1)
+            self.start_parked[idx] = parked.gather(1, order.argsort(-1))
         out[idx] = torch.cat((xy, yaw), -1)
         return out
+
+    def _parked_places(self, idx: torch.Tensor, generator: torch.Generator) -> tuple[torch.Tensor, torch.Tensor]:
+        """``starts.parked`` goals per environment ``idx`` (E, k) and where their robots stand (E, k, 2):
+        ``parked_offset`` from the goal's centre in a random direction, keeping ``wall_factor R``
+        (Eq. 8) from every surface and more than ``robot_factor R`` (Eq. 9) from the robots parked
+        before it; where no direction fits, nearer the centre (tries shrink the offset to 0)."""
+        cfg, e, k = self.cfg, idx.numel(), self.cfg.starts.parked
+        t = cfg.task
+        goal_of = torch.rand(e, cfg.G, generator=generator, device=self.device).argsort(-1)[:, :k]
+        centre = self.goals[idx].gather(1, goal_of.unsqueeze(-1).expand(-1, -1, 2))
+        frac = torch.linspace(1.0, 0.0, _PARK_TRIES, device=self.device).view(1, -1, 1)
+        x0, x1, y0, y1 = _free_box(cfg, t.wall_factor * t.R)
+        rows = torch.arange(e, device=self.device)
+        places = torch.zeros(e, 0, 2, device=self.device)
+        for j in range(k):  # the few parked robots of a layout, batched over environments
+            a = torch.rand(e, _PARK_TRIES, generator=generator, device=self.device) * 2 * math.pi
+            cand = centre[:, j:j + 1] + cfg.starts.parked_offset * frac * torch.stack((a.cos(), a.sin()), -1)
+            ok = (_static_clear(cfg, cand, t.wall_factor * t.R) & (cand[..., 0] >= x0) & (cand[..., 0] <= x1)
+                  & (cand[..., 1] >= y0) & (cand[..., 1] <= y1))
+            if j:
+                ok &= ((cand.unsqueeze(2) - places.unsqueeze(1)).norm(dim=-1) > t.robot_factor * t.R).all(-1)
+            ok[:, -1] = True  # the centre itself, when nothing else fits
+            places = torch.cat((places, cand[rows, ok.float().argmax(-1)].unsqueeze(1)), 1)
+        return goal_of, places
 
     STATE = ("combo", "episodes_with_goals", "goals", "obstacles")
 
