@@ -82,21 +82,16 @@ class ObservationConfig:
 @dataclass(frozen=True)
 class StartConfig:
     """Robot start poses: ``fixed`` (``poses`` = [x, y, yaw] per robot) or ``random`` (redrawn every
-    episode with ``min_separation`` between robots and ``wall_clearance`` to every surface).
-
-    ``parked`` > 0 (mode ``random``; a training curriculum, docs/results/distil/legs.md leg 21) starts that many
-    robots already parked on goals, ``parked_offset`` from the goal's centre (where robots stop:
-    on entering the goal disc), so that the episode begins in its endgame."""
+    episode with ``min_separation`` between robots and ``wall_clearance`` to every surface). ``parked``
+    robots start parked on goals (an endgame curriculum, docs/results/distil/legs.md leg 21)."""
 
     mode: str = spec("fixed", choices=("fixed", "random"))
     poses: list[tuple[float, float, float]] = spec(default_factory=list)
     min_separation: float = spec(0.6, range=(0.0, 10.0))
     wall_clearance: float = spec(0.35, range=(0.0, 10.0))
     parked: int = spec(0, range=(0, 1023), doc="mode `random`: robots that start parked on a goal, the episode "
-                                                "begun in its endgame (a training curriculum; 0 in every bundled "
-                                                "scenario)")
-    parked_offset: float = spec(0.17, range=(0.0, 5.0), doc="m: a start-parked robot's distance from its goal's "
-                                                             "centre (below task.goal_radius)")
+                                                "begun in its endgame (training; 0 in every bundled scenario)")
+    parked_offset: float = spec(0.17, range=(0.0, 5.0), doc="m: their distance from the goal's centre (< goal_radius)")
 
 
 @dataclass(frozen=True)

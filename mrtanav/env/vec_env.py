@@ -223,9 +223,7 @@ class BatchedEnv:
         self.sim.reset_envs(mask, starts)
         self.start_poses = torch.where(mask.view(-1, 1, 1), starts, self.start_poses)
         self.t = self.t.masked_fill(mask, 0)
-        self.parked_goal = self.parked_goal.masked_fill(mask.unsqueeze(-1), -1)
-        if self.cfg.starts.parked:  # the endgame curriculum: some robots start parked (StartConfig)
-            self.parked_goal = torch.where(mask.unsqueeze(-1), sched.start_parked, self.parked_goal)
+        self.parked_goal = torch.where(mask.unsqueeze(-1), sched.start_parked, self.parked_goal)  # -1: driving
         self.crash_cat = self.crash_cat.masked_fill(mask.unsqueeze(-1), 0)
         self.prev_action = self.prev_action.masked_fill(mask.view(-1, 1, 1), 0.0)
         if self.latency:
