@@ -188,3 +188,21 @@ def test_distil_v5_recipe_is_v3_with_a_longer_ppo_stage():
     for d in (a, b):
         d.pop("name")
     assert a["run"].pop("total_steps") == 1_000_000 and b["run"].pop("total_steps") == 2_000_000 and a == b
+
+
+def test_distil_v6_recipe_is_v5_with_the_endgame_curriculum():
+    """distil-any-n-v6 (legs.md, leg 21): v5's stages with a DAgger stage on dense-8 worlds begun with 5 of 8
+    robots parked after dense-8 (its samples carried), and such worlds as a fourth PPO group."""
+    v5, v6 = load_recipe("distil-any-n-v5"), load_recipe("distil-any-n-v6")
+    assert [s.name for s in v6.stages] == [*[s.name for s in v5.stages[:3]], "dagger-endgame-8",
+                                           *[s.name for s in v5.stages[3:]]]
+    assert v6.stages[:3] == v5.stages[:3] and v6.stages[4] == v5.stages[3]
+    end = v6.stage_config(3)
+    assert end.scenario().starts.parked == 5 and end.scenario().n_robots == 8
+    assert end.env.overrides == {**v5.stage_config(2).env.overrides, "starts_parked": 5}
+    assert v6.stages[3].imitation["carry"] is True
+    ppo5, ppo6 = v5.stage_config(4), v6.stage_config(5)
+    assert [s.starts.parked for s in ppo6.mix_scenarios()] == [0, 0, 5]
+    assert ppo6.env.num_envs + sum(g.num_envs for g in ppo6.env.mix) == \
+        ppo5.env.num_envs + sum(g.num_envs for g in ppo5.env.mix)
+    assert ppo6.ppo == ppo5.ppo and ppo6.run.total_steps == 2_000_000
