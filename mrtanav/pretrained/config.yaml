@@ -116,6 +116,8 @@ resolved_scenario:
       - 1.570796
     min_separation: 0.6
     wall_clearance: 0.35
+    parked: 0
+    parked_offset: 0.17
   goals:
     mode: random
     candidates: []

@@ -110,6 +110,8 @@ resolved_scenario:
     poses: []
     min_separation: 0.6
     wall_clearance: 0.3
+    parked: 0
+    parked_offset: 0.17
   goals:
     mode: random
     candidates: []
