@@ -183,18 +183,20 @@ class GoalSchedule:
                            avoid_clearance=self.cfg.obstacles.clearance)
         yaw = (torch.rand(idx.numel(), n, 1, generator=generator, device=self.device) * 2 - 1) * torch.pi
         if k:  # robots are exchangeable: a random k of them take the parked places
-            order = torch.rand(idx.numel(), n, generator=generator, device=self.device).argsort(-1)
-            xy = torch.cat((parked_xy, xy), 1).gather(1, order.argsort(-1).unsqueeze(-1).expand(-1, -1, 2))
+            slot = torch.rand(idx.numel(), n, generator=generator, device=self.device).argsort(-1).argsort(-1)
+            xy = torch.cat((parked_xy, xy), 1).gather(1, slot.unsqueeze(-1).expand(-1, -1, 2))
             parked = torch.cat((goal_of, goal_of.new_full((idx.numel(), n - k), -1)), 1)
-            self.start_parked[idx] = parked.gather(1, order.argsort(-1))
+            self.start_parked[idx] = parked.gather(1, slot)
         out[idx] = torch.cat((xy, yaw), -1)
         return out
 
     def _parked_places(self, idx: torch.Tensor, generator: torch.Generator) -> tuple[torch.Tensor, torch.Tensor]:
         """``starts.parked`` goals per environment ``idx`` (E, k) and where their robots stand (E, k, 2):
         ``parked_offset`` from the goal's centre in a random direction, keeping ``wall_factor R``
-        (Eq. 8) from every surface and more than ``robot_factor R`` (Eq. 9) from the robots parked
-        before it; where no direction fits, nearer the centre (tries shrink the offset to 0)."""
+        (Eq. 8) from the walls and the scenario's fixed boxes and circles and more than ``robot_factor
+        R`` (Eq. 9) from the robots parked before it; where no direction fits, nearer the centre (tries
+        shrink the offset to 0). Random obstacles and movers are not checked: the goal keeps
+        ``obstacles.clearance`` from them, and a parked robot is never scored for a collision."""
         cfg, e, k = self.cfg, idx.numel(), self.cfg.starts.parked
         t = cfg.task
         goal_of = torch.rand(e, cfg.G, generator=generator, device=self.device).argsort(-1)[:, :k]
