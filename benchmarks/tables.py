@@ -272,16 +272,28 @@ def shield_table(d: dict) -> list[str]:
 
 
 def decision_scale_table(d: dict) -> list[str]:
-    """Issue 36: the fast student's decision cost per robot against team size."""
-    rows = [[r["n_robots"], r["robots_per_call"], f"{r['us_per_robot']:.1f}", f"{r['ratio_to_smallest']:.2f}x"]
-            for r in d["rows"]]
+    """Issue 36: the distilled student's decision cost per robot against team size, each way of deciding."""
+    variants = d.get("variants") or {"robot": d["rows"]}
+    names = list(variants)
+    cols = [(f"{v}: us / robot", f"{v}: vs the smallest N") for v in names]
+    rows = [[r["n_robots"], r["robots_per_call"]] + [x for v in names for x in
+                                                      (f"{variants[v][i]['us_per_robot']:.1f}",
+                                                       f"{variants[v][i]['ratio_to_smallest']:.2f}x")]
+            for i, r in enumerate(variants[names[0]])]
     net = d["network"]
-    return [f"The fast student's decision against team size (`benchmarks/decision_scale.py`; {d['threads']} "
-            f"thread, torch {d['torch']}; goal tokens {net['width']}, trunk {net['hidden']}, the {net['k_goals']} "
-            f"nearest goals ({net['goal_rank']}) and {net['k_robots']} nearest robots; the same robots per call at "
-            "every N):", "",
-            *_table(["N", "robots per call", "us / robot", "vs the smallest N"], "rrrr", rows),
-            "", f"Target {d['target']}: {_yes(d['met'])}."]
+    met = d.get("met_by_variant", {names[0]: d["met"]})
+    share = f", the assignment share ({net['assign']}, view {net['assign_view']})" if "assign" in net else ""
+    return [f"The distilled student's decision against team size (`benchmarks/decision_scale.py`; "
+            f"{d.get('policy', 'an untrained student')}; {d['threads']} thread, torch {d['torch']}"
+            + (f", load average {', '.join(map(str, d['load_average']))}" if "load_average" in d else "")
+            + "; goal tokens "
+            f"{net['width']}, trunk {net['hidden']}, the {net['k_goals']} nearest goals ({net['goal_rank']}) and "
+            f"{net['k_robots']} nearest robots{share}; the same robots per call at every N; `robot`: each robot "
+            "decides from its own observation, as on a robot; `world`: the evaluation's share computed once per "
+            "world; `robot-local`: the share over the local view only, the same weights):", "",
+            *_table(["N", "robots per call", *[c for pair in cols for c in pair]], "rr" + "rr" * len(names), rows),
+            "", f"Target {d['target']}, each robot deciding alone: {_yes(d['met'])}"
+            + "".join(f"; `{v}`: {_yes(m)}" for v, m in met.items() if v != names[0]) + "."]
 
 
 def render() -> str:

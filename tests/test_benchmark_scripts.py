@@ -67,6 +67,9 @@ def test_benchmark_runs_and_its_table_renders(name, tmp_path):
         assert rows[1]["ratio_to_smallest"] == pytest.approx(rows[1]["us_per_robot"] / rows[0]["us_per_robot"],
                                                              rel=0.01)  # both rounded to the printed digits
         assert data["met"] == (rows[1]["ratio_to_smallest"] <= 1.5)
+        assert set(data["variants"]) == {"robot", "world", "robot-local"} and data["variants"]["robot"] == rows
+        assert data["met_by_variant"] == {v: r[-1]["ratio_to_smallest"] <= 1.5 for v, r in data["variants"].items()}
+        assert data["network"]["assign"] == "sinkhorn"  # the distilled student, its share included
     if name == "sim_throughput":
         assert {r["config"] for r in data["results"]} == {"default"}
         assert all(r["compile"] is False for r in data["results"])  # 1 and 4 envs are below the threshold
