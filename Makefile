@@ -93,11 +93,12 @@ results: venv
 	$(PY) tools/eval_shipped.py
 	$(PY) tools/results_tables.py --write
 	$(PY) tools/any_n_card.py --write
+	$(PY) tools/any_n_v1_card.py --write
 
 # docs/results/scale: every method on the any-N rows (paper-test, scale-N, dense-N), 2 simulated h x 3 seeds per
 # method and scenario (hours on 2 cores: scale-32 episodes last up to 480 s). The paper network runs at N = 2 only.
 # expert: the privileged planner (docs/baselines.md); +shield: the same policy behind the action shield (docs/shield.md)
-SCALE_METHODS := any-n any-n+shield expert pretrained hungarian-orca minmax-orca greedy-orca long-hungarian fan-hungarian
+SCALE_METHODS := any-n any-n+shield any-n-v1 any-n-v1+shield expert pretrained hungarian-orca minmax-orca greedy-orca long-hungarian fan-hungarian
 SCALE_ROWS := paper-test,scale-4,scale-8,dense-4,dense-8,scale-16,scale-32
 # RESUME=1 (with REFRESH=1 or SCALE_OUT=...) continues a stopped run: finished scenarios are kept
 SCALE_OUT := $(if $(REFRESH),docs/results/scale,runs/scale-$(STAMP))
@@ -107,15 +108,15 @@ scale: venv
 	$(VENV)/bin/mrtanav compare --methods $(SCALE_METHODS) --scenario $(SCALE_ROWS) --sim-hours 2 --seeds 0 1 2 \
 		--out $(SCALE_OUT) --jobs $(JOBS) $(if $(RESUME),--resume,$(if $(REFRESH),--overwrite,))
 
-# a plain `mrtanav eval` of any-n on scale-16, seed 0, against the card's pooled row (about 5 min; kept in
-# docs/results/scale/reproduce-scale-16-seed0.json, which the any-n model card quotes)
+# a plain `mrtanav eval` of any-n-v1 on scale-16, seed 0, against the card's pooled row (about 5 min; kept in
+# docs/results/scale/reproduce-scale-16-seed0.json, which the any-n-v1 model card quotes)
 reproduce-scale: venv
-	$(PY) tools/reproduce_row.py --policy any-n --scenario scale-16 --seed 0 --write
-	$(PY) tools/any_n_card.py --write
+	$(PY) tools/reproduce_row.py --policy any-n-v1 --scenario scale-16 --seed 0 --write
+	$(PY) tools/any_n_v1_card.py --write
 
 # docs/results/worlds: every method on every complex world, plain and -realistic, 2 simulated h x 3 seeds (many hours
 # on 2 cores; RESUME=1 keeps the finished worlds), then the sensitivity figure (latency, lidar noise) on clutter-4
-WORLD_METHODS := any-n-worlds any-n-worlds+shield any-n expert pretrained hungarian-orca long-hungarian fan-hungarian
+WORLD_METHODS := any-n-worlds any-n-worlds+shield any-n any-n+shield any-n-v1 expert pretrained hungarian-orca long-hungarian fan-hungarian
 WORLDS := clutter-2 clutter-4 clutter-8 movers-2 movers-4 movers-8 warehouse-2 warehouse-4 warehouse-8 stage2 dynamic
 empty :=
 space := $(empty) $(empty)
@@ -125,7 +126,7 @@ WORLDS_OUT := $(if $(REFRESH),docs/results/worlds,runs/worlds-$(STAMP))
 worlds: venv
 	$(VENV)/bin/mrtanav compare --methods $(WORLD_METHODS) --scenario $(WORLD_ROWS) --sim-hours 2 --seeds 0 1 2 \
 		--out $(WORLDS_OUT) --jobs $(JOBS) $(if $(RESUME),--resume,$(if $(REFRESH),--overwrite,))
-	$(PY) tools/sensitivity.py --world clutter-4 --policies any-n-worlds any-n hungarian-orca --sim-hours 0.5 --seeds 0 --jobs $(JOBS) \
+	$(PY) tools/sensitivity.py --world clutter-4 --policies any-n-worlds any-n-v1 hungarian-orca --sim-hours 0.5 --seeds 0 --jobs $(JOBS) \
 		--out $(WORLDS_OUT)
 	$(if $(REFRESH),$(PY) tools/worlds_card.py --write,)
 

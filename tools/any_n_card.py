@@ -3,15 +3,20 @@
     python tools/any_n_card.py            # print the blocks
     python tools/any_n_card.py --write    # rewrite them in the card
     python tools/any_n_card.py --check    # exit 1 if the card differs from the files
+    python tools/any_n_card.py --collect runs/seeds-v6/trials/s0-seed0   # copy the shipped seed's final metrics
 
-Sources: the training run's ``progress.csv`` and ``quick_eval.csv`` (copied into
-``docs/results/any-n/``) and the scale benchmark ``docs/results/scale/family.json`` (``make scale
-REFRESH=1``). The targets are issue 12's; each is printed met or missed against the pooled test
-result (3 seeds x 2 simulated h). ``tests/results/test_any_n.py`` runs the check; the blocks are
-made by ``mrtanav.results.any_n``.
+The card of the distilled student (issue 36). Its sources are the shipped run's record
+(``docs/results/any-n/run/``), the validation evaluations that chose the recipe
+(``docs/results/any-n/validation/``), the shipped seed's final evaluations in the three-seed sweep
+(``docs/results/any-n/test/``, copied from the sweep's trial folder by ``--collect``: the metrics
+only) and the baselines' rows of ``docs/results/scale/family.json``. ``tests/results/test_any_n.py``
+runs the check; the blocks are made by ``mrtanav.results.any_n``.
 """
 
 from __future__ import annotations
+
+import sys
+from pathlib import Path
 
 from mrtanav.results import any_n
 from mrtanav.results.paths import ROOT
@@ -19,6 +24,13 @@ from mrtanav.utils.files import generator_main
 
 
 def main() -> None:
+    if "--collect" in sys.argv:
+        i = sys.argv.index("--collect")
+        if i + 1 >= len(sys.argv) or not (Path(sys.argv[i + 1]) / "final").is_dir():
+            raise SystemExit("--collect TRIAL: a sweep trial folder holding final/ (runs/seeds-v6/trials/s0-seed0)")
+        for p in any_n.collect(Path(sys.argv[i + 1])):
+            print(p.relative_to(ROOT))
+        return
     generator_main(__doc__, any_n.documents, any_n.preview, any_n.TOOL, ROOT)
 
 

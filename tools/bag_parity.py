@@ -17,7 +17,7 @@ from mrtanav.deploy.bags import record_bag, replay_bag
 from mrtanav.deploy.controller import onnx_actor
 from mrtanav.deploy.export import export
 
-CASES = (("pretrained", "paper-test"), ("any-n", "scale-4"))
+CASES = (("pretrained", "paper-test"), ("any-n-v1", "scale-4"))
 
 
 def main() -> None:

@@ -21,7 +21,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-POLICIES = ("pretrained", "long-hungarian", "hungarian-orca", "any-n")
+POLICIES = ("pretrained", "long-hungarian", "hungarian-orca", "any-n-v1", "any-n")
 SCENARIOS = ("paper-test", "scale-8", "clutter-4")
 REPO = Path(__file__).resolve().parents[1]
 

@@ -1,10 +1,10 @@
 """Check that a plain ``mrtanav eval`` reproduces a row of the scale benchmark (prints JSON).
 
-    python tools/reproduce_row.py [--policy any-n] [--scenario scale-16] [--seed 0] [--write]
+    python tools/reproduce_row.py [--policy any-n-v1] [--scenario scale-16] [--seed 0] [--write]
 
 Runs ``mrtanav eval --policy P --scenario S --sim-hours H --seed K`` (H and the number of
 environments are the benchmark's, read from ``docs/results/scale/<S>/summary.json``) and
-compares it with P's row in that summary, the row the any-n model card shows:
+compares it with P's row in that summary, the row the any-n-v1 model card shows:
 
 * the card's columns (success, collisions, TAI, makespan) against the row's pooled 95% CIs: the
   check. One seed's point estimate is expected inside the pooled three-seed interval, not
@@ -15,7 +15,7 @@ compares it with P's row in that summary, the row the any-n model card shows:
   plain eval should give exactly the same numbers.
 
 ``--write`` keeps the record as ``docs/results/scale/reproduce-<S>-seed<K>.json`` (the model card
-quotes it; ``tools/any_n_card.py``). Exit status 1 when a metric falls outside its interval.
+quotes it; ``tools/any_n_v1_card.py``). Exit status 1 when a metric falls outside its interval.
 Takes about 5 min for ``scale-16`` on the 2-core CPU (``make reproduce-scale``). The work is
 ``mrtanav.results.reproduce``.
 """
@@ -31,7 +31,7 @@ from mrtanav.results import reproduce
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--policy", default="any-n")
+    p.add_argument("--policy", default="any-n-v1")
     p.add_argument("--scenario", default="scale-16")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--write", action="store_true", help="keep the record in docs/results/scale/")

@@ -1,6 +1,6 @@
 """Success against actuation latency and lidar noise, for learned policies and ORCA (prints JSON).
 
-    python tools/sensitivity.py [--world clutter-4] [--policies any-n hungarian-orca]
+    python tools/sensitivity.py [--world clutter-4] [--policies any-n-v1 hungarian-orca]
                                 [--sim-hours 0.5] [--seeds 0] [--out docs/results/worlds] [--jobs 2]
 
 Each point is an evaluation of the world with one real-robot effect changed from the plain world:
@@ -30,7 +30,7 @@ from mrtanav.utils.files import write_json
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--world", default="clutter-4")
-    p.add_argument("--policies", nargs="+", default=["any-n", "hungarian-orca"])
+    p.add_argument("--policies", nargs="+", default=["any-n-v1", "hungarian-orca"])
     p.add_argument("--sim-hours", type=float, default=0.5)
     p.add_argument("--seeds", type=int, nargs="+", default=[0])
     p.add_argument("--out", default=str(RESULTS / "worlds"))

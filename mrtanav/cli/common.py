@@ -10,9 +10,9 @@ from collections.abc import Callable
 POLICY_HELP = ("a policy or checkpoint file (.safetensors), sb3:FILE.zip (a Stable-Baselines3 model), "
                "benchmarl:FILE (a BenchMARL checkpoint .pt or an actor from "
                "mrtanav.integrations.benchmarl.export_policy), or a built-in "
-               "(`mrtanav list`): pretrained, any-n, any-n-worlds, expert, random, nearest-goal, long[-MODE], "
-               "fan[-MODE], MODE-orca (MODE: index, hungarian, minmax, greedy); any of them +shield behind the action "
-               "shield (docs/shield.md)")
+               "(`mrtanav list`): pretrained, any-n, any-n-v1, any-n-worlds, expert, random, nearest-goal, "
+               "long[-MODE], fan[-MODE], MODE-orca (MODE: index, hungarian, minmax, greedy); any of them +shield "
+               "behind the action shield (docs/shield.md)")
 DEVICES = ("cpu", "cuda", "auto")
 
 

@@ -16,15 +16,15 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     x = subparsers.add_parser("export", help="a learned policy's actor as an ONNX graph or a compiled PyTorch "
                               "package, checked against PyTorch")
     x.add_argument("--policy", required=True, type=nonempty("--policy"),
-                   help="a learned policy: pretrained, any-n, long, or a .safetensors file")
+                   help="a learned policy: pretrained, any-n, any-n-v1, long, or a .safetensors file")
     x.add_argument("--scenario", type=scenario_arg, default="paper-test",
                    help="sets the observation sizes (N, G, q, beams) and records the parity observations")
     x.add_argument("--out", required=True, help="FILE.onnx or FILE.pt2 (its inputs, outputs and parity go to "
                    "FILE.onnx.json / FILE.pt2.json)")
     x.add_argument("--format", choices=("onnx", "pt2"), default="onnx",
-                   help="onnx: an ONNX graph (any batch; any N and G for any-n); pt2: the actor compiled ahead of "
-                   "time by AOTInductor for one shape (needs a C++ compiler; the fastest decision in PyTorch; "
-                   "native code: load only packages you built)")
+                   help="onnx: an ONNX graph (any batch; any N and G for any-n-v1, one N for the fast network of "
+                   "any-n); pt2: the actor compiled ahead of time by AOTInductor for one shape (needs a C++ "
+                   "compiler; the fastest decision in PyTorch; native code: load only packages you built)")
     x.add_argument("--batch", type=int_in_range("--batch", 1, MAX_BATCH), default=1,
                    help="pt2: robots decided per call (the package's one batch size)")
     x.add_argument("--check", type=int_in_range("--check", 0, MAX_CHECK), default=1000,

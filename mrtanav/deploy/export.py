@@ -3,10 +3,11 @@
 The graph takes flat per-robot observations (a leading batch axis M, dynamic: one robot or many)
 and returns the action and what it came from:
 
-* MRTA policies (the paper's network, ``any-n``): inputs ``o_e`` (M, q, 2, G), ``o_o``
+* MRTA policies (the paper's network, ``any-n``, ``any-n-v1``): inputs ``o_e`` (M, q, 2, G), ``o_o``
   (M, N-1, q, 2, G), ``o_l`` (M, q, beams), ``o_aux`` (M, 3); outputs ``actions`` (M, 2) int64
-  (argmax of each head, Eq. 3-4) and ``logits`` (M, 2, K). For ``any-n`` the robot and goal axes
-  (N-1 and G) are dynamic too: one file serves every team size;
+  (argmax of each head, Eq. 3-4) and ``logits`` (M, 2, K). For the set network (``any-n-v1``) the
+  robot and goal axes (N-1 and G) are dynamic too: one file serves every team size; the fast network
+  (``any-n``) is exported for the scenario's N;
 * Long et al.: inputs ``o_z`` (M, frames, beams), ``o_g`` (M, 2), ``o_v`` (M, 2); outputs
   ``actions`` (M, 2), the mean clipped to the action box as the simulator applies it, and ``means``.
 

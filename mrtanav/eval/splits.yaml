@@ -13,7 +13,7 @@ families:
     validation: [paper-random-goals]
     test_only: [paper-test]          # the paper's 43 goal pairs: reported numbers only
   scale:
-    # issue 36's curriculum trains team sizes up to 32 (the shipped any-n of issue 12 stopped at 8: its
+    # issue 36's curriculum trains team sizes up to 32 (any-n-v1, issue 12's, stopped at 8: its
     # record below says so); 64 and 128 are never trained
     train: [scale-2, scale-4, scale-8, scale-16, scale-32]
     validation: [scale-2, scale-4, scale-8, scale-16, scale-32]
@@ -44,10 +44,14 @@ shipped:
     chosen: [paper-test]
     note: "quick evaluations on paper-test chose when to stop each stage"
   any-n:
+    trained: [scale-4, scale-8, dense-8, scale-16]  # dense-8 also begun with 5 of 8 robots parked (the endgame stage)
+    chosen: [scale-4, scale-8, dense-4, dense-8, scale-16, scale-32]
+    note: "distil-any-n-v6, training seed 0 (DAgger from the expert, then PPO behind the shield; fresh weights); validation evaluations on these rows (seed 12345, 1 simulated h) chose the recipe over legs 1-22 of docs/results/distil/legs.md"
+  any-n-v1:
     trained: [paper-train, scale-2, dense-3, scale-4, dense-4, dense-6, scale-8, dense-8]
     chosen: [dense-4, paper-test]
-    note: "quick evaluations on dense-4, validation seed 12345 (quick_eval.csv); its lidar encoder starts from pretrained's, which paper-test steered"
+    note: "shipped as any-n until 2026-12-22; quick evaluations on dense-4, validation seed 12345 (quick_eval.csv); its lidar encoder starts from pretrained's, which paper-test steered"
   any-n-worlds:
     trained: [paper-train, scale-2, dense-3, scale-4, dense-4, dense-6, scale-8, dense-8, clutter-2, clutter-4, movers-2, movers-4]
     chosen: [clutter-2, clutter-4, movers-4, dense-4, paper-test]
-    note: "stage 2 of the any-n-worlds recipe, fine-tuned from any-n (whose record it inherits); quick evaluations on clutter-4 and the diagnostics on clutter-2 (validation seed 12345) chose the curriculum; clutter-4 and movers-4 (validation seed 100) chose the stage"
+    note: "stage 2 of the any-n-worlds recipe, fine-tuned from any-n-v1 (whose record it inherits); quick evaluations on clutter-4 and the diagnostics on clutter-2 (validation seed 12345) chose the curriculum; clutter-4 and movers-4 (validation seed 100) chose the stage"

@@ -26,14 +26,22 @@ from mrtanav.policies.scripted import NearestGoalPolicy, RandomPolicy
 from mrtanav.policies.set_network import SetActorCritic
 from mrtanav.policies.shield_tables import ShieldConfig
 from mrtanav.policies.spec import PolicySpec
-from mrtanav.pretrained import ANY_N_POLICY_FILE, ANY_N_WORLDS_POLICY_FILE, LONG_POLICY_FILE, POLICY_FILE
+from mrtanav.pretrained import (
+    ANY_N_POLICY_FILE,
+    ANY_N_V1_POLICY_FILE,
+    ANY_N_WORLDS_POLICY_FILE,
+    LONG_POLICY_FILE,
+    POLICY_FILE,
+)
 from mrtanav.utils.config import from_dict
 from mrtanav.utils.yamlio import read_yaml_file
 
 BUILTIN = {
     "pretrained": "the shipped end-to-end MRTA policy (mrtanav/pretrained, see its MODEL_CARD.md); argmax",
-    "any-n": "the shipped any-N MRTA policy (mrtanav/pretrained/any-n, see its MODEL_CARD.md): one attention "
-             "network for every number of robots and goals; argmax",
+    "any-n": "the shipped any-N MRTA policy (mrtanav/pretrained/any-n, see its MODEL_CARD.md): the fast any-N "
+             "network distilled from the expert (DAgger) and fine-tuned by PPO behind the shield; argmax",
+    "any-n-v1": "the first any-N MRTA policy (mrtanav/pretrained/any-n-v1, see its MODEL_CARD.md; shipped as any-n "
+                "until 2026-12-22): one attention network for every number of robots and goals, PPO alone; argmax",
     "any-n-worlds": "the any-N policy fine-tuned on random clutter and moving obstacles at N = 2 and 4 "
                     "(mrtanav/pretrained/any-n-worlds, see its MODEL_CARD.md); argmax",
     "random": "uniformly random class indices for both heads (sees nothing)",
@@ -53,7 +61,8 @@ ASSIGNMENT_TEXT = {"index": "robot i -> goal i (index; the paper does not say ho
                    "hungarian": "by minimum total distance (hungarian)",
                    "minmax": "by minimum largest distance (minmax, Eq. 2)", "greedy": "greedily, cheapest pair first"}
 # the shipped learned policies: their file and what trains one
-SHIPPED = {"pretrained": (POLICY_FILE, "fast"), "any-n": (ANY_N_POLICY_FILE, "any-n"),
+SHIPPED = {"pretrained": (POLICY_FILE, "fast"), "any-n": (ANY_N_POLICY_FILE, "--recipe distil-any-n-v6"),
+           "any-n-v1": (ANY_N_V1_POLICY_FILE, "any-n"),
            "any-n-worlds": (ANY_N_WORLDS_POLICY_FILE, "--recipe any-n-worlds")}
 
 
@@ -122,7 +131,7 @@ def load_learned(path: Path, scenario: ScenarioConfig, seed: int, device: str | 
 
 
 def shipped(req: Request) -> tuple[Policy, str]:
-    """``pretrained``, ``any-n``, ``any-n-worlds``: a shipped policy file."""
+    """``pretrained``, ``any-n``, ``any-n-v1``, ``any-n-worlds``: a shipped policy file."""
     name = req.spec.method or ""
     file, config = SHIPPED[name]
     if not file.exists():

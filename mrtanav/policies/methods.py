@@ -120,7 +120,8 @@ register_method(Method(
     build=_long_network, continuous=True, n_goals_input=1, config_sections=("long_network",),
     evaluate=builtins.long, modes=MODES))
 register_method(Method(
-    "any-n", "the any-N attention network (one set of weights for every N and G) on the paper's MRTA task",
+    "any-n", "training: the any-N attention network (one set of weights for every N and G; any-n-v1's) on the "
+    "paper's MRTA task; --policy any-n: the shipped any-N policy, distilled (" + B["any-n"].split("): ")[1] + ")",
     task=lambda cfg: TaskSpec("mrta"), build=set_network, config_sections=("set_network",), any_n=True,
     evaluate=builtins.shipped))
 register_method(Method(
@@ -128,6 +129,7 @@ register_method(Method(
     task=lambda cfg: TaskSpec("mrta"), build=fast_network, config_sections=("fast_network",), any_n=True))
 # evaluated by name only
 register_method(Method("pretrained", B["pretrained"], evaluate=builtins.shipped))
+register_method(Method("any-n-v1", B["any-n-v1"], evaluate=builtins.shipped))
 register_method(Method("any-n-worlds", B["any-n-worlds"], evaluate=builtins.shipped))
 register_method(Method("fan", B["fan"], evaluate=builtins.fan, modes=MODES))
 register_method(Method("orca", "classical: centralised MODE assignment + ORCA (--policy MODE-orca); PRIVILEGED",

@@ -1,123 +1,190 @@
 """The generated blocks of the any-n model card (``mrtanav/pretrained/any-n/MODEL_CARD.md``,
-``tools/any_n_card.py``).
+``tools/any_n_card.py``): the student distilled from the privileged planner (issue 36).
 
-Sources: the training run's ``progress.csv`` and ``quick_eval.csv`` (copied into
-``docs/results/any-n/``) and the scale benchmark ``docs/results/scale/family.json`` (``make scale
-REFRESH=1``). The targets are issue 12's (:data:`~mrtanav.results.targets.ANY_N_TARGETS`); each is
-printed met or missed against the pooled test result (3 seeds x 2 simulated h).
+Sources, all committed:
+
+* ``docs/results/any-n/run/``: the shipped training run's record (``tools/ship_run.py``):
+  ``recipe.yaml``, ``stages.json`` and each stage's ``progress.csv`` (a DAgger stage's rounds: the
+  expert-labelled samples and the student's agreement with the expert on its own new states);
+* ``docs/results/any-n/validation/<row>.json``: ``mrtanav eval`` results on validation seed 12345,
+  1 simulated h: the evaluations that chose the recipe (``docs/results/distil/legs.md``);
+* ``docs/results/any-n/test/<row>-seed<k>.json``: the shipped seed's final evaluations in the
+  three-seed sweep (``sweeps/any-n-v6-seeds.yaml``: 2 simulated h x test seeds 0-2, argmax, plain
+  and behind the shield), copied by :func:`collect`;
+* ``docs/results/scale/family.json``: the baselines' rows of the same protocol (``make scale``).
+
+The test rows pool the three evaluation seeds by their episodes (exact for the per-episode and
+per-robot shares; the makespan is the episode-weighted mean of the seeds' means). Targets are issue
+36's (:data:`~mrtanav.results.targets.DISTIL_TARGETS`), and on every row at least the best
+baseline's solved share.
 """
 
 from __future__ import annotations
 
 import csv
-import math
+import json
+import shutil
 from pathlib import Path
 
-import yaml
-
-from mrtanav.results.markdown import solved_short, splice_all, table
-from mrtanav.results.paths import PRETRAINED, RESULTS, ROOT
-from mrtanav.results.records import FamilyTable, read_json
-from mrtanav.results.targets import ANY_N_TARGETS, verdict
+from mrtanav.results.markdown import pct, rate, splice_all, table
+from mrtanav.results.paths import PRETRAINED, RESULTS
+from mrtanav.results.records import read_json
+from mrtanav.results.targets import DISTIL_TARGETS, SCALE_ROWS, meets_all, verdict
+from mrtanav.utils.files import atomic_path
 
 TOOL = "tools/any_n_card.py"
-RUN = RESULTS / "any-n"
-FAMILY = RESULTS / "scale" / "family.json"
+HERE = RESULTS / "any-n"
+RUN = HERE / "run"
 CARD = PRETRAINED / "any-n" / "MODEL_CARD.md"
+FAMILY = RESULTS / "scale" / "family.json"
+BASELINES = ("fan-hungarian", "hungarian-orca")
 REFERENCE = "hungarian-orca"
+SEEDS = (0, 1, 2)
+ROWS = (*SCALE_ROWS, "scale-64", "scale-128")  # issue 36's empty-arena rows, each shown (not run yet: said so)
+KEEP = ("episodes", "success_rate", "solved_rate", "solved_rate_ci95", "collision_pct", "category_b_pct",
+        "timeout_pct", "makespan_s", "tai", "scenario", "seed", "sim_hours_budget", "num_envs", "method")
 
 
-def _rows(path: Path) -> list[dict]:
-    with open(path, newline="") as fh:
+def collect(trial: Path, out: Path = HERE / "test") -> list[Path]:
+    """Copy the metrics of each final evaluation of a sweep trial (``TRIAL/final/<column>-seed<k>/
+    results.json``) to ``out/<column>-seed<k>.json`` (the :data:`KEEP` keys only: no trajectories)."""
+    written = []
+    for res in sorted((trial / "final").glob("*/results.json")):
+        data = json.loads(res.read_text(encoding="utf-8"))
+        dst = out / f"{res.parent.name}.json"
+        dst.parent.mkdir(parents=True, exist_ok=True)
+        with atomic_path(dst) as tmp:
+            tmp.write_text(json.dumps({k: data[k] for k in KEEP if k in data}, indent=1) + "\n", encoding="utf-8")
+        written.append(dst)
+    return written
+
+
+def copy_validation(folder: Path, name: str, out: Path = HERE / "validation") -> Path:
+    """``folder/results.json`` (one validation ``mrtanav eval``) as ``out/<name>.json``, whole."""
+    out.mkdir(parents=True, exist_ok=True)
+    with atomic_path(out / f"{name}.json") as tmp:
+        shutil.copyfile(folder / "results.json", tmp)
+    return out / f"{name}.json"
+
+
+def _progress(stage: Path) -> list[dict]:
+    with open(stage / "progress.csv", newline="") as fh:
         return list(csv.DictReader(fh))
 
 
-def recipe_block(card: Path = CARD) -> str:
-    """The groups and sizes of the recipe as shipped (the policy's own ``config.yaml``, next to ``card``)."""
-    cfg = yaml.safe_load((card.parent / "config.yaml").read_text(encoding="utf-8"))
-    env, ppo, net = cfg["env"], cfg["ppo"], cfg["set_network"]
-    groups = [(env["scenario"], env["num_envs"])] + [(g["scenario"], g["num_envs"]) for g in env.get("mix", [])]
-    listed = ", ".join(f"`{s}` ({n} envs)" for s, n in groups)
-    return (f"Network width d = {net['width']}, lidar features {net['laser_width']}. Every iteration collects "
-            f"{ppo['rollout_steps']} steps from {len(groups)} groups of environments at once: {listed}; "
-            f"{ppo['epochs']} epochs of minibatches of {ppo['minibatch_size']} samples, each minibatch from one "
-            f"group (one team size); budget {cfg['run']['total_steps']:,} robot-steps.")
+def recipe_block(run: Path = RUN) -> str:
+    """Each stage of the shipped run: what it trained on, its budget and its wall time (compute used)."""
+    import yaml
+
+    rec = yaml.safe_load((run / "recipe.yaml").read_text(encoding="utf-8"))
+    done = {s["folder"]: s for s in read_json(run / "stages.json")["stages"]}
+    rows = []
+    for st in rec["stages"]:
+        env = st["config"]["env"]
+        parked = (env.get("overrides") or {}).get("starts_parked")
+        groups = [f"`{env['scenario']}`" + (f" ({parked} parked)" if parked else "")]
+        groups += [f"`{g['scenario']}`" + (f" ({g['overrides']['starts_parked']} parked)"
+                                           if (g.get("overrides") or {}).get("starts_parked") else "")
+                   for g in env.get("mix") or []]
+        prog = _progress(run / st["folder"])
+        kind = "DAgger" if prog and "agreement_on_new_states" in prog[0] else "PPO"
+        extra = (f"{len(prog)} rounds, agreement with the expert on new states "
+                 f"{float(prog[0]['agreement_on_new_states']):.2f} -> {float(prog[-1]['agreement_on_new_states']):.2f}"
+                 if kind == "DAgger" else f"{len(prog)} iterations")
+        d = done[st["folder"]]
+        rows.append([f"{st['folder']}", kind, ", ".join(groups), f"{d['robot_steps']:,}", extra,
+                     f"{d['wall_time_s'] / 3600:.2f}"])
+    total = sum(d["robot_steps"] for d in done.values()), sum(d["wall_time_s"] for d in done.values())
+    return "\n".join([f"Recipe `{rec['recipe']}`, training seed {rec['seed']}; every stage starts from the previous "
+                      "one's weights. The stages as run (`docs/results/any-n/run/`):", "",
+                      *table(["stage", "kind", "trained on", "robot-steps", "what it did", "wall h"], "lllrlr", rows),
+                      "", f"In all {total[0]:,} robot-steps and {total[1] / 3600:.2f} h of training on one core of "
+                      "the 2-core CPU (the expert's labels included)."])
 
 
-def training_block(run: Path = RUN, every: int = 100) -> str:
-    """The training run's length and its quick evaluations (``run``: the copied run files, with legs.md)."""
-    prog, quick = _rows(run / "progress.csv"), _rows(run / "quick_eval.csv")
-    last = prog[-1]
-    legs = (run / "legs.md").relative_to(ROOT).as_posix()
-    rows = [[r["iteration"], f"{int(r['robot_steps']):,}", r["episodes"], f"{100 * float(r['success_rate']):.1f}%",
-             solved_short(r), f"{float(r['collision_pct']):.1f}%", f"{float(r['tai']):.3f}"]
-            for r in quick if int(r["iteration"]) % every == 0 or r is quick[-1]]
-    return "\n".join([
-        f"{int(last['iteration'])} PPO iterations, {int(last['robot_steps']):,} robot-steps, "
-        f"{float(last['wall_time_s']) / 3600:.2f} h of training wall time on the 2-core CPU (legs: "
-        f"[{legs}](../../../{legs})). The shipped weights are the final ones; no checkpoint was selected.", "",
-        "Quick evaluations during training (validation setting: "
-        f"`{quick[-1]['scenario']}`, seed {quick[-1]['seed']}, {float(quick[-1]['sim_hours']):g} simulated h "
-        f"each; `quick_eval.csv`), every {every} iterations and the last:", "",
-        *table(["iteration", "robot-steps", "episodes", "robot success", "episodes solved",
-                "episodes with a collision", "TAI"], "rrrrrrr", rows)])
+def _row_cells(r: dict) -> list[str]:
+    return [str(r["episodes"]), pct(r["success_rate"]), pct(r["solved_rate"], r.get("solved_rate_ci95")),
+            rate(r["collision_pct"]), rate(r["timeout_pct"]), f"{r['makespan_s']:.1f}"]
 
 
-def _cells(r: dict, scen: str) -> list[str]:
-    """A scenario's row: each value with its target and verdict."""
-    success, coll, tai, ratio = ANY_N_TARGETS[scen]
-    value = r.get(ratio.metric, math.nan)
-    return [scen, str(r["episodes"]),
-            f"{100 * r['success_rate']:.1f}% ({success.bound()}: {verdict(success.meets(r['success_rate']))})",
-            solved_short(r), f"{r['collision_pct']:.2f}% ({coll.bound()}: {verdict(coll.meets(r['collision_pct']))})",
-            f"{r['tai']:.3f} ({tai.bound()}: {verdict(tai.meets(r['tai']))})",
-            f"{value:.2f}x ({ratio.bound()}: {verdict(ratio.meets(value))})"]
+def validation_block(folder: Path = HERE / "validation") -> str:
+    """The validation evaluations (seed 12345, 1 simulated h) that chose the recipe."""
+    rows = []
+    for p in sorted(folder.glob("*.json")):
+        r = read_json(p)
+        shielded = p.stem.endswith("+shield")
+        rows.append([f"`{r['scenario']}`", "behind the shield" if shielded else "alone", *_row_cells(r)])
+    return "\n".join(["Validation seed 12345, 1 simulated h each (`mrtanav eval --policy any-n[+shield] --scenario S "
+                      "--seed 12345 --sim-hours 1`); the rows that chose the recipe:", "",
+                      *table(["row", "policy", "episodes", "robot success", "solved [95% CI]", "collisions",
+                              "time-outs", "makespan s"], "llrrrrrr", rows)])
 
 
-def targets_block(family: Path = FAMILY) -> str:
-    fam = FamilyTable.load_partial(family, ANY_N_TARGETS, REFERENCE)
-    if fam is None:
-        return ("Pending: the scale benchmark (`make scale REFRESH=1`, docs/results/scale/) has not been run "
-                "with this policy yet, so no test-seed figure is reported here.")
-    rows = fam.by_scenario_method()
-    partial = "" if not fam["partial"] else (" **Partial**: `make scale` is still running; rows marked \"not run "
-                                             "yet\" have no finished comparison in docs/results/scale/ yet.")
-    cells = [[scen, "-", *[verdict(None)] * 5] if (scen, "any-n") not in rows else _cells(rows[(scen, "any-n")], scen)
-             for scen in ANY_N_TARGETS]
-    return "\n".join([
-        f"`any-n` on every row of the scale benchmark, {fam['sim_hours_per_seed']:g} simulated h x "
-        f"{len(fam['seeds'])} test seeds ({', '.join(map(str, fam['seeds']))}), pooled; targets from "
-        "the issue that asked for this policy; makespan relative to `hungarian-orca` on the same scenario."
-        + partial, "",
-        *table(["scenario", "episodes", "success (target)", "solved", "collisions (target)", "TAI (target)",
-                "makespan ratio (target)"], "lrlrlll", cells), "", reproduce_line(family.parent)])
+def pooled(folder: Path, column: str) -> dict | None:
+    """The test rows of ``column`` (a scenario, or ``<scenario>+shield``) pooled over :data:`SEEDS`;
+    None until every seed is there."""
+    runs = [folder / f"{column}-seed{s}.json" for s in SEEDS]
+    if not all(p.is_file() for p in runs):
+        return None
+    rs = [read_json(p) for p in runs]
+    n = sum(r["episodes"] for r in rs)
+    mean = {k: sum(r[k] * r["episodes"] for r in rs) / n for k in
+            ("success_rate", "solved_rate", "collision_pct", "timeout_pct", "makespan_s", "category_b_pct")}
+    return {"episodes": n, **mean, "per_seed_solved": [r["solved_rate"] for r in rs]}
 
 
-def reproduce_line(scale: Path = FAMILY.parent) -> str:
-    """What ``make reproduce-scale`` found (docs/results/scale/reproduce-scale-16-seed0.json)."""
-    path = scale / "reproduce-scale-16-seed0.json"
-    if not path.is_file():
-        return "Reproduction by a plain eval: not checked yet (`make reproduce-scale`)."
-    rec = read_json(path)
-    m, extra = rec["metrics"], rec.get("not_checked", {})
-    inside = [k for k, c in m.items() if c["inside"]]
-    judged = "all inside" if rec["all_inside"] else f"{len(inside)} of {len(m)} inside"
+def _baselines(family: Path = FAMILY) -> dict[tuple[str, str], dict]:
+    return {(r["scenario"], r["method"]): r for r in read_json(family)["rows"]} if family.is_file() else {}
 
-    def shown(cs: dict) -> str:
-        return ", ".join(f"{k} {c['eval']:.3g} {'in' if c['inside'] else '**outside**'} "
-                         f"[{c['card_ci95'][0]:.3g}, {c['card_ci95'][1]:.3g}]" for k, c in cs.items())
 
-    same = {True: "exactly the numbers of the comparison's own seed-{s} run",
-            False: "numbers that differ from the comparison's own seed-{s} run",
-            None: "(no per-seed record to compare with)"}[rec["same_as_comparison_run"]]
-    tail = f"; not in the card's row, also compared: {shown(extra)}" if extra else ""
-    return (f"Reproduction by a plain eval (`make reproduce-scale`): `{rec['command']}` gave {rec['episodes']} "
-            f"episodes, {same.format(s=rec['seed'])}. Against the `{rec['scenario']}` row's pooled 95% CIs, "
-            f"{judged}: {shown(m)}{tail} (docs/results/scale/{path.name}).")
+def baseline_solved(r: dict) -> float:
+    """A baseline row's solved share: its own where its episodes were kept, else 1 - (collisions +
+    time-outs) / 100, which is the same share when a collision ends the episode (``collision_ends:
+    episode``, every bundled row): an episode then collides, times out or ends with every robot parked."""
+    if r.get("solved_rate") is not None:
+        return float(r["solved_rate"])
+    return 1.0 - (float(r["collision_pct"]) + float(r["timeout_pct"])) / 100.0
+
+
+def test_block(folder: Path = HERE / "test", family: Path = FAMILY) -> str:
+    """The issue's protocol on the shipped seed, against the best baseline and issue 36's targets."""
+    base = _baselines(family)
+    found = {p.stem.rsplit("-seed", 1)[0].removesuffix("+shield") for p in folder.glob("*.json")}
+    scenarios = [*ROWS, *sorted(found - set(ROWS))]
+    rows = []
+    for scen in scenarios:
+        others = {m: base.get((scen, m)) for m in BASELINES}
+        best = max((baseline_solved(r) for r in others.values() if r), default=None)
+        ref = base.get((scen, REFERENCE))
+        for kind, column in (("plain", scen), ("shield", f"{scen}+shield")):
+            r = pooled(folder, column)
+            if r is None:
+                rows.append([f"`{scen}`", "alone" if kind == "plain" else "behind the shield", *["-"] * 6,
+                             "-" if best is None else f"{100 * best:.1f}%", verdict(None), verdict(None)])
+                continue
+            r["makespan_vs_hungarian-orca"] = r["makespan_s"] / ref["makespan_s"] if ref else None
+            targets = DISTIL_TARGETS.get(scen, {}).get(kind)
+            seeds = ", ".join(f"{100 * x:.1f}" for x in r["per_seed_solved"])
+            rows.append([f"`{scen}`", "alone" if kind == "plain" else "behind the shield", str(r["episodes"]),
+                         pct(r["success_rate"]), f"{100 * r['solved_rate']:.1f}% ({seeds})",
+                         rate(r["collision_pct"]), rate(r["timeout_pct"]),
+                         "-" if r["makespan_vs_hungarian-orca"] is None else f"{r['makespan_vs_hungarian-orca']:.2f}x",
+                         "-" if best is None else f"{100 * best:.1f}%",
+                         verdict(None if targets is None else meets_all(r, targets)),
+                         verdict(None if best is None else r["solved_rate"] >= best)])
+    return "\n".join(["The issue's protocol on the shipped seed: 2 simulated h x test seeds 0-2 per row, argmax, "
+                      "pooled by episodes (the three seeds' solved shares in parentheses); the best baseline is the "
+                      f"higher of {' and '.join(f'`{m}`' for m in BASELINES)} on the same protocol "
+                      "(`docs/results/scale/family.json`; 100% - collisions - time-outs where its episodes were not "
+                      "kept, the same share when a collision ends the episode); makespan relative to "
+                      "`hungarian-orca`'s; a row not evaluated yet says so.", "",
+                      *table(["row", "policy", "episodes", "robot success", "solved (per seed)", "collisions",
+                              "time-outs", "makespan vs hungarian-orca", "best baseline solved",
+                              "issue 36 targets", "solved >= best baseline"], "llrrrrrrrll", rows)])
 
 
 def blocks() -> dict[str, str]:
-    return {"recipe": recipe_block(), "training": training_block(), "targets": targets_block()}
+    return {"recipe": recipe_block(), "validation": validation_block(), "test": test_block()}
 
 
 def rendered() -> str:

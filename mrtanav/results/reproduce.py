@@ -1,6 +1,6 @@
 """Does a plain ``mrtanav eval`` reproduce a row of the scale benchmark? (``tools/reproduce_row.py``)
 
-The eval's values of the any-n card's columns (success, collisions, TAI, makespan) are compared
+The eval's values of the any-n-v1 card's columns (success, collisions, TAI, makespan) are compared
 with the row's pooled 95% CIs: the check. One seed's point estimate is expected inside the pooled
 three-seed interval, not guaranteed: the spread between seeds is part of that interval. Extra time
 and distance are compared too, reported but not checked (they are not in the card's row); every

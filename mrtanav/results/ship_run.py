@@ -2,9 +2,9 @@
 
 Copies, each file written atomically: the run's final weights (or the chosen ``stage``'s) and that
 stage's resolved ``config.yaml`` into ``mrtanav/pretrained/NAME/``, and the run's record into
-``docs/results/NAME/run/``: ``recipe.yaml``, ``stages.json``, each stage's ``progress.csv`` and
-``quick_eval.csv`` (read by :mod:`mrtanav.results.worlds`), and ``shipped.json``: the stage whose
-weights ship.
+``docs/results/NAME/run/``: ``recipe.yaml``, ``stages.json``, each stage's ``progress.csv`` and,
+where it ran quick evaluations, ``quick_eval.csv`` (read by :mod:`mrtanav.results.worlds`), and
+``shipped.json``: the stage whose weights ship.
 """
 
 from __future__ import annotations
@@ -17,8 +17,6 @@ import yaml
 
 from mrtanav.results.paths import ROOT
 from mrtanav.utils.files import atomic_path, write_json
-
-STAGE_FILES = ("progress.csv", "quick_eval.csv")
 
 
 def _copy(src: Path, dst: Path) -> None:
@@ -47,7 +45,10 @@ def plan(run: Path, name: str, root: Path = ROOT, stage: str | None = None) -> t
     chosen = stage or folders[-1]
     pairs = [(weights, ship / "policy.safetensors"), (run / chosen / "config.yaml", ship / "config.yaml"),
              (run / "recipe.yaml", record / "recipe.yaml"), (run / "stages.json", record / "stages.json")]
-    pairs += [(run / f / n, record / f / n) for f in folders for n in STAGE_FILES]
+    pairs += [(run / f / "progress.csv", record / f / "progress.csv") for f in folders]
+    # a stage that ran no quick evaluation (a DAgger stage, a recipe with eval.every 0) has no quick_eval.csv
+    pairs += [(run / f / "quick_eval.csv", record / f / "quick_eval.csv") for f in folders
+              if (run / f / "quick_eval.csv").is_file()]
     missing = [str(s) for s, _ in pairs if not s.is_file()]
     if missing:
         raise ValueError(f"{run}: missing {', '.join(missing)}")

@@ -160,3 +160,21 @@ EXPERT_TARGETS: dict[str, Targets] = {
     **{s: _expert(0.97, 1.2) for s in ("scale-16", "scale-32", "dense-8")},
     **{s: _expert(0.95, 1.2, movers=s.startswith(("movers", "dynamic"))) for s in WORLD_ROWS}}
 
+
+
+def _distil(plain: float, shielded: float, success: float, makespan: float) -> dict[str, Targets]:
+    """Issue 36's row: episodes solved unshielded / behind the shield, robot success and makespan
+    against ``hungarian-orca``'s, each judged on the pooled test evaluations of the shipped seed."""
+    rest = (Target("success_rate", ">=", success), Target("makespan_vs_hungarian-orca", "<=", makespan))
+    return {"plain": (Target("solved_rate", ">=", plain), *rest),
+            "shield": (Target("solved_rate", ">=", shielded), *rest)}
+
+
+# issue 36: the distilled any-n, unshielded ("plain") and behind the action shield ("shield"); every row also asks
+# for at least the best baseline's solved share (judged where the card is made)
+DISTIL_TARGETS: dict[str, dict[str, Targets]] = {
+    "paper-test": _distil(0.995, 0.995, 0.995, 1.2),
+    **{s: _distil(0.95, 0.97, 0.99, 1.2) for s in ("scale-4", "scale-8", "dense-4")},
+    **{s: _distil(0.90, 0.95, 0.98, 1.3) for s in ("dense-8", "scale-16", "scale-32")},
+    **{s: _distil(0.80, 0.90, 0.95, 1.3) for s in ("scale-64", "scale-128")},
+    **{s: _distil(0.90, 0.95, 0.97, 1.3) for s in WORLD_ROWS}}

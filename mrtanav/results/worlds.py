@@ -162,7 +162,7 @@ def recipe_block(run: Path = RUN) -> str:
         rows.append([f"{k} `{st['name']}`", _groups(cfg), lr, d["iterations"], f"{d['robot_steps']:,}",
                      f"{d['wall_time_s'] / 60:.1f} min"])
     return "\n".join([f"`mrtanav train --recipe {rec['recipe']}` (training seed {rec['seed']}), every stage from the "
-                      "previous stage's final weights, the first from the shipped `any-n`:", "",
+                      "previous stage's final weights, the first from `any-n-v1` (then shipped as `any-n`):", "",
                       *table(["stage", "groups of environments (envs each)", "learning rate", "iterations",
                               "robot-steps", "training wall time"], "lllrrr", rows)])
 

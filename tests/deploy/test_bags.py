@@ -19,7 +19,7 @@ def _same(rows):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("spec, scen, episodes", [("pretrained", "paper-test", 6), ("any-n", "scale-4", 3)])
+@pytest.mark.parametrize("spec, scen, episodes", [("pretrained", "paper-test", 6), ("any-n-v1", "scale-4", 3)])
 def test_replayed_bag_commands_what_the_simulator_did(tmp_path, spec, scen, episodes):
     export(spec, scen, tmp_path / "p.onnx", check=0)
     rec = record_bag(spec, scen, tmp_path / "bag", episodes=episodes, seed=1)

@@ -89,7 +89,7 @@ def test_shielded_closed_loop_over_dds_matches_the_shielded_simulator(tmp_path, 
     the simulator takes behind the same shield, on a world where the shield changes the policy's
     choices."""
     scenario, steps = "clutter-4", 120
-    export("any-n", scenario, tmp_path / "a.onnx", check=0)
+    export("any-n-v1", scenario, tmp_path / "a.onnx", check=0)
     want, changed = _shielded_reference(tmp_path / "a.onnx", scenario, steps, 1)
     assert changed > 0  # the shield acted: otherwise the parity proves nothing
     monkeypatch.setenv("CYCLONEDDS_URI", loopback_config())

@@ -15,7 +15,7 @@ from tests.tolerance import EPS32, ULPS, argmax_agreement, assert_paths_close, b
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("spec, scen", [("pretrained", "paper-test"), ("long", "paper-test"), ("any-n", "dense-4")])
+@pytest.mark.parametrize("spec, scen", [("pretrained", "paper-test"), ("long", "paper-test"), ("any-n-v1", "dense-4")])
 def test_export_matches_torch_on_recorded_observations(tmp_path, spec, scen):
     """Every path (ONNX Runtime and PyTorch, batch 1 and batched) within ULPS float32 epsilons of a
     float64 evaluation, relative to the outputs' magnitude; actions identical wherever the float64
@@ -35,11 +35,11 @@ def test_export_matches_torch_on_recorded_observations(tmp_path, spec, scen):
 
 
 def test_any_n_graph_serves_other_team_sizes(tmp_path):
-    export("any-n", "dense-4", tmp_path / "a.onnx", check=0)
+    export("any-n-v1", "dense-4", tmp_path / "a.onnx", check=0)
     sess = ort.InferenceSession(str(tmp_path / "a.onnx"), providers=["CPUExecutionProvider"])
     for scen in ("scale-2", "dense-6"):  # N - 1 and G differ from the export's
         sc = load_scenario(scen)
-        policy, _ = make_policy("any-n", sc)
+        policy, _ = make_policy("any-n-v1", sc)
         obs = record_observations(policy, sc, 64, num_envs=4)
         module, names, _, _ = graph_of(policy)
         got = sess.run(None, {k: obs[k].numpy() for k in names})

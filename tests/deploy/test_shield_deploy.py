@@ -1,4 +1,4 @@
-"""The action shield on the robot (issue 34 item 4): a bag of the simulator's ``any-n+shield`` on
+"""The action shield on the robot (issue 34 item 4): a bag of the simulator's ``any-n-v1+shield`` on
 ``clutter-4`` (where the shield vetoes the policy), replayed with ``--shield`` through the exported
 ONNX graph, commands exactly what the shielded simulator did; the controller's shield never lets a
 forward class the simulator's ShieldCore masks through."""
@@ -18,14 +18,14 @@ from mrtanav.env.config import load_scenario
 from mrtanav.policies.shield import ShieldCore
 from mrtanav.policies.shield_tables import ShieldConfig
 
-SCENARIO = "clutter-4"  # obstacles and a team of 4: any-n's first choice is vetoed often (docs/shield.md)
+SCENARIO = "clutter-4"  # obstacles and a team of 4: any-n-v1's first choice is vetoed often (docs/shield.md)
 
 
 @pytest.fixture(scope="module")
 def shielded_bag(tmp_path_factory):
     d = tmp_path_factory.mktemp("shield_bag")
-    export("any-n", SCENARIO, d / "p.onnx", check=0)
-    rec = record_bag("any-n+shield", SCENARIO, d / "bag", episodes=1, seed=1, max_steps=60)
+    export("any-n-v1", SCENARIO, d / "p.onnx", check=0)
+    rec = record_bag("any-n-v1+shield", SCENARIO, d / "bag", episodes=1, seed=1, max_steps=60)
     return d, rec
 
 

@@ -22,7 +22,10 @@ def test_split_labels():
     assert split_of("scale-128", 1) == {"family": "scale", "split": "test", "training_distribution": False,
                                         "policy_saw": None}
     assert split_of("scale-32", 12345)["split"] == "validation"  # issue 36's curriculum trains up to 32
-    assert split_of("scale-16", 0, "any-n")["policy_saw"] == "nothing"  # the shipped any-n stopped at N = 8
+    assert split_of("scale-16", 0, "any-n-v1")["policy_saw"] == "nothing"  # any-n-v1 stopped at N = 8
+    assert split_of("scale-16", 0, "any-n")["policy_saw"] == "training"  # the distilled any-n trained up to 16
+    assert split_of("scale-32", 0, "any-n")["policy_saw"] == "development"  # validation rows chose its recipe
+    assert split_of("scale-64", 0, "any-n")["policy_saw"] == "nothing"
     assert split_of("dense-4", 100)["split"] == "validation" and split_of("random-3", 5)["split"] == "other"
 
 
@@ -37,7 +40,8 @@ def test_what_each_shipped_policy_saw():
     assert split_of("paper-random-goals", 0, "pretrained")["policy_saw"] == "training"
     # scale-2 is a training distribution of the scale family, but the 2-robot policy never saw it
     assert split_of("scale-2", 1, "pretrained")["policy_saw"] == "nothing"
-    assert split_of("scale-2", 1, "any-n")["policy_saw"] == "training"
+    assert split_of("scale-2", 1, "any-n-v1")["policy_saw"] == "training"
+    assert split_of("scale-2", 1, "any-n")["policy_saw"] == "nothing"
     assert split_of("paper-test", 0, "hungarian-orca")["policy_saw"] == "nothing"
     assert split_of("paper-test", 0, "runs/none/policy.safetensors")["policy_saw"] is None
     assert split_label(split_of("paper-test", 0, "pretrained")) == \

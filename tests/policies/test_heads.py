@@ -51,7 +51,7 @@ def test_networks_end_in_the_shared_heads(make):
     assert list(net.state_dict())[-4:] == HEADS
 
 
-@pytest.mark.parametrize("folder", ["", "any-n"])
+@pytest.mark.parametrize("folder", ["", "any-n-v1", "any-n"])
 def test_pretrained_checkpoints_hold_the_head_keys(folder):
     """The bundled checkpoints keep loading: their head tensors are stored under these names."""
     tensors = load_file(PRETRAINED / folder / "policy.safetensors")

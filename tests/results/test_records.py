@@ -20,7 +20,8 @@ def test_the_committed_files_load():
         s = ComparisonSummary.load(RESULTS / sub / "summary.json")
         assert s.method(s["methods"][0]["method"]) is s["methods"][0] and isinstance(s["methods"][0], dict) is False
     fam = FamilyTable.load(RESULTS / "scale" / "family.json")
-    assert not fam["partial"] and fam["done"] == fam["scenarios"] and ("scale-16", "any-n") in fam.by_scenario_method()
+    assert not fam["partial"] and fam["done"] == fam["scenarios"]
+    assert ("scale-16", "any-n-v1") in fam.by_scenario_method()
 
 
 @pytest.mark.parametrize("change, match", [
@@ -62,5 +63,5 @@ def test_a_partial_family_is_read_from_the_finished_scenarios(tmp_path):
     rows = fam.by_scenario_method()
     ref = next(r for r in s["methods"] if r["method"] == "hungarian-orca")
     assert rows[("scale-4", "hungarian-orca")]["makespan_vs_hungarian-orca"] == 1.0
-    assert rows[("scale-4", "any-n")]["makespan_vs_hungarian-orca"] == pytest.approx(
-        rows[("scale-4", "any-n")]["makespan_s"] / ref["makespan_s"])
+    assert rows[("scale-4", "any-n-v1")]["makespan_vs_hungarian-orca"] == pytest.approx(
+        rows[("scale-4", "any-n-v1")]["makespan_s"] / ref["makespan_s"])

@@ -24,9 +24,9 @@ def test_inside_and_outside_the_pooled_intervals():
 
 def test_the_shipped_scale_16_row_is_found_and_a_missing_one_is_refused():
     tool = _tool()
-    row, summary = tool.card_row("any-n", "scale-16")
+    row, summary = tool.card_row("any-n-v1", "scale-16")
     assert all(f"{k}_ci95" in row for k in tool.METRICS) and summary["num_envs"] > 0
     with pytest.raises(ValueError, match="no row for 'nobody'"):
         tool.card_row("nobody", "scale-16")
     with pytest.raises(ValueError, match="not found"):
-        tool.card_row("any-n", "scale-999")
+        tool.card_row("any-n-v1", "scale-999")

@@ -64,6 +64,20 @@ def test_ship_copies_policy_config_and_record(tmp_path):
     assert tool.plan(tmp_path / "run", "toy-policy", root=root)[1] == "2-b"
 
 
+def test_a_stage_without_quick_evaluations_ships_its_progress_only(tmp_path):
+    """A DAgger stage (or a recipe with eval.every 0) writes no quick_eval.csv: nothing to copy, no refusal."""
+    run = _run(tmp_path)
+    (run / "1-a" / "quick_eval.csv").unlink()
+    pairs, chosen = ship_run.plan(run, "toy-policy", root=tmp_path / "repo")
+    copied = sorted(dst.relative_to(tmp_path / "repo" / "docs" / "results" / "toy-policy" / "run").as_posix()
+                    for _, dst in pairs[2:])
+    assert chosen == "2-b" and copied == ["1-a/progress.csv", "2-b/progress.csv", "2-b/quick_eval.csv", "recipe.yaml",
+                                          "stages.json"]
+    (run / "1-a" / "progress.csv").unlink()
+    with pytest.raises(ValueError, match="progress.csv"):
+        ship_run.plan(run, "toy-policy", root=tmp_path / "repo")
+
+
 def test_ship_refuses_an_unfinished_run_and_a_bad_name(tmp_path):
     tool = ship_run
     run = _run(tmp_path, finished=False)

@@ -36,7 +36,7 @@ SHIPPED = {
              ("docs/results/long/stage2-config.yaml", {"run.total_steps": 602112, "long_network.squash": True,
                                                        "ppo.lr_final": 1.281967213114754e-4}),
              ("docs/results/long/stage3-config.yaml", {})],
-    "any-n": [("mrtanav/pretrained/any-n/config.yaml", {})],
+    "any-n": [("mrtanav/pretrained/any-n-v1/config.yaml", {})],  # any-n-v1 (shipped as any-n until 2026-12-22)
 }
 
 
