@@ -4,6 +4,7 @@
     python tools/any_n_card.py --write    # rewrite them in the card
     python tools/any_n_card.py --check    # exit 1 if the card differs from the files
     python tools/any_n_card.py --collect runs/seeds-v6/trials/s0-seed0   # copy the shipped seed's final metrics
+    python tools/any_n_card.py --reproduce scale-4 [SEED]   # a plain eval of one test column against its record
 
 The card of the distilled student (issue 36). Its sources are the shipped run's record
 (``docs/results/any-n/run/``), the validation evaluations that chose the recipe
@@ -20,7 +21,7 @@ from pathlib import Path
 
 from mrtanav.results import any_n
 from mrtanav.results.paths import ROOT
-from mrtanav.utils.files import generator_main
+from mrtanav.utils.files import generator_main, write_json
 
 
 def main() -> None:
@@ -30,6 +31,18 @@ def main() -> None:
             raise SystemExit("--collect TRIAL: a sweep trial folder holding final/ (runs/seeds-v6/trials/s0-seed0)")
         for p in any_n.collect(Path(sys.argv[i + 1])):
             print(p.relative_to(ROOT))
+        return
+    if "--reproduce" in sys.argv:
+        i = sys.argv.index("--reproduce")
+        if i + 1 >= len(sys.argv):
+            raise SystemExit("--reproduce COLUMN [SEED]: a test column, e.g. scale-4 or dense-8+shield")
+        seed = int(sys.argv[i + 2]) if i + 2 < len(sys.argv) and sys.argv[i + 2].isdigit() else 0
+        try:
+            rec = any_n.reproduce(sys.argv[i + 1], seed)
+        except ValueError as e:
+            raise SystemExit(str(e)) from None
+        write_json(any_n.REPRO, rec)
+        print(any_n.reproduce_block())
         return
     generator_main(__doc__, any_n.documents, any_n.preview, any_n.TOOL, ROOT)
 

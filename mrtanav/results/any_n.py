@@ -11,7 +11,10 @@ Sources, all committed:
 * ``docs/results/any-n/test/<row>-seed<k>.json``: the shipped seed's final evaluations in the
   three-seed sweep (``sweeps/any-n-v6-seeds.yaml``: 2 simulated h x test seeds 0-2, argmax, plain
   and behind the shield), copied by :func:`collect`;
-* ``docs/results/scale/family.json``: the baselines' rows of the same protocol (``make scale``).
+* ``docs/results/scale/family.json``: the baselines' rows of the same protocol (``make scale``);
+* ``docs/results/any-n/reproduce.json``: a plain ``mrtanav eval --policy any-n[+shield]`` of one test
+  column and seed against the sweep's own evaluation of it (:func:`reproduce`: the same numbers
+  expected, the policy file and the protocol being the same).
 
 The test rows pool the three evaluation seeds by their episodes (exact for the per-episode and
 per-robot shares; the makespan is the episode-weighted mean of the seeds' means). Targets are issue
@@ -24,6 +27,7 @@ from __future__ import annotations
 import csv
 import json
 import shutil
+import tempfile
 from pathlib import Path
 
 from mrtanav.results.markdown import pct, rate, splice_all, table
@@ -41,6 +45,8 @@ BASELINES = ("fan-hungarian", "hungarian-orca")
 REFERENCE = "hungarian-orca"
 SEEDS = (0, 1, 2)
 ROWS = (*SCALE_ROWS, "scale-64", "scale-128")  # issue 36's empty-arena rows, each shown (not run yet: said so)
+REPRO = HERE / "reproduce.json"
+REPRO_KEYS = ("episodes", "success_rate", "solved_rate", "collision_pct", "timeout_pct", "makespan_s", "tai")
 KEEP = ("episodes", "success_rate", "solved_rate", "solved_rate_ci95", "collision_pct", "category_b_pct",
         "timeout_pct", "makespan_s", "tai", "scenario", "seed", "sim_hours_budget", "num_envs", "method")
 
@@ -183,8 +189,43 @@ def test_block(folder: Path = HERE / "test", family: Path = FAMILY) -> str:
                               "issue 36 targets", "solved >= best baseline"], "llrrrrrrrll", rows)])
 
 
+def reproduce(column: str, seed: int = 0, folder: Path = HERE / "test") -> dict:
+    """A plain evaluation of ``--policy any-n`` (``+shield`` for a ``<scenario>+shield`` column) on
+    the test record's protocol (hours, worlds, seed), compared metric by metric with that record."""
+    from mrtanav.eval.run import evaluate
+
+    path = folder / f"{column}-seed{seed}.json"
+    if not path.is_file():
+        raise ValueError(f"{path}: no test record of {column} seed {seed} (python tools/any_n_card.py --collect TRIAL)")
+    rec = read_json(path)
+    scenario, shield = column.removesuffix("+shield"), column.endswith("+shield")
+    spec = "any-n+shield" if shield else "any-n"
+    with tempfile.TemporaryDirectory() as tmp:
+        res = evaluate(spec, scenario, rec["sim_hours_budget"], tmp, num_envs=rec["num_envs"], seed=seed)
+    lo, hi = rec["solved_rate_ci95"]
+    return {"command": f"mrtanav eval --policy {spec} --scenario {scenario} --sim-hours {rec['sim_hours_budget']:g} "
+                       f"--seed {seed} --envs {rec['num_envs']}",
+            "column": column, "seed": seed, "metrics": {k: {"eval": res[k], "card": rec[k]} for k in REPRO_KEYS},
+            "identical": all(res[k] == rec[k] for k in REPRO_KEYS),
+            "solved_inside_ci95": bool(lo <= res["solved_rate"] <= hi), "card_solved_ci95": [lo, hi]}
+
+
+def reproduce_block(path: Path = REPRO) -> str:
+    if not path.is_file():
+        return "Reproduction by a plain eval: not checked yet (`python tools/any_n_card.py --reproduce COLUMN`)."
+    r = read_json(path)
+    m = r["metrics"]
+    same = "the same numbers as" if r["identical"] else "**numbers that differ from**"
+    lo, hi = r["card_solved_ci95"]
+    return (f"Reproduction by a plain eval: `{r['command']}` gave {m['episodes']['eval']} episodes, solved "
+            f"{100 * m['solved_rate']['eval']:.1f}% ({'inside' if r['solved_inside_ci95'] else '**outside**'} the "
+            f"record's 95% CI [{100 * lo:.1f}, {100 * hi:.1f}]): {same} the sweep's own evaluation of "
+            f"`{r['column']}`, seed {r['seed']} (`docs/results/any-n/reproduce.json`).")
+
+
 def blocks() -> dict[str, str]:
-    return {"recipe": recipe_block(), "validation": validation_block(), "test": test_block()}
+    return {"recipe": recipe_block(), "validation": validation_block(), "test": test_block(),
+            "reproduce": reproduce_block()}
 
 
 def rendered() -> str:

@@ -63,3 +63,22 @@ def test_collect_keeps_the_metrics_only(tmp_path):
     (out,) = any_n.collect(tmp_path / "trial", tmp_path / "out")
     assert out.name == "scale-4+shield-seed1.json"
     assert json.loads(out.read_text()) == {"episodes": 5, "solved_rate": 0.8}
+
+
+@pytest.mark.slow
+def test_reproduce_gives_the_records_numbers(tmp_path):
+    """A test record written from one evaluation is reproduced exactly by reproduce() (a tiny budget)."""
+    from mrtanav.eval.run import evaluate
+
+    res = evaluate("any-n+shield", "scale-4", 0.005, tmp_path / "run", num_envs=2, seed=3)
+    folder = tmp_path / "test"
+    folder.mkdir()
+    (folder / "scale-4+shield-seed3.json").write_text(json.dumps({k: res[k] for k in any_n.KEEP if k in res}))
+    rec = any_n.reproduce("scale-4+shield", 3, folder)
+    assert rec["identical"] and rec["solved_inside_ci95"], rec
+    assert rec["command"] == "mrtanav eval --policy any-n+shield --scenario scale-4 --sim-hours 0.005 --seed 3 --envs 2"
+    path = tmp_path / "reproduce.json"
+    path.write_text(json.dumps(rec))
+    assert "the same numbers as the sweep's own evaluation of `scale-4+shield`, seed 3" in any_n.reproduce_block(path)
+    with pytest.raises(ValueError, match="no test record"):
+        any_n.reproduce("scale-4", 3, folder)
