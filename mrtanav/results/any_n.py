@@ -12,6 +12,8 @@ Sources, all committed:
   three-seed sweep (``sweeps/any-n-v6-seeds.yaml``: 2 simulated h x test seeds 0-2, argmax, plain
   and behind the shield), copied by :func:`collect`;
 * ``docs/results/scale/family.json``: the baselines' rows of the same protocol (``make scale``);
+* ``docs/results/seeds-v6/report.json``: the three-seed sweep's report (``mrtanav sweep-report``):
+  each training seed's final evaluations and the across-seed IQM;
 * ``docs/results/any-n/reproduce.json``: a plain ``mrtanav eval --policy any-n[+shield]`` of one test
   column and seed against the sweep's own evaluation of it (:func:`reproduce`: the same numbers
   expected, the policy file and the protocol being the same).
@@ -46,6 +48,7 @@ REFERENCE = "hungarian-orca"
 SEEDS = (0, 1, 2)
 ROWS = (*SCALE_ROWS, "scale-64", "scale-128")  # issue 36's empty-arena rows, each shown (not run yet: said so)
 REPRO = HERE / "reproduce.json"
+SEEDS_REPORT = RESULTS / "seeds-v6" / "report.json"
 REPRO_KEYS = ("episodes", "success_rate", "solved_rate", "collision_pct", "timeout_pct", "makespan_s", "tai")
 KEEP = ("episodes", "success_rate", "solved_rate", "solved_rate_ci95", "collision_pct", "category_b_pct",
         "timeout_pct", "makespan_s", "tai", "scenario", "seed", "sim_hours_budget", "num_envs", "method")
@@ -223,9 +226,36 @@ def reproduce_block(path: Path = REPRO) -> str:
             f"`{r['column']}`, seed {r['seed']} (`docs/results/any-n/reproduce.json`).")
 
 
+def seeds_block(report: Path = SEEDS_REPORT) -> str:
+    """Every training seed's solved share per final column, and the report's across-seed IQMs."""
+    if not report.is_file():
+        return ("Not reported yet: the sweep `sweeps/any-n-v6-seeds.yaml` (three training seeds of the recipe) is "
+                "running; its report will be `mrtanav sweep-report runs/seeds-v6 --out docs/results/seeds-v6`.")
+    rep = read_json(report)
+    s = rep["settings"][0]
+    seeds = [p["seed"] for p in s["per_seed"]]
+    rows = []
+    for col in rep["final_scenarios"]:
+        solved = [1.0 - (p["final"][col]["collision_pct"] + p["final"][col]["timeout_pct"]) / 100.0
+                  for p in s["per_seed"]]
+        a = s["across_seeds"]
+        rows.append([f"`{col}`", *(f"{100 * x:.1f}%" for x in solved),
+                     pct(a["success_rate"][col]["iqm"], a["success_rate"][col]["ci95"]),
+                     rate(a["collision_pct"][col]["iqm"], a["collision_pct"][col]["ci95"]),
+                     rate(a["timeout_pct"][col]["iqm"], a["timeout_pct"][col]["ci95"])])
+    return "\n".join([f"{len(seeds)} of {s['trials']} training seeds finished (`docs/results/seeds-v6/report.md`); "
+                      f"each seed's value is the mean over the final evaluation seeds {rep['final_seeds']} of "
+                      f"{rep['final_sim_hours']:g} simulated h. Solved = 100% - collisions - time-outs (a collision "
+                      "ends the episode); across seeds, the interquartile mean with its 95% bootstrap CI. Seed 0 is "
+                      "the shipped policy and the seed whose validation rows chose the recipe: a figure over the "
+                      "seeds leans its way.", "",
+                      *table(["column", *(f"seed {k} solved" for k in seeds), "robot success IQM", "collisions IQM",
+                              "time-outs IQM"], "l" + "r" * (len(seeds) + 3), rows)])
+
+
 def blocks() -> dict[str, str]:
     return {"recipe": recipe_block(), "validation": validation_block(), "test": test_block(),
-            "reproduce": reproduce_block()}
+            "reproduce": reproduce_block(), "seeds": seeds_block()}
 
 
 def rendered() -> str:

@@ -82,3 +82,20 @@ def test_reproduce_gives_the_records_numbers(tmp_path):
     assert "the same numbers as the sweep's own evaluation of `scale-4+shield`, seed 3" in any_n.reproduce_block(path)
     with pytest.raises(ValueError, match="no test record"):
         any_n.reproduce("scale-4", 3, folder)
+
+
+def test_seeds_block_reads_the_sweep_report(tmp_path):
+    assert "Not reported yet" in any_n.seeds_block(tmp_path / "none.json")
+    ci = {"iqm": 0.5, "ci95": [0.4, 0.6]}
+    final = {"dense-8+shield": {"collision_pct": 0.0, "timeout_pct": 8.0, "success_rate": 0.99}}
+    rep = {"final_scenarios": ["dense-8+shield"], "final_seeds": [0, 1, 2], "final_sim_hours": 2.0,
+           "settings": [{"trials": 3, "per_seed": [{"seed": 0, "final": final},
+                                                   {"seed": 1, "final": {"dense-8+shield": {
+                                                       "collision_pct": 1.0, "timeout_pct": 4.0}}}],
+                         "across_seeds": {k: {"dense-8+shield": ci} for k in
+                                          ("success_rate", "collision_pct", "timeout_pct")}}]}
+    path = tmp_path / "report.json"
+    path.write_text(json.dumps(rep))
+    text = any_n.seeds_block(path)
+    assert text.startswith("2 of 3 training seeds finished")
+    assert "| `dense-8+shield` | 92.0% | 95.0% | 50% [40, 60] | 0.5% [0.4, 0.6] | 0.5% [0.4, 0.6] |" in text
