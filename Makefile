@@ -4,7 +4,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 PIP := $(VENV)/bin/pip
 
-.PHONY: venv demo test test-fast lint bench bench-fast bench-planning expert-tables shield-tables comparison results scale reproduce-scale worlds seeds seeds-fast clean
+.PHONY: venv demo test test-fast lint bench bench-fast bench-planning expert-tables shield-tables comparison results scale scale-add reproduce-scale worlds worlds-add seeds seeds-fast clean
 
 $(VENV)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -107,6 +107,17 @@ JOBS ?= 2
 scale: venv
 	$(VENV)/bin/mrtanav compare --methods $(SCALE_METHODS) --scenario $(SCALE_ROWS) --sim-hours 2 --seeds 0 1 2 \
 		--out $(SCALE_OUT) --jobs $(JOBS) $(if $(RESUME),--resume,$(if $(REFRESH),--overwrite,))
+
+# METHODS added to the committed tables without evaluating the other methods again (compare --add: each row's
+# other methods are kept from its summary.json), e.g. make scale-add METHODS="any-n any-n+shield"; RESUME=1 continues
+scale-add: venv
+	$(VENV)/bin/mrtanav compare --methods $(METHODS) --scenario $(SCALE_ROWS) --sim-hours 2 --seeds 0 1 2 \
+		--out docs/results/scale --jobs $(JOBS) --add $(if $(RESUME),--resume,)
+
+worlds-add: venv
+	$(VENV)/bin/mrtanav compare --methods $(METHODS) --scenario $(WORLD_ROWS) --sim-hours 2 --seeds 0 1 2 \
+		--out docs/results/worlds --jobs $(JOBS) --add $(if $(RESUME),--resume,)
+	$(PY) tools/worlds_card.py --write
 
 # a plain `mrtanav eval` of any-n-v1 on scale-16, seed 0, against the card's pooled row (about 5 min; kept in
 # docs/results/scale/reproduce-scale-16-seed0.json, which the any-n-v1 model card quotes)

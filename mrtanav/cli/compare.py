@@ -45,6 +45,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     c.add_argument("--resume", action="store_true", help="with --methods: keep what a stopped run in --out finished "
                    "(same methods, seeds, hours, envs: a family's scenarios, each (method, seed) evaluation) and run "
                    "the rest")
+    c.add_argument("--add", action="store_true", help="with --methods and --out: evaluate only these methods and add "
+                   "their rows to the comparison already in --out, keeping its other methods' rows (same seeds, hours, "
+                   "envs; a family: in each scenario's folder); a method already there is evaluated again")
     add_baseline_config(c, "with --methods: fan / orca / +shield settings")
     c.add_argument("--jobs", type=int_at_least("--jobs", 1), default=1, metavar="J",
                    help="with --methods and --out: run the evaluations in J processes (each at --threads; the "
@@ -73,12 +76,17 @@ def run(args: argparse.Namespace) -> int:
     _no_duplicates("--methods", args.methods)
     _no_duplicates("--seeds", args.seeds)
     _no_duplicates("evaluation folders", args.runs)
+    if args.add and not (args.methods and args.out):
+        raise ValueError("--add adds rows to the comparison in --out: give --methods and --out")
+    if args.add and args.overwrite:
+        raise ValueError("--add keeps the comparison in --out, --overwrite removes it: choose one")
     if args.resume and not (args.methods and args.out):
         raise ValueError("--resume continues a stopped comparison: give --methods and --out")
     if args.jobs > 1 and not (args.methods and args.out):
         raise ValueError("--jobs runs evaluations in processes that write into --out: give --methods and --out")
     if args.methods and args.out and Path(args.out).is_dir() and any(
-            p.name != ".mrtanav.lock" for p in Path(args.out).iterdir()) and not (args.overwrite or args.resume):
+            p.name != ".mrtanav.lock" for p in Path(args.out).iterdir()) and not (args.overwrite or args.resume
+                                                                                  or args.add):
         raise ValueError(f"--out {args.out} is not empty; pass --overwrite to refresh the results in it, or choose a "
                          "new folder")
     if args.methods and args.out:  # one writer per comparison folder (docs/reliability.md)
@@ -113,7 +121,8 @@ def _compare_methods(args: argparse.Namespace) -> int:
     with_paper = not args.no_paper and (family or load_scenario(args.scenario).name == "paper-test")
     settings = EvalSettings(sim_hours=args.sim_hours, seeds=tuple(args.seeds), num_envs=args.envs,
                             device=resolve_device(args.device), baselines=load_baseline_config(args.baseline_config),
-                            out=Path(args.out) if args.out else None, resume=args.resume, with_paper=with_paper)
+                            out=Path(args.out) if args.out else None, resume=args.resume, add=args.add,
+                            with_paper=with_paper)
     if settings.out is not None and args.overwrite and not args.resume:  # nothing of the earlier one outlives it
         check_methods(args.methods, args.scenario, settings)  # a bad method or scenario removes nothing
         clear_comparison(settings.out)

@@ -57,9 +57,13 @@ def write_scenario(out: Path, table: ScenarioTable, text: str, settings: EvalSet
                 lg, out / f"fig6_collisions_{safe_name(spec)}.png")
             bar.update()
         if crashed:
-            figures["Fig. 7: collision locations"] = plots.fig7_collision_map(crashed, out / "fig7_collision_map.png")
+            partial = any(r["method"] not in logs for r in pooled)  # rows kept without their logs (compare --add)
+            title = "Fig. 7: collision locations" + (f" of {', '.join(crashed)} (the rows kept from the earlier "
+                                                     "comparison have no episode logs here)" if partial else "")
+            figures[title] = plots.fig7_collision_map(crashed, out / "fig7_collision_map.png")
         bar.update()
-    clean = [spec for spec in logs if spec not in crashed]
+    clean = [spec for spec in logs if spec not in crashed]  # and the rows kept without logs (compare --add)
+    clean += [r["method"] for r in pooled if r["method"] not in logs and r.get("collision_pct") == 0]
     name = table.scenario.name
     write_json(out / "summary.json", {"scenario": name, "sim_hours_per_seed": settings.sim_hours,
                                       "seeds": list(settings.seeds), "num_envs": settings.num_envs,

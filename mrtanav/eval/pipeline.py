@@ -26,6 +26,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 
+from mrtanav.eval import adding
 from mrtanav.eval.aggregate import ScenarioTable, add_family_columns, pool_scenario
 from mrtanav.eval.evaluated import compare_folders, scenario_folders
 from mrtanav.eval.executor import Executor, SerialExecutor
@@ -77,8 +78,11 @@ def compare_scenario(methods: list[str], scenario: str, settings: EvalSettings, 
     scen = settings.load(scenario)
     for spec in methods:  # refuse unknown names before anything runs
         make_policy(spec, scen, seed=0, device=settings.device, baselines=settings.baselines)
+    kept = adding.kept_rows(settings.out, scen.name, settings) if settings.add and settings.out is not None else None
     tasks = [EvalTask(spec, scenario, seed) for spec in methods for seed in settings.seeds]
     table = pool_scenario(methods, scen, executor.run(tasks, settings, log), settings)
+    if kept is not None:
+        table = adding.merge(kept, table)
     text = markdown_table(table.rows, with_paper=settings.with_paper)
     if settings.out is not None:
         write_scenario(settings.out, table, text, settings)
@@ -101,7 +105,12 @@ def compare_family(methods: list[str], family: str | Sequence[str], settings: Ev
     for s in names:
         if plan[s]:
             rows.extend(_family_member(plan[s], s, folders[s], settings, executor, log))
+        elif settings.add and settings.out is not None:  # nothing new runs here: the kept rows stay in the table
+            rows.extend(adding.kept_rows(settings.out / folders[s], cfgs[s].name, settings)[0])
     add_family_columns(rows, settings.reference, {cfg.name: cfg.n_robots for cfg in cfgs.values()})
+    if settings.add and settings.out is not None:  # the notes on kept methods that could not run a scenario
+        old = adding.kept_skipped(settings.out, rows)
+        skipped = {s: {**old.get(s, {}), **skipped[s]} for s in names}
     text = render_family_table(rows, names, settings.sim_hours, settings.seeds, settings.reference, skipped)
     if settings.out is not None:
         write_family(settings.out, label, names, rows, skipped, text, settings)
@@ -112,7 +121,10 @@ def _family_member(methods: list[str], scenario: str, folder: str, settings: Eva
                    log: Callable[[str], None]) -> list[dict]:
     """The pooled rows of one scenario of a family: read back from ``out/<folder>`` or run there."""
     sub = settings.out / folder if settings.out is not None else None
-    done = finished_scenario(sub, methods, settings) if settings.resume and sub is not None else None
+    done = None
+    if settings.resume and sub is not None:
+        done = adding.finished(sub, methods, settings.load(scenario).name, settings) if settings.add \
+            else finished_scenario(sub, methods, settings)
     if done is not None:
         log(f"== {scenario}: reusing the finished comparison in {sub}")
         return done

@@ -32,7 +32,9 @@ class EvalSettings:
     seeds (each fixes the goals and the noise, the same for every method); ``num_envs`` the parallel
     worlds; ``threads`` the torch threads of each worker process (None: the parent's); ``baselines`` the
     fan / ORCA settings; ``out`` the folder (``out/runs`` holds every finished evaluation); ``resume``
-    reads back what a stopped run there finished; ``overwrite`` says the caller accepted a non-empty
+    reads back what a stopped run there finished; ``add`` keeps the other methods' rows of the
+    comparison already in ``out`` and evaluates only the methods given (:mod:`mrtanav.eval.adding`);
+    ``overwrite`` says the caller accepted a non-empty
     ``out``; ``quiet`` silences bars and status lines (as does ``--quiet``); ``with_paper`` puts the
     paper's rows beside a table (a family: beside ``paper-test`` only); ``reference`` is a family's
     makespan reference method; ``scenario_overrides`` are ``(key, value)`` pairs applied to every
@@ -47,6 +49,7 @@ class EvalSettings:
     baselines: BaselineConfig | None = None
     out: Path | None = None
     resume: bool = False
+    add: bool = False
     overwrite: bool = False
     quiet: bool = False
     with_paper: bool = True
@@ -123,9 +126,11 @@ def _check_kinds(s: EvalSettings) -> None:
         raise ValueError(f"baselines must be a BaselineConfig or None, got {type(s.baselines).__name__}")
     if s.out is not None and not isinstance(s.out, Path):
         raise ValueError(f"out must be a folder path or None, got {s.out!r}")
-    for name in ("resume", "overwrite", "quiet", "with_paper"):
+    for name in ("resume", "add", "overwrite", "quiet", "with_paper"):
         if not isinstance(getattr(s, name), bool):
             raise ValueError(f"{name} must be True or False, got {getattr(s, name)!r}")
+    if s.add and s.out is None:
+        raise ValueError("add keeps the rows of the comparison in out: give out")
     if not isinstance(s.reference, str) or not s.reference:
         raise ValueError(f"reference must be a method name, got {s.reference!r}")
     pairs = s.scenario_overrides

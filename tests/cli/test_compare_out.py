@@ -144,3 +144,13 @@ def test_a_list_of_yaml_paths_writes_each_scenario_inside_out(tmp_path):
     assert "a/report.html" in (out / "report.html").read_text()
     (out / "family.json").unlink()  # read back as a family still running: the finished scenarios' folders
     assert FamilyTable.load_partial(out / "family.json", [str(scen), "dense-3"])["done"] == [str(scen), "dense-3"]
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["compare", "--methods", "random", "--add"], "give --methods and --out"),
+    (["compare", "--methods", "random", "--out", "X", "--add", "--overwrite"], "choose one"),
+])
+def test_add_needs_a_folder_and_refuses_overwrite(argv, words, tmp_path, capsys):
+    argv = [a.replace("X", str(tmp_path / "x")) for a in argv]
+    assert main(argv) != 0
+    assert words in capsys.readouterr().err
