@@ -153,18 +153,20 @@ expert-tables: venv
 		--out $(EXPERT_OUT)/worlds --jobs $(JOBS) $(if $(RESUME),--resume,--overwrite)
 	$(PY) tools/expert_card.py --write
 
-# docs/results/shield: issue 34's protocol for the action shield, each policy of SHIELD_SCALE / SHIELD_WORLDS with and
-# without +shield on the any-N rows and every complex world (2 simulated h x test seeds 0-2; many hours on 2 cores:
-# RESUME=1 keeps every finished evaluation), then the targets block of docs/results/shield/README.md
-SHIELD_SCALE := any-n any-n+shield fan-hungarian fan-hungarian+shield
-SHIELD_WORLDS := any-n-worlds any-n-worlds+shield fan-hungarian fan-hungarian+shield
-SHIELD_OUT ?= docs/results/shield
+# issue 34's protocol for the action shield: each policy of SHIELD_SCALE / SHIELD_WORLDS behind the shield, added to
+# the protocol tables docs/results/scale and docs/results/worlds beside its unshielded row (compare --add: nothing
+# else is evaluated again; 2 simulated h x test seeds 0-2; hours on 2 cores: RESUME=1 keeps every finished
+# evaluation), then the targets block of docs/results/shield/README.md and the cards that read those tables
+SHIELD_SCALE := any-n-v1+shield fan-hungarian+shield
+SHIELD_WORLDS := any-n-worlds+shield fan-hungarian+shield
 shield-tables: venv
 	$(VENV)/bin/mrtanav compare --methods $(SHIELD_SCALE) --scenario $(SCALE_ROWS) --sim-hours 2 --seeds 0 1 2 \
-		--out $(SHIELD_OUT)/scale --jobs $(JOBS) $(if $(RESUME),--resume,--overwrite)
+		--out docs/results/scale --jobs $(JOBS) --add $(if $(RESUME),--resume,)
 	$(VENV)/bin/mrtanav compare --methods $(SHIELD_WORLDS) --scenario $(WORLD_ROWS) --sim-hours 2 --seeds 0 1 2 \
-		--out $(SHIELD_OUT)/worlds --jobs $(JOBS) $(if $(RESUME),--resume,--overwrite)
+		--out docs/results/worlds --jobs $(JOBS) --add $(if $(RESUME),--resume,)
 	$(PY) tools/shield_card.py --write
+	$(PY) tools/any_n_v1_card.py --write
+	$(PY) tools/worlds_card.py --write
 
 # the pretrained recipe from scratch with 5 training seeds on a local Ray instance (hours on 2 cores; resumable with
 # RESUME=1), then its across-seed report into docs/results/seeds (docs/sweeps.md); REPORT_ONLY=1 re-renders the report;

@@ -34,7 +34,7 @@ from pathlib import Path
 
 from mrtanav.results.markdown import pct, rate, splice_all, table
 from mrtanav.results.paths import PRETRAINED, RESULTS
-from mrtanav.results.records import read_json
+from mrtanav.results.records import read_json, solved_share
 from mrtanav.results.targets import DISTIL_TARGETS, SCALE_ROWS, meets_all, verdict
 from mrtanav.utils.files import atomic_path
 
@@ -146,15 +146,6 @@ def _baselines(family: Path = FAMILY) -> dict[tuple[str, str], dict]:
     return {(r["scenario"], r["method"]): r for r in read_json(family)["rows"]} if family.is_file() else {}
 
 
-def baseline_solved(r: dict) -> float:
-    """A baseline row's solved share: its own where its episodes were kept, else 1 - (collisions +
-    time-outs) / 100, which is the same share when a collision ends the episode (``collision_ends:
-    episode``, every bundled row): an episode then collides, times out or ends with every robot parked."""
-    if r.get("solved_rate") is not None:
-        return float(r["solved_rate"])
-    return 1.0 - (float(r["collision_pct"]) + float(r["timeout_pct"])) / 100.0
-
-
 def test_block(folder: Path = HERE / "test", family: Path = FAMILY) -> str:
     """The issue's protocol on the shipped seed, against the best baseline and issue 36's targets."""
     base = _baselines(family)
@@ -163,7 +154,7 @@ def test_block(folder: Path = HERE / "test", family: Path = FAMILY) -> str:
     rows = []
     for scen in scenarios:
         others = {m: base.get((scen, m)) for m in BASELINES}
-        best = max((baseline_solved(r) for r in others.values() if r), default=None)
+        best = max((solved_share(r) for r in others.values() if r), default=None)
         ref = base.get((scen, REFERENCE))
         for kind, column in (("plain", scen), ("shield", f"{scen}+shield")):
             r = pooled(folder, column)

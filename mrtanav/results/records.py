@@ -185,3 +185,13 @@ class FamilyTable(Record):
 
     def by_scenario_method(self) -> dict[tuple[str, str], PooledRow]:
         return {(r["scenario"], r["method"]): r for r in self["rows"]}
+
+
+def solved_share(row: Mapping[str, Any]) -> float:
+    """A pooled row's solved share: its own where its episodes were kept, else 1 - (collisions +
+    time-outs) / 100, which is the same share when a collision ends the episode (``collision_ends:
+    episode``, every bundled scenario): an episode then collides, times out or ends with every robot
+    parked (docs/metrics.md)."""
+    if row.get("solved_rate") is not None:
+        return float(row["solved_rate"])
+    return 1.0 - (float(row["collision_pct"]) + float(row["timeout_pct"])) / 100.0

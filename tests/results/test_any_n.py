@@ -32,9 +32,10 @@ def test_seeds_pool_by_their_episodes(tmp_path):
 
 
 def test_a_baselines_solved_share():
-    assert any_n.baseline_solved({"solved_rate": 0.5, "collision_pct": 10, "timeout_pct": 10}) == 0.5
-    assert any_n.baseline_solved({"solved_rate": None, "collision_pct": 32.5, "timeout_pct": 0.5}) == \
-        pytest.approx(0.67)
+    from mrtanav.results.records import solved_share
+
+    assert solved_share({"solved_rate": 0.5, "collision_pct": 10, "timeout_pct": 10}) == 0.5
+    assert solved_share({"solved_rate": None, "collision_pct": 32.5, "timeout_pct": 0.5}) == pytest.approx(0.67)
 
 
 def test_test_block_judges_each_column(tmp_path):
