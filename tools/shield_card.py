@@ -4,8 +4,8 @@
     python tools/shield_card.py --write    # rewrite it in docs/results/shield/README.md
     python tools/shield_card.py --check    # exit 1 if the document differs from the files
 
-Sources: ``docs/results/shield/scale/`` and ``docs/results/shield/worlds/`` (``make shield-tables``;
-the finished rows while it runs). ``tests/results/test_shield_card.py`` runs the check; the block
+Sources: the protocol tables ``docs/results/scale/`` and ``docs/results/worlds/``, to which ``make
+shield-tables`` adds the shielded rows (``compare --add``; the finished rows while it runs). ``tests/results/test_shield_card.py`` runs the check; the block
 is made by ``mrtanav.results.shield``.
 """
 
