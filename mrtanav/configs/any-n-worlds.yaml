@@ -1,4 +1,4 @@
-# The complex-worlds recipe: the shipped any-N policy (mrtanav/pretrained/any-n) fine-tuned on the
+# The complex-worlds recipe: the first any-N policy (any-n-v1, mrtanav/pretrained/any-n-v1) fine-tuned on the
 # training worlds of docs/worlds.md (random clutter, moving cylinders) with and without the
 # real-robot effects, at N = 2, 4 and 8, plus two groups of the empty arenas it was trained on, so
 # that what it learned there is kept. Everything else is any-n.yaml's: the same PPO, reward and
@@ -54,4 +54,4 @@ run:
   device: cpu
   threads: 1
   checkpoint_every: 5
-  init_from: mrtanav/pretrained/any-n/policy.safetensors
+  init_from: mrtanav/pretrained/any-n-v1/policy.safetensors

@@ -15,7 +15,7 @@ env:
     # r_d pays progress toward the nearest goal nobody holds. The paper's r_d (nearest goal, held
     # or not) pays up to +10 a step for driving into a goal a parked robot holds, and only -15 for
     # the crash: with 3-8 robots every Category B collision of two earlier runs was exactly that
-    # (docs/results/any-n/legs.md)
+    # (docs/results/any-n-v1/legs.md)
     progress_goal: nearest_free
   mix:
     - {scenario: scale-2, num_envs: 8}

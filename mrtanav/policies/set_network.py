@@ -4,7 +4,7 @@ The paper's network (Fig. 1) flattens the goal frames of every robot into one ve
 input size fixes N and G. This network reads the same observation O = [o_e, o_o, o_l, o_aux]
 (Sec. 4.1.1) as *sets*: one token per goal, built from what robot i and every other robot j
 observe of that goal, so one set of weights runs for every N and G (model card:
-``mrtanav/pretrained/any-n/MODEL_CARD.md``). With d = ``width``:
+``mrtanav/pretrained/any-n-v1/MODEL_CARD.md``). With d = ``width``:
 
 * goal features (robot i's own frames of goal k, q frames): x_k = [d_k^{1..q}, h_k^{1..q},
   cos(pi h_k^q), sin(pi h_k^q), log(d_k^q + 0.05)], 2q + 3 values (h is heading / pi);

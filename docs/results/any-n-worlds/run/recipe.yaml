@@ -65,7 +65,7 @@ stages:
       device: cpu
       threads: 1
       checkpoint_every: 5
-      init_from: mrtanav/pretrained/any-n/policy.safetensors
+      init_from: mrtanav/pretrained/any-n-v1/policy.safetensors
       init_exclude: []
       init_only: []
     resolved_scenario:
@@ -227,7 +227,7 @@ stages:
       device: cpu
       threads: 1
       checkpoint_every: 5
-      init_from: mrtanav/pretrained/any-n/policy.safetensors
+      init_from: mrtanav/pretrained/any-n-v1/policy.safetensors
       init_exclude: []
       init_only: []
     resolved_scenario:
@@ -844,7 +844,7 @@ stages:
       device: cpu
       threads: 1
       checkpoint_every: 5
-      init_from: mrtanav/pretrained/any-n/policy.safetensors
+      init_from: mrtanav/pretrained/any-n-v1/policy.safetensors
       init_exclude: []
       init_only: []
     resolved_scenario:
