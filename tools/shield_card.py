@@ -5,8 +5,8 @@
     python tools/shield_card.py --check    # exit 1 if the document differs from the files
 
 Sources: the protocol tables ``docs/results/scale/`` and ``docs/results/worlds/``, to which ``make
-shield-tables`` adds the shielded rows (``compare --add``; the finished rows while it runs). ``tests/results/test_shield_card.py`` runs the check; the block
-is made by ``mrtanav.results.shield``.
+shield-tables`` adds the shielded rows (``compare --add``; the finished rows while it runs).
+``tests/results/test_shield_card.py`` runs the check; the block is made by ``mrtanav.results.shield``.
 """
 
 from __future__ import annotations

@@ -20,6 +20,7 @@ from mrtanav.policies.fast_network import FastNetworkConfig
 from mrtanav.policies.methods import METHODS, get_method, trainable_methods
 from mrtanav.policies.networks import NetworkConfig
 from mrtanav.policies.set_network import SetNetworkConfig
+from mrtanav.policies.shield_tables import ShieldConfig
 from mrtanav.sim.accel import resolve_compile
 from mrtanav.utils.config import ConfigError, from_dict, spec, to_dict
 from mrtanav.utils.yamlio import parse_yaml, read_yaml_file
@@ -130,6 +131,9 @@ class TrainConfig:
     set_network: SetNetworkConfig = field(default_factory=SetNetworkConfig)
     fast_network: FastNetworkConfig = field(default_factory=FastNetworkConfig)
     run: RunConfig = field(default_factory=RunConfig)
+    # the action shield that ppo.shield and a DAgger stage's imitation.shield act behind (docs/shield.md);
+    # evaluation behind the same settings: --baseline-config FILE with a shield: section
+    shield: ShieldConfig = field(default_factory=ShieldConfig)
     resolved_scenario: dict[str, Any] | None = spec(
         None, doc="every value of the scenario this run trains on (written when a run starts); when given, the "
                   "named scenario with its overrides must still resolve to exactly these values")

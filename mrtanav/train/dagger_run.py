@@ -111,7 +111,7 @@ class _Stage:
                                    prepare=prepare)
         self.buffer = LabelBuffer(icfg.buffer_size)
         # imitation.shield: the student drives behind the action shield (what is deployed with +shield)
-        self.driver = ShieldedPolicy(self.student, scen) if icfg.shield else self.student
+        self.driver = ShieldedPolicy(self.student, scen, cfg=cfg.shield) if icfg.shield else self.student
         if icfg.shield_labels:
             driver = self.driver
             self.collector.relabel = lambda obs, labels: project_classes(

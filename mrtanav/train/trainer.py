@@ -90,7 +90,7 @@ class Trainer:
             if self.method.continuous:
                 raise ValueError(f"ppo.shield: method {self.method.name!r} has continuous actions; the shield "
                                  "masks discrete classes")
-            self.policy = ShieldedPolicy(self.policy, scenario, device=self.device)
+            self.policy = ShieldedPolicy(self.policy, scenario, cfg=cfg.shield, device=self.device)
         self.obs_groups = [env.reset(seed=seed + MIX_SEED_STRIDE * g)[0] for g, env in enumerate(self.envs)]
         self.policy.generator.manual_seed(seed + 1)
         self.shuffle = torch.Generator(device=self.device)

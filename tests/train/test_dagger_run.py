@@ -189,3 +189,22 @@ def test_shield_labels_projects_every_label_and_needs_the_shield(tmp_path, monke
     recipe["stages"][0]["imitation"] = {**IMITATION, "shield_labels": True}
     with pytest.raises(ConfigError, match="imitation.shield_labels: needs imitation.shield true"):
         train_recipe(recipe, tmp_path / "bad", seed=0, quiet=True, log=lambda s: None)
+
+
+def test_the_shield_section_sets_the_shield_a_stage_drives_behind():
+    """shield.margin (the train config's shield section) reaches the shield of a DAgger stage and of PPO."""
+    from mrtanav.policies.shield import PARKED
+    from mrtanav.train.config import load_train_config, read_train_config_data, set_keys
+    from mrtanav.train.trainer import Trainer
+
+    def cfg(**extra):
+        return load_train_config(set_keys(read_train_config_data("fast-any-n"), {**SMALL, "ppo.shield": True, **extra}))
+
+    exact = cfg(**{"shield.margin": 0.0})
+    task = exact.scenario().task
+    assert Trainer(exact).policy.core.clearance[PARKED] == pytest.approx(task.robot_factor * task.R)
+    stage = dagger_run._Stage(exact, dagger_run.imitation_config({**IMITATION, "shield": True}))
+    assert stage.driver.core.clearance[PARKED] == pytest.approx(task.robot_factor * task.R)
+    assert Trainer(cfg()).policy.core.clearance[PARKED] == pytest.approx(task.robot_factor * task.R + 0.02)
+    with pytest.raises(ConfigError, match="shield"):
+        cfg(**{"shield.bogus": 1})
