@@ -17,10 +17,22 @@ def bar_metrics() -> list[tuple[str, str, float]]:
     return [(m.name, m.heading, m.scale) for m in METRICS.values() if m.figure]
 
 
+def _value(r: dict, key: str) -> float:
+    """``r[key]`` as a float; NaN where the row lacks it or holds None (a metric whose episodes were
+    not kept, e.g. a row kept by ``compare --add``)."""
+    v = r.get(key)
+    return float(v) if v is not None else float("nan")
+
+
+def _ci(r: dict, key: str) -> list[float]:
+    c = r.get(f"{key}_ci95")
+    return [float(x) if x is not None else float("nan") for x in c] if c else [float("nan"), float("nan")]
+
+
 def _errors(results: Sequence[dict], key: str, scale: float) -> tuple[list[float], list[list[float]]]:
     """Each row's value of ``key`` (scaled, NaN when missing) and its CI as whisker lengths below and above."""
-    vals = [float(r.get(key, np.nan)) * scale for r in results]
-    cis = [r.get(f"{key}_ci95") or [np.nan, np.nan] for r in results]
+    vals = [_value(r, key) * scale for r in results]
+    cis = [_ci(r, key) for r in results]
     lo = [max(0.0, v - c[0] * scale) if np.isfinite(v) else 0 for v, c in zip(vals, cis)]
     hi = [max(0.0, c[1] * scale - v) if np.isfinite(v) else 0 for v, c in zip(vals, cis)]
     return vals, [list(np.nan_to_num(lo)), list(np.nan_to_num(hi))]
@@ -82,7 +94,7 @@ def _method_lines(ax: plt.Axes, rows: Sequence[dict], key: str, scale: float, me
         name = f"{Path(m).parent.name}/{Path(m).stem}" if Path(m).suffix else m  # a policy file: short
         drawn = False
         for j, fam in enumerate(families):
-            pts = sorted((r["N"], float(r.get(key, np.nan)) * scale, r.get(f"{key}_ci95") or [np.nan, np.nan])
+            pts = sorted((r["N"], _value(r, key) * scale, _ci(r, key))
                          for r in rows if r["method"] == m and family_of(r.get("scenario", "")) == fam)
             if not pts:
                 continue

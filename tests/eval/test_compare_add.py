@@ -64,3 +64,23 @@ def test_add_refuses_a_missing_comparison_or_another_protocol(tmp_path):
                 log=lambda m: None)
     with pytest.raises(ValueError, match="give out"):
         replace(TINY, add=True)
+
+
+@pytest.mark.slow
+def test_rows_kept_without_their_episodes_are_added_to(tmp_path):
+    """The committed tables' rows hold no solved share (their episodes were not kept): adding to them
+    draws every figure and table, the kept rows say why they have none."""
+    fam, out = ["paper-test", "scale-2"], tmp_path / "fam"
+    compare(["hungarian-orca"], fam, replace(TINY, out=out), log=lambda m: None)
+    for name in fam:  # as tools/solved_rerender.py leaves a row whose episodes are gone
+        path = out / name / "summary.json"
+        s = json.loads(path.read_text())
+        for r in s["methods"]:
+            r.update(solved_rate=None, solved_rate_ci95=None, solved_rate_na="n/a: episodes not kept")
+        path.write_text(json.dumps(s))
+    compare(["nearest-goal"], fam, replace(TINY, out=out, add=True), log=lambda m: None)
+    rows = _rows(out / "scale-2" / "summary.json")
+    assert rows["hungarian-orca"]["solved_rate"] is None and rows["nearest-goal"]["solved_rate"] is not None
+    assert "n/a: episodes not kept" in (out / "scale-2" / "table.md").read_text()
+    assert "n/a: episodes not kept" in (out / "family.md").read_text()
+    assert (out / "family_metrics.png").stat().st_size > 0 and (out / "scale-2" / "fig5_metrics.png").is_file()
