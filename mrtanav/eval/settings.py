@@ -34,10 +34,10 @@ class EvalSettings:
     fan / ORCA settings; ``out`` the folder (``out/runs`` holds every finished evaluation); ``resume``
     reads back what a stopped run there finished; ``add`` keeps the other methods' rows of the
     comparison already in ``out`` and evaluates only the methods given (:mod:`mrtanav.eval.adding`);
-    ``overwrite`` says the caller accepted a non-empty
-    ``out``; ``quiet`` silences bars and status lines (as does ``--quiet``); ``with_paper`` puts the
-    paper's rows beside a table (a family: beside ``paper-test`` only); ``reference`` is a family's
-    makespan reference method; ``scenario_overrides`` are ``(key, value)`` pairs applied to every
+    ``overwrite`` says the caller accepted a non-empty ``out``; ``quiet`` silences bars and status
+    lines (as does ``--quiet``); ``with_paper`` puts the paper's rows beside a table (a family: beside
+    ``paper-test`` only); ``reference`` is a family's makespan reference method;
+    ``scenario_overrides`` are ``(key, value)`` pairs applied to every
     scenario loaded."""
 
     sim_hours: float = 2.0

@@ -121,7 +121,7 @@ register_method(Method(
     evaluate=builtins.long, modes=MODES))
 register_method(Method(
     "any-n", "training: the any-N attention network (one set of weights for every N and G; any-n-v1's) on the "
-    "paper's MRTA task; --policy any-n: the shipped any-N policy, distilled (" + B["any-n"].split("): ")[1] + ")",
+    "paper's MRTA task; --policy any-n: the shipped any-N policy, the fast network distilled from the expert",
     task=lambda cfg: TaskSpec("mrta"), build=set_network, config_sections=("set_network",), any_n=True,
     evaluate=builtins.shipped))
 register_method(Method(

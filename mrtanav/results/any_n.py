@@ -19,7 +19,7 @@ Sources, all committed:
   expected, the policy file and the protocol being the same).
 
 The test rows pool the three evaluation seeds by their episodes (exact for the per-episode and
-per-robot shares; the makespan is the episode-weighted mean of the seeds' means). Targets are issue
+per-robot shares, and for the makespan, a mean over each seed's solved episodes, weighted by them). Targets are issue
 36's (:data:`~mrtanav.results.targets.DISTIL_TARGETS`), and on every row at least the best
 baseline's solved share.
 """
@@ -124,7 +124,8 @@ def validation_block(folder: Path = HERE / "validation") -> str:
         shielded = p.stem.endswith("+shield")
         rows.append([f"`{r['scenario']}`", "behind the shield" if shielded else "alone", *_row_cells(r)])
     return "\n".join(["Validation seed 12345, 1 simulated h each (`mrtanav eval --policy any-n[+shield] --scenario S "
-                      "--seed 12345 --sim-hours 1`); the rows that chose the recipe:", "",
+                      "--seed 12345 --sim-hours 1`), as leg 21 of `docs/results/distil/legs.md` measured them; the "
+                      "empty-arena rows chose the recipe, `clutter-4` was only measured:", "",
                       *table(["row", "policy", "episodes", "robot success", "solved [95% CI]", "collisions",
                               "time-outs", "makespan s"], "llrrrrrr", rows)])
 
@@ -138,7 +139,10 @@ def pooled(folder: Path, column: str) -> dict | None:
     rs = [read_json(p) for p in runs]
     n = sum(r["episodes"] for r in rs)
     mean = {k: sum(r[k] * r["episodes"] for r in rs) / n for k in
-            ("success_rate", "solved_rate", "collision_pct", "timeout_pct", "makespan_s", "category_b_pct")}
+            ("success_rate", "solved_rate", "collision_pct", "timeout_pct", "category_b_pct")}
+    solved = [r["episodes"] * solved_share(r) for r in rs]  # the makespan is a mean over solved episodes
+    mean["makespan_s"] = sum(r["makespan_s"] * w for r, w in zip(rs, solved)) / sum(solved) if sum(solved) else \
+        float("nan")
     return {"episodes": n, **mean, "per_seed_solved": [r["solved_rate"] for r in rs]}
 
 
@@ -162,7 +166,8 @@ def test_block(folder: Path = HERE / "test", family: Path = FAMILY) -> str:
                 rows.append([f"`{scen}`", "alone" if kind == "plain" else "behind the shield", *["-"] * 6,
                              "-" if best is None else f"{100 * best:.1f}%", verdict(None), verdict(None)])
                 continue
-            r["makespan_vs_hungarian-orca"] = r["makespan_s"] / ref["makespan_s"] if ref else None
+            ok_ref = ref is not None and ref["makespan_s"] > 0
+            r["makespan_vs_hungarian-orca"] = r["makespan_s"] / ref["makespan_s"] if ok_ref else None
             targets = DISTIL_TARGETS.get(scen, {}).get(kind)
             seeds = ", ".join(f"{100 * x:.1f}" for x in r["per_seed_solved"])
             rows.append([f"`{scen}`", "alone" if kind == "plain" else "behind the shield", str(r["episodes"]),

@@ -76,13 +76,16 @@ def checks(rows: Rows) -> list[dict]:
                 found.append(("category_c_pct", c_on, "-" if bound is None else f"<= {rate(bound)}",
                               run and c_on <= bound + 1e-12))
             for metric in ("success_rate", "solved_rate"):
-                get = solved_share if metric == "solved_rate" else (lambda r, k=metric: float(r[k]))
-                v = None if on is None else get(on)
-                ref = None if off is None else get(off)
+                v = None if on is None else _share(on, metric)
+                ref = None if off is None else _share(off, metric)
                 found.append((metric, v, "-" if ref is None else f">= {100 * ref:.1f}%", run and v >= ref - 1e-12))
             out += [{"row": scen, "policy": p, "target": t, "value": v, "bound": bd, "ok": ok if run else None}
                     for t, v, bd, ok in found]
     return out
+
+
+def _share(row: dict, metric: str) -> float:
+    return solved_share(row) if metric == "solved_rate" else float(row[metric])
 
 
 def _pct(x: float | None) -> str:

@@ -26,7 +26,7 @@ def test_seeds_pool_by_their_episodes(tmp_path):
     r = any_n.pooled(tmp_path, "dense-8+shield")
     assert r["episodes"] == 500
     assert r["solved_rate"] == pytest.approx((90 + 294 + 100) / 500)  # 484 of 500 episodes solved
-    assert r["makespan_s"] == pytest.approx((100 * 10 + 300 * 11 + 100 * 12) / 500)
+    assert r["makespan_s"] == pytest.approx((90 * 10 + 294 * 11 + 100 * 12) / 484)  # over the solved episodes
     assert r["per_seed_solved"] == [0.90, 0.98, 1.0]
     assert any_n.pooled(tmp_path, "dense-8") is None  # no seed of the plain column yet
 
